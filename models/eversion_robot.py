@@ -1,0 +1,85 @@
+"""Thesis chapter 4: the complete eversion-growing robot (figs. 4.3-4.5).
+
+The chapter-3 drive (motor, gear, pinion) moves the rack and active channel
+``m_ac`` through the rack and pinion; a spring ``K`` joins the active channel
+to the growing element ``m_ge``, which has viscous friction ``B3``, a
+Coulomb friction force ``Fc`` (here a through source drawing ``Fc`` from the
+growing element's node, as in thesis eq. 4.28) and is pushed by the
+pressurised tank (pressure source ``Ps``, fluid resistance ``Rf``) through a
+piston of area ``A`` (a gyrator of modulus ``1/A``: ``Q = A*U``,
+``F = A*P``).
+
+This file is Python code: loading it runs it.  ``build(parameter_set)``
+returns the System; the normal tree keeps ``m_ac`` in the tree so that the
+states are the thesis' ``i_L, F_K, U_m_ac, U_m_ge`` (eq. 4.94).
+
+Parameter sets: ``thesis`` as the thesis' ``parameters.m`` of chapter 4
+used them (the default), ``corrected`` with each unit error fixed and
+noted.
+"""
+
+import math
+
+import lineargraph as lg
+
+THESIS = {
+    "Vs": 5.0,  # 'Us = 5' volt
+    "R": 0.198,
+    "L": 0.128e-3,
+    "Kt": 1.5,
+    "n": 1 / 200,
+    "rho": 2e-3,  # 'rd', pinion radius
+    "J1": 0.0058,  # commented 'g*m2' but used as kg*m^2
+    "J2": 0.0078,  # commented 'g*m2' but used as kg*m^2
+    "B1": 0.05,
+    "B2": 0.1,
+    "m_ac": 4e-4,
+    "K": 1e3,
+    "m_ge": 1e-4,
+    "B3": 320e-3 / (8130 * 2 * math.pi / 60),
+    "A": 5 * math.pi * 0.003 ** 2,  # m^2, as written
+    "Rf": 259352.704259,  # kg/(m^4 s)
+    "Ps": 150000.0,  # Pa
+    "Fc": 11.999,  # Coulomb friction, N
+}
+
+CORRECTED = dict(THESIS)
+CORRECTED["J1"] = 0.0058e-3  # 0.0058 g*m^2 = 5.8e-6 kg*m^2
+CORRECTED["J2"] = 0.0078e-3  # 0.0078 g*m^2 = 7.8e-6 kg*m^2
+
+#: Static (breakaway) friction limit of the thesis' code, N (used by the
+#: simulation issue's friction element).
+FR_STATIC = 12.999
+
+PARAMETER_SETS = {"thesis": THESIS, "corrected": CORRECTED}
+
+
+def build(parameter_set="thesis"):
+    """The chapter-4 system with the named parameter set (or a dict)."""
+    values = PARAMETER_SETS[parameter_set] if isinstance(parameter_set, str) else parameter_set
+    s = lg.System("Eversion robot (complete system)")
+    s.voltage_source("Vs", "a", "gnd_e")
+    s.resistor("R", "a", "b")
+    s.inductor("L", "b", "c")
+    s.transformer("motor", ("c", "gnd_e"), ("w1", "gnd_r"), "Kt")
+    s.rot_damper("B1", "w1")
+    s.inertia("J1", "w1")
+    s.transformer("gear", ("w1", "gnd_r"), ("w2", "gnd_r"), "n")
+    s.inertia("J2", "w2")
+    s.rot_damper("B2", "w2")
+    s.transformer("rack", ("v_ac", "gnd_t"), ("w2", "gnd_r"), "rho")
+    s.mass("m_ac", "v_ac")
+    s.spring("K", "v_ac", "v_ge")
+    s.damper("B3", "v_ge")
+    s.through_source("Fc", "v_ge", "gnd_t")  # friction drawn from the growing element
+    s.mass("m_ge", "v_ge")
+    s.piston("piston", ("v_ge", "gnd_t"), ("p8", "gnd_f"), "A")
+    s.fluid_resistance("Rf", "p1", "p8")
+    s.pressure_source("Ps", "p1", "gnd_f")
+    s.set_values({k: v for k, v in values.items()})
+    s.keep_in_tree = ["m_ac"]
+    return s
+
+
+if __name__ == "__main__":
+    print(build().state_model())
