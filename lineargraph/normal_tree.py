@@ -13,7 +13,8 @@ union-find in that priority order gives it (a greedy basis of the graphic
 matroid is optimal for lexicographic weights).  Two-ports add a small
 search: every choice of ports (which transformer port goes in the tree,
 whether a gyrator's ports do) is tried with Kruskal and the best tree wins,
-ties going to the earlier choice in declaration order; beyond
+ties going to the earlier choice in declaration order (among equal storage
+elements the earlier-declared one becomes the state); beyond
 :data:`MAX_EXHAUSTIVE` two-ports a greedy choice made during Kruskal is used.
 
 Examples
@@ -238,7 +239,9 @@ def normal_tree(system, keep_in_tree=(), keep_in_links=()):
         return (((), (b1, b2)), ((b1, b2), ()))
 
     base_order = [r for r in rows if r[5] not in (EnergyType.ACROSS_SOURCE, EnergyType.THROUGH_SOURCE)]
-    base_order.sort(key=lambda r: (PRIORITY[r[5]], r[0], r[1]))
+    # ties by declaration order; T-type in reverse, so that among equal storage
+    # elements the earlier-declared one is the state (A in the tree, T a link)
+    base_order.sort(key=lambda r: (PRIORITY[r[5]], -r[0] if r[5] is EnergyType.T else r[0], r[1]))
 
     def kruskal(tree_in, tree_out, greedy_two_ports=False):
         dsu = _DSU()

@@ -40,11 +40,15 @@ Matrix([
 
 from dataclasses import dataclass, field
 from functools import cached_property
+from collections.abc import Mapping
 from types import MappingProxyType
 import random
 
 import networkx as nx
 import sympy as sp
+from sympy.polys.matrices import DomainMatrix
+from sympy.polys.matrices.exceptions import DMNonInvertibleMatrixError
+from sympy.polys.polyerrors import CoercionFailed
 
 from .elements import EnergyType
 from .equations import elemental_relations
@@ -122,13 +126,17 @@ class StateModel:
         """True when ``f`` and ``g`` are affine in the states and inputs with
         constant coefficients."""
         xu = set(self.states) | set(self.inputs)
+        xut = xu | {t}
         for e in self.rhs + self.output_exprs:
-            for v in xu:
-                d = sp.diff(e, v)
-                if d.free_symbols & (xu | {t}):
-                    return False
-            if e.free_symbols & {t}:
+            fs = e.free_symbols
+            if t in fs:
                 return False
+            if _affine_terms(e, xu) is not None:
+                continue  # affine by structure: every coefficient is free of xu (and of t)
+            # d e / d v is zero for every v that does not occur in e
+            for v in fs & xu:
+                if sp.diff(e, v).free_symbols & xut:
+                    return False
         return True
 
     def _linear(self, exprs, wrt):
@@ -138,8 +146,23 @@ class StateModel:
             )
         if not exprs:
             return sp.zeros(0, len(wrt))
-        return sp.Matrix(exprs).jacobian(sp.Matrix(wrt)).applyfunc(sp.cancel) if wrt else \
-            sp.zeros(len(exprs), 0)
+        if not wrt:
+            return sp.zeros(len(exprs), 0)
+        # the Jacobian, cancelled entry by entry, differentiating each
+        # expression only by the variables it contains (the rest are zero)
+        col = {v: j for j, v in enumerate(wrt)}
+        M = sp.zeros(len(exprs), len(wrt))
+        for i, e in enumerate(exprs):
+            fs = e.free_symbols
+            present = [v for v in wrt if v in fs]
+            coeffs = _affine_terms(e, set(present)) if present else None
+            for v in present:
+                if coeffs is not None:
+                    d = sp.Add(*coeffs[v]) if v in coeffs else sp.S.Zero
+                else:
+                    d = sp.diff(e, v)
+                M[i, col[v]] = _cancel(d)
+        return M
 
     @cached_property
     def A(self):
@@ -188,7 +211,8 @@ class StateModel:
                 "variables (e.g. " + ", ".join(sorted(s.name for s in self.observed)[:4]) + " ...), "
                 "states, inputs and parameters"
             )
-        return _tidy(e.xreplace(dict(self.observed)))
+        obs = self.observed
+        return _tidy(e.xreplace({s: obs[s] for s in e.free_symbols if s in obs}))
 
     def with_outputs(self, outputs):
         """A copy of the model with ``outputs`` (names or expressions).
@@ -209,6 +233,18 @@ class StateModel:
         d.update(outputs=tuple(names), output_exprs=tuple(exprs))
         return StateModel(**d)
 
+    def numeric_values(self, values=None):
+        """Every parameter's numeric value (name to float), ``values``
+        overriding the model's own; raises ParameterError naming those missing.
+
+        >>> import lineargraph as lg
+        >>> s = lg.System(); s.voltage_source("Vs", "a"); s.resistor("R", "a", "b", 2.0)
+        >>> s.capacitor("C", "b")
+        >>> s.state_model().numeric_values({"C": 1e-3})
+        {'C': 0.001, 'R': 2.0}
+        """
+        return _numeric_values(self, values)
+
     def __str__(self):
         from .printing import model_text
 
@@ -220,6 +256,115 @@ class StateModel:
         return "$\\displaystyle " + model_latex(self) + "$"
 
 
+class _TidyOnRead(Mapping):
+    """The observed expressions, each passed through :func:`_tidy` the first
+    time it is read (cancelling every branch variable of a large network up
+    front costs more than the rest of the derivation)."""
+
+    __slots__ = ("_raw", "_done")
+
+    def __init__(self, raw):
+        self._raw = raw
+        self._done = {}
+
+    def __getitem__(self, key):
+        try:
+            return self._done[key]
+        except KeyError:
+            pass
+        e = _tidy(self._raw[key])  # KeyError for an unknown key, as a dict
+        self._done[key] = e
+        return e
+
+    def __iter__(self):
+        return iter(self._raw)
+
+    def __len__(self):
+        return len(self._raw)
+
+    def __contains__(self, key):
+        return key in self._raw
+
+    def __repr__(self):
+        return repr(dict(self))
+
+    def add_free_symbols(self, known, skip):
+        """``known`` plus the free symbols of every tidied expression.
+
+        Cancelling can only remove symbols, so an expression is tidied here
+        only when its raw form has a symbol not yet in ``known | skip``."""
+        known = set(known)
+        for k, e in self._raw.items():
+            if e.free_symbols - known - skip:
+                known |= self[k].free_symbols
+        return known
+
+
+def _is_monomial(e):
+    """A rational number times symbols to integer powers (which
+    :func:`sympy.cancel` returns unchanged)."""
+    if e.is_Symbol or e.is_Rational:
+        return True
+    if e.is_Pow:
+        return e.base.is_Symbol and e.exp.is_Integer
+    if e.is_Mul:
+        return all(a.is_Symbol or a.is_Rational or (a.is_Pow and a.base.is_Symbol and a.exp.is_Integer)
+                   for a in e.args)
+    return False
+
+
+def _cancel(e):
+    """:func:`sympy.cancel`, skipped for a monomial (already canonical)."""
+    return e if _is_monomial(e) else sp.cancel(e)
+
+
+def _affine_terms(e, xset):
+    """``{x: [terms of its coefficient]}`` with key ``1`` for the terms free
+    of ``xset``, when ``e`` is affine in ``xset`` by its structure (sums and
+    products, no expansion); None otherwise."""
+    fs = e.free_symbols
+    if not fs & xset:
+        return {1: [e]}
+    if e in xset:
+        return {e: [sp.S.One]}
+    if e.is_Add:
+        out = {}
+        for a in e.args:
+            d = _affine_terms(a, xset)
+            if d is None:
+                return None
+            for k, v in d.items():
+                out.setdefault(k, []).extend(v)
+        return out
+    if e.is_Mul:
+        dep = [i for i, a in enumerate(e.args) if a.free_symbols & xset]
+        if len(dep) != 1:
+            return None
+        d = _affine_terms(e.args[dep[0]], xset)
+        if d is None:
+            return None
+        rest = sp.Mul(*[a for i, a in enumerate(e.args) if i != dep[0]])
+        return {k: [rest * c for c in v] for k, v in d.items()}
+    return None
+
+
+def _affine_coeffs(e, xs):
+    """``{x: cancelled coefficient}`` of the ``xs`` in ``e`` when ``e`` is
+    structurally affine in them with no constant term; None otherwise."""
+    d = _affine_terms(e, set(xs))
+    if d is None:
+        return None
+    if 1 in d and sp.Add(*d.pop(1)) != 0:
+        return None
+    out = {}
+    for x in xs:
+        if x in d:
+            c = _cancel(sp.Add(*d[x]))
+            if c != 0:
+                out[x] = c
+    return out
+
+
 def _tidy(e):
     """Light simplification: one fraction per coefficient."""
     try:
@@ -229,22 +374,60 @@ def _tidy(e):
 
 
 def _collect(e, xs):
-    """Write ``e`` as a sum of cancelled coefficients times ``xs`` (when affine)."""
+    """Write ``e`` as a sum of cancelled coefficients times ``xs`` when it is
+    affine in them (one fraction per coefficient, as the thesis writes
+    eq. 3.84); otherwise a light :func:`_tidy`."""
+    fast = _collect_affine(e, xs)
+    if fast is not None:
+        return fast
     try:
-        p = sp.Poly(sp.expand(e), *xs) if xs else None
+        num, den = sp.fraction(sp.cancel(e))
+    except (sp.PolynomialError, TypeError, ValueError):
+        return e
+    if den.free_symbols & set(xs):
+        return num / den
+    try:
+        p = sp.Poly(num, *xs) if xs else None
     except sp.PolynomialError:
-        return _tidy(e)
+        return num / den
     if p is None or p.total_degree() > 1:
-        return _tidy(e)
+        return num / den
     terms = []
     for x in xs:
         c = p.coeff_monomial(x)
         if c != 0:
-            terms.append(sp.cancel(c) * x)
+            terms.append(sp.cancel(c / den) * x)
     c0 = p.coeff_monomial(1)
     if c0 != 0:
-        terms.append(_tidy(c0))
+        terms.append(sp.cancel(c0 / den))
     return sp.Add(*terms)
+
+
+def _collect_affine(e, xs):
+    """:func:`_collect` without cancelling or expanding all of ``e``: when
+    ``e`` is affine in ``xs`` with no constant term, the coefficient of
+    ``x`` is ``de/dx``, and cancelling it gives the same canonical fraction
+    as the polynomial route.  None when that does not apply."""
+    if not xs:
+        return None
+    fs = e.free_symbols
+    present = [x for x in xs if x in fs]
+    if not present:
+        return None
+    coeffs = _affine_coeffs(e, present)
+    if coeffs is None:
+        if e.xreplace({x: 0 for x in present}) != 0:
+            return None
+        xset = set(xs)
+        coeffs = {}
+        for x in present:
+            d = sp.diff(e, x)
+            if d.free_symbols & xset:
+                return None
+            d = _cancel(d)
+            if d != 0:
+                coeffs[x] = d
+    return sp.Add(*[c * x for x, c in coeffs.items()])
 
 
 def state_model(system, tree=None, outputs=None):
@@ -393,13 +576,12 @@ def state_model(system, tree=None, outputs=None):
         observed[f[b]] = sub(F_expr[b]) if not dsym else sub(F_expr[b]).xreplace(sol)
     for D in dsym.values():
         observed[D] = sol[D]
-    observed = {k: _tidy(e) for k, e in observed.items()}
+    observed = _TidyOnRead(observed)
 
     params = set()
     for e in rhs:
         params |= e.free_symbols
-    for e in observed.values():
-        params |= e.free_symbols
+    params = observed.add_free_symbols(params, set(xs) | set(us) | {t})
     params -= set(xs) | set(us) | {t}
     params -= {derivative_symbol(u) for u in us}
     input_values = {}
@@ -452,18 +634,36 @@ def _solve_algebraic(eqs, known, system):
 
 
 def _solve_block(exprs, unknowns, what, system):
-    """Solve ``exprs == 0`` for ``unknowns``; linear when possible."""
+    """Solve ``exprs == 0`` for ``unknowns``; linear when possible.
+
+    A linear block is solved exactly over the field of rational functions
+    of its symbols (sympy's DomainMatrix), which gives each unknown as one
+    cancelled fraction and detects a singular block exactly.
+    """
     try:
         M, rhs = sp.linear_eq_to_matrix(exprs, unknowns)
         linear = True
     except (sp.polys.polyerrors.PolynomialError, ValueError, NotImplementedError):
         linear = False
     if linear:
-        _check_regular(M, what, system)
+        if len(unknowns) == 1:
+            if M[0, 0] == 0:
+                raise ModelError(f"{what}: the equations are singular")
+            return {unknowns[0]: sp.cancel(rhs[0] / M[0, 0])}
         try:
+            Md = DomainMatrix.from_Matrix(M)
+            bd = DomainMatrix.from_Matrix(rhs)
+            Md, bd = Md.unify(bd)
+            Md, bd = Md.to_field(), bd.to_field()
+            x = Md.lu_solve(bd).to_Matrix()
+        except DMNonInvertibleMatrixError:
+            raise ModelError(
+                f"{what}: the equations are singular (the elements over- or under-determine "
+                "each other's variables)"
+            ) from None
+        except (CoercionFailed, NotImplementedError, ValueError):
+            _check_regular(M, what, system)
             x = M.LUsolve(rhs)
-        except (ValueError, ZeroDivisionError) as exc:
-            raise ModelError(f"{what}: the equations are singular ({exc})") from None
         return {z: xi for z, xi in zip(unknowns, x)}
     try:
         sols = sp.solve(exprs, unknowns, dict=True)
@@ -494,3 +694,17 @@ def _check_regular(M, what, system):
             f"{what}: the equations are singular (the elements over- or under-determine "
             "each other's variables)"
         )
+
+
+def _numeric_values(model, values=None):
+    """All parameter values of ``model`` as floats, ``values`` overriding."""
+    from .exceptions import ParameterError
+
+    vals = dict(model.values)
+    for k, v in (values or {}).items():
+        vals[str(k)] = v
+    missing = [p.name for p in model.parameters if p.name not in vals]
+    if missing:
+        raise ParameterError(
+            f"model {model.name!r}: no numeric value for parameter(s) {', '.join(missing)}")
+    return {p.name: float(vals[p.name]) for p in model.parameters}

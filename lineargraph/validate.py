@@ -71,7 +71,10 @@ def validate(system):
         deg = g.degree(n)
         if deg == 1:
             (edge,) = list(g.in_edges(n, keys=True)) + list(g.out_edges(n, keys=True))
-            others = [m for m in names if m != n and g.degree(m) > 1]
-            close = difflib.get_close_matches(str(n), [str(m) for m in others], n=1, cutoff=0.0)
+            # a mistyped name leaves two dangling nodes: suggest the other one first
+            dangling = [str(m) for m in names if m != n and g.degree(m) == 1]
+            others = [str(m) for m in names if m != n and g.degree(m) > 1]
+            close = (difflib.get_close_matches(str(n), dangling, n=1, cutoff=0.6)
+                     or difflib.get_close_matches(str(n), others, n=1, cutoff=0.0))
             hint = f"; did you mean {close[0]!r}?" if close else ""
             raise TopologyError(f"node {n!r} is touched only by branch {edge[2]!r}{hint}")

@@ -1,0 +1,42 @@
+"""Small helpers shared by the tests (no derivation logic here)."""
+
+import os
+
+import sympy as sp
+
+import lineargraph as lg
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def model_path(name):
+    return os.path.join(ROOT, "models", name)
+
+
+def S(names):
+    """Symbols by name, plain (no assumptions) like the engine's."""
+    return sp.symbols(names)
+
+
+def transfer_function(model, s=sp.Symbol("s")):
+    """C (sI - A)^-1 B + D, cancelled entry by entry."""
+    n = model.order
+    G = model.C * (s * sp.eye(n) - model.A).LUsolve(model.B) + model.D
+    return G.applyfunc(lambda e: sp.cancel(sp.together(e)))
+
+
+def charpoly(model, s=sp.Symbol("s")):
+    """Monic characteristic polynomial of A."""
+    return sp.Poly(model.A.charpoly(s).as_expr(), s).monic()
+
+
+def same(a, b):
+    return sp.simplify(sp.sympify(a) - sp.sympify(b)) == 0
+
+
+def chapter3():
+    return lg.load_model(model_path("dc_motor_rack_pinion.py"))
+
+
+def chapter4():
+    return lg.load_model(model_path("eversion_robot.py"))
