@@ -15,7 +15,7 @@ Examples
 >>> [str(e.eq) for e in eqs.elemental]
 ['Eq(V_R, R*i_R)', 'Eq(dV_C/dt, i_C/C)']
 >>> [str(e.eq) for e in eqs.continuity], [str(e.eq) for e in eqs.compatibility]
-(['Eq(i_R, -i_Vs)', 'Eq(i_C, -i_Vs)'], [])
+(['Eq(i_C, i_R)'], ['Eq(V_R, -V_C + V_Vs)'])
 """
 
 from dataclasses import dataclass

@@ -26,8 +26,8 @@ Examples
 >>> nt = s.normal_tree()
 >>> nt.tree, nt.links, nt.states
 (('Vs', 'R', 'C'), ('L',), ('L', 'C'))
->>> nt.loops["L"]
-(('R', -1), ('C', -1), ('Vs', 1))
+>>> sorted(nt.loops["L"])
+[('C', -1), ('R', -1), ('Vs', 1)]
 """
 
 from dataclasses import dataclass

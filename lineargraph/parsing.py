@@ -11,10 +11,10 @@ Examples
 >>> from lineargraph.parsing import parse_expr
 >>> parse_expr("n*Kt/(rho*L)")
 Kt*n/(L*rho)
->>> parse_expr("__import__('os').system('echo hi')")
+>>> parse_expr("__import__('os')")
 Traceback (most recent call last):
 ...
-lineargraph.exceptions.ParseError: expression: '__import__' is not an allowed function (in "__import__('os').system('echo hi')")
+lineargraph.exceptions.ParseError: expression: '__import__' is not an allowed function (in "__import__('os')")
 """
 
 import ast

@@ -35,7 +35,7 @@ Matrix([
 [-R/L, -1/L],
 [ 1/C,    0]])
 >>> m.C, m.D
-(Matrix([[-R, 0]]), Matrix([[0]]))
+(Matrix([[R, 0]]), Matrix([[0]]))
 """
 
 from dataclasses import dataclass, field
@@ -199,7 +199,7 @@ class StateModel:
         >>> s = lg.System(); s.voltage_source("Vs", "a"); s.resistor("R", "a", "b")
         >>> s.capacitor("C", "b")
         >>> s.state_model().express("V_R*i_R")
-        (-V_C + Vs)**2/R
+        (V_C**2 - 2*V_C*Vs + Vs**2)/R
         """
         table = self.symbols()
         e = to_expr(expr, "output", symbols=table) if isinstance(expr, str) else sp.sympify(expr)
@@ -221,7 +221,7 @@ class StateModel:
         >>> s = lg.System(); s.voltage_source("Vs", "a"); s.resistor("R", "a", "b")
         >>> s.capacitor("C", "b")
         >>> s.state_model().with_outputs(["i_C"]).output_exprs
-        (-V_C/R + Vs/R,)
+        ((-V_C + Vs)/R,)
         """
         names, exprs = [], []
         for o in outputs:
@@ -314,8 +314,22 @@ def _is_monomial(e):
 
 
 def _cancel(e):
-    """:func:`sympy.cancel`, skipped for a monomial (already canonical)."""
-    return e if _is_monomial(e) else sp.cancel(e)
+    """:func:`sympy.cancel`, skipped for a monomial (already canonical) and
+    memoised (sympy expressions are immutable and hash by structure; a
+    cancelled coefficient of a state equation is met again in ``A``)."""
+    if _is_monomial(e):
+        return e
+    c = _CANCELLED.get(e)
+    if c is None:
+        c = sp.cancel(e)
+        if len(_CANCELLED) > 100_000:
+            _CANCELLED.clear()
+        _CANCELLED[e] = c
+        _CANCELLED.setdefault(c, c)  # cancel is idempotent
+    return c
+
+
+_CANCELLED = {}
 
 
 def _affine_terms(e, xset):

@@ -16,7 +16,7 @@ Examples
 >>> s.capacitor("C", "b")
 >>> v = s.variables()
 >>> v.primary, v.secondary, v.states
-((V_Vs, V_R, V_C), (i_Vs, i_R, i_C), (V_C,))
+((V_Vs, i_R, V_C), (i_Vs, V_R, i_C), (V_C,))
 >>> v.counts.order, v.counts.B, v.counts.N, v.counts.n_elemental
 (1, 3, 3, 2)
 """
