@@ -312,7 +312,7 @@ def normal_tree(system, keep_in_tree=(), keep_in_links=()):
     else:
         best = kruskal([], [], greedy_two_ports=True)
     if best is None:
-        _explain_failure(forced_in, forced_out, two_ports, kruskal)
+        _explain_failure(forced_in, forced_out, two_ports, kruskal, rows, ends)
     tree_set = set(best)
     order_index = {r[2]: i for i, r in enumerate(rows)}
     tree = tuple(sorted(tree_set, key=order_index.get))
@@ -345,19 +345,45 @@ def _loop_among(rows, u, v):
     return out
 
 
-def _explain_failure(forced_in, forced_out, two_ports, kruskal):
+def _explain_failure(forced_in, forced_out, two_ports, kruskal, rows=None, ends=None):
     if forced_in or forced_out:
+        reason = None
+        if rows is not None:
+            # a requested tree branch that closes a loop with the across sources
+            # or the other requested tree branches
+            dsu = _DSU()
+            kept = [r for r in rows if r[5] is EnergyType.ACROSS_SOURCE]
+            for r in kept:
+                dsu.union(r[3], r[4])
+            done = [r[2] for r in kept]
+            for b in forced_in:
+                u, v = ends[b]
+                if not dsu.union(u, v):
+                    loop = _loop_among([r for r in rows if r[2] in done], u, v)
+                    reason = (f"keeping {b!r} in the tree would close a loop with "
+                              + ", ".join(loop))
+                    break
+                done.append(b)
+            if reason is None and forced_out:
+                dsu = _DSU()
+                for r in rows:
+                    if r[2] not in forced_out and r[5] is not EnergyType.THROUGH_SOURCE:
+                        dsu.union(r[3], r[4])
+                for b in forced_out:
+                    u, v = ends[b]
+                    if dsu.find(u) != dsu.find(v):
+                        reason = (f"with {', '.join(forced_out)} in the links nothing else joins "
+                                  f"node {u!r} to node {v!r}")
+                        break
         req = []
         if forced_in:
             req.append("in the tree: " + ", ".join(forced_in))
         if forced_out:
             req.append("in the links: " + ", ".join(forced_out))
         raise TreeError(
-            "no normal tree satisfies the request to keep " + "; ".join(req)
-            + " (a requested tree branch would close a loop with the across sources or other "
-            "requested branches, a requested link would leave a node unconnected, or the "
-            "request conflicts with a transformer's one-port-in-tree or a gyrator's "
-            "both-or-neither rule)"
+            "no normal tree satisfies the request to keep " + "; ".join(req) + ": "
+            + (reason or "the request conflicts with a transformer's one-port-in-tree or a "
+               "gyrator's both-or-neither rule")
         )
     names = ", ".join(e.name for e in two_ports) or "none"
     raise TreeError(

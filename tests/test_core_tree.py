@@ -167,7 +167,9 @@ def test_keep_in_tree_and_links_requests():
     (dict(keep_in_tree=["Nope"]), ["Nope", "no such"]),
     (dict(keep_in_tree=["C"], keep_in_links=["C"]), ["'C'", "both"]),
     (dict(keep_in_links=["Vs"]), ["'Vs'", "across source"]),
-    (dict(keep_in_tree=["R", "L", "C"]), ["R, L, C", "loop"]),
+    (dict(keep_in_tree=["R", "L", "C"]), ["keeping 'C' in the tree would close a loop with",
+                                           "Vs", "R", "L"]),
+    (dict(keep_in_links=["R", "L"]), ["with R, L in the links nothing else joins node 'a'"]),
 ])
 def test_impossible_requests_say_why(kwargs, words):
     with pytest.raises(lg.TreeError) as e:
