@@ -114,12 +114,12 @@ class StateModel:
     @cached_property
     def equations(self):
         """The state equations as ``Eq(dx/dt, f)``."""
-        return tuple(sp.Eq(derivative_symbol(x), f) for x, f in zip(self.states, self.rhs))
+        return tuple(sp.Eq(derivative_symbol(x), f, evaluate=False) for x, f in zip(self.states, self.rhs))
 
     @cached_property
     def output_equations(self):
         """The output equations as ``Eq(y, g)``."""
-        return tuple(sp.Eq(y, g) for y, g in zip(self.outputs, self.output_exprs))
+        return tuple(sp.Eq(y, g, evaluate=False) for y, g in zip(self.outputs, self.output_exprs))
 
     @cached_property
     def is_linear(self):

@@ -80,3 +80,10 @@ def test_source_expression_of_time_is_default_input():
     m = rlc().state_model()
     assert m.input_values["Vs"] == 5 * sp.sin(lg.t)
     assert m.inputs == (sp.Symbol("Vs"),)
+
+
+def test_output_that_is_a_state_prints():
+    s = lg.System(); s.voltage_source("Vs", "a"); s.resistor("R", "a", "b"); s.capacitor("C", "b")
+    m = s.state_model(outputs=["V_C"])
+    assert "V_C = V_C" in str(m)
+    assert m.C == sp.Matrix([[1]])
