@@ -18,6 +18,12 @@ from .normal_tree import normal_tree
 from .state_model import StateModel, state_model
 from .system import System
 from .variables import t, variables
+from . import units  # noqa: E402 (pint itself is imported lazily)
+from . import codegen, control, friction  # noqa: E402 (simulation issue)
+from .simulate import simulate  # noqa: E402 (lg.simulate is the function)
+from . import analysis, design, estimation, studies  # noqa: E402 (analysis issue)
+from . import generators, linear_sim, numeric  # noqa: E402 (scale issue)
+from .numeric import numeric_state_space  # noqa: E402
 
 __version__ = "0.1.0"
 
@@ -26,4 +32,7 @@ __all__ = [
     "normal_tree", "variables", "equations", "state_model", "load", "load_model", "save",
     "LineargraphError", "ElementError", "TopologyError", "TreeError", "ParameterError",
     "ParseError", "ModelError", "UnitError", "SimulationError", "AnalysisError",
+    "codegen", "control", "friction", "simulate",
+    "analysis", "design", "estimation", "studies",
+    "generators", "linear_sim", "numeric", "numeric_state_space",
 ]

@@ -27,6 +27,7 @@ import os
 
 import networkx as nx
 
+from .elements import KINDS
 from .exceptions import ElementError, LineargraphError, ParseError, TopologyError
 from .parsing import parse_expr
 
@@ -43,6 +44,8 @@ def to_dict(system):
         "values": dict(system.values), "grounds": sorted(system.grounds),
         "keep_in_tree": list(system.keep_in_tree), "keep_in_links": list(system.keep_in_links),
     }
+    if system.graph.graph.get("units"):  # declared units (lineargraph.units.declare)
+        data["graph"]["units"] = dict(system.graph.graph["units"])
     data["links"].sort(key=lambda e: (e["order"], e["port"]))
     return data
 
@@ -75,7 +78,13 @@ def from_dict(data):
         raise ParseError(f"saved system: field 'graph.format' must be {FORMAT!r}")
     s = System(str(_field(graph, "name", "graph", str)))
     for n in _field(graph, "grounds", "graph", list, required=False) or []:
-        nodes = {x.get("id"): x for x in data.get("nodes", []) if isinstance(x, dict)}
+        node_list = data.get("nodes", [])
+        if not isinstance(node_list, list):
+            raise ParseError("saved system: field 'nodes' must be a list")
+        nodes = {x.get("id"): x for x in node_list if isinstance(x, dict)}
+        if not isinstance(n, str) or not isinstance(nodes.get(n, {}).get("domain"), str):
+            raise ParseError(f"graph.grounds: ground {n!r} needs a string name and a node "
+                             "with a string 'domain'")
         dom = nodes.get(n, {}).get("domain")
         s.ground(n, dom)
     links = _field(data, "links", "saved system", list)
@@ -85,6 +94,9 @@ def from_dict(data):
         if not isinstance(e, dict):
             raise ParseError(f"{where}: expected an object")
         name = _field(e, "element", where, str)
+        for key in ("order", "port"):
+            if key in e and (isinstance(e[key], bool) or not isinstance(e[key], int)):
+                raise ParseError(f"{where}: field {key!r} must be an integer")
         by_element.setdefault(name, []).append(e)
     order = sorted(by_element.items(), key=lambda kv: min(x.get("order", 0) for x in kv[1]))
     for name, edges in order:
@@ -92,6 +104,13 @@ def from_dict(data):
         edges.sort(key=lambda x: x.get("port", 0))
         e = edges[0]
         kind = _field(e, "kind", where, str)
+        if kind not in KINDS:
+            import difflib
+
+            close = difflib.get_close_matches(kind, list(KINDS), n=1)
+            hint = f"; did you mean {close[0]!r}?" if close else ""
+            raise ElementError(f"saved system, {where}: field 'kind' names an unknown element "
+                               f"kind {kind!r}{hint}")
         src, dst = _field(e, "source", where), _field(e, "target", where)
         dom = _field(e, "domain", where, str, required=False)
         param = _field(e, "param", where, str, required=False)
@@ -133,8 +152,19 @@ def from_dict(data):
             raise ParseError(f"graph.values: value of {k!r} must be a number")
     if vals:
         s.set_values(vals)
-    s.keep_in_tree = list(_field(graph, "keep_in_tree", "graph", list, required=False) or [])
-    s.keep_in_links = list(_field(graph, "keep_in_links", "graph", list, required=False) or [])
+    units = _field(graph, "units", "graph", dict, required=False)
+    if units:
+        from .units import declare
+
+        bad = [k for k, u in units.items() if not isinstance(u, str)]
+        if bad:
+            raise ParseError(f"graph.units: unit of {bad[0]!r} must be a string")
+        declare(s, units)
+    for key in ("keep_in_tree", "keep_in_links"):
+        req = list(_field(graph, key, "graph", list, required=False) or [])
+        if not all(isinstance(b, str) for b in req):
+            raise ParseError(f"graph.{key}: must be a list of branch or element names")
+        setattr(s, key, req)
     return s
 
 
@@ -142,7 +172,8 @@ def from_json(text):
     """Read a System from a JSON string."""
     try:
         data = json.loads(text)
-    except (json.JSONDecodeError, TypeError) as exc:
+    except (json.JSONDecodeError, TypeError, ValueError, RecursionError) as exc:
+        # ValueError: an integer of more than 4300 digits; RecursionError: deep nesting
         raise ParseError(f"saved system: not valid JSON ({exc})") from None
     return from_dict(data)
 

@@ -5,7 +5,8 @@ per connected component of the system graph) that holds
 
 1. every across source,
 2. as many A-type branches as possible,
-3. then as many D-type branches as possible (so as few T-type as possible),
+3. then as few T-type branches as possible (each is dependent storage),
+4. then as many D-type branches as possible,
 
 never a through source, exactly one port of each transformer and both or
 neither port of each gyrator.  Without two-ports Kruskal's algorithm with
@@ -30,8 +31,10 @@ Examples
 [('C', -1), ('R', -1), ('Vs', 1)]
 """
 
+from contextlib import contextmanager
 from dataclasses import dataclass
 from itertools import product
+import gc
 from types import MappingProxyType
 
 import networkx as nx
@@ -167,6 +170,32 @@ def normal_tree(system, keep_in_tree=(), keep_in_links=()):
     >>> nt.states, nt.dependent
     (('J2',), ('J1',))
     """
+    with gc_paused():
+        return _normal_tree(system, keep_in_tree, keep_in_links)
+
+
+@contextmanager
+def gc_paused():
+    """Pause Python's cyclic garbage collector for a derivation: it allocates
+    many small acyclic objects, and on a large network the collector's
+    repeated full passes over them cost more than the derivation itself.
+    Cycles made meanwhile are collected once it is resumed.
+
+    >>> import gc
+    >>> with gc_paused():
+    ...     gc.isenabled()
+    False
+    """
+    was = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was:
+            gc.enable()
+
+
+def _normal_tree(system, keep_in_tree, keep_in_links):
     system.validate()
     rows = _branch_table(system)
     names = {r[2] for r in rows}
@@ -197,12 +226,16 @@ def normal_tree(system, keep_in_tree=(), keep_in_links=()):
         if etypes[b] is EnergyType.ACROSS_SOURCE:
             raise TreeError(f"cannot keep {b!r} in the links: an across source is always in the tree")
 
-    g = nx.MultiGraph()
-    g.add_nodes_from(n for n in system.graph.nodes if system.graph.degree(n) > 0)
-    g.add_edges_from((r[3], r[4], r[2]) for r in rows)
+    # connected components of the nodes that have branches (union-find)
+    comp_dsu = _DSU()
+    for r in rows:
+        comp_dsu.union(r[3], r[4])
+    groups = {}
+    for n in comp_dsu.p:
+        groups.setdefault(comp_dsu.find(n), []).append(n)
     components = tuple(frozenset(c) for c in sorted(
-        nx.connected_components(g), key=lambda c: min(str(n) for n in c)))
-    n_tree = g.number_of_nodes() - len(components)
+        groups.values(), key=lambda c: min(str(n) for n in c)))
+    n_tree = len(comp_dsu.p) - len(components)
 
     # 1. across sources must not form a loop
     dsu = _DSU()
@@ -297,7 +330,12 @@ def normal_tree(system, keep_in_tree=(), keep_in_links=()):
     def score(chosen):
         na = sum(etypes[b] is EnergyType.A for b in chosen)
         nd = sum(etypes[b] is EnergyType.D for b in chosen)
-        return (na, nd)
+        # fewest T-type tree branches first: with gyrators the options put
+        # different numbers of two-port branches in the tree, so more D-type
+        # branches need not mean fewer T-type ones (a T-type tree branch is
+        # dependent storage)
+        nt = sum(etypes[b] is EnergyType.T for b in chosen)
+        return (na, -nt, nd)
 
     best = None
     if len(two_ports) <= MAX_EXHAUSTIVE:

@@ -18,6 +18,7 @@ lineargraph.exceptions.ParseError: expression: '__import__' is not an allowed fu
 """
 
 import ast
+import math
 import re
 
 import sympy as sp
@@ -82,6 +83,9 @@ def parse_expr(text, field="expression", symbols=None):
         tree = ast.parse(src, mode="eval")
     except SyntaxError as exc:
         raise ParseError(f"{field}: not a valid expression ({exc.msg}) in {text!r}") from None
+    except (RecursionError, MemoryError, ValueError):
+        # CPython gives up on deeply nested input ("-"*20000 + "1") this way
+        raise ParseError(f"{field}: expression nested too deeply ({len(src)} characters)") from None
     symbols = symbols or {}
 
     def build(node):
@@ -90,6 +94,8 @@ def parse_expr(text, field="expression", symbols=None):
         if isinstance(node, ast.Constant):
             if isinstance(node.value, bool) or not isinstance(node.value, (int, float)):
                 raise ParseError(f"{field}: only numbers are allowed as constants (in {text!r})")
+            if isinstance(node.value, float) and not math.isfinite(node.value):
+                raise ParseError(f"{field}: number {node.value} is not finite (in {text!r})")
             return sp.Integer(node.value) if isinstance(node.value, int) else sp.Float(node.value)
         if isinstance(node, ast.Name):
             name = node.id
@@ -103,7 +109,10 @@ def parse_expr(text, field="expression", symbols=None):
                 raise ParseError(f"{field}: name {name!r} is not allowed (in {text!r})")
             return sp.Symbol(name)
         if isinstance(node, ast.BinOp) and type(node.op) in _BINOPS:
-            return _BINOPS[type(node.op)](build(node.left), build(node.right))
+            left, right = build(node.left), build(node.right)
+            if isinstance(node.op, ast.Pow):
+                _check_power(left, right, field, text)
+            return _BINOPS[type(node.op)](left, right)
         if isinstance(node, ast.UnaryOp) and isinstance(node.op, (ast.USub, ast.UAdd)):
             val = build(node.operand)
             return -val if isinstance(node.op, ast.USub) else val
@@ -126,6 +135,23 @@ def parse_expr(text, field="expression", symbols=None):
         raise
     except (TypeError, ValueError, ZeroDivisionError, RecursionError) as exc:
         raise ParseError(f"{field}: cannot build {text!r}: {exc}") from None
+
+
+#: Largest absolute value of a numeric exponent in an expression string.
+MAX_EXPONENT = 1000
+
+
+def _check_power(base, exp, field, text):
+    """Refuse powers that would take for ever or eat the memory to build
+    (``9**9**9``, ``2**-9999999``): sympy evaluates numeric powers exactly."""
+    if not exp.is_Number:
+        return
+    if abs(exp) > MAX_EXPONENT:
+        raise ParseError(f"{field}: exponent {exp} is too large (at most {MAX_EXPONENT}) in {text!r}")
+    if base.is_Rational and exp.is_Integer:
+        bits = max(int(base.p).bit_length(), int(base.q).bit_length())
+        if bits * abs(int(exp)) > 200_000:
+            raise ParseError(f"{field}: the number {base}**{exp} is too large in {text!r}")
 
 
 def to_expr(value, field="expression", symbols=None):

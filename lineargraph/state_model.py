@@ -53,6 +53,7 @@ from sympy.polys.polyerrors import CoercionFailed
 from .elements import EnergyType
 from .equations import elemental_relations
 from .exceptions import ModelError, ParseError
+from .normal_tree import gc_paused
 from .parsing import to_expr
 from .variables import derivative_symbol, t, variables
 
@@ -466,6 +467,11 @@ def state_model(system, tree=None, outputs=None):
         When an algebraic loop is singular or has no unique solution, or
         dependent storage is of higher index.
     """
+    with gc_paused():
+        return _state_model(system, tree, outputs)
+
+
+def _state_model(system, tree, outputs):
     tree = tree if tree is not None else system.normal_tree()
     v = variables(system, tree)
     a, f = v.across, v.through

@@ -125,9 +125,21 @@ class System:
 
     def branch(self, key):
         """The edge ``(n1, n2, attrs)`` of branch ``key``."""
-        for u, v, k, d in self.graph.edges(keys=True, data=True):
-            if k == key:
-                return u, v, d
+        # O(1) through an index of the edges, checked against the live graph on
+        # every use (so direct graph edits can never return a stale edge).
+        index = self.__dict__.get("_branch_index")
+        hit = index.get(key) if index is not None else None
+        if hit is not None:
+            u, v, d = hit
+            try:
+                if self.graph._adj[u][v][key] is d:
+                    return hit
+            except KeyError:
+                pass
+        index = {k: (u, v, d) for u, v, k, d in self.graph.edges(keys=True, data=True)}
+        self._branch_index = index
+        if key in index:
+            return index[key]
         raise ElementError(f"no branch named {key!r}; branches: {', '.join(self.branches)}")
 
     def __repr__(self):
@@ -221,15 +233,28 @@ class System:
     def _register(self, element, edges):
         if element.name in self._elements:
             raise ElementError(f"duplicate element name {element.name!r}")
-        existing = set(self.branches) | set(self._elements)
+        existing = self._used_names()
         for b in element.branches:
             if b in existing:
                 raise ElementError(f"element {element.name!r}: branch name {b!r} is already used")
         order = len(self._elements)
         self._elements[element.name] = element
+        existing.add(element.name)
+        existing.update(element.branches)
         for (u, v, key, attrs) in edges:
             self.graph.add_edge(u, v, key=key, order=order, element=element.name, **attrs)
         self._changed()
+
+    def _used_names(self):
+        """The set of element and branch names in use (kept up to date by
+        :meth:`_register` and :meth:`remove`; rebuilt if the elements were
+        changed behind their back)."""
+        used = self.__dict__.get("_names")
+        if used is None or self.__dict__.get("_names_n") != len(self._elements):
+            used = set(self.branches) | set(self._elements)
+            self._names = used
+        self._names_n = len(self._elements) + 1  # count after the pending registration
+        return used
 
     def _check_kwargs(self, method, kwargs):
         if kwargs:
@@ -383,7 +408,7 @@ class System:
         >>> s.force_source("F", "v"); s.mass("m", "v")
         >>> s.nonlinear("drag", "v", domain="translational", through="c*a**3")
         >>> s.state_model().rhs
-        (F/m - U_m**3*c/m,)
+        ((F - U_m**3*c)/m,)
         """
         self._check_kwargs("nonlinear", kwargs)
         _check_name(name)
@@ -660,10 +685,10 @@ class System:
         for n in [n for n in self.graph.nodes if self.graph.degree(n) == 0 and n not in self.grounds]:
             self.graph.remove_node(n)
         # re-number declaration order
-        for i, e in enumerate(self._elements.values()):
-            for u, v, k, d in self.graph.edges(keys=True, data=True):
-                if d["element"] == e.name:
-                    d["order"] = i
+        rank = {name: i for i, name in enumerate(self._elements)}
+        for u, v, k, d in self.graph.edges(keys=True, data=True):
+            if d["element"] in rank:
+                d["order"] = rank[d["element"]]
         self._changed()
 
     def set_values(self, values=None, **kwargs):
@@ -779,6 +804,13 @@ class System:
         if outputs is not None and not all(isinstance(o, str) for o in outputs):
             return state_model(self, tree, outputs=outputs)
         return self._cached(key, lambda: state_model(self, tree, outputs=outputs))
+
+    def draw(self, view="all", **kwargs):
+        """Draw the linear graph, normal tree and links (see :func:`lineargraph.drawing.draw`);
+        returns a matplotlib Figure."""
+        from .drawing import draw
+
+        return draw(self, view, **kwargs)
 
     # ------------------------------------------------------------------ I/O
     def to_json(self, **kwargs):

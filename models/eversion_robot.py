@@ -13,6 +13,19 @@ This file is Python code: loading it runs it.  ``build(parameter_set)``
 returns the System; the normal tree keeps ``m_ac`` in the tree so that the
 states are the thesis' ``i_L, F_K, U_m_ac, U_m_ge`` (eq. 4.94).
 
+Friction: the ``Fc`` through source carries friction metadata
+(:func:`lineargraph.friction.mark`): ``lineargraph simulate`` treats it as
+Coulomb friction of level ``Fc`` with the static (breakaway) limit
+``FR_STATIC`` = 12.999 N of the thesis' code, sticking and slipping as a
+hybrid system; ``state_model()`` and ``lineargraph equations`` see the
+plain constant source of eq. 4.28 (a model of the sliding-forward phase).
+The thesis' own code takes the friction's sign from the net force, not the
+velocity (``Fr = -Fc*sign(ForceE - fr_static)``, subtracted in ``dydt4``, so
+it pushes forward with ``+Fc`` whenever ``ForceE > fr_static``), and its
+band ``abs(U) < DUm = 1e-6 m/s`` is stepped over by ode45, so it never
+sticks; here the friction opposes the sliding velocity and sticking is exact
+(see ``models/README.md``).
+
 Parameter sets: ``thesis`` as the thesis' ``parameters.m`` of chapter 4
 used them (the default), ``corrected`` with each unit error fixed and
 noted.
@@ -47,8 +60,7 @@ CORRECTED = dict(THESIS)
 CORRECTED["J1"] = 0.0058e-3  # 0.0058 g*m^2 = 5.8e-6 kg*m^2
 CORRECTED["J2"] = 0.0078e-3  # 0.0078 g*m^2 = 7.8e-6 kg*m^2
 
-#: Static (breakaway) friction limit of the thesis' code, N (used by the
-#: simulation issue's friction element).
+#: Static (breakaway) friction limit of the thesis' code (``fr_static``), N.
 FR_STATIC = 12.999
 
 PARAMETER_SETS = {"thesis": THESIS, "corrected": CORRECTED}
@@ -77,6 +89,11 @@ def build(parameter_set="thesis"):
     s.fluid_resistance("Rf", "p1", "p8")
     s.pressure_source("Ps", "p1", "gnd_f")
     s.set_values({k: v for k, v in values.items()})
+    # The Fc source is also a friction element (lineargraph.friction): the plain
+    # state_model() keeps it a constant force Fc drawn from the growing element
+    # (thesis eq. 4.28, order 4, B=22, N=13, S=3), while lineargraph.simulate
+    # runs it as Coulomb friction Fc with breakaway limit FR_STATIC (stick-slip).
+    lg.friction.mark(s, "Fc", Fs=FR_STATIC)
     s.keep_in_tree = ["m_ac"]
     return s
 

@@ -4,7 +4,7 @@ For every small random graph, all spanning forests are enumerated by brute
 force; the engine's tree must be one of them, meet every rule (all across
 sources in, no through source, one port of each transformer, both or
 neither of each gyrator) and have the largest possible number of A-type
-branches and then of D-type branches.
+branches, then the fewest T-type branches, then the most D-type branches.
 """
 
 import itertools
@@ -89,7 +89,8 @@ def rules_ok(s, tree_set):
 
 def score(s, tree_set):
     et = {k: EnergyType(d["etype"]) for _, _, k, d in s.graph.edges(keys=True, data=True)}
-    return (sum(et[b] is EnergyType.A for b in tree_set), sum(et[b] is EnergyType.D for b in tree_set))
+    return (sum(et[b] is EnergyType.A for b in tree_set), -sum(et[b] is EnergyType.T for b in tree_set),
+            sum(et[b] is EnergyType.D for b in tree_set))
 
 
 def brute_force_best(s):

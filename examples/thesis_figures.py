@@ -1,0 +1,334 @@
+"""Regenerate the thesis' figures 3.16-3.17, 4.9-4.11 and 6.1-6.2 from the
+derived models, beside a line-by-line Python transcription of the thesis'
+MATLAB code (with its errors, and with each error fixed in turn), so that
+every difference in ``models/README.md`` is checked by a computation.
+
+Usage::
+
+    python examples/thesis_figures.py [OUTDIR]      # default out/
+
+writes the PNG files and prints the comparison table (markdown).
+
+The transcriptions (``thesis_*_rhs``) are *not* models: they reproduce what
+the thesis' programs computed, errors included, to explain its figures.
+The models are the derived ones (``models/*.py``).
+"""
+
+import os
+import sys
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, "..", "models"))
+
+import matplotlib  # noqa: E402
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+import lineargraph as lg  # noqa: E402
+from lineargraph.simulate import unit_of  # noqa: E402
+import dc_motor_rack_pinion as ch3  # noqa: E402
+import eversion_robot as ch4  # noqa: E402
+import eversion_velocity_control as ch6  # noqa: E402
+
+# the thesis' ode45 options (parameters_integration.m)
+ODE45_3 = dict(method="RK45", rtol=1e-3, atol=[1e-2, 1e-2], max_step=1e-2, first_step=1e-3)
+ODE45_4 = dict(method="RK45", rtol=1e-3, atol=1e-5, max_step=1e-2, first_step=1e-3)
+
+
+# ----------------------------------------------------- thesis transcriptions
+def thesis_motor_rhs(fix_precedence=False):
+    """motor.m's DCMOTOR: ``dydt1=(-R/L)*y1-(n*Kt/radius*L)*y2+Vs/L`` (sic:
+    ``n*Kt/radius*L`` is ``n*Kt*L/radius``, eq. 3.83 has ``n*Kt/(rho*L)``)."""
+    p = ch3.THESIS
+    R, L, Kt, n, rho, Vs = p["R"], p["L"], p["Kt"], p["n"], p["rho"], p["Vs"]
+    J1, J2, B1, B2, m, B = p["J1"], p["J2"], p["B1"], p["B2"], p["m"], p["B"]
+    k12 = n * Kt / (rho * L) if fix_precedence else n * Kt / rho * L
+
+    def f(t, y):
+        y1, y2 = y
+        d1 = (-R / L) * y1 - k12 * y2 + Vs / L
+        d2 = ((n * Kt * rho) * y1 - (n ** 2 * B1 + B2 + rho ** 2 * B) * y2) / (
+            rho ** 2 * m + n ** 2 * J1 + J2)
+        return [d1, d2]
+
+    return f
+
+
+def thesis_whole_rhs(n, control=None, fix_dydt3=False, fix_B3=False, fix_friction=False):
+    """whole_system.m (``control=None``) or active_channel_proportional_control.m
+    (``control=(Kp, setpoint)``), transcribed with their errors.
+
+    ``fix_dydt3``: divide by ``m_ac*rd^2 + J1*n^2 + J2`` (eq. 4.88) instead of
+    ``/m_ac*(rd^2+J1*n^2+J2)`` (chapter 4) or ``/m_ac*rd^2*(J1*n^2+J2)``
+    (chapter 6).  ``fix_B3``: ``B3 + Rf*A^2`` (piston flow ``Q = A*U``)
+    instead of ``B3 + 1`` (eq. 4.89).  ``fix_friction``: the Coulomb force
+    opposes the sliding velocity (``Fr = Fc*sign(y4)``) instead of
+    ``-Fc*sign(ForceE - fr_static)``."""
+    p = ch4.THESIS
+    A, Rf, Ps, K, Fc = p["A"], p["Rf"], p["Ps"], p["K"], p["Fc"]
+    fr_static, DUm = ch4.FR_STATIC, 1e-6
+    R, L, Kt, rd = p["R"], p["L"], p["Kt"], p["rho"]
+    J1, J2, B1, B2, B3, m_ge, m_ac = p["J1"], p["J2"], p["B1"], p["B2"], p["B3"], p["m_ge"], p["m_ac"]
+    Us = p["Vs"]
+    visc = B3 + Rf * A ** 2 if fix_B3 else B3 + 1
+
+    def f(t, y):
+        y1, y2, y3, y4 = y
+        V = Us if control is None else control[0] * (control[1] - y3)
+        ForceE = Ps * A + y2
+        if -DUm < y4 < DUm:
+            y4 = 0.0
+            Fr = ForceE if ForceE < fr_static else fr_static * np.sign(ForceE)
+        else:
+            Fr = Fc * np.sign(y4) if fix_friction else -Fc * np.sign(ForceE - fr_static)
+        d1 = (V - R * y1 - Kt * n * (1 / rd) * y3) / L
+        d2 = -K * (y4 - y3)
+        num = rd * n * Kt * y1 - y3 * (B1 * n ** 2 + B2) - y2 * rd ** 2
+        if fix_dydt3:
+            d3 = num / (m_ac * rd ** 2 + J1 * n ** 2 + J2)
+        elif control is None:
+            d3 = num / m_ac * (rd ** 2 + J1 * n ** 2 + J2)
+        else:
+            d3 = num / m_ac * rd ** 2 * (J1 * n ** 2 + J2)
+        d4 = (y2 - y4 * visc - Fr + Ps * A) / m_ge
+        return [d1, d2, d3, d4]
+
+    return f
+
+
+def run_thesis(f, t_end, n_states, opts):
+    return solve_ivp(f, [0, t_end], [0.0] * n_states, **opts)
+
+
+# ------------------------------------------------------------------ figures
+def _fig_number(fname):
+    """'fig4_9_complete_system.png' -> '4.9'."""
+    a, b = fname.split("_")[:2]
+    return f"{a[3:]}.{b}"
+
+
+def _save(fig, outdir, name):
+    path = os.path.join(outdir, name)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def chapter3(outdir):
+    s = ch3.build("thesis")
+    s.keep_in_tree = ["m"]  # U_m as the state, as in the thesis
+    r = lg.simulate(s, 1.0)
+    th = run_thesis(thesis_motor_rhs(), 1.0, 2, ODE45_3)
+    fx = run_thesis(thesis_motor_rhs(fix_precedence=True), 1.0, 2, ODE45_3)
+    rc = lg.simulate(ch3.build("corrected"), 1.0)
+    files = []
+    for name, var, thesis_row, label in (("fig3_16_current.png", "i_L", 1, "current [A]"),
+                                         ("fig3_17_velocity.png", "U_m", 0,
+                                          "linear velocity [m/s]")):
+        fig, ax = plt.subplots(figsize=(7, 3.2))
+        ax.plot(r.t, r[var], label=f"derived model: {var}")
+        ax.plot(th.t, th.y[thesis_row], "--",
+                label=f"thesis code: y(:,{thesis_row + 1}) (plotted as '{label}')")
+        ax.set_xlabel("t [s]")
+        ax.set_ylabel(f"{var} [{unit_of(var)}]")
+        ax.set_title(f"Fig. {_fig_number(name)}: {label}")
+        ax.legend(fontsize=8)
+        ax.grid(alpha=0.3)
+        files.append(_save(fig, outdir, name))
+    rows = [
+        ("3.16", "current", "~1 A", f"i_L = {r['i_L'][-1]:.4g} A, U_m = {r['U_m'][-1]:.4g} m/s",
+         f"thesis code y(:,2) = U_m = {th.y[1, -1]:.4g} m/s: the plot labels are swapped "
+         "(y(:,1) is i_L, y(:,2) is U_m); the '1 A' is the rack velocity in m/s"),
+        ("3.17", "linear velocity", "~150 m/s", f"U_m = {r['U_m'][-1]:.4g} m/s",
+         f"thesis code y(:,1) = i_L = {th.y[0, -1]:.4g} A = Vs/R = {12 / 0.0788:.4g} A: "
+         "labels swapped, and `n*Kt/radius*L` (= n*Kt*L/rho) removes the back-EMF from "
+         f"di_L/dt (eq. 3.83 has n*Kt/(rho*L)); with it fixed the code gives "
+         f"i_L = {fx.y[0, -1]:.4g} A, U_m = {fx.y[1, -1]:.4g} m/s like the model"),
+        ("3.16-17", "B1 (rpm*60)", "-", f"corrected set: i_L = {rc.branch('i_L')[-1]:.5g} A, U_m = {rc.branch('U_m')[-1]:.5g} m/s (thesis set: {r['i_L'][-1]:.5g} A, {r['U_m'][-1]:.5g} m/s)",
+         "w_nl = 8130*2*pi*60 should be 8130*2*pi/60 rad/s: B1 3600x too small, but B1 "
+         "(5e-6 corrected) is negligible beside B2 = 0.1, so the figures do not change"),
+    ]
+    return files, rows
+
+
+def chapter4(outdir):
+    s = ch4.build("thesis")
+    r = lg.simulate(s, 5.0)
+    th = run_thesis(thesis_whole_rhs(ch4.THESIS["n"]), 5.0, 4, ODE45_4)
+    names = ["i_L", "F_K", "U_m_ac", "U_m_ge"]  # the thesis' order y(:,1..4)
+    files = []
+    for fname, t_end in (("fig4_9_complete_system.png", 5.0), ("fig4_10_first_0.1s.png", 0.1)):
+        fig, axes = plt.subplots(4, 1, sharex=True, figsize=(7, 8))
+        for k, (ax, n) in enumerate(zip(axes, names)):
+            sel = r.t <= t_end
+            ax.plot(r.t[sel], r[n][sel], label="derived model (stick-slip)")
+            selt = th.t <= t_end
+            ax.plot(th.t[selt], th.y[k][selt], "--", lw=0.8, label="thesis code")
+            ax.set_ylabel(f"{n} [{unit_of(n)}]")
+            ax.grid(alpha=0.3)
+        axes[0].legend(fontsize=8)
+        axes[-1].set_xlabel("t [s]")
+        fig.suptitle(f"Fig. {_fig_number(fname)}: complete system, Vs = 5 V")
+        files.append(_save(fig, outdir, fname))
+    fig, ax = plt.subplots(figsize=(7, 3.2))
+    ax.plot(r.t, r["U_m_ac"], label="U_m_ac (derived)")
+    ax.plot(r.t, r["U_m_ge"], label="U_m_ge (derived, sticks and slips)")
+    ax.plot(th.t, th.y[3], "--", lw=0.8, label="U_m_ge (thesis code)")
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("velocity [m/s]")
+    ax.set_title("Fig. 4.11: velocities of active channel and growing element")
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    files.append(_save(fig, outdir, "fig4_11_velocities.png"))
+    # whole stick-slip cycles: from the second breakaway to the last one
+    brk = [t for t, lab in r.events if "breaks away" in lab]
+    t0, t1 = brk[1], brk[-1]
+    cyc = (r.t >= t0) & (r.t <= t1)
+    FK = r["F_K"][cyc]
+    U_ge, U_ac = r["U_m_ge"][cyc], r["U_m_ac"][cyc]
+    mean_v = np.trapezoid(U_ge, r.t[cyc]) / (t1 - t0)
+    mean_ac = np.trapezoid(U_ac, r.t[cyc]) / (t1 - t0)
+    fx = run_thesis(thesis_whole_rhs(ch4.THESIS["n"], fix_dydt3=True, fix_B3=True), 5.0, 4,
+                    ODE45_4)
+    fs = run_thesis(thesis_whole_rhs(ch4.THESIS["n"], fix_friction=True), 5.0, 4, ODE45_4)
+    in_band = int(np.sum(np.abs(th.y[3][1:]) < 1e-6))
+    rows = [
+        ("4.9", "current", "a little over 20 A", f"i_L = {r['i_L'][-1]:.4g} A",
+         f"thesis code: {th.y[0, -1]:.4g} A; the same steady state: the errors of dydt3 "
+         "(`/m_ac*(rd^2+J1*n^2+J2)`, eq. 4.88 divides by m_ac*rho^2+J1*n^2+J2) change the "
+         "transient only"),
+        ("4.9", "spring force", "about -10 N",
+         f"F_K between {FK.min():.4g} and {FK.max():.4g} N (stick-slip cycles, period "
+         f"{np.mean(np.diff(brk[1:])):.3g} s)",
+         f"thesis code {th.y[1, -1]:.4g} N, steady sliding: ode45 steps over its band "
+         f"abs(U) < DUm = 1e-6 m/s ({in_band} samples inside it in 5 s), so the growing "
+         "element never sticks (with the friction sign fixed too: "
+         f"{fs.y[1, -1]:.4g} N). With Fs = 12.999 > Fc = 11.999 the spring-driven element "
+         "sticks and slips: it breaks away at F_K = Fs - A*Ps = -8.2 N and stops near -10.2 N "
+         "(an overshoot of 2*(Fs - Fc) = 2 N)"),
+        ("4.9/4.11", "velocities", "5e-3 m/s",
+         f"mean over whole cycles: U_m_ac = {mean_ac:.4g}, U_m_ge = {mean_v:.4g} m/s",
+         f"thesis code {th.y[2, -1]:.4g} / {th.y[3, -1]:.4g} m/s: the thesis' program "
+         "gives 4.1e-3 m/s like the model, not the 5e-3 of the text"),
+        ("4.9", "(B3+1)", "-", f"B3 + Rf*A^2 = {ch4.THESIS['B3'] + ch4.THESIS['Rf'] * ch4.THESIS['A'] ** 2:.4g} N*s/m",
+         "eq. 4.89 writes P_Rf*A = U*(1) instead of Rf*A^2*U (it used Q = U/A, eq. 4.20: "
+         "dimensionally wrong; Q = A*U); the piston damping Rf*A^2 is 5.2e-3, not 1 N*s/m: "
+         f"fixing it and dydt3 in the code gives U = {fx.y[2, -1]:.4g} m/s (negligible here)"),
+        ("4.9", "friction sign", "-", f"{r.n_events} stick/slip events in 5 s, {r.n_steps} steps",
+         "whole_system.m: Fr = -Fc*sign(ForceE - fr_static) is subtracted, so while "
+         "ForceE > fr_static the 'friction' pushes forward (+Fc); here it opposes the "
+         "sliding velocity"),
+    ]
+    return files, rows, r
+
+
+def chapter6(outdir):
+    r = lg.simulate(ch6.thesis_loop(), 1.0)
+    th = run_thesis(thesis_whole_rhs(50.0, control=(ch6.KP_THESIS, ch6.SETPOINT)), 1.0, 4,
+                    ODE45_4)
+    fx = run_thesis(thesis_whole_rhs(50.0, control=(ch6.KP_THESIS, ch6.SETPOINT),
+                                     fix_dydt3=True), 1.0, 4, ODE45_4)
+    err_th = ch6.SETPOINT - th.y[2]
+    late_th = th.t > 0.8
+    fig, axes = plt.subplots(3, 1, sharex=True, figsize=(7, 6.5))
+    axes[0].plot(r.t, r["e_Vs"], label="derived model")
+    axes[0].plot(th.t, err_th, "--", lw=0.8, label="thesis code")
+    axes[0].set_ylabel("error U_m_ac [m/s]")
+    axes[0].set_yscale("symlog", linthresh=1e-5)
+    axes[1].plot(r.t, r["Vs"])
+    axes[1].plot(th.t, ch6.KP_THESIS * err_th, "--", lw=0.8)
+    axes[1].set_ylabel("control Vs [V]")
+    axes[1].set_yscale("symlog", linthresh=100)
+    axes[2].plot(r.t, ch6.SETPOINT - r["U_m_ge"])
+    axes[2].plot(th.t, ch6.SETPOINT - th.y[3], "--", lw=0.8)
+    axes[2].set_ylabel("error U_m_ge [m/s]")
+    axes[2].set_xlabel("t [s]")
+    axes[0].legend(fontsize=8)
+    for ax in axes:
+        ax.grid(alpha=0.3)
+    fig.suptitle("Fig. 6.1: P control (Kp = 5e6), errors and control signal")
+    files = [_save(fig, outdir, "fig6_1_errors_control.png")]
+    fig, axes = plt.subplots(4, 1, sharex=True, figsize=(7, 8))
+    for k, (ax, n) in enumerate(zip(axes, ["i_L", "F_K", "U_m_ac", "U_m_ge"])):
+        ax.plot(r.t, r[n], label="derived model")
+        ax.plot(th.t, th.y[k], "--", lw=0.8, label="thesis code")
+        ax.set_ylabel(f"{n} [{unit_of(n)}]")
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=8)
+    axes[-1].set_xlabel("t [s]")
+    fig.suptitle("Fig. 6.2: closed loop, current, spring force, velocities")
+    files.append(_save(fig, outdir, "fig6_2_closed_loop.png"))
+    # the PI loop, saturated at 12 V, on both parameter sets
+    fig, axes = plt.subplots(2, 1, sharex=True, figsize=(7, 5))
+    pis = {}
+    for name in ("thesis", "feasible"):
+        rp = lg.simulate(ch6.pi_loop(name), 3.0)
+        pis[name] = rp
+        axes[0].plot(rp.t, rp["U_m_ac"], label=f"PI, 12 V limit, set '{name}' (n={ch6.PARAMETER_SETS[name]['n']:g})")
+        axes[1].plot(rp.t, rp["Vs"])
+    axes[0].axhline(ch6.SETPOINT, color="k", lw=0.6, ls=":")
+    axes[0].set_ylabel("U_m_ac [m/s]")
+    axes[1].set_ylabel("Vs [V]")
+    axes[1].set_xlabel("t [s]")
+    axes[0].legend(fontsize=8)
+    for ax in axes:
+        ax.grid(alpha=0.3)
+    fig.suptitle("PI velocity control with actuator saturation")
+    files.append(_save(fig, outdir, "pi_saturated_loops.png"))
+    V, i = ch6.required_voltage(ch6.CHAPTER6)
+    rows = [
+        ("6.2", "current", "2.4 A", f"i_L = {r['i_L'][-1]:.4g} A",
+         f"thesis code at 1 s: {th.y[0, -1]:.4g} A, but it wanders between "
+         f"{th.y[0][late_th].min():.3g} and {th.y[0][late_th].max():.3g} A (mean "
+         f"{np.mean(th.y[0][late_th]):.3g} A): ode45 at reltol 1e-3 on the stiff Kp = 5e6 loop "
+         "(the derived model is integrated with Radau and its analytic Jacobian); dydt3's "
+         "`/m_ac*rd^2*(J1*n^2+J2)` (eq. 4.88 divides by m_ac*rho^2+J1*n^2+J2) changes the "
+         f"transient, not the steady state (fixed: mean {np.mean(fx.y[0][fx.t > 0.8]):.3g} A)"),
+        ("6.1", "error of U_m_ac", "2.2425e-5 m/s", f"e = {r['e_Vs'][-1]:.4g} m/s",
+         f"thesis code {err_th[-1]:.4g} m/s; both are Vs/Kp = {r['Vs'][-1]:.4g} V / 5e6 = "
+         f"{r['Vs'][-1] / 5e6:.4g}: "
+         f"the back-EMF constant n*Kt/rho = {ch6.back_emf_constant(ch6.CHAPTER6):.4g} V/(m/s) "
+         "needs 113 V for 3 mm/s"),
+        ("6.1", "control signal", "(not stated)", f"Vs = {r['Vs'][-1]:.4g} V",
+         "ten times the motor's 12 V: unrealisable; with a 12 V limit the PI loop "
+         f"saturates and the channel reaches only {pis['thesis']['U_m_ac'][-1]:.3g} m/s"),
+        ("-", "PI, feasible set n=1/200", "-",
+         f"U_m_ac = {pis['feasible']['U_m_ac'][-1]:.5g} m/s, Vs = {pis['feasible']['Vs'][-1]:.3g} V",
+         "chapter 4's gear ratio: 3 mm/s needs "
+         f"{ch6.required_voltage(ch6.FEASIBLE)[0]:.3g} V; the PI loop reaches it within "
+         "the 12 V limit (no steady-state error against constant loads; the residual "
+         f"{ch6.SETPOINT - pis['feasible']['U_m_ac'][-1]:.2g} m/s is the lag behind the spring "
+         "force that ramps at K*U while the growing element sticks)"),
+    ]
+    return files, rows
+
+
+def table(rows):
+    out = ["| fig. | quantity | thesis reports | derived model | reason for the difference |",
+           "| --- | --- | --- | --- | --- |"]
+    for r in rows:
+        out.append("| " + " | ".join(r) + " |")
+    return "\n".join(out)
+
+
+def main(argv=None):
+    argv = sys.argv[1:] if argv is None else argv
+    outdir = argv[0] if argv else "out"
+    os.makedirs(outdir, exist_ok=True)
+    f3, r3 = chapter3(outdir)
+    f4, r4, _ = chapter4(outdir)
+    f6, r6 = chapter6(outdir)
+    for f in f3 + f4 + f6:
+        print("wrote", f)
+    print()
+    print(table(r3 + r4 + r6))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,277 @@
+"""An independent second derivation path, for tests only.
+
+It shares nothing with the engine's normal-tree elimination: it reads the
+system graph's edge attributes (``kind``, ``etype``, ``port``, ``param``,
+``domain``, ``element``) and writes, over ALL branch variables and node
+potentials, one linear descriptor system in the Laplace domain::
+
+    (s E - A) X(s) = B U(s),   X = (a_b, f_b for every branch; e_n for every node)
+
+with
+
+* one compatibility equation per branch through node potentials,
+  ``a_b = e(n1) - e(n2)`` (every loop law at once),
+* one continuity equation per node (the incidence matrix; one node per
+  connected component left out, its potential fixed to zero instead),
+* one elemental equation per one-port and two per two-port, from this
+  module's own table of laws (not :mod:`lineargraph.elements`).
+
+:func:`compare` then evaluates, at random complex frequencies and random
+positive parameter values, the transfer function from every input to
+every branch variable both ways (solving the descriptor system, and
+``C (sI - A)^-1 B + D`` of the engine's StateModel with ``C, D`` from its
+``observed`` map) and compares the characteristic polynomials
+(``det(sE - A) / det(sI - A_model)`` must not depend on ``s``).
+
+Nothing here imports :mod:`lineargraph.normal_tree`,
+:mod:`lineargraph.state_model`, :mod:`lineargraph.equations` or
+:mod:`lineargraph.variables`.
+"""
+
+import numpy as np
+import sympy as sp
+
+from lineargraph.parsing import parse_expr
+
+# own copy of the conventions (names only used to match the engine's symbols)
+LETTERS = {"electrical": ("V", "i"), "translational": ("U", "F"), "rotational": ("Omega", "T"),
+           "fluid": ("P", "Q"), "thermal": ("Theta", "q")}
+
+# kind -> law: "C" f = p s a;  "L" a = p s f;  "K" s f = p a;  "R" a = p f;  "G" f = p a
+LAWS = {
+    "capacitor": "C", "mass": "C", "inertia": "C", "fluid_capacitance": "C",
+    "thermal_capacitance": "C",
+    "inductor": "L", "fluid_inertance": "L",
+    "spring": "K", "torsional_spring": "K",
+    "resistor": "R", "fluid_resistance": "R", "thermal_resistance": "R",
+    "damper": "G", "rot_damper": "G",
+}
+
+
+class NotLinear(Exception):
+    """The system has an element the cross-check does not model."""
+
+
+def branch_names(domain, key):
+    a, f = LETTERS[domain]
+    return f"{a}_{key}", f"{f}_{key}"
+
+
+def descriptor(system):
+    """``(E, A, B, xnames, inputs, params)`` as sympy matrices of the
+    parameter symbols; ``xnames`` names every unknown, ``inputs`` the
+    source names."""
+    g = system.graph
+    edges = sorted(g.edges(keys=True, data=True), key=lambda e: (e[3]["order"], e[3]["port"]))
+    nodes = sorted({n for e in edges for n in e[:2]}, key=str)
+    keys = [e[2] for e in edges]
+    idx = {}
+    xnames = []
+    for u, v, k, d in edges:
+        an, fn = branch_names(d["domain"], k)
+        idx[("a", k)] = len(xnames); xnames.append(an)
+        idx[("f", k)] = len(xnames); xnames.append(fn)
+    for n in nodes:
+        idx[("e", n)] = len(xnames); xnames.append(f"e[{n}]")
+    inputs = [d["element"] for u, v, k, d in edges if d["etype"] in ("SA", "ST")]
+    nx_, nu = len(xnames), len(inputs)
+    E = sp.zeros(nx_, nx_)
+    A = sp.zeros(nx_, nx_)
+    B = sp.zeros(nx_, nu)
+    row = [0]
+
+    def new():
+        r = row[0]
+        row[0] += 1
+        return r
+
+    params = set()
+    # compatibility through potentials
+    for u, v, k, d in edges:
+        r = new()
+        A[r, idx[("a", k)]] = -1
+        A[r, idx[("e", u)]] += 1
+        A[r, idx[("e", v)]] -= 1
+    # continuity: components by union-find on the edges
+    parent = {n: n for n in nodes}
+
+    def find(x):
+        while parent[x] != x:
+            parent[x] = parent[parent[x]]
+            x = parent[x]
+        return x
+
+    for u, v, k, d in edges:
+        parent[find(u)] = find(v)
+    refs = {}
+    for n in nodes:
+        refs.setdefault(find(n), n)
+    ref_nodes = set(refs.values())
+    for n in nodes:
+        r = new()
+        if n in ref_nodes:
+            A[r, idx[("e", n)]] = 1  # potential reference: e = 0
+            continue
+        for u, v, k, d in edges:
+            if u == n:
+                A[r, idx[("f", k)]] += 1
+            if v == n:
+                A[r, idx[("f", k)]] -= 1
+    # elemental laws
+    by_element = {}
+    for u, v, k, d in edges:
+        by_element.setdefault(d["element"], []).append((u, v, k, d))
+    for name, es in by_element.items():
+        d0 = es[0][3]
+        et = d0["etype"]
+        if et == "SA" or et == "ST":
+            k = es[0][2]
+            r = new()
+            A[r, idx[("a" if et == "SA" else "f", k)]] = -1
+            B[r, inputs.index(name)] = 1
+            continue
+        if et in ("TF", "GY"):
+            es = sorted(es, key=lambda e: e[3]["port"])
+            (k1, k2) = es[0][2], es[1][2]
+            p = parse_expr(d0["param"], "crosscheck")
+            params |= p.free_symbols
+            r1, r2 = new(), new()
+            if et == "TF":  # a1 = N a2, f2 = -N f1
+                A[r1, idx[("a", k1)]] = -1; A[r1, idx[("a", k2)]] = p
+                A[r2, idx[("f", k2)]] = -1; A[r2, idx[("f", k1)]] = -p
+            else:  # a1 = G f2, a2 = -G f1
+                A[r1, idx[("a", k1)]] = -1; A[r1, idx[("f", k2)]] = p
+                A[r2, idx[("a", k2)]] = -1; A[r2, idx[("f", k1)]] = -p
+            continue
+        law = LAWS.get(d0["kind"])
+        if law is None:
+            raise NotLinear(f"element {name!r} of kind {d0['kind']!r}")
+        k = es[0][2]
+        p = sp.Symbol(d0["param"])
+        params.add(p)
+        a, f = idx[("a", k)], idx[("f", k)]
+        r = new()
+        if law == "C":  # p a' = f
+            E[r, a] = p; A[r, f] = 1
+        elif law == "L":  # p f' = a
+            E[r, f] = p; A[r, a] = 1
+        elif law == "K":  # f' = p a
+            E[r, f] = 1; A[r, a] = p
+        elif law == "R":  # 0 = -a + p f
+            A[r, a] = -1; A[r, f] = p
+        else:  # 0 = -f + p a
+            A[r, f] = -1; A[r, a] = p
+    assert row[0] == nx_, (row[0], nx_)
+    return E, A, B, xnames, inputs, params
+
+
+def _num(M, vals):
+    if M.shape[0] == 0 or M.shape[1] == 0:
+        return np.zeros(M.shape, dtype=complex)
+    return np.array(M.xreplace(vals).evalf(), dtype=complex)
+
+
+class Mismatch(AssertionError):
+    """The engine and the cross-check disagree."""
+
+
+def engine_matrices(model, vals):
+    """Numeric ``A, B`` and, for every branch variable name, its ``(c, d)``
+    rows from ``model.observed``."""
+    xs, us = list(model.states), list(model.inputs)
+    Am = _num(model.A, vals)
+    Bm = _num(model.B, vals)
+    obs = {}
+    for sym, e in model.observed.items():
+        if sym.name.startswith("d") and sym.name.endswith("/dt"):
+            continue
+        e = sp.sympify(e).xreplace(vals)
+        c = np.array([complex(sp.diff(e, x)) for x in xs], dtype=complex)
+        dd = np.array([complex(sp.diff(e, u)) for u in us], dtype=complex)
+        # an observed variable may need an input's derivative (a capacitor
+        # straight across a voltage source): d(u)/dt contributes s*U(s)
+        ds = np.array([complex(sp.diff(e, sp.Symbol(f"d{u.name}/dt"))) for u in us], dtype=complex)
+        rest = e.free_symbols - set(xs) - set(us) - {sp.Symbol(f"d{u.name}/dt") for u in us}
+        if rest:
+            raise Mismatch(f"observed {sym} = {e} has unexpected symbols {sorted(map(str, rest))}")
+        obs[sym.name] = (c, dd, ds)
+    return Am, Bm, obs
+
+
+def compare(system, model, rng, n_freq=3, rtol=1e-6):
+    """Compare ``model`` (the engine's) with the descriptor system of
+    ``system`` at ``n_freq`` random complex frequencies and one random set
+    of positive parameter values; raise :class:`Mismatch` on a difference.
+
+    Returns the number of transfer-function entries compared.
+    """
+    E, A, B, xnames, inputs, params = descriptor(system)
+    params |= set(model.parameters)
+    vals = {p: sp.Float(float(np.exp(rng.uniform(np.log(0.3), np.log(3.0))))) for p in
+            sorted(params, key=str)}
+    En, An, Bn = _num(E, vals), _num(A, vals), _num(B, vals)
+    Am, Bm, obs = engine_matrices(model, vals)
+    eng_inputs = [u.name for u in model.inputs]
+    if sorted(eng_inputs) != sorted(inputs):
+        raise Mismatch(f"inputs differ: engine {eng_inputs}, cross-check {inputs}")
+    perm = [inputs.index(u) for u in eng_inputs]
+    Bn = Bn[:, perm] if Bn.size else Bn
+    missing = [x for x in xnames if not x.startswith("e[") and x not in obs]
+    if missing:
+        raise Mismatch(f"engine model has no observed expression for {missing[:3]}")
+    n = model.order
+    ratios = []
+    count = 0
+    for _ in range(n_freq):
+        s = complex(rng.uniform(-1.5, 1.5), rng.uniform(0.3, 2.5))
+        M = s * En - An
+        dM = np.linalg.det(M)
+        dm = np.linalg.det(s * np.eye(n) - Am) if n else 1.0
+        ratios.append(dM / dm)
+        X = np.linalg.solve(M, Bn) if Bn.size else np.zeros((len(xnames), 0))
+        R = np.linalg.solve(s * np.eye(n) - Am, Bm) if n else np.zeros((0, len(eng_inputs)))
+        H = {}
+        for i, name in enumerate(xnames):
+            if name.startswith("e["):
+                continue
+            c, dd, ds = obs[name]
+            H[name] = (X[i], (c @ R + dd if n else dd) + s * ds)
+        scale = max([1.0] + [float(np.max(np.abs(h))) for h, _ in H.values() if h.size])
+        for name, (h_desc, h_eng) in H.items():
+            count += h_desc.size
+            if not np.allclose(h_desc, h_eng, rtol=rtol, atol=rtol * scale):
+                raise Mismatch(
+                    f"transfer function to {name} differs at s={s:.4g}: cross-check {h_desc}, "
+                    f"engine {h_eng} (parameters {dict((str(k), float(v)) for k, v in vals.items())})")
+    r0 = ratios[0]
+    if abs(r0) < 1e-300:
+        raise Mismatch("the descriptor system is singular but the engine derived a model")
+    for r in ratios[1:]:
+        if abs(r - r0) > 1e-6 * max(abs(r0), abs(r)):
+            raise Mismatch(
+                f"characteristic polynomials differ: det(sE-A)/det(sI-A_model) = {ratios} "
+                f"is not constant (engine order {n})")
+    return count
+
+
+def classify(system, rng, n_freq=3):
+    """Why a network has no explicit state model, as the cross-check sees it:
+    ``"singular"`` (det(sE - A) vanishes), ``"improper"`` (some branch
+    variable grows with s, i.e. needs an input's derivative) or
+    ``"regular"``."""
+    E, A, B, xnames, inputs, params = descriptor(system)
+    vals = {p: sp.Float(float(np.exp(rng.uniform(np.log(0.3), np.log(3.0))))) for p in params}
+    En, An, Bn = _num(E, vals), _num(A, vals), _num(B, vals)
+    for _ in range(n_freq):
+        s = complex(rng.uniform(-1.5, 1.5), rng.uniform(0.3, 2.5))
+        M = s * En - An
+        if np.linalg.matrix_rank(M, tol=1e-9 * max(1.0, np.abs(M).max())) < M.shape[0]:
+            return "singular"
+    if Bn.size:
+        growth = []
+        for s in (1e3j, 1e5j):
+            X = np.linalg.solve(s * En - An, Bn)
+            growth.append(np.abs(X).max())
+        if growth[1] > 10 * growth[0] and growth[1] > 1e2:
+            return "improper"
+    return "regular"
