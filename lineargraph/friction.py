@@ -58,7 +58,7 @@ from .exceptions import ElementError, ModelError, ParameterError, TreeError
 from .state_model import StateModel
 from .variables import derivative_symbol
 
-__all__ = ["FrictionSpec", "attach", "mark", "elements", "copy_system", "HybridModel",
+__all__ = ["FrictionSpec", "attach", "mark", "elements", "HybridModel",
            "friction_law"]
 
 
@@ -190,11 +190,14 @@ def mark(system, name, *, Fs=None, Bv=0.0, vs=None, smooth=None, **kwargs):
     u, v, d = system.branch(name)
     if d["domain"] not in ("translational", "rotational"):
         raise ElementError(f"friction {name!r}: the branch must be mechanical, not {d['domain']}")
-    el.extra["friction"] = {"Fs": None if Fs is None else _num(name, "Fs", Fs),
-                            "Bv": _num(name, "Bv", Bv),
-                            "vs": None if vs is None else _num(name, "vs", vs, positive=True),
-                            "smooth": None if smooth is None else _num(name, "smooth", smooth,
-                                                                       positive=True)}
+    # the metadata is an attribute of the branch, so it is part of the graph and
+    # round-trips through JSON like everything else
+    d["friction"] = {"Fs": None if Fs is None else _num(name, "Fs", Fs),
+                     "Bv": _num(name, "Bv", Bv),
+                     "vs": None if vs is None else _num(name, "vs", vs, positive=True),
+                     "smooth": None if smooth is None else _num(name, "smooth", smooth,
+                                                                positive=True)}
+    system._changed()
     spec = elements(system)[name]  # validates Fs >= Fc
     del spec
 
@@ -203,7 +206,9 @@ def elements(system):
     """The friction elements of ``system``: a dict name -> :class:`FrictionSpec`."""
     out = {}
     for name, el in system.elements.items():
-        meta = el.extra.get("friction")
+        if not el.etype.is_source:
+            continue
+        meta = system.branch(name)[2].get("friction")
         if meta is None:
             continue
         fc = system.values.get(name)
@@ -218,16 +223,6 @@ def elements(system):
                                  f"level Fc={fc}")
         out[name] = FrictionSpec(name, fc, fs, meta["Bv"], meta["vs"], meta["smooth"])
     return out
-
-
-def copy_system(system):
-    """``system.copy()`` keeping the friction metadata (a plain copy goes
-    through JSON, which does not hold it)."""
-    s = system.copy()
-    for name, el in system.elements.items():
-        if "friction" in el.extra:
-            s._elements[name].extra["friction"] = dict(el.extra["friction"])
-    return s
 
 
 def friction_law(spec, U, direction):
@@ -312,7 +307,7 @@ class HybridModel:
         if key is not None and key in _STUCK_CACHE:
             base = _STUCK_CACHE[key]
         elif stuck:
-            s = copy_system(self.system)
+            s = self.system.copy()
             for name in self.hybrid:
                 if name in stuck:
                     u, v, d = s.branch(name)

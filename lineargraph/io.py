@@ -61,6 +61,8 @@ def _field(d, key, where, types=None, required=True):
             raise ParseError(f"{where}: missing field {key!r}")
         return None
     v = d[key]
+    if v is None and required:
+        raise ParseError(f"{where}: field {key!r} must not be null")
     if types is not None and v is not None and not isinstance(v, types):
         raise ParseError(f"{where}: field {key!r} must be {types}, got {type(v).__name__}")
     return v
@@ -152,6 +154,15 @@ def from_dict(data):
             raise ParseError(f"graph.values: value of {k!r} must be a number")
     if vals:
         s.set_values(vals)
+    for name, edges in order:  # friction metadata of through sources (lineargraph.friction)
+        meta = edges[0].get("friction")
+        if meta is not None:
+            if not isinstance(meta, dict) or set(meta) - {"Fs", "Bv", "vs", "smooth"}:
+                raise ParseError(f"element {name!r}: field 'friction' must be an object with "
+                                 "keys Fs, Bv, vs, smooth")
+            from .friction import mark
+
+            mark(s, name, **meta)
     units = _field(graph, "units", "graph", dict, required=False)
     if units:
         from .units import declare

@@ -157,3 +157,10 @@ def test_thesis_code_never_sticks():
     assert not np.any(np.abs(th.y[3][1:]) < 1e-6)  # its DUm band is never entered
     assert th.y[1, -1] == pytest.approx(-9.2, abs=0.01)  # steady sliding: Fc - A*Ps
     assert th.y[0, -1] == pytest.approx(25.17, abs=0.01)  # "a little over 20 A"
+
+
+def test_friction_metadata_round_trips_through_json():
+    s = chapter4()
+    s2 = lg.System.from_json(s.to_json())
+    assert lg.friction.elements(s2) == lg.friction.elements(s)
+    assert lg.friction.elements(s.copy())["Fc"].static == lg.friction.elements(s)["Fc"].static
