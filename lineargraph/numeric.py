@@ -66,7 +66,8 @@ class NumericStateSpace:
     state_branches : tuple of str
         The branch of each state.
     values : mapping
-        The parameter values used.
+        The parameter values used (name to float; source inputs excluded, as in
+        ``StateModel.values``).
     """
 
     A: object
@@ -471,8 +472,9 @@ def _numeric_state_space(system, outputs, values, keep_in_tree, keep_in_links, s
     if not use_sparse:
         mats = [M.toarray() for M in mats]
     inputs = tuple(system.graph.edges[(*ends[b], b)]["element"] for b in src)
+    params = {k: v for k, v in vals.items() if k not in set(inputs)}
     return NumericStateSpace(*mats, tuple(_name(system, b, et) for b in states), inputs,
-                             out_names, states, MappingProxyType(vals))
+                             out_names, states, MappingProxyType(params))
 
 
 def _solve_push_through(HD, Gx, Hx, Hu, HDGu, dep, owner):
@@ -493,7 +495,6 @@ def _solve_push_through(HD, Gx, Hx, Hu, HDGu, dep, owner):
                          + ": the equations are singular")
     Yr = (Y[r] - M[r][:, o] @ Y[o]).toarray()
     Xr = np.linalg.solve(Mrr, Yr)
-    X = sps.lil_matrix(Y.shape)
     X = Y.tolil()
     for k, i in enumerate(r):
         X[i, :] = Xr[k]
