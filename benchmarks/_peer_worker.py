@@ -89,7 +89,6 @@ def bgt_ladder(n, vals):
     dxs = [sp.Symbol(f"dx_{x.name[2:]}") for x in xs]
     E, F = sp.linear_eq_to_matrix([sp.expand(r) for r in rel], dxs)
     # E dx = F(x, u): dx = E^-1 F, A = E^-1 dF/dx
-    Fx = (-(sp.Matrix(rel) - sp.Matrix(rel).subs({d: 0 for d in dxs}))).jacobian(dxs)  # unused
     G = sp.Matrix([r.subs({d: 0 for d in dxs}) for r in rel])
     A = -(E.inv() * G.jacobian(xs)) if E.shape[0] == len(xs) else None
     return seconds, A
