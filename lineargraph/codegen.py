@@ -268,6 +268,10 @@ class BoundModel:
         J = sp.Matrix(rhs).jacobian(xs) if xs else sp.zeros(0, 0)
         self._shape = J.shape
         self._jac = lambdify(args, list(J), "bound Jacobian")
+        #: the Jacobian as a constant array when it depends on neither t nor x
+        #: (a linear mode): implicit solvers then never re-evaluate it
+        self.jac_matrix = (np.array(J.evalf(), dtype=float).reshape(J.shape)
+                           if not J.free_symbols else None)
         if not self._cu:
             # no callable input: the generated functions are the methods themselves
             doc = f"{gen.orderings} (values bound)"

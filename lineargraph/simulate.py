@@ -345,7 +345,7 @@ def _segment(b, t0, x0, t_end, method, opts, budget, record, t_eval):
     if opts.get("first_step"):
         kw["first_step"] = min(opts["first_step"], t_end - t0)
     if method in _IMPLICIT:
-        kw["jac"] = b.bound.jac
+        kw["jac"] = b.bound.jac if b.bound.jac_matrix is None else b.bound.jac_matrix
     if t_end - t0 <= 0:
         return t0, x0, None, 0, 0
     solver = _METHODS[method](fun, t0, np.array(x0, dtype=float), t_end, **kw)
