@@ -36,6 +36,7 @@ array([[-1.]])
 
 import math
 import numbers
+import weakref
 
 import numpy as np
 import sympy as sp
@@ -220,8 +221,18 @@ class GeneratedModel:
 
     def bind(self, params=None, inputs=None):
         """A :class:`BoundModel`: the functions with the parameter values and
-        the non-callable inputs folded into the expressions."""
-        return BoundModel(self, params, inputs)
+        the non-callable inputs folded into the expressions.
+
+        Bindings without callable inputs are cached (a model is immutable),
+        so repeated simulations of one model do not generate code again.
+        """
+        key = _bind_key(params, inputs)
+        if key is None:
+            return BoundModel(self, params, inputs)
+        cache = self.__dict__.setdefault("_bind_cache", {})
+        if key not in cache:
+            cache[key] = BoundModel(self, params, inputs)
+        return cache[key]
 
     def __repr__(self):
         return f"<GeneratedModel of {self.model.name!r}: {self.orderings}>"
@@ -315,7 +326,15 @@ class BoundModel:
 
     def function(self, exprs, what="expressions"):
         """A ``(t, x)`` function of expressions of states, inputs and
-        parameters, with this binding's values folded in."""
+        parameters, with this binding's values folded in (cached per
+        expression list)."""
+        exprs = tuple(sp.sympify(e) for e in exprs)
+        cache = self.__dict__.setdefault("_fn_cache", {})
+        if exprs not in cache:
+            cache[exprs] = self._function(exprs, what)
+        return cache[exprs]
+
+    def _function(self, exprs, what):
         xs = list(self.gen.model.states)
         f = lambdify((T_SYMBOL, xs, self._cu), [sp.sympify(e).xreplace(self._subs) for e in exprs],
                      what)
@@ -354,4 +373,41 @@ def generate(model, params=None):
     >>> g.rhs(0.0, [0.0], [4.0])
     array([2.])
     """
-    return GeneratedModel(model, params)
+    key = _bind_key(params, None)
+    if key is None:
+        return GeneratedModel(model, params)
+    entry = _GENERATED.get((id(model), key))
+    if entry is not None and entry[0]() is model:
+        return entry[1]
+    gen = GeneratedModel(model, params)
+    _GENERATED[(id(model), key)] = (weakref.ref(model, _forget(id(model))), gen)
+    return gen
+
+
+#: generated code per (model, parameter overrides); a model is immutable, so
+#: its generated functions can be shared; entries go when the model does
+_GENERATED = {}
+
+
+def _forget(model_id):
+    def drop(_ref):
+        for k in [k for k in _GENERATED if k[0] == model_id]:
+            _GENERATED.pop(k, None)
+    return drop
+
+
+def _bind_key(params, inputs):
+    """A hashable key of parameter and input values, or None when an input is
+    a Python callable (those are not cached)."""
+    items = []
+    for group in (params, inputs):
+        for k, v in sorted((group or {}).items(), key=lambda kv: str(kv[0])):
+            if callable(v) and not isinstance(v, sp.Basic):
+                return None
+            try:
+                hash(v)
+            except TypeError:
+                return None
+            items.append((str(k), v if isinstance(v, (sp.Basic, str)) else repr(v)))
+        items.append("|")
+    return tuple(items)

@@ -143,8 +143,11 @@ class _Engine:
         if isinstance(obj, System):
             specs = friction.elements(obj)
             if specs:
-                self.hybrid = friction.HybridModel(obj, transform=self.transform,
-                                                   outputs=outputs)
+                # cached on the system (dropped when it changes), so repeated runs
+                # reuse the derived modes and their generated code
+                key = ("hybrid", self.transform, tuple(str(o) for o in outputs or ()))
+                self.hybrid = obj._cached(key, lambda: friction.HybridModel(
+                    obj, transform=self.transform, outputs=outputs))
                 base = self.hybrid.mode(frozenset()).model
             else:
                 base = obj.state_model()
