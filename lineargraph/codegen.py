@@ -376,23 +376,23 @@ def generate(model, params=None):
     key = _bind_key(params, None)
     if key is None:
         return GeneratedModel(model, params)
-    entry = _GENERATED.get((id(model), key))
-    if entry is not None and entry[0]() is model:
-        return entry[1]
-    gen = GeneratedModel(model, params)
-    _GENERATED[(id(model), key)] = (weakref.ref(model, _forget(id(model))), gen)
-    return gen
+    ref, gens = _GENERATED.get(id(model), (None, None))
+    if ref is None or ref() is not model:
+        gens = {}
+        _GENERATED[id(model)] = (weakref.ref(model, _forget(id(model))), gens)
+    if key not in gens:
+        gens[key] = GeneratedModel(model, params)
+    return gens[key]
 
 
-#: generated code per (model, parameter overrides); a model is immutable, so
-#: its generated functions can be shared; entries go when the model does
+#: generated code per model (and parameter overrides): a model is immutable,
+#: so its generated functions can be shared; an entry goes with its model
 _GENERATED = {}
 
 
 def _forget(model_id):
-    def drop(_ref):
-        for k in [k for k in _GENERATED if k[0] == model_id]:
-            _GENERATED.pop(k, None)
+    def drop(_ref, cache=_GENERATED):
+        cache.pop(model_id, None)
     return drop
 
 
