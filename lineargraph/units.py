@@ -204,17 +204,15 @@ def _named():
     if _NAMED is None:
         from .elements import KINDS
 
-        names = ["V", "A", "N", "Pa", "W", "N*m", "ohm", "H", "F", "m/s", "m^3/s", "J",
-                 "K", "kg", "kg*m^2", "m", "m^2", "1/m^2", "s", "1/s", "m^3"]
-        names += [d.across_unit for d in DOMAINS.values()] + [d.through_unit for d in DOMAINS.values()]
+        names = [d.across_unit for d in DOMAINS.values()] + [d.through_unit for d in DOMAINS.values()]
         names += [k.param_unit for k in KINDS.values() if k.param_unit]
+        names += ["W", "J", "kg", "m", "m^2", "1/m^2", "s", "m^3", "N*m/A"]
         table = {}
         for n in names:
-            n2 = n.replace("rad/s", "1/s") if n != "rad/s" else "1/s"
             d = dimension(n)
             if d.dimensionless:
                 continue
-            table.setdefault(d, n2.replace("*", "*"))
+            table.setdefault(d, n)
         _NAMED = table
     return _NAMED
 

@@ -27,17 +27,26 @@ Quick default run: 60 valid, 60 malformed and 60 wild examples.  Full
 run (``LINEARGRAPH_FULL=1 python -m pytest tests/test_properties.py``):
 1000 valid, 1000 malformed and 1000 wild examples.  Hypothesis runs with
 ``derandomize=True`` and no example database, so every run draws the same
-examples (the seed is derived from each test's name); the parameter values
-and frequencies of the cross-check come from ``numpy.random.default_rng``
-seeded with :data:`SEED` and the example's own draw.
+examples (hypothesis derives the seed from each test function, so the
+examples change only when the test code does); the parameter values and
+frequencies of the cross-check come from ``numpy.random.default_rng``
+seeded with :data:`SEED` and the example's own size.  The full run does
+not shrink failures (each failure prints a DSL reproducer instead), and
+every example is bounded by :data:`EXAMPLE_LIMIT` seconds (an engine
+that hangs fails the test); examples slower than :data:`SLOW` seconds are
+listed in ``STATS["slow"]``, printed by ``test_report_counts`` (run with
+``-s``).  ``LINEARGRAPH_PROPLOG=path`` appends each example's time to a file.
 """
 
+import contextlib
 import math
 import os
+import signal
+import time
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, Phase, given, settings
 from hypothesis import strategies as st
 
 import crosscheck as cc
@@ -54,6 +63,42 @@ SEED = 20261213
 COMMON = dict(derandomize=True, database=None, deadline=None, print_blob=True,
               suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large,
                                      HealthCheck.filter_too_much])
+if FULL:  # bounded run time: no shrinking (every failure prints its reproducer anyway)
+    COMMON["phases"] = (Phase.explicit, Phase.reuse, Phase.generate)
+
+#: a single example taking longer than this (s) is a failure (the engine must not hang)
+EXAMPLE_LIMIT = 600
+#: examples slower than this (s) are listed in STATS["slow"] (engine performance)
+SLOW = 20.0
+LOG = os.environ.get("LINEARGRAPH_PROPLOG")
+
+
+class _Timeout(BaseException):  # not swallowed by a broad ``except Exception``
+    pass
+
+
+@contextlib.contextmanager
+def limited(b, what):
+    """Fail an example that runs longer than EXAMPLE_LIMIT; log its time."""
+    def alarm(signum, frame):
+        raise _Timeout()
+
+    old = signal.signal(signal.SIGALRM, alarm)
+    signal.alarm(EXAMPLE_LIMIT)
+    t0 = time.perf_counter()
+    try:
+        yield
+    except _Timeout:
+        raise AssertionError(f"{what}: example took more than {EXAMPLE_LIMIT} s\n{b.code()}") \
+            from None
+    finally:
+        signal.alarm(0)
+        signal.signal(signal.SIGALRM, old)
+        if time.perf_counter() - t0 > SLOW:
+            STATS["slow"].append((what, round(time.perf_counter() - t0, 1), len(b.calls)))
+        if LOG:
+            with open(LOG, "a") as fh:
+                fh.write(f"{what} {time.perf_counter() - t0:.3f} {len(b.calls)}\n")
 
 DOMAIN_KINDS = {
     "electrical": dict(A="capacitor", T="inductor", D="resistor"),
@@ -68,7 +113,7 @@ GROUND = {"electrical": "gnd_e", "translational": "gnd_t", "rotational": "gnd_r"
 
 #: statistics of the last runs (printed by the report helper)
 STATS = {"valid_derived": 0, "valid_refused": 0, "wild_derived": 0, "wild_refused": 0,
-         "tf_entries": 0}
+         "tf_entries": 0, "slow": []}
 REFUSALS = {}
 
 
@@ -186,6 +231,11 @@ def _rng(b):
 @settings(max_examples=N_VALID, **COMMON)
 @given(valid_network())
 def test_valid_networks_match_crosscheck(b):
+    with limited(b, "valid"):
+        _valid(b)
+
+
+def _valid(b):
     try:
         model = b.s.state_model()
     except ModelError as exc:
@@ -227,7 +277,7 @@ def malformed(draw):
     flip = draw(st.booleans())
     bad_name = draw(st.sampled_from(["1R", "R-1", "t", "S", "", "a b", None, 3, "__x",
                                      d["element"]]))
-    bad_node = draw(st.sampled_from([None, 1.5, True, ("x",), u]))
+    bad_node = draw(st.sampled_from([1.5, True, ("x",), u, b"x", 2j]))
     srcs = [e for e in edges if e[3]["etype"] in ("SA", "ST")]
     src = draw(st.sampled_from(srcs))
 
@@ -343,6 +393,11 @@ def wild_network(draw):
 @settings(max_examples=N_WILD, **COMMON)
 @given(wild_network())
 def test_wild_networks_never_crash(b):
+    with limited(b, "wild"):
+        _wild(b)
+
+
+def _wild(b):
     try:
         model = b.s.state_model()
     except (ModelError, TreeError, TopologyError, ElementError, ParameterError) as exc:
