@@ -154,7 +154,7 @@ class GeneratedModel:
                  f"p = [{', '.join(self.parameter_names)}]")
         args = (T_SYMBOL, self._x, self._u, self._ps)
         self._rhs = lambdify(args, model.rhs, f"State derivatives of {model.name!r}. {order}")
-        J = sp.Matrix(model.rhs).jacobian(self._x) if self._x else sp.zeros(0, 0)
+        J = jacobian(model.rhs, self._x) if self._x else sp.zeros(0, 0)
         self._jac_shape = J.shape
         self._jac = lambdify(args, list(J), f"Jacobian df/dx of {model.name!r}. {order}")
         self._out = lambdify(args, model.output_exprs,
@@ -276,7 +276,7 @@ class BoundModel:
         args = (T_SYMBOL, xs, self._cu)
         rhs = [e.xreplace(subs) for e in model.rhs]
         self._rhs = lambdify(args, rhs, "bound rhs")
-        J = sp.Matrix(rhs).jacobian(xs) if xs else sp.zeros(0, 0)
+        J = jacobian(rhs, xs) if xs else sp.zeros(0, 0)
         self._shape = J.shape
         self._jac = lambdify(args, list(J), "bound Jacobian")
         #: the Jacobian as a constant array when it depends on neither t nor x
@@ -343,6 +343,25 @@ class BoundModel:
             return f(t, x, self._cvals(t) if self._cu else ())
 
         return g
+
+
+def jacobian(exprs, wrt):
+    """Jacobian of piecewise-smooth expressions, the derivative almost
+    everywhere: every symbol is treated as real (so ``d|x|/dx = sign(x)``)
+    and the Dirac deltas of jumps (``sign``, ``Heaviside``) are dropped.
+
+    >>> x, c = sp.symbols("x c")
+    >>> jacobian([c*sp.sign(x) + sp.Abs(x)**2], [x])
+    Matrix([[2*x]])
+    """
+    exprs = [sp.sympify(e) for e in exprs]
+    syms = set().union(*(e.free_symbols for e in exprs)) | set(wrt)
+    fwd = {s_: sp.Dummy(s_.name, real=True) for s_ in syms}
+    back = {d: s_ for s_, d in fwd.items()}
+    M = sp.Matrix([e.xreplace(fwd) for e in exprs]).jacobian([fwd[w] for w in wrt])
+    M = M.applyfunc(lambda e: e.replace(lambda z: isinstance(z, sp.DiracDelta),
+                                        lambda z: sp.S.Zero) if e.has(sp.DiracDelta) else e)
+    return M.xreplace(back)
 
 
 def generate(model, params=None):

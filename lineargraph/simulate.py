@@ -87,13 +87,15 @@ def choose_method(jac, t_end):
     if jac.size == 0 or not np.all(np.isfinite(jac)):
         return "RK45", "no finite Jacobian at x0"
     lam = np.linalg.eigvals(jac)
-    re = np.abs(lam.real)
-    fast = float(np.abs(lam).max()) if lam.size else 0.0
-    nz = re[re > 1e-12 * max(fast, 1e-300)]
+    # fastest decay against the slowest mode (by magnitude, so that a slow
+    # oscillation with a tiny real part still counts as slow)
+    fast = float(np.abs(lam.real).max()) if lam.size else 0.0
+    mag = np.abs(lam)
+    nz = mag[mag > 0]
     slow = float(nz.min()) if nz.size else 0.0
     spread = fast / slow if slow > 0 else (math.inf if fast > 0 else 1.0)
     stiff = spread > 1e2 and fast * t_end > 1e3
-    info = (f"Jacobian eigenvalues at x0: smallest |Re| {slow:.3g} 1/s, largest |l| {fast:.3g} 1/s "
+    info = (f"Jacobian eigenvalues at x0: smallest |l| {slow:.3g} 1/s, largest |Re l| {fast:.3g} 1/s "
             f"(spread {spread:.3g}; fastest x horizon {fast * t_end:.3g})")
     return ("Radau" if stiff else "RK45"), info
 

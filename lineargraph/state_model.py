@@ -322,7 +322,9 @@ def _cancel(e):
         return e
     c = _CANCELLED.get(e)
     if c is None:
-        c = sp.cancel(e)
+        # cancelling is for display; on a large multivariate expression sympy's
+        # GCD can take minutes, so a large coefficient is kept as it is
+        c = sp.cancel(e) if sp.count_ops(e) <= CANCEL_LIMIT else e
         if len(_CANCELLED) > 100_000:
             _CANCELLED.clear()
         _CANCELLED[e] = c
@@ -331,6 +333,10 @@ def _cancel(e):
 
 
 _CANCELLED = {}
+
+#: Largest expression (in sympy operations) that the derivation cancels into
+#: one fraction; larger ones are kept unsimplified (still exact).
+CANCEL_LIMIT = 400
 
 
 def _affine_terms(e, xset):
@@ -383,7 +389,7 @@ def _affine_coeffs(e, xs):
 def _tidy(e):
     """Light simplification: one fraction per coefficient."""
     try:
-        return sp.cancel(e) if e.count_ops() < 400 else e
+        return sp.cancel(e) if e.count_ops() <= CANCEL_LIMIT else e
     except (sp.PolynomialError, TypeError, ValueError):
         return e
 
@@ -395,6 +401,8 @@ def _collect(e, xs):
     fast = _collect_affine(e, xs)
     if fast is not None:
         return fast
+    if sp.count_ops(e) > CANCEL_LIMIT:
+        return e
     try:
         num, den = sp.fraction(sp.cancel(e))
     except (sp.PolynomialError, TypeError, ValueError):

@@ -513,16 +513,12 @@ def monte_carlo(model, distributions, n, metrics=("eigenvalues",), *, seed=None,
 
 
 # ------------------------------------------------------------ sensitivity
-def _no_delta(e):
-    return e.replace(lambda z: isinstance(z, (sp.DiracDelta,)), lambda z: sp.S.Zero)
-
-
 class _SensitivitySystem:
     """The model and its forward sensitivity equations for a fixed set of
     parameters to vary (the others and the inputs folded in)."""
 
     def __init__(self, model, parameters, *, outputs=None, inputs=None, values=None):
-        from .codegen import lambdify
+        from .codegen import jacobian, lambdify
 
         name = model.name
         if isinstance(parameters, str):
@@ -609,10 +605,10 @@ class _SensitivitySystem:
         f = sp.Matrix([sp.sympify(e).xreplace(sub) for e in model.rhs])
         g = sp.Matrix([sp.sympify(e).xreplace(sub) for e in oexprs])
         P = self.psyms
-        fx = f.jacobian(xs).applyfunc(_no_delta)
-        fp = f.jacobian(P).applyfunc(_no_delta)
-        gx = g.jacobian(xs).applyfunc(_no_delta) if xs else sp.zeros(len(outs), 0)
-        gp = g.jacobian(P).applyfunc(_no_delta)
+        fx = jacobian(f, xs)
+        fp = jacobian(f, P)
+        gx = jacobian(g, xs) if xs else sp.zeros(len(outs), 0)
+        gp = jacobian(g, P)
         args = (_t, xs, P)
         self.n, self.np, self.ny = len(xs), len(P), len(outs)
         self._f = lambdify(args, list(f), "rhs")

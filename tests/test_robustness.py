@@ -85,10 +85,6 @@ def test_parameters_spanning_twelve_orders_of_magnitude():
     assert r["U_m2"][-1] == pytest.approx(r.branch("F_b2")[-1] / 1e-3, rel=1e-6)
 
 
-@pytest.mark.xfail(strict=False, reason=(
-    "simulate.choose_method drops real parts below 1e-12*max|lambda| as zero, so the slow "
-    "mode (-5e-7 +- 1e-3j) of this 12-decade model is ignored, the spread comes out as 2 "
-    "and RK45 is chosen (it then hits max_steps after ~18 s)"))
 def test_twelve_decades_get_an_implicit_method_automatically():
     s = wide_range()
     m = s.state_model()
@@ -161,10 +157,6 @@ def test_thesis_robot_with_friction_starts_at_rest():
     assert r.status == "finished" and np.all(np.isfinite(r.x))
 
 
-@pytest.mark.xfail(strict=False, reason=(
-    "simulate/codegen: the Jacobian of Fc*sign(a) contains Derivative(sign(U_m), U_m), which "
-    "the NumPy printer cannot print: PrintMethodNotImplementedError escapes instead of a "
-    "SimulationError (or a Jacobian with the derivative taken as 0)"))
 def test_sign_friction_law_at_zero_velocity_fails_clearly_or_finishes():
     """Coulomb friction written as a plain law ``Fc*sign(a)``: the right-hand
     side jumps at zero velocity and an explicit solver chatters.  With a
