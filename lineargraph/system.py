@@ -421,9 +421,7 @@ class System:
             raise TopologyError(f"element {name!r} joins node {n1!r} to itself")
         which, text = ("through", through) if through is not None else ("across", across)
         expr = to_expr(text, f"element {name!r} law")
-        var = sp.Symbol("a" if which == "through" else "f")
-        bad = {s for s in expr.free_symbols if s.name in ("t",)}
-        if bad:
+        if sp.Symbol("t") in expr.free_symbols:
             raise ElementError(f"element {name!r}: a dissipator law must not depend on time t")
         if dom is not None:
             self._claim(n1, dom, name)
@@ -432,7 +430,6 @@ class System:
         self._register(el, [(n1, n2, name, dict(
             kind="nonlinear", domain=dom.name if dom else None, etype="D", port=0, param=None,
             value=None, law=which, law_expr=str(expr)))])
-        del var
         for k, v in (values or {}).items():
             self._set_value(k, v, name, positive=False)
 
@@ -449,12 +446,7 @@ class System:
             u, v = n1, _node(n2, name)
         if u == v:
             raise TopologyError(f"element {name!r} joins node {u!r} to itself")
-        expr = to_expr(value, f"source {name!r} value")
-        if expr is not None:
-            extra = {s for s in expr.free_symbols if s.name != "t"}
-            if extra and not (len(extra) == 1 and expr.is_Symbol):
-                # an expression of time and parameters: parameters stay symbolic
-                pass
+        expr = to_expr(value, f"source {name!r} value")  # parameters in it stay symbolic
         if dom is not None:
             self._claim(u, dom, name)
             self._claim(v, dom, name)
@@ -719,7 +711,9 @@ class System:
                     self._elements[k] = Element(el.name, el.kind, el.branches, value=v)
                     self.values.pop(k, None)
                     continue
-                self._set_value(k, v, k, positive=False) if v != 0 else self.values.__setitem__(k, 0.0)
+                if isinstance(v, bool) or not isinstance(v, numbers.Real) or not math.isfinite(v):
+                    raise ParameterError(f"input {k!r}: value {v!r} is not a finite number")
+                self.values[k] = float(v)  # an input may be zero or negative
             else:
                 self._set_value(k, v, owner, positive=positive)
         self._changed()
