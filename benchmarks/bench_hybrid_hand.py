@@ -97,13 +97,17 @@ def main(repeats=5):
     vals = dict(ch4.THESIS)
     Fs = ch4.FR_STATIC
     lg.simulate(ch4.build("thesis"), 5.0)  # warm: derives and caches the stuck mode
-    hand_t, lg_t, lg_int, lg_rep = [], [], [], []
+    hand_t, lg_t, lg_int, lg_rep, lg_nb = [], [], [], [], []
     same = ch4.build("thesis")
     lg.simulate(same, 5.0)  # derives the modes and generates their code once
+    lg.simulate(same, 5.0, backend="numba")
     for _ in range(repeats):
         t0 = time.perf_counter()
         lg.simulate(same, 5.0)
         lg_rep.append(time.perf_counter() - t0)
+        t0 = time.perf_counter()
+        lg.simulate(same, 5.0, backend="numba")
+        lg_nb.append(time.perf_counter() - t0)
         t0 = time.perf_counter()
         xh, eh, sh, fh_ = hand_hybrid(vals, Fs)
         hand_t.append(time.perf_counter() - t0)
@@ -113,13 +117,14 @@ def main(repeats=5):
         lg_t.append(time.perf_counter() - t0)
         lg_int.append(r.wall_time)
     xl = np.asarray(r.x[-1], dtype=float)
-    th, tl, ti, tr = (statistics.median(v) for v in (hand_t, lg_t, lg_int, lg_rep))
+    th, tl, ti, tr, tn = (statistics.median(v) for v in (hand_t, lg_t, lg_int, lg_rep, lg_nb))
     print("| 5-s complete system with friction (Radau, rtol 1e-6, atol 1e-9) | wall time "
           "| ratio to hand-written | steps | events | rhs evals |")
     print("| --- | ---: | ---: | ---: | ---: | ---: |")
     print(f"| hand-written scipy (solve_ivp + events) | {th:.3f} s | 1.00 | {sh} | {eh} | {fh_} |")
     print(f"| lg.simulate, same system again (modes and code cached) | {tr:.3f} s | {tr / th:.2f} "
           f"| {r.n_steps} | {r.n_events} | {r.nfev} |")
+    print(f"| lg.simulate(backend='numba'), same system again | {tn:.3f} s | {tn / th:.2f} | | | |")
     print(f"| lg.simulate, new system: integration incl. deriving the modes | {ti:.3f} s "
           f"| {ti / th:.2f} | | | |")
     print(f"| lg.simulate, new system: whole call | {tl:.3f} s | {tl / th:.2f} | | | |")

@@ -71,11 +71,19 @@ def main():
     tb = per_call(bound.rhs, (0.0, x))
     tg = per_call(g.rhs, (0.0, x, u, pvec))
     tj = per_call(bound.jac, (0.0, x))
+    try:
+        nb = g.bind(inputs=dict(m.input_values), backend="numba")
+        assert np.allclose(hand(0.0, x), nb.rhs(0.0, x), rtol=1e-12)
+        tn = per_call(nb.rhs, (0.0, x))
+    except lg.SimulationError:  # numba not installed
+        tn = None
     print("| right-hand side (chapter 4, order 4) | per call | ratio to hand-written |")
     print("| --- | ---: | ---: |")
     print(f"| hand-written numpy | {th * 1e6:.2f} us | 1.00 |")
     print(f"| generated, bound (used by simulate) | {tb * 1e6:.2f} us | {tb / th:.2f} |")
     print(f"| generated, generic (t, x, u, p) | {tg * 1e6:.2f} us | {tg / th:.2f} |")
+    if tn is not None:
+        print(f"| generated, bound, backend='numba' | {tn * 1e6:.2f} us | {tn / th:.2f} |")
     print(f"| generated Jacobian, bound | {tj * 1e6:.2f} us | - |")
     print()
     rows = []

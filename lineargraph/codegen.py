@@ -113,6 +113,52 @@ def lambdify_array(args, exprs, what="function", shape=None):
     return fn
 
 
+#: Names of the code-generation backends: ``numpy`` (always available) and
+#: ``numba`` (optional extra ``lineargraph[numba]``).
+BACKENDS = ("numpy", "numba")
+
+
+def numba_array(xs, exprs, what="function", shape=None):
+    """Compile ``exprs`` of ``t`` and the states ``xs`` (numbers folded in)
+    into a numba ``@njit`` function ``f(t, x)`` returning a float array, with
+    common subexpressions shared.
+
+    >>> import sympy as sp
+    >>> x, y = sp.symbols("x y")
+    >>> f = numba_array([x, y], [x*y + sp.sin(x), 2*y])   # doctest: +SKIP
+    >>> f(0.0, np.array([1.0, 2.0]))                        # doctest: +SKIP
+    array([2.84147098, 4.        ])
+    """
+    from .exceptions import SimulationError
+
+    try:
+        import numba
+    except ImportError:
+        raise SimulationError("backend 'numba' needs numba: pip install 'lineargraph[numba]'") from None
+    xv = [sp.Symbol(f"_x{i}") for i in range(len(xs))]
+    exprs = [_no_heaviside(sp.sympify(e)).xreplace(dict(zip(xs, xv))) for e in exprs]
+    bad = set().union(*(e.free_symbols for e in exprs)) - set(xv) - {T_SYMBOL}
+    if bad:
+        raise SimulationError(f"backend 'numba': {what} still has symbols "
+                              + ", ".join(sorted(map(str, bad))) + " (give every value)")
+    reps, red = sp.cse(exprs, symbols=sp.numbered_symbols("_c"))
+    code = ["def f(t, x):"] + [f"    {v} = x[{i}]" for i, v in enumerate(xv)]
+    code += [f"    {v} = {sp.pycode(e, fully_qualified_modules=True)}" for v, e in reps]
+    code.append(f"    out = np.empty({len(red)})")
+    code += [f"    out[{i}] = {sp.pycode(e, fully_qualified_modules=True)}" for i, e in enumerate(red)]
+    code.append(f"    return out.reshape(({shape[0]}, {shape[1]}))" if shape else "    return out")
+    ns = {"np": np, "numpy": np, "math": math, "_heaviside": _np_heaviside}
+    exec(compile("\n".join(code), f"<lineargraph numba {what}>", "exec"), ns)  # our own code
+    fn = numba.njit(cache=False)(ns["f"])
+    try:
+        fn(0.0, np.zeros(len(xs)))
+    except Exception as exc:  # numba's typing errors have many classes
+        raise SimulationError(f"backend 'numba' cannot compile the {what}: "
+                              f"{str(exc).splitlines()[0]}") from None
+    fn.__doc__ = what
+    return fn
+
+
 def _check_finite_value(name, value, what="parameter"):
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
         raise ParameterError(f"{what} {name!r}: value {value!r} is not a number")
@@ -219,19 +265,21 @@ class GeneratedModel:
         states, inputs and parameters."""
         return lambdify((T_SYMBOL, self._x, self._u, self._ps), list(exprs), what)
 
-    def bind(self, params=None, inputs=None):
+    def bind(self, params=None, inputs=None, backend="numpy"):
         """A :class:`BoundModel`: the functions with the parameter values and
-        the non-callable inputs folded into the expressions.
+        the non-callable inputs folded into the expressions; ``backend``
+        (``"numpy"`` or ``"numba"``) compiles its ``rhs`` and ``jac``.
 
         Bindings without callable inputs are cached (a model is immutable),
         so repeated simulations of one model do not generate code again.
         """
         key = _bind_key(params, inputs)
         if key is None:
-            return BoundModel(self, params, inputs)
+            return BoundModel(self, params, inputs, backend)
+        key = key + (backend,)
         cache = self.__dict__.setdefault("_bind_cache", {})
         if key not in cache:
-            cache[key] = BoundModel(self, params, inputs)
+            cache[key] = BoundModel(self, params, inputs, backend)
         return cache[key]
 
     def __repr__(self):
@@ -247,7 +295,12 @@ class BoundModel:
     evaluated at each call.
     """
 
-    def __init__(self, gen, params=None, inputs=None):
+    def __init__(self, gen, params=None, inputs=None, backend="numpy"):
+        from .exceptions import SimulationError
+
+        if backend not in BACKENDS:
+            raise SimulationError(f"unknown backend {backend!r}; backends: {', '.join(BACKENDS)}")
+        self.backend = backend
         self.gen = gen
         model = gen.model
         pvec = gen.parameter_vector(params)
@@ -289,6 +342,13 @@ class BoundModel:
             self.rhs = lambdify_array((T_SYMBOL, xs), rhs, "dx/dt(t, x); " + doc)
             self.jac = lambdify_array((T_SYMBOL, xs), list(J), "df/dx(t, x); " + doc,
                                       shape=J.shape)
+        if backend == "numba":
+            if self._cu:
+                raise SimulationError(
+                    "backend 'numba' needs inputs given as numbers or expressions of t, not "
+                    "Python callables (" + ", ".join(map(str, self._cu)) + ")")
+            self.rhs = numba_array(xs, rhs, "dx/dt(t, x)")
+            self.jac = numba_array(xs, list(J), "df/dx(t, x)", shape=J.shape)
         self._subs = subs
         self._ufun = lambdify((T_SYMBOL,), [self.exprs.get(u, sp.Integer(0)) for u in model.inputs],
                               "input values")

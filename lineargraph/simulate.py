@@ -133,7 +133,8 @@ class _Binding:
 class _Engine:
     """Modes of a model or a system, bound to parameter values and inputs."""
 
-    def __init__(self, obj, outputs, params, inputs):
+    def __init__(self, obj, outputs, params, inputs, backend="numpy"):
+        self.backend = backend
         from . import friction
         from .system import System
 
@@ -246,7 +247,7 @@ class _Engine:
         for name, d in key[1]:
             pv[f"{name}_dir"] = float(d)
         inputs = {k: v for k, v in self.inputs.items() if k in gen.input_names}
-        bound = gen.bind(pv, inputs)
+        bound = gen.bind(pv, inputs, backend=self.backend)
         events = []
         if mode is not None:
             dmap = dict(key[1])
@@ -571,7 +572,7 @@ def _positive(name, v, allow_none=False):
 
 def simulate(model, t_end, x0=None, inputs=None, params=None, *, outputs=None, method=None,
              rtol=1e-6, atol=1e-9, max_step=None, first_step=None, t_eval=None,
-             max_steps=200_000, max_wall_time=120.0, **kwargs):
+             max_steps=200_000, max_wall_time=120.0, backend="numpy", **kwargs):
     """Simulate a model from ``t = 0`` to ``t_end``.
 
     Parameters
@@ -603,6 +604,10 @@ def simulate(model, t_end, x0=None, inputs=None, params=None, *, outputs=None, m
         Bound on the number of solver steps (all modes together).
     max_wall_time : float
         Bound on the wall time, s.
+    backend : str
+        ``"numpy"`` (default, always available) or ``"numba"`` (compiled
+        right-hand side and Jacobian; optional extra ``lineargraph[numba]``;
+        inputs must be numbers or expressions of ``t``).
 
     Returns
     -------
@@ -647,7 +652,7 @@ def simulate(model, t_end, x0=None, inputs=None, params=None, *, outputs=None, m
         if t_eval.size == 0 or np.any(np.diff(t_eval) <= 0) or t_eval[0] < 0 or t_eval[-1] > t_end:
             raise SimulationError("t_eval must be increasing times within [0, t_end]")
 
-    eng = _Engine(model, outputs, params, inputs)
+    eng = _Engine(model, outputs, params, inputs, backend)
     names = [str(s) for s in eng.base.states]
     x = _as_x0(x0, names)
     budget = _Budget(int(max_steps), max_wall_time)
