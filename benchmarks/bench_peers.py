@@ -77,6 +77,8 @@ def main(argv=None):
     ap.add_argument("--sizes", type=int, nargs="+", default=[10, 20, 50])
     ap.add_argument("--timeout", type=float, default=120.0)
     ap.add_argument("--lg-repeats", type=int, default=3)
+    ap.add_argument("--peer-repeats", type=int, default=3,
+                    help="runs per peer and N (median); a peer stopped once is not run again")
     ap.add_argument("--no-write", action="store_true")
     args = ap.parse_args(argv)
     from lineargraph.generators import rlc_ladder
@@ -99,7 +101,15 @@ def main(argv=None):
             if not status[tool]:
                 row[tool] = {"error": "could not be installed from PyPI here"}
                 continue
-            r = run([py, os.path.join(HERE, "_peer_worker.py"), tool, str(n)], args.timeout, vals)
+            runs = []
+            for _ in range(args.peer_repeats):
+                r = run([py, os.path.join(HERE, "_peer_worker.py"), tool, str(n)], args.timeout, vals)
+                runs.append(r)
+                if "seconds" not in r:  # stopped or failed: once is enough
+                    break
+            if all("seconds" in x for x in runs):
+                r = dict(runs[0], seconds=statistics.median(x["seconds"] for x in runs),
+                         runs=len(runs))
             if "eig" in r:
                 r["agree"] = agree(r["eig"], ref)
             row[tool] = r
@@ -136,7 +146,8 @@ def render(rows, vers, args):
              + ", ".join(f"{k} {v}" for k, v in vers.items()) + ".",
              "",
              f"Seconds to derive the state matrix of the N-section ladder, each in a fresh process, one at "
-             f"a time, stopped after {args.timeout:.0f} s.  lineargraph: median of {args.lg_repeats} runs "
+             f"a time, stopped after {args.timeout:.0f} s; peers: median of {args.peer_repeats} runs (a peer stopped "
+             f"or failing once is not run again).  lineargraph: median of {args.lg_repeats} runs "
              "(symbolic: `state_model()` + `A`, `B` with symbolic R, L, C; numeric: "
              "`numeric_state_space`).  Peers: one run each (to keep the shared machine's budget); "
              "lcapy and bondgraph with symbolic R, L, C (`Circuit(...).ss.A`; "
