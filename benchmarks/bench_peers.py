@@ -149,7 +149,7 @@ def render(rows, vers, args):
              f"a time, stopped after {args.timeout:.0f} s; peers: median of {args.peer_repeats} runs (a peer stopped "
              f"or failing once is not run again).  lineargraph: median of {args.lg_repeats} runs "
              "(symbolic: `state_model()` + `A`, `B` with symbolic R, L, C; numeric: "
-             "`numeric_state_space`).  Peers: one run each (to keep the shared machine's budget); "
+             "`numeric_state_space`).  Peers: "
              "lcapy and bondgraph with symbolic R, L, C (`Circuit(...).ss.A`; "
              "`BondGraph.get_state_equations()` + Jacobian), BondGraphTools with numeric values "
              "(`constitutive_relations`, an implicit DAE).  Every finished peer's A, at the ladder's "
