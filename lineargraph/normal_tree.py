@@ -350,7 +350,7 @@ def _normal_tree(system, keep_in_tree, keep_in_links):
     else:
         best = kruskal([], [], greedy_two_ports=True)
     if best is None:
-        _explain_failure(forced_in, forced_out, two_ports, kruskal, rows, ends)
+        _explain_failure(forced_in, forced_out, two_ports, rows, ends)
     tree_set = set(best)
     order_index = {r[2]: i for i, r in enumerate(rows)}
     tree = tuple(sorted(tree_set, key=order_index.get))
@@ -383,36 +383,35 @@ def _loop_among(rows, u, v):
     return out
 
 
-def _explain_failure(forced_in, forced_out, two_ports, kruskal, rows=None, ends=None):
+def _explain_failure(forced_in, forced_out, two_ports, rows, ends):
     if forced_in or forced_out:
         reason = None
-        if rows is not None:
-            # a requested tree branch that closes a loop with the across sources
-            # or the other requested tree branches
+        # a requested tree branch that closes a loop with the across sources
+        # or the other requested tree branches
+        dsu = _DSU()
+        kept = [r for r in rows if r[5] is EnergyType.ACROSS_SOURCE]
+        for r in kept:
+            dsu.union(r[3], r[4])
+        done = [r[2] for r in kept]
+        for b in forced_in:
+            u, v = ends[b]
+            if not dsu.union(u, v):
+                loop = _loop_among([r for r in rows if r[2] in done], u, v)
+                reason = (f"keeping {b!r} in the tree would close a loop with "
+                          + ", ".join(loop))
+                break
+            done.append(b)
+        if reason is None and forced_out:
             dsu = _DSU()
-            kept = [r for r in rows if r[5] is EnergyType.ACROSS_SOURCE]
-            for r in kept:
-                dsu.union(r[3], r[4])
-            done = [r[2] for r in kept]
-            for b in forced_in:
+            for r in rows:
+                if r[2] not in forced_out and r[5] is not EnergyType.THROUGH_SOURCE:
+                    dsu.union(r[3], r[4])
+            for b in forced_out:
                 u, v = ends[b]
-                if not dsu.union(u, v):
-                    loop = _loop_among([r for r in rows if r[2] in done], u, v)
-                    reason = (f"keeping {b!r} in the tree would close a loop with "
-                              + ", ".join(loop))
+                if dsu.find(u) != dsu.find(v):
+                    reason = (f"with {', '.join(forced_out)} in the links nothing else joins "
+                              f"node {u!r} to node {v!r}")
                     break
-                done.append(b)
-            if reason is None and forced_out:
-                dsu = _DSU()
-                for r in rows:
-                    if r[2] not in forced_out and r[5] is not EnergyType.THROUGH_SOURCE:
-                        dsu.union(r[3], r[4])
-                for b in forced_out:
-                    u, v = ends[b]
-                    if dsu.find(u) != dsu.find(v):
-                        reason = (f"with {', '.join(forced_out)} in the links nothing else joins "
-                                  f"node {u!r} to node {v!r}")
-                        break
         req = []
         if forced_in:
             req.append("in the tree: " + ", ".join(forced_in))
