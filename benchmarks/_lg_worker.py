@@ -4,7 +4,7 @@ Usage: python _lg_worker.py {rlc,msd} {symbolic,numeric} N -> one JSON line with
 build and derivation seconds, peak RSS of the process (MB) and, for the
 ladder, the eigenvalues of A (agreement check against the peers).
 symbolic = System.state_model() plus its A and B matrices (sympy, symbols
-kept); numeric = lineargraph.numeric.numeric_state_space (scipy.sparse).
+kept); numeric = lineargraph.numeric.fastpath.numeric_state_space (scipy.sparse).
 """
 
 import json
@@ -18,8 +18,8 @@ sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 import numpy as np  # noqa: E402
 
 import lineargraph  # noqa: E402,F401
-from lineargraph.generators import msd_chain, rlc_ladder  # noqa: E402
-from lineargraph.numeric import numeric_state_space  # noqa: E402
+from lineargraph.core.generators import msd_chain, rlc_ladder  # noqa: E402
+from lineargraph.numeric.fastpath import numeric_state_space  # noqa: E402
 
 
 def main():

@@ -5,7 +5,7 @@ Usage: python _peer_worker.py TOOL N  -> prints one JSON line
 ladder's values, for the agreement check) or {"error": ...}.
 The ladder: voltage source Vs at the input; per section k a series
 resistor Rk and inductor Lk and a shunt capacitor Ck, with the same seeded
-values as lineargraph.generators.rlc_ladder (passed in as JSON on stdin).
+values as lineargraph.core.generators.rlc_ladder (passed in as JSON on stdin).
 """
 
 import json

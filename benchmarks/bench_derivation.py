@@ -113,7 +113,7 @@ def render(results, sym_n, num_n):
              "Seconds, median over fresh processes (3 runs; 1 run for symbolic N >= 500), the "
              "system already built (its build time is the last columns).  *Symbolic*: "
              "`System.state_model()` and its `A`, `B` (parameters kept as symbols); *numeric*: "
-             "`lineargraph.numeric.numeric_state_space` (scipy.sparse, every parameter a number).  "
+             "`lineargraph.numeric.fastpath.numeric_state_space` (scipy.sparse, every parameter a number).  "
              "RLC ladder: voltage source, per section series R and L, shunt C (2N states).  "
              "MSD chain: force source on the first of N masses, each joined to the previous one "
              "(the first to the wall) by a spring and a damper (2N states).  Peak memory: "

@@ -81,7 +81,7 @@ def main(argv=None):
                     help="runs per peer and N (median); a peer stopped once is not run again")
     ap.add_argument("--no-write", action="store_true")
     args = ap.parse_args(argv)
-    from lineargraph.generators import rlc_ladder
+    from lineargraph.core.generators import rlc_ladder
 
     py, status = venv_python()
     vers = versions(py)

@@ -1,6 +1,6 @@
 """Benchmark: a 10,000-set parameter sweep of the chapter-3 motor model.
 
-Vectorised (:func:`lineargraph.studies.evaluate`: ``A, B, C, D`` lambdified
+Vectorised (:func:`lineargraph.analysis.studies.evaluate`: ``A, B, C, D`` lambdified
 once and evaluated on arrays, batched eigenvalues, batched step
 responses) against a plain Python loop over the same parameter sets that
 does the same numerics set by set (the same lambdified matrices called with

@@ -25,14 +25,14 @@ import numpy as np
 
 import lineargraph as lg
 from lineargraph import estimation
-from lineargraph.estimation import IdentifiabilityWarning
+from lineargraph.analysis.estimation import IdentifiabilityWarning
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 MODELS = os.path.join(HERE, "..", "models")
 
 
 def simulated_csv(model, t, noise, path, seed, gaps=0):
-    """Simulate ``model`` (lineargraph.simulate), add noise and gaps, write a CSV."""
+    """Simulate ``model`` (lineargraph.sim.driver), add noise and gaps, write a CSV."""
     rng = np.random.default_rng(seed)
     res = lg.simulate(model, float(t[-1]), t_eval=t, rtol=1e-10, atol=1e-12)
     data = {}

@@ -29,7 +29,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 import lineargraph as lg  # noqa: E402
-from lineargraph.simulate import unit_of  # noqa: E402
+from lineargraph.sim.driver import unit_of  # noqa: E402
 import dc_motor_rack_pinion as ch3  # noqa: E402
 import eversion_robot as ch4  # noqa: E402
 import eversion_velocity_control as ch6  # noqa: E402

@@ -1,5 +1,11 @@
 """lineargraph: linear graphs to state equations and simulators.
 
+The package is layered (see ``docs/architecture.md``): :mod:`lineargraph.core`
+derives the symbolic model (sympy and networkx only); :mod:`.numeric`,
+:mod:`.sim`, :mod:`.analysis`, :mod:`.units` and :mod:`.teaching` build on
+it.  ``import lineargraph`` loads the core; every other name here is loaded
+on first use.
+
 >>> import lineargraph as lg
 >>> s = lg.System("RC"); s.voltage_source("Vs", "a"); s.resistor("R", "a", "b")
 >>> s.capacitor("C", "b")
@@ -7,32 +13,58 @@
 (Eq(dV_C/dt, -V_C/(C*R) + Vs/(C*R)),)
 """
 
-from .domains import DOMAINS, Domain
-from .elements import KINDS, EnergyType
-from .equations import equations
+import importlib
+
+from . import _compat
+from .core import (DOMAINS, KINDS, Domain, EnergyType, StateModel, System, equations, load,
+                   load_model, normal_tree, save, state_model, t, variables)
 from .exceptions import (AnalysisError, ElementError, LineargraphError, ModelError,
                          ParameterError, ParseError, SimulationError, TopologyError, TreeError,
                          UnitError)
-from .io import load, load_model, save
-from .normal_tree import normal_tree
-from .state_model import StateModel, state_model
-from .system import System
-from .variables import t, variables
-from . import units  # noqa: E402 (pint itself is imported lazily)
-from . import codegen, control, friction  # noqa: E402 (simulation issue)
-from .simulate import simulate  # noqa: E402 (lg.simulate is the function)
-from . import analysis, design, estimation, studies  # noqa: E402 (analysis issue)
-from . import generators, linear_sim, numeric  # noqa: E402 (scale issue)
-from .numeric import numeric_state_space  # noqa: E402
 
 __version__ = "0.1.0"
+
+# name -> (module, attribute or None for the module itself), loaded on first use
+_LAZY = {
+    "simulate": ("lineargraph.sim.driver", "simulate"),
+    "numeric_state_space": ("lineargraph.numeric.fastpath", "numeric_state_space"),
+    "core": ("lineargraph.core", None),
+    "numeric": ("lineargraph.numeric.fastpath", None),
+    "sim": ("lineargraph.sim", None),
+    "analysis": ("lineargraph.analysis", None),
+    "units": ("lineargraph.units", None),
+    "teaching": ("lineargraph.teaching", None),
+    "codegen": ("lineargraph.numeric.codegen", None),
+    "friction": ("lineargraph.sim.friction", None),
+    "linear_sim": ("lineargraph.sim.linear", None),
+    "controllers": ("lineargraph.analysis.controllers", None),
+    "design": ("lineargraph.analysis.design", None),
+    "estimation": ("lineargraph.analysis.estimation", None),
+    "studies": ("lineargraph.analysis.studies", None),
+    "generators": ("lineargraph.core.generators", None),
+}
 
 __all__ = [
     "System", "StateModel", "Domain", "DOMAINS", "KINDS", "EnergyType", "t",
     "normal_tree", "variables", "equations", "state_model", "load", "load_model", "save",
     "LineargraphError", "ElementError", "TopologyError", "TreeError", "ParameterError",
     "ParseError", "ModelError", "UnitError", "SimulationError", "AnalysisError",
-    "codegen", "control", "friction", "simulate",
-    "analysis", "design", "estimation", "studies",
-    "generators", "linear_sim", "numeric", "numeric_state_space",
+    *_LAZY,
 ]
+
+
+def __getattr__(name):
+    if name == "control":
+        return _compat.deprecated_module("lineargraph.control")
+    try:
+        modname, attr = _LAZY[name]
+    except KeyError:
+        raise AttributeError(f"module 'lineargraph' has no attribute {name!r}") from None
+    mod = importlib.import_module(modname)
+    value = mod if attr is None else getattr(mod, attr)
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_LAZY))

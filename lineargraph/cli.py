@@ -17,7 +17,7 @@ import sys
 import sympy as sp
 
 from .exceptions import LineargraphError
-from .io import load_model
+from .core.io import load_model
 
 __all__ = ["main", "model_json"]
 
@@ -66,11 +66,11 @@ def _equations(args):
     if args.format == "json":
         print(json.dumps(model_json(model), indent=1))
     elif args.format == "latex":
-        from .printing import model_latex
+        from .core.printing import model_latex
 
         print(model_latex(model))
     else:
-        from .printing import equations_text
+        from .core.printing import equations_text
 
         print(equations_text(system.equations()))
         print()
@@ -95,15 +95,11 @@ def build_parser():
 
 def _extensions():
     """Subcommand registrars of other modules (simulate, draw, check ...)."""
-    out = []
-    for modname in ("simulate", "drawing", "check"):
-        try:
-            mod = __import__(f"lineargraph.{modname}", fromlist=["register_cli"])
-        except ImportError:
-            continue
-        if hasattr(mod, "register_cli"):
-            out.append(mod.register_cli)
-    return out
+    from .sim import driver
+    from .teaching import drawing
+    from .units import report
+
+    return [driver.register_cli, drawing.register_cli, report.register_cli]
 
 
 def main(argv=None):

@@ -14,7 +14,7 @@ returns the System; the normal tree keeps ``m_ac`` in the tree so that the
 states are the thesis' ``i_L, F_K, U_m_ac, U_m_ge`` (eq. 4.94).
 
 Friction: the ``Fc`` through source carries friction metadata
-(:func:`lineargraph.friction.mark`): ``lineargraph simulate`` treats it as
+(:func:`lineargraph.sim.friction.mark`): ``lineargraph simulate`` treats it as
 Coulomb friction of level ``Fc`` with the static (breakaway) limit
 ``FR_STATIC`` = 12.999 N of the thesis' code, sticking and slipping as a
 hybrid system; ``state_model()`` and ``lineargraph equations`` see the
@@ -89,9 +89,9 @@ def build(parameter_set="thesis"):
     s.fluid_resistance("Rf", "p1", "p8")
     s.pressure_source("Ps", "p1", "gnd_f")
     s.set_values({k: v for k, v in values.items()})
-    # The Fc source is also a friction element (lineargraph.friction): the plain
+    # The Fc source is also a friction element (lineargraph.sim.friction): the plain
     # state_model() keeps it a constant force Fc drawn from the growing element
-    # (thesis eq. 4.28, order 4, B=22, N=13, S=3), while lineargraph.simulate
+    # (thesis eq. 4.28, order 4, B=22, N=13, S=3), while lineargraph.sim.driver
     # runs it as Coulomb friction Fc with breakaway limit FR_STATIC (stick-slip).
     lg.friction.mark(s, "Fc", Fs=FR_STATIC)
     s.keep_in_tree = ["m_ac"]

@@ -9,7 +9,7 @@ the control signal, from the error of the active channel's velocity
 
 ``thesis_loop(parameter_set)``
     The loop as the thesis wrote it: proportional, ``Kp = 5e6`` V/(m/s),
-    no actuator limit.  One line: ``lg.control.p(plant, output="U_m_ac",
+    no actuator limit.  One line: ``lg.controllers.p(plant, output="U_m_ac",
     source="Vs", setpoint=3e-3, Kp=5e6)``.
 ``pi_loop(parameter_set)``
     A PI loop saturated at the motor's nominal 12 V (with back-calculation
@@ -66,13 +66,13 @@ def build(parameter_set="thesis"):
 
 def thesis_loop(parameter_set="thesis"):
     """The thesis' proportional loop (Kp = 5e6, setpoint 3 mm/s, no limit)."""
-    return lg.control.p(build(parameter_set), output="U_m_ac", source="Vs", setpoint=SETPOINT,
+    return lg.controllers.p(build(parameter_set), output="U_m_ac", source="Vs", setpoint=SETPOINT,
                         Kp=KP_THESIS)
 
 
 def pi_loop(parameter_set="feasible", limit=V_MAX):
     """PI loop on the active channel's velocity, saturated at +-``limit`` V."""
-    return lg.control.pi(build(parameter_set), output="U_m_ac", source="Vs", setpoint=SETPOINT,
+    return lg.controllers.pi(build(parameter_set), output="U_m_ac", source="Vs", setpoint=SETPOINT,
                          Kp=PI_GAINS["Kp"], Ki=PI_GAINS["Ki"], Tt=PI_GAINS["Tt"],
                          limits=(-limit, limit))
 

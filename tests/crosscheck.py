@@ -14,7 +14,7 @@ with
 * one continuity equation per node (the incidence matrix; one node per
   connected component left out, its potential fixed to zero instead),
 * one elemental equation per one-port and two per two-port, from this
-  module's own table of laws (not :mod:`lineargraph.elements`).
+  module's own table of laws (not :mod:`lineargraph.core.elements`).
 
 :func:`compare` then evaluates, at random complex frequencies and random
 positive parameter values, the transfer function from every input to
@@ -23,15 +23,15 @@ every branch variable both ways (solving the descriptor system, and
 ``observed`` map) and compares the characteristic polynomials
 (``det(sE - A) / det(sI - A_model)`` must not depend on ``s``).
 
-Nothing here imports :mod:`lineargraph.normal_tree`,
-:mod:`lineargraph.state_model`, :mod:`lineargraph.equations` or
-:mod:`lineargraph.variables`.
+Nothing here imports :mod:`lineargraph.core.tree`,
+:mod:`lineargraph.core.reduction`, :mod:`lineargraph.core.formulation` or
+:mod:`lineargraph.core.classification`.
 """
 
 import numpy as np
 import sympy as sp
 
-from lineargraph.parsing import parse_expr
+from lineargraph.core.parsing import parse_expr
 
 # own copy of the conventions (names only used to match the engine's symbols)
 LETTERS = {"electrical": ("V", "i"), "translational": ("U", "F"), "rotational": ("Omega", "T"),

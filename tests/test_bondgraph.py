@@ -7,9 +7,9 @@ matplotlib.use("Agg")
 import pytest  # noqa: E402
 
 import lineargraph as lg  # noqa: E402
-from lineargraph.bondgraph import (ROLE, assign_causality, bond_graph, causality,  # noqa: E402
+from lineargraph.teaching.bondgraph import (ROLE, assign_causality, bond_graph, causality,  # noqa: E402
                                    draw_bond_graph)
-from lineargraph.elements import EnergyType  # noqa: E402
+from lineargraph.core.elements import EnergyType  # noqa: E402
 
 from helpers import chapter3, chapter4  # noqa: E402
 import teaching_systems as systems  # noqa: E402
@@ -192,7 +192,7 @@ def test_random_systems_agree():
 
 
 def test_analogy_table():
-    from lineargraph.bondgraph import analogy_table
+    from lineargraph.teaching.bondgraph import analogy_table
 
     rows = {r[0]: r for r in analogy_table(chapter4()).rows}
     assert rows["motor"][2:5] == ("effort / flow", "transformer", "GY")

@@ -1,4 +1,4 @@
-"""Generated numpy functions of state models (lineargraph.codegen)."""
+"""Generated numpy functions of state models (lineargraph.numeric.codegen)."""
 
 import inspect
 

@@ -21,7 +21,7 @@ def _plant():
 
 
 def test_p_loop_is_a_state_model_with_analytic_steady_state():
-    cl = lg.control.p(_plant().state_model(), output="U_m", source="F", setpoint=1.0, Kp=8.0)
+    cl = lg.controllers.p(_plant().state_model(), output="U_m", source="F", setpoint=1.0, Kp=8.0)
     assert cl.states == (sp.Symbol("U_m"),) and sp.Symbol("F_ref") in cl.inputs
     assert "F_Kp" in str(cl)
     r = lg.simulate(cl, 5.0, rtol=1e-10, atol=1e-12)
@@ -31,11 +31,11 @@ def test_p_loop_is_a_state_model_with_analytic_steady_state():
 
 def test_pi_removes_error_and_pid_adds_filter_state():
     m = _plant().state_model()
-    cl = lg.control.pi(m, output="U_m", source="F", setpoint="1 + 0*t", Kp=4.0, Ki=8.0)
+    cl = lg.controllers.pi(m, output="U_m", source="F", setpoint="1 + 0*t", Kp=4.0, Ki=8.0)
     assert [str(x) for x in cl.states] == ["U_m", "z_F"]
     r = lg.simulate(cl, 15.0, rtol=1e-10, atol=1e-12)
     assert r["U_m"][-1] == pytest.approx(1.0, rel=1e-6)
-    cl = lg.control.pid(m, output="U_m", source="F", setpoint=1.0, Kp=4.0, Ki=8.0, Kd=0.5,
+    cl = lg.controllers.pid(m, output="U_m", source="F", setpoint=1.0, Kp=4.0, Ki=8.0, Kd=0.5,
                         Tf=0.01)
     assert [str(x) for x in cl.states] == ["U_m", "z_F", "w_F"]
     r = lg.simulate(cl, 15.0)
@@ -44,7 +44,7 @@ def test_pi_removes_error_and_pid_adds_filter_state():
 
 def test_time_varying_setpoint_and_saturation_bounds():
     m = _plant().state_model()
-    cl = lg.control.pi(m, output="U_m", source="F", setpoint=sp.sin(lg.t), Kp=50.0, Ki=10.0,
+    cl = lg.controllers.pi(m, output="U_m", source="F", setpoint=sp.sin(lg.t), Kp=50.0, Ki=10.0,
                        limits=(-1.5, 1.5), Tt=0.1)
     assert any(isinstance(a, (sp.Min, sp.Max)) for a in sp.preorder_traversal(cl.rhs[0]))
     r = lg.simulate(cl, 10.0)
@@ -56,16 +56,16 @@ def test_time_varying_setpoint_and_saturation_bounds():
 def test_controller_errors_name_what_is_wrong():
     m = _plant().state_model()
     with pytest.raises(lg.ModelError, match="output 'U_x'"):
-        lg.control.p(m, output="U_x", source="F", setpoint=1.0, Kp=1.0)
+        lg.controllers.p(m, output="U_x", source="F", setpoint=1.0, Kp=1.0)
     with pytest.raises(lg.ModelError, match="'Vs' is not an input"):
-        lg.control.p(m, output="U_m", source="Vs", setpoint=1.0, Kp=1.0)
+        lg.controllers.p(m, output="U_m", source="Vs", setpoint=1.0, Kp=1.0)
     with pytest.raises(lg.ModelError, match="output 'U_x'"):
-        lg.control.p(_plant(), output="U_x", source="F", setpoint=1.0, Kp=1.0)
+        lg.controllers.p(_plant(), output="U_x", source="F", setpoint=1.0, Kp=1.0)
     with pytest.raises(lg.ParameterError, match="Kd needs a filter"):
-        lg.control.pid(m, output="U_m", source="F", setpoint=1.0, Kp=1.0, Ki=1.0, Kd=1.0,
+        lg.controllers.pid(m, output="U_m", source="F", setpoint=1.0, Kp=1.0, Ki=1.0, Kd=1.0,
                        Tf=None)
     with pytest.raises(lg.ParameterError, match="unknown keyword"):
-        lg.control.p(m, output="U_m", source="F", setpoint=1.0, Kp=1.0, gain=2)
+        lg.controllers.p(m, output="U_m", source="F", setpoint=1.0, Kp=1.0, gain=2)
 
 
 def test_back_emf_and_required_voltage():

@@ -6,7 +6,7 @@ import pytest
 import sympy as sp
 
 import lineargraph as lg
-from lineargraph.printing import equations_latex, equations_text, model_latex
+from lineargraph.core.printing import equations_latex, equations_text, model_latex
 
 
 def rlc():

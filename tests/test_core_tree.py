@@ -13,7 +13,7 @@ import random
 import pytest
 
 import lineargraph as lg
-from lineargraph.elements import EnergyType
+from lineargraph.core.elements import EnergyType
 
 KINDS = ["capacitor", "inductor", "resistor"]
 

@@ -10,7 +10,7 @@ import pytest  # noqa: E402
 
 import lineargraph as lg  # noqa: E402
 from lineargraph.cli import main  # noqa: E402
-from lineargraph.drawing import (LINK_STYLE, TREE_STYLE, TYPE_COLORS, branch_artists,  # noqa: E402
+from lineargraph.teaching.drawing import (LINK_STYLE, TREE_STYLE, TYPE_COLORS, branch_artists,  # noqa: E402
                                  draw, layout)
 
 from helpers import chapter3, chapter4, model_path  # noqa: E402

@@ -11,7 +11,7 @@ dependent inertia) and a fluid-mechanical system with a piston:
   supplied(t)`` to the solver tolerance (scipy ``solve_ivp`` on the
   lambdified right-hand side, rtol 1e-10);
 * with every source at zero the stored energy of a trajectory of
-  :func:`lineargraph.simulate` never increases (to its tolerance).
+  :func:`lineargraph.sim.driver` never increases (to its tolerance).
 
 Stored energy: ``p a^2/2`` for an A-type branch, ``p f^2/2`` for an
 inductor or inertance, ``f^2/(2 k)`` for a spring, evaluated on every
@@ -24,8 +24,8 @@ import sympy as sp
 from scipy.integrate import solve_ivp
 
 import lineargraph as lg
-from lineargraph.elements import KINDS
-from lineargraph.variables import t as T
+from lineargraph.core.elements import KINDS
+from lineargraph.core.classification import t as T
 
 
 def rlc_ladder(n=3):

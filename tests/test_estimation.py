@@ -8,7 +8,7 @@ import pytest
 
 import lineargraph as lg
 from lineargraph import estimation, studies
-from lineargraph.estimation import IdentifiabilityWarning
+from lineargraph.analysis.estimation import IdentifiabilityWarning
 from lineargraph.exceptions import AnalysisError
 
 from conftest import MODELS

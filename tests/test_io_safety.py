@@ -177,7 +177,7 @@ def test_unit_strings_cannot_hang_pint():
 
 
 def test_model_files_are_code_and_documented_so():
-    from lineargraph import io
+    from lineargraph.core import io
 
     assert "code" in io.__doc__ and "never" in io.__doc__
 

@@ -4,10 +4,10 @@ Two mutants, each installed by a fixture with ``monkeypatch``:
 
 * ``flipped_cutset``: the normal tree's first non-trivial fundamental
   cut-set gets one coefficient negated (a continuity equation with a
-  wrong sign), as :mod:`lineargraph.state_model` reads it;
+  wrong sign), as :mod:`lineargraph.core.reduction` reads it;
 * ``flipped_transformer``: the engine's source is recompiled with the
   transformer's through relation ``f2 = -N f1`` turned into ``f2 = +N f1``
-  (one character of :mod:`lineargraph.state_model`).
+  (one character of :mod:`lineargraph.core.reduction`).
 
 For each mutant the engine still derives models, and
 :func:`crosscheck.compare` must reject them; without the mutant the same
@@ -25,7 +25,7 @@ import pytest
 
 import crosscheck as cc
 import lineargraph as lg
-from lineargraph.system import System
+from lineargraph.core.system import System
 
 
 def rlc():
@@ -88,18 +88,18 @@ def flipped_cutset(monkeypatch):
 
 @pytest.fixture
 def flipped_transformer(monkeypatch):
-    sm_module = sys.modules["lineargraph.state_model"]  # lg.state_model is the function
+    sm_module = sys.modules["lineargraph.core.reduction"]  # lg.state_model is the function
     src = inspect.getsource(sm_module)
     old = 'eqs[f[b2]] = ("x", -p * F_expr[b1], name)'
     if src.count(old) != 1:
         pytest.skip("state_model.py changed: the transformer relation to mutate is not found "
                     "exactly once; update this mutation")
-    mutated = types.ModuleType("lineargraph.state_model")
-    mutated.__package__ = "lineargraph"
+    mutated = types.ModuleType("lineargraph.core.reduction")
+    mutated.__package__ = "lineargraph.core"
     mutated.__file__ = sm_module.__file__
     exec(compile(src.replace(old, 'eqs[f[b2]] = ("x", +p * F_expr[b1], name)'),
                  sm_module.__file__, "exec"), mutated.__dict__)
-    monkeypatch.setitem(sys.modules, "lineargraph.state_model", mutated)
+    monkeypatch.setitem(sys.modules, "lineargraph.core.reduction", mutated)
     monkeypatch.setattr(lg, "state_model", mutated.state_model, raising=False)
     return mutated
 
@@ -122,6 +122,6 @@ def test_flipped_cutset_sign_is_caught(flipped_cutset, build):
 def test_flipped_transformer_sign_is_caught(flipped_transformer, build):
     s = build()
     model = s.state_model()
-    assert type(model).__module__ == "lineargraph.state_model"
+    assert type(model).__module__ == "lineargraph.core.reduction"
     with pytest.raises(cc.Mismatch):
         cc.compare(s, model, np.random.default_rng(1))

@@ -1,4 +1,4 @@
-"""The numeric fast path (lineargraph.numeric) against the symbolic path."""
+"""The numeric fast path (lineargraph.numeric.fastpath) against the symbolic path."""
 
 import glob
 import os
@@ -9,8 +9,8 @@ import pytest
 import sympy as sp
 
 import lineargraph as lg
-from lineargraph.generators import msd_chain, rlc_ladder
-from lineargraph.numeric import NumericStateSpace, numeric_state_space
+from lineargraph.core.generators import msd_chain, rlc_ladder
+from lineargraph.numeric.fastpath import NumericStateSpace, numeric_state_space
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 MODELS = sorted(glob.glob(os.path.join(ROOT, "models", "*.py")))
@@ -158,7 +158,7 @@ def test_input_derivative_only_where_needed():
 
 
 # ---------------------------------------------------------------- linear_sim
-from lineargraph.linear_sim import discretize, simulate_linear, sparse_rhs  # noqa: E402
+from lineargraph.sim.linear import discretize, simulate_linear, sparse_rhs  # noqa: E402
 
 
 def test_exact_discretisation_matches_solve_ivp():

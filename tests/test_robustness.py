@@ -89,7 +89,7 @@ def test_twelve_decades_get_an_implicit_method_automatically():
     s = wide_range()
     m = s.state_model()
     A = np.array(m.A.xreplace({p: s.values[p.name] for p in m.parameters}), dtype=float)
-    from lineargraph.simulate import choose_method
+    from lineargraph.sim.driver import choose_method
 
     assert choose_method(A, 100.0)[0] in ("Radau", "BDF", "LSODA")
 

@@ -12,9 +12,9 @@ import sympy as sp
 
 import lineargraph as lg
 import importlib
-smod = importlib.import_module("lineargraph.state_model")  # the module, not lg.state_model
-from lineargraph.generators import msd_chain, rlc_ladder
-from lineargraph.numeric import numeric_state_space
+smod = importlib.import_module("lineargraph.core.reduction")  # the module, not lg.state_model
+from lineargraph.core.generators import msd_chain, rlc_ladder
+from lineargraph.numeric.fastpath import numeric_state_space
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 

@@ -1,4 +1,4 @@
-"""lineargraph.simulate on linear models, inputs, results, bounds and errors."""
+"""lineargraph.sim.driver on linear models, inputs, results, bounds and errors."""
 
 import numpy as np
 import pytest
@@ -93,7 +93,7 @@ def test_bad_input_raises_own_errors():
 
 def test_method_choice():
     assert lg.simulate(_rc(), 1.0).method == "RK45"
-    assert lg.simulate.__module__ == "lineargraph.simulate"
+    assert lg.simulate.__module__ == "lineargraph.sim.driver"
 
 
 def _thesis_figures():

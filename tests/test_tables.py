@@ -3,7 +3,7 @@
 import pytest
 
 import lineargraph as lg
-from lineargraph.tables import Table, counts_table, element_table, variables_table
+from lineargraph.teaching.tables import Table, counts_table, element_table, variables_table
 
 from helpers import chapter3, chapter4
 

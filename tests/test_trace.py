@@ -4,8 +4,8 @@ import pytest
 import sympy as sp
 
 import lineargraph as lg
-from lineargraph.parsing import parse_expr
-from lineargraph.trace import check_equation, derivation, derivations
+from lineargraph.core.parsing import parse_expr
+from lineargraph.teaching.trace import check_equation, derivation, derivations
 
 from helpers import chapter3, chapter4
 

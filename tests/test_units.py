@@ -11,9 +11,9 @@ import sympy as sp
 
 import lineargraph as lg
 from lineargraph import units
-from lineargraph.check import check
+from lineargraph.units.report import check
 from lineargraph.cli import main
-from lineargraph.elements import KINDS
+from lineargraph.core.elements import KINDS
 from lineargraph.exceptions import ElementError, ParameterError, UnitError
 
 HERE = os.path.dirname(os.path.abspath(__file__))

@@ -1,0 +1,185 @@
+"""Element kinds: energy types, elemental laws and parameter units.
+
+One enum, :class:`EnergyType`, classifies every branch.  One table,
+:data:`KINDS`, maps each kind name (``"capacitor"``, ``"mass"``,
+``"spring"`` ...) to its domain, energy type, the form of its law and the
+SI unit of its parameter.  A mechanical element is the same physics class
+as its electrical analogue with other vocabulary.
+
+Sign convention (one for every branch): a branch from node ``n1`` to node
+``n2`` has across variable ``a = x(n1) - x(n2)`` and through variable
+``f`` flowing from ``n1`` to ``n2`` inside the element, so ``a*f`` is the
+power the element takes in.
+
+Laws, with ``p`` the element's parameter:
+
+=========  =============================  ===============================
+form       law                            kinds
+=========  =============================  ===============================
+A          ``f = p * da/dt``              capacitor, mass, inertia,
+                                          fluid_capacitance,
+                                          thermal_capacitance
+T          ``a = p * df/dt``              inductor, fluid_inertance
+T, stiff   ``df/dt = p * a``              spring, torsional_spring
+D          ``a = p * f``                  resistor, fluid_resistance,
+                                          thermal_resistance
+D, cond.   ``f = p * a``                  damper, rot_damper
+=========  =============================  ===============================
+
+Two-ports (port 1 and port 2, each a branch; net power in is zero,
+``a1*f1 + a2*f2 = 0``):
+
+* transformer, ratio ``N``: ``a1 = N*a2`` and ``f2 = -N*f1``.  A DC motor
+  with its electrical port first (``V = Kt*Omega``, ``T = -Kt*i``), a gear
+  (``Omega1 = n*Omega2``), a rack and pinion with its translational port
+  first (``U = rho*Omega``).
+* gyrator, modulus ``G``: ``a1 = G*f2`` and ``a2 = -G*f1``.  A piston of
+  area ``A`` with its mechanical port first has ``G = 1/A``
+  (``U = Q/A``, ``F = -A*P``): see :meth:`lineargraph.System.piston`.
+
+Examples
+--------
+>>> from lineargraph.core.elements import KINDS, EnergyType
+>>> KINDS["spring"].etype is EnergyType.T, KINDS["spring"].param_unit
+(True, 'N/m')
+"""
+
+from dataclasses import dataclass, field
+from enum import Enum
+
+from .domains import DOMAINS
+
+__all__ = ["EnergyType", "ElementKind", "KINDS", "Element", "PRIORITY"]
+
+
+class EnergyType(Enum):
+    """Energy type of a branch."""
+
+    A = "A"  #: across storage (C, m, J, Cf, Ct)
+    T = "T"  #: through storage (L, k, torsional k, If)
+    D = "D"  #: dissipation (R, B, rotational B, Rf, Rt, nonlinear)
+    ACROSS_SOURCE = "SA"  #: ideal across source
+    THROUGH_SOURCE = "ST"  #: ideal through source
+    TRANSFORMER = "TF"  #: one port of an ideal transformer
+    GYRATOR = "GY"  #: one port of an ideal gyrator
+
+    @property
+    def is_source(self):
+        return self in (EnergyType.ACROSS_SOURCE, EnergyType.THROUGH_SOURCE)
+
+    @property
+    def is_storage(self):
+        return self in (EnergyType.A, EnergyType.T)
+
+    @property
+    def is_two_port(self):
+        return self in (EnergyType.TRANSFORMER, EnergyType.GYRATOR)
+
+
+#: Normal-tree priority of each energy type (lower goes in first).
+PRIORITY = {
+    EnergyType.ACROSS_SOURCE: 0,
+    EnergyType.A: 1,
+    EnergyType.D: 2,
+    EnergyType.TRANSFORMER: 2,
+    EnergyType.GYRATOR: 2,
+    EnergyType.T: 3,
+    EnergyType.THROUGH_SOURCE: 4,
+}
+
+
+@dataclass(frozen=True)
+class ElementKind:
+    """A kind of element.
+
+    Parameters
+    ----------
+    name : str
+        Kind name used in the DSL and in saved systems.
+    domain : str or None
+        Domain name, or None for kinds valid in every domain (sources,
+        nonlinear dissipators, two-ports).
+    etype : EnergyType
+    inverse : bool
+        True when the parameter is a conductance or stiffness
+        (``f = p*a``, ``df/dt = p*a``) rather than a resistance,
+        capacitance or inductance.
+    param_unit : str or None
+        SI unit of the parameter, in pint syntax.
+    description : str
+    """
+
+    name: str
+    domain: str | None
+    etype: EnergyType
+    inverse: bool = False
+    param_unit: str | None = None
+    description: str = ""
+
+
+def _k(name, domain, etype, inverse, unit, desc):
+    return ElementKind(name, domain, etype, inverse, unit, desc)
+
+
+A, T, D = EnergyType.A, EnergyType.T, EnergyType.D
+KINDS = {
+    k.name: k
+    for k in (
+        _k("capacitor", "electrical", A, False, "F", "capacitance C: i = C dV/dt"),
+        _k("mass", "translational", A, False, "kg", "mass m: F = m dU/dt (to the inertial reference)"),
+        _k("inertia", "rotational", A, False, "kg*m^2", "moment of inertia J: T = J dOmega/dt"),
+        _k("fluid_capacitance", "fluid", A, False, "m^3/Pa", "fluid capacitance Cf: Q = Cf dP/dt"),
+        _k("thermal_capacitance", "thermal", A, False, "J/K", "thermal capacitance Ct: q = Ct dTheta/dt"),
+        _k("inductor", "electrical", T, False, "H", "inductance L: V = L di/dt"),
+        _k("spring", "translational", T, True, "N/m", "stiffness k: dF/dt = k U"),
+        _k("torsional_spring", "rotational", T, True, "N*m/rad", "torsional stiffness K: dT/dt = K Omega"),
+        _k("fluid_inertance", "fluid", T, False, "Pa*s^2/m^3", "fluid inertance If: P = If dQ/dt"),
+        _k("resistor", "electrical", D, False, "ohm", "resistance R: V = R i"),
+        _k("damper", "translational", D, True, "N*s/m", "viscous damping B: F = B U"),
+        _k("rot_damper", "rotational", D, True, "N*m*s/rad", "rotational damping B: T = B Omega"),
+        _k("fluid_resistance", "fluid", D, False, "Pa*s/m^3", "fluid resistance Rf: P = Rf Q"),
+        _k("thermal_resistance", "thermal", D, False, "K/W", "thermal resistance Rt: Theta = Rt q"),
+        _k("nonlinear", None, D, False, None, "nonlinear dissipator: f = g(a) or a = h(f)"),
+        _k("across_source", None, EnergyType.ACROSS_SOURCE, False, None, "ideal across source: a = u(t)"),
+        _k("through_source", None, EnergyType.THROUGH_SOURCE, False, None, "ideal through source: f = u(t)"),
+        _k("transformer", None, EnergyType.TRANSFORMER, False, None, "a1 = N a2, f2 = -N f1"),
+        _k("gyrator", None, EnergyType.GYRATOR, False, None, "a1 = G f2, a2 = -G f1"),
+    )
+}
+assert all(k.domain is None or k.domain in DOMAINS for k in KINDS.values())
+
+
+@dataclass(frozen=True)
+class Element:
+    """One declared element: a one-port (one branch) or a two-port (two).
+
+    Attributes
+    ----------
+    name : str
+    kind : ElementKind
+    branches : tuple of str
+        Branch keys in the graph: ``(name,)`` or ``(name_1, name_2)``.
+    param : sympy.Expr or None
+        Parameter (a symbol named after the element by default; for a
+        two-port the ratio or modulus, possibly an expression).
+    value : sympy.Expr or None
+        For a source: its value (constant, symbol or expression of ``t``);
+        the source's input symbol is its name.
+    law : tuple or None
+        For a nonlinear dissipator: ``("through", expr)`` meaning
+        ``f = expr(a)`` or ``("across", expr)`` meaning ``a = expr(f)``,
+        with the element's own variable written as the symbol ``a`` or
+        ``f`` respectively (see :meth:`lineargraph.System.nonlinear`).
+    """
+
+    name: str
+    kind: ElementKind
+    branches: tuple
+    param: object = None
+    value: object = None
+    law: tuple | None = None
+    extra: dict = field(default_factory=dict, compare=False)
+
+    @property
+    def etype(self):
+        return self.kind.etype

@@ -1,0 +1,175 @@
+"""Safe parsing of expression strings into sympy.
+
+``sympy.sympify`` evaluates Python, so a saved model could run code.  This
+module parses with :mod:`ast` and builds the sympy expression itself from a
+whitelist: numbers, names, ``+ - * / **``, unary minus and calls of a few
+mathematical functions.  Anything else is a :class:`ParseError` naming the
+field being read.
+
+Examples
+--------
+>>> from lineargraph.core.parsing import parse_expr
+>>> parse_expr("n*Kt/(rho*L)")
+Kt*n/(L*rho)
+>>> parse_expr("__import__('os')")
+Traceback (most recent call last):
+...
+lineargraph.exceptions.ParseError: expression: '__import__' is not an allowed function (in "__import__('os')")
+"""
+
+import ast
+import math
+import re
+
+import sympy as sp
+
+from ..exceptions import ParseError
+
+__all__ = ["parse_expr", "to_expr", "FUNCTIONS", "IDENTIFIER"]
+
+#: Functions an expression string may call.
+FUNCTIONS = {
+    "sin": sp.sin, "cos": sp.cos, "tan": sp.tan, "exp": sp.exp, "log": sp.log,
+    "sqrt": sp.sqrt, "tanh": sp.tanh, "sinh": sp.sinh, "cosh": sp.cosh,
+    "atan": sp.atan, "asin": sp.asin, "acos": sp.acos, "Abs": sp.Abs,
+    "abs": sp.Abs, "sign": sp.sign, "Heaviside": sp.Heaviside, "Min": sp.Min,
+    "Max": sp.Max, "atan2": sp.atan2,
+}
+_CONSTANTS = {"pi": sp.pi, "E": sp.E}
+
+#: Names of elements, nodes and symbols: Python identifiers.
+IDENTIFIER = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+
+_BINOPS = {
+    ast.Add: lambda a, b: a + b,
+    ast.Sub: lambda a, b: a - b,
+    ast.Mult: lambda a, b: a * b,
+    ast.Div: lambda a, b: a / b,
+    ast.Pow: lambda a, b: a ** b,
+}
+
+
+def parse_expr(text, field="expression", symbols=None):
+    """Parse ``text`` into a sympy expression without evaluating Python.
+
+    Parameters
+    ----------
+    text : str
+        The expression, in Python syntax (``**`` for powers; ``^`` is
+        accepted too).
+    field : str
+        What is being read, for the error message.
+    symbols : dict, optional
+        Names mapped to existing sympy objects; other names become plain
+        :class:`sympy.Symbol`.
+
+    Returns
+    -------
+    sympy.Expr
+
+    Examples
+    --------
+    >>> parse_expr("2*x^2 + sin(t)")
+    2*x**2 + sin(t)
+    """
+    if not isinstance(text, str):
+        raise ParseError(f"{field}: expected a string, got {type(text).__name__}")
+    src = text.replace("^", "**").strip()
+    if not src:
+        raise ParseError(f"{field}: empty expression")
+    if len(src) > 20000:
+        raise ParseError(f"{field}: expression too long ({len(src)} characters)")
+    try:
+        tree = ast.parse(src, mode="eval")
+    except SyntaxError as exc:
+        raise ParseError(f"{field}: not a valid expression ({exc.msg}) in {text!r}") from None
+    except (RecursionError, MemoryError, ValueError):
+        # CPython gives up on deeply nested input ("-"*20000 + "1") this way
+        raise ParseError(f"{field}: expression nested too deeply ({len(src)} characters)") from None
+    symbols = symbols or {}
+
+    def build(node):
+        if isinstance(node, ast.Expression):
+            return build(node.body)
+        if isinstance(node, ast.Constant):
+            if isinstance(node.value, bool) or not isinstance(node.value, (int, float)):
+                raise ParseError(f"{field}: only numbers are allowed as constants (in {text!r})")
+            if isinstance(node.value, float) and not math.isfinite(node.value):
+                raise ParseError(f"{field}: number {node.value} is not finite (in {text!r})")
+            return sp.Integer(node.value) if isinstance(node.value, int) else sp.Float(node.value)
+        if isinstance(node, ast.Name):
+            name = node.id
+            if name in symbols:
+                return symbols[name]
+            if name in _CONSTANTS:
+                return _CONSTANTS[name]
+            if name in FUNCTIONS:
+                raise ParseError(f"{field}: function {name!r} used without arguments (in {text!r})")
+            if name.startswith("__"):
+                raise ParseError(f"{field}: name {name!r} is not allowed (in {text!r})")
+            return sp.Symbol(name)
+        if isinstance(node, ast.BinOp) and type(node.op) in _BINOPS:
+            left, right = build(node.left), build(node.right)
+            if isinstance(node.op, ast.Pow):
+                _check_power(left, right, field, text)
+            return _BINOPS[type(node.op)](left, right)
+        if isinstance(node, ast.UnaryOp) and isinstance(node.op, (ast.USub, ast.UAdd)):
+            val = build(node.operand)
+            return -val if isinstance(node.op, ast.USub) else val
+        if isinstance(node, ast.Call):
+            if not isinstance(node.func, ast.Name):
+                raise ParseError(f"{field}: only calls of named functions are allowed (in {text!r})")
+            fname = node.func.id
+            if fname not in FUNCTIONS:
+                raise ParseError(f"{field}: {fname!r} is not an allowed function (in {text!r})")
+            if node.keywords:
+                raise ParseError(f"{field}: keyword arguments are not allowed (in {text!r})")
+            return FUNCTIONS[fname](*[build(a) for a in node.args])
+        raise ParseError(
+            f"{field}: {type(node).__name__} is not allowed in an expression (in {text!r})"
+        )
+
+    try:
+        return build(tree)
+    except ParseError:
+        raise
+    except (TypeError, ValueError, ZeroDivisionError, RecursionError) as exc:
+        raise ParseError(f"{field}: cannot build {text!r}: {exc}") from None
+
+
+#: Largest absolute value of a numeric exponent in an expression string.
+MAX_EXPONENT = 1000
+
+
+def _check_power(base, exp, field, text):
+    """Refuse powers that would take for ever or eat the memory to build
+    (``9**9**9``, ``2**-9999999``): sympy evaluates numeric powers exactly."""
+    if not exp.is_Number:
+        return
+    if abs(exp) > MAX_EXPONENT:
+        raise ParseError(f"{field}: exponent {exp} is too large (at most {MAX_EXPONENT}) in {text!r}")
+    if base.is_Rational and exp.is_Integer:
+        bits = max(int(base.p).bit_length(), int(base.q).bit_length())
+        if bits * abs(int(exp)) > 200_000:
+            raise ParseError(f"{field}: the number {base}**{exp} is too large in {text!r}")
+
+
+def to_expr(value, field="expression", symbols=None):
+    """Turn a number, a string or a sympy object into a sympy expression.
+
+    >>> to_expr(2.5), to_expr("R"), to_expr(None) is None
+    (2.50000000000000, R, True)
+    """
+    if value is None:
+        return None
+    if isinstance(value, sp.Basic):
+        return value
+    if isinstance(value, bool):
+        raise ParseError(f"{field}: a boolean is not an expression")
+    if isinstance(value, int):
+        return sp.Integer(value)
+    if isinstance(value, float):
+        return sp.Float(value)
+    if isinstance(value, str):
+        return parse_expr(value, field, symbols)
+    raise ParseError(f"{field}: cannot use a {type(value).__name__} as an expression")

@@ -1,0 +1,492 @@
+"""Code generation: numpy functions from a symbolic state model.
+
+:func:`generate` lambdifies the right-hand side ``f(x, u)``, the outputs
+``g(x, u)`` and the Jacobian ``df/dx`` of a :class:`~lineargraph.StateModel`
+into plain numpy functions of the signature ``(t, x, u, p)``:
+
+``t``  time (float), ``x`` the state vector (model order), ``u`` the input
+vector (one entry per model input), ``p`` the parameter vector (one entry
+per model parameter, sorted by name).
+
+Common subexpressions are eliminated (``sympy.lambdify(cse=True)``).  The
+parameters are bound by name: ``p`` defaults to the model's own values,
+and :meth:`GeneratedModel.parameter_vector` builds a vector with some of
+them overridden.  :meth:`GeneratedModel.bind` goes one step further for a
+simulation: it substitutes the parameter values (and constant or
+time-expression inputs) into the expressions before lambdifying, so the
+numeric coefficients are folded once and every call only does the
+arithmetic on the states.
+
+Nothing here is written per model: every function is generated from the
+model's expressions, and its docstring lists the orderings.
+
+Examples
+--------
+>>> import numpy as np, lineargraph as lg
+>>> s = lg.System("RC"); s.voltage_source("Vs", "a", value=1.0)
+>>> s.resistor("R", "a", "b", 2.0); s.capacitor("C", "b", value=0.5)
+>>> g = lg.codegen.generate(s.state_model())
+>>> g.rhs(0.0, np.array([0.0]), np.array([1.0]))
+array([1.])
+>>> g.rhs(0.0, [0.0], [1.0], {"R": 4.0})
+array([0.5])
+>>> g.jac(0.0, [0.0], [1.0])
+array([[-1.]])
+"""
+
+import math
+import numbers
+import weakref
+
+import numpy as np
+import sympy as sp
+
+from ..exceptions import ParameterError, SimulationError
+from ..core.classification import t as T_SYMBOL
+
+__all__ = ["GeneratedModel", "BoundModel", "generate", "lambdify", "lambdify_array"]
+
+
+def lambdify(args, exprs, what="function"):
+    """``sympy.lambdify`` of a list of expressions with CSE, returning a
+    function that gives a float numpy array.
+
+    >>> import sympy as sp
+    >>> x, y = sp.symbols("x y")
+    >>> f = lambdify((x, y), [x + y, (x + y)**2])
+    >>> f(1.0, 2.0)
+    array([3., 9.])
+    """
+    exprs = [_no_heaviside(sp.sympify(e)) for e in exprs]
+    if not exprs:
+        def empty(*a):
+            return np.zeros(0)
+        empty.__doc__ = f"{what} (no expressions)"
+        return empty
+    raw = sp.lambdify(args, exprs, modules=[{"_heaviside": _np_heaviside}, "numpy"], cse=True)
+
+    def fn(*a):
+        return np.array(raw(*a), dtype=float)
+
+    fn.raw = raw
+    fn.__doc__ = what
+    return fn
+
+
+_H = sp.Function("_heaviside")
+
+
+def _np_heaviside(z):
+    return np.heaviside(z, 0.5)
+
+
+def _no_heaviside(e):
+    """Heaviside (from differentiating Min/Max) as numpy.heaviside: sympy
+    would print it as a Piecewise, slowly and with a logic simplification."""
+    if not e.has(sp.Heaviside):
+        return e
+    return e.replace(lambda a: isinstance(a, sp.Heaviside), lambda a: _H(a.args[0]))
+
+
+def lambdify_array(args, exprs, what="function", shape=None):
+    """Like :func:`lambdify`, but the generated function itself builds and
+    returns the float array (one Python call per evaluation: what the
+    simulator's inner loop calls).  ``shape`` (rows, cols) gives a 2-D array.
+
+    >>> import sympy as sp
+    >>> x, y = sp.symbols("x y")
+    >>> f = lambdify_array((x, y), [x + y, 2])
+    >>> f(1.0, 2.0)
+    array([3., 2.])
+    """
+    exprs = [_no_heaviside(sp.sympify(e)) for e in exprs]
+    exprs = [sp.Float(e) if e.is_Number else e for e in exprs]
+    if not exprs:
+        z = np.zeros(shape if shape is not None else 0)
+
+        def empty(*a):
+            return z.copy()
+        return empty
+    arr = sp.Matrix(shape[0], shape[1], exprs) if shape is not None else sp.Array(exprs)
+    fn = sp.lambdify(args, arr, modules=[{"_heaviside": _np_heaviside}, "numpy"], cse=True)
+    fn.__doc__ = what
+    return fn
+
+
+#: Names of the code-generation backends: ``numpy`` (always available) and
+#: ``numba`` (optional extra ``lineargraph[numba]``).
+BACKENDS = ("numpy", "numba")
+
+
+def numba_array(xs, exprs, what="function", shape=None):
+    """Compile ``exprs`` of ``t`` and the states ``xs`` (numbers folded in)
+    into a numba ``@njit`` function ``f(t, x)`` returning a float array, with
+    common subexpressions shared.
+
+    >>> import sympy as sp
+    >>> x, y = sp.symbols("x y")
+    >>> f = numba_array([x, y], [x*y + sp.sin(x), 2*y])   # doctest: +SKIP
+    >>> f(0.0, np.array([1.0, 2.0]))                        # doctest: +SKIP
+    array([2.84147098, 4.        ])
+    """
+    from ..exceptions import SimulationError
+
+    try:
+        import numba
+    except ImportError:
+        raise SimulationError("backend 'numba' needs numba: pip install 'lineargraph[numba]'") from None
+    xv = [sp.Symbol(f"_x{i}") for i in range(len(xs))]
+    exprs = [_no_heaviside(sp.sympify(e)).xreplace(dict(zip(xs, xv))) for e in exprs]
+    bad = set().union(*(e.free_symbols for e in exprs)) - set(xv) - {T_SYMBOL}
+    if bad:
+        raise SimulationError(f"backend 'numba': {what} still has symbols "
+                              + ", ".join(sorted(map(str, bad))) + " (give every value)")
+    reps, red = sp.cse(exprs, symbols=sp.numbered_symbols("_c"))
+    code = ["def f(t, x):"] + [f"    {v} = x[{i}]" for i, v in enumerate(xv)]
+    code += [f"    {v} = {sp.pycode(e, fully_qualified_modules=True)}" for v, e in reps]
+    code.append(f"    out = np.empty({len(red)})")
+    code += [f"    out[{i}] = {sp.pycode(e, fully_qualified_modules=True)}" for i, e in enumerate(red)]
+    code.append(f"    return out.reshape(({shape[0]}, {shape[1]}))" if shape else "    return out")
+    ns = {"np": np, "numpy": np, "math": math, "_heaviside": _np_heaviside}
+    exec(compile("\n".join(code), f"<lineargraph numba {what}>", "exec"), ns)  # our own code
+    fn = numba.njit(cache=False)(ns["f"])
+    try:
+        fn(0.0, np.zeros(len(xs)))
+    except Exception as exc:  # numba's typing errors have many classes
+        raise SimulationError(f"backend 'numba' cannot compile the {what}: "
+                              f"{str(exc).splitlines()[0]}") from None
+    fn.__doc__ = what
+    return fn
+
+
+def _check_finite_value(name, value, what="parameter"):
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise ParameterError(f"{what} {name!r}: value {value!r} is not a number")
+    v = float(value)
+    if not math.isfinite(v):
+        raise ParameterError(f"{what} {name!r}: value {value!r} is not finite")
+    return v
+
+
+class GeneratedModel:
+    """Numpy functions of a state model (made by :func:`generate`).
+
+    Attributes
+    ----------
+    model : StateModel
+    state_names, input_names, parameter_names, output_names : tuple of str
+        The orderings of ``x``, ``u``, ``p`` and of the outputs.
+    defaults : dict
+        Parameter values used when ``p`` is not given (the model's values).
+    rhs, jac, outputs : callable
+        ``(t, x, u, p=None)``; ``p`` is a vector, a dict of overrides by
+        name, or None for the model's values.
+    """
+
+    def __init__(self, model, params=None):
+        self.model = model
+        self.state_names = tuple(str(x) for x in model.states)
+        self.input_names = tuple(str(u) for u in model.inputs)
+        self.parameter_names = tuple(str(p) for p in model.parameters)
+        self.output_names = tuple(str(y) for y in model.outputs)
+        self.defaults = {k: float(v) for k, v in model.values.items()
+                         if k in self.parameter_names}
+        if params:
+            self.defaults.update(self._overrides(params))
+        self._x = list(model.states)
+        self._u = list(model.inputs)
+        self._ps = list(model.parameters)
+        order = (f"x = [{', '.join(self.state_names)}]; u = [{', '.join(self.input_names)}]; "
+                 f"p = [{', '.join(self.parameter_names)}]")
+        args = (T_SYMBOL, self._x, self._u, self._ps)
+        self._rhs = lambdify(args, model.rhs, f"State derivatives of {model.name!r}. {order}")
+        J = jacobian(model.rhs, self._x) if self._x else sp.zeros(0, 0)
+        self._jac_shape = J.shape
+        self._jac = lambdify(args, list(J), f"Jacobian df/dx of {model.name!r}. {order}")
+        self._out = lambdify(args, model.output_exprs,
+                             f"Outputs [{', '.join(self.output_names)}] of {model.name!r}. {order}")
+        self.orderings = order
+
+    # ----------------------------------------------------------- parameters
+    def _overrides(self, params):
+        if not isinstance(params, dict):
+            raise ParameterError(f"params must be a dict of name to value, got {type(params).__name__}")
+        out = {}
+        for k, v in params.items():
+            if k not in self.parameter_names:
+                raise ParameterError(
+                    f"unknown parameter {k!r} of model {self.model.name!r}; its parameters are "
+                    + ", ".join(self.parameter_names))
+            out[k] = _check_finite_value(k, v)
+        return out
+
+    def parameter_vector(self, params=None):
+        """The parameter vector ``p``: the defaults with ``params`` (a dict by
+        name) overriding them.  Raises :class:`ParameterError` naming a
+        parameter that is unknown, non-finite or has no value."""
+        vals = dict(self.defaults)
+        if params:
+            vals.update(self._overrides(params))
+        missing = [n for n in self.parameter_names if n not in vals]
+        if missing:
+            raise ParameterError(
+                f"model {self.model.name!r}: no value for parameter(s) {', '.join(missing)}; "
+                "set them on the system or pass params={...}")
+        return np.array([vals[n] for n in self.parameter_names], dtype=float)
+
+    def _pvec(self, p):
+        if p is None:
+            return self.parameter_vector()
+        if isinstance(p, dict):
+            return self.parameter_vector(p)
+        p = np.asarray(p, dtype=float)
+        if p.shape != (len(self.parameter_names),):
+            raise ParameterError(
+                f"parameter vector has shape {p.shape}; expected ({len(self.parameter_names)},) "
+                f"for {', '.join(self.parameter_names)}")
+        return p
+
+    # ------------------------------------------------------------ functions
+    def rhs(self, t, x, u, p=None):
+        """``dx/dt`` at ``(t, x, u)`` with parameters ``p`` (vector, dict of
+        overrides, or None for the model's values)."""
+        return self._rhs(t, x, u, self._pvec(p))
+
+    def jac(self, t, x, u, p=None):
+        """The Jacobian ``df/dx`` as an ``(n, n)`` array."""
+        return self._jac(t, x, u, self._pvec(p)).reshape(self._jac_shape)
+
+    def outputs(self, t, x, u, p=None):
+        """The model's outputs ``g(t, x, u)``."""
+        return self._out(t, x, u, self._pvec(p))
+
+    def function(self, exprs, what="expressions"):
+        """A ``(t, x, u, p)`` function of any expressions of the model's
+        states, inputs and parameters."""
+        return lambdify((T_SYMBOL, self._x, self._u, self._ps), list(exprs), what)
+
+    def bind(self, params=None, inputs=None, backend="numpy"):
+        """A :class:`BoundModel`: the functions with the parameter values and
+        the non-callable inputs folded into the expressions; ``backend``
+        (``"numpy"`` or ``"numba"``) compiles its ``rhs`` and ``jac``.
+
+        Bindings without callable inputs are cached (a model is immutable),
+        so repeated simulations of one model do not generate code again.
+        """
+        key = _bind_key(params, inputs)
+        if key is None:
+            return BoundModel(self, params, inputs, backend)
+        key = key + (backend,)
+        cache = self.__dict__.setdefault("_bind_cache", {})
+        if key not in cache:
+            cache[key] = BoundModel(self, params, inputs, backend)
+        return cache[key]
+
+    def __repr__(self):
+        return f"<GeneratedModel of {self.model.name!r}: {self.orderings}>"
+
+
+class BoundModel:
+    """The model's functions for one parameter set and one set of inputs,
+    ``rhs(t, x)`` and ``jac(t, x)``, with numbers folded in.
+
+    Inputs given as numbers or sympy expressions of ``t`` are substituted
+    into the expressions; inputs given as Python callables ``u(t)`` are
+    evaluated at each call.
+    """
+
+    def __init__(self, gen, params=None, inputs=None, backend="numpy"):
+        from ..exceptions import SimulationError
+
+        if backend not in BACKENDS:
+            raise SimulationError(f"unknown backend {backend!r}; backends: {', '.join(BACKENDS)}")
+        self.backend = backend
+        self.gen = gen
+        model = gen.model
+        pvec = gen.parameter_vector(params)
+        self.p = pvec
+        self.param_values = dict(zip(gen.parameter_names, pvec))
+        inputs = dict(inputs or {})
+        subs = {p: sp.Float(v) for p, v in zip(model.parameters, pvec)}
+        self.callables = {}
+        self.exprs = {}
+        for u in model.inputs:
+            v = inputs[str(u)]
+            if callable(v) and not isinstance(v, sp.Basic):
+                self.callables[u] = v
+            else:
+                e = sp.sympify(v)
+                e = e.xreplace({s: subs[s] for s in e.free_symbols if s in subs})
+                bad = e.free_symbols - {T_SYMBOL}
+                if bad:
+                    raise ParameterError(
+                        f"input {u}: its value {v} uses unknown name(s) "
+                        + ", ".join(sorted(map(str, bad))) + "; an input may use t and parameters")
+                subs[u] = e
+                self.exprs[u] = e
+        self._cu = list(self.callables)
+        xs = list(model.states)
+        args = (T_SYMBOL, xs, self._cu)
+        rhs = [e.xreplace(subs) for e in model.rhs]
+        self._rhs = lambdify(args, rhs, "bound rhs")
+        J = jacobian(rhs, xs) if xs else sp.zeros(0, 0)
+        self._shape = J.shape
+        self._jac = lambdify(args, list(J), "bound Jacobian")
+        #: the Jacobian as a constant array when it depends on neither t nor x
+        #: (a linear mode): implicit solvers then never re-evaluate it
+        self.jac_matrix = (np.array(J.evalf(), dtype=float).reshape(J.shape)
+                           if not J.free_symbols else None)
+        if not self._cu:
+            # no callable input: the generated functions are the methods themselves
+            doc = f"{gen.orderings} (values bound)"
+            self.rhs = lambdify_array((T_SYMBOL, xs), rhs, "dx/dt(t, x); " + doc)
+            self.jac = lambdify_array((T_SYMBOL, xs), list(J), "df/dx(t, x); " + doc,
+                                      shape=J.shape)
+        if backend == "numba":
+            if self._cu:
+                raise SimulationError(
+                    "backend 'numba' needs inputs given as numbers or expressions of t, not "
+                    "Python callables (" + ", ".join(map(str, self._cu)) + ")")
+            self.rhs = numba_array(xs, rhs, "dx/dt(t, x)")
+            self.jac = numba_array(xs, list(J), "df/dx(t, x)", shape=J.shape)
+        self._subs = subs
+        self._ufun = lambdify((T_SYMBOL,), [self.exprs.get(u, sp.Integer(0)) for u in model.inputs],
+                              "input values")
+
+    def _cvals(self, t):
+        out = []
+        for u, f in self.callables.items():
+            v = f(t)
+            try:
+                v = float(v)
+            except (TypeError, ValueError):
+                raise SimulationError(f"input {u}: callable returned {v!r}, not a number") from None
+            if not math.isfinite(v):
+                raise SimulationError(f"input {u}: callable returned a non-finite value {v} at t={t}")
+            out.append(v)
+        return out
+
+    def rhs(self, t, x):
+        """``dx/dt`` at ``(t, x)``."""
+        return self._rhs(t, x, self._cvals(t) if self._cu else ())
+
+    def jac(self, t, x):
+        """``df/dx`` at ``(t, x)``."""
+        return self._jac(t, x, self._cvals(t) if self._cu else ()).reshape(self._shape)
+
+    def u(self, t):
+        """The full input vector at ``t`` (model input order)."""
+        vals = self._ufun(t)
+        if self._cu:
+            cv = dict(zip(self._cu, self._cvals(t)))
+            for i, u in enumerate(self.gen.model.inputs):
+                if u in cv:
+                    vals[i] = cv[u]
+        return vals
+
+    def function(self, exprs, what="expressions"):
+        """A ``(t, x)`` function of expressions of states, inputs and
+        parameters, with this binding's values folded in (cached per
+        expression list)."""
+        exprs = tuple(sp.sympify(e) for e in exprs)
+        cache = self.__dict__.setdefault("_fn_cache", {})
+        if exprs not in cache:
+            cache[exprs] = self._function(exprs, what)
+        return cache[exprs]
+
+    def _function(self, exprs, what):
+        xs = list(self.gen.model.states)
+        f = lambdify((T_SYMBOL, xs, self._cu), [sp.sympify(e).xreplace(self._subs) for e in exprs],
+                     what)
+
+        def g(t, x):
+            return f(t, x, self._cvals(t) if self._cu else ())
+
+        return g
+
+
+def jacobian(exprs, wrt):
+    """Jacobian of piecewise-smooth expressions, the derivative almost
+    everywhere: every symbol is treated as real (so ``d|x|/dx = sign(x)``)
+    and the Dirac deltas of jumps (``sign``, ``Heaviside``) are dropped.
+
+    >>> x, c = sp.symbols("x c")
+    >>> jacobian([c*sp.sign(x) + sp.Abs(x)**2], [x])
+    Matrix([[2*x]])
+    """
+    exprs = [sp.sympify(e) for e in exprs]
+    syms = set().union(*(e.free_symbols for e in exprs)) | set(wrt)
+    fwd = {s_: sp.Dummy(s_.name, real=True) for s_ in syms}
+    back = {d: s_ for s_, d in fwd.items()}
+    M = sp.Matrix([e.xreplace(fwd) for e in exprs]).jacobian([fwd[w] for w in wrt])
+    M = M.applyfunc(lambda e: e.replace(lambda z: isinstance(z, sp.DiracDelta),
+                                        lambda z: sp.S.Zero) if e.has(sp.DiracDelta) else e)
+    return M.xreplace(back)
+
+
+def generate(model, params=None):
+    """Generate the numpy functions of ``model``.
+
+    Parameters
+    ----------
+    model : StateModel
+    params : dict, optional
+        Parameter values (by name) overriding the model's own defaults.
+
+    Returns
+    -------
+    GeneratedModel
+
+    Raises
+    ------
+    ParameterError
+        For an unknown parameter name or a non-finite value.
+
+    Examples
+    --------
+    >>> import lineargraph as lg
+    >>> s = lg.System(); s.force_source("F", "v"); s.mass("m", "v", value=2.0)
+    >>> g = lg.codegen.generate(s.state_model())
+    >>> g.state_names, g.input_names, g.parameter_names
+    (('U_m',), ('F',), ('m',))
+    >>> g.rhs(0.0, [0.0], [4.0])
+    array([2.])
+    """
+    key = _bind_key(params, None)
+    if key is None:
+        return GeneratedModel(model, params)
+    ref, gens = _GENERATED.get(id(model), (None, None))
+    if ref is None or ref() is not model:
+        gens = {}
+        _GENERATED[id(model)] = (weakref.ref(model, _forget(id(model))), gens)
+    if key not in gens:
+        gens[key] = GeneratedModel(model, params)
+    return gens[key]
+
+
+#: generated code per model (and parameter overrides): a model is immutable,
+#: so its generated functions can be shared; an entry goes with its model
+_GENERATED = {}
+
+
+def _forget(model_id):
+    def drop(_ref, cache=_GENERATED):
+        cache.pop(model_id, None)
+    return drop
+
+
+def _bind_key(params, inputs):
+    """A hashable key of parameter and input values, or None when an input is
+    a Python callable (those are not cached)."""
+    items = []
+    for group in (params, inputs):
+        for k, v in sorted((group or {}).items(), key=lambda kv: str(kv[0])):
+            if callable(v) and not isinstance(v, sp.Basic):
+                return None
+            try:
+                hash(v)
+            except TypeError:
+                return None
+            items.append((str(k), v if isinstance(v, (sp.Basic, str)) else repr(v)))
+        items.append("|")
+    return tuple(items)

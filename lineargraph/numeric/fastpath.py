@@ -1,0 +1,509 @@
+"""Numeric fast path: A, B, C, D straight from the normal tree, no sympy algebra.
+
+When every parameter has a number, the state-space matrices of a linear
+system follow from the normal tree by sparse linear algebra alone:
+
+* every secondary variable is a signed sum of primaries (the fundamental
+  cut-sets and loops, kept as sparse rows);
+* every non-state, non-source primary (D-type elements, two-port ports,
+  dependent storage) has one elemental equation; those are ordered by their
+  dependencies (strongly connected components, scipy.sparse.csgraph) and
+  substituted in order, so only the coupled blocks (algebraic loops among
+  D-type elements and two-ports) are solved, as small linear systems;
+* dependent storage is handled as in :mod:`lineargraph.core.reduction`: the
+  derivative ``D`` of each dependent energy variable ``g(x, u)`` satisfies
+  ``D = dg/dx x' + dg/du u'`` with ``x' = h(x, u, D)``, one small linear
+  system for all the ``D``.
+
+The states, inputs and their order are those of the symbolic
+:meth:`lineargraph.System.state_model`, so the matrices agree with
+``model.A`` etc. evaluated at the same values.  The cost grows about
+linearly with the size of a network whose algebraic loops stay small.
+
+Examples
+--------
+>>> from lineargraph.core.generators import rlc_ladder
+>>> ss = numeric_state_space(rlc_ladder(1, values="unit"), outputs=["V_C1"])
+>>> ss.states, ss.inputs, ss.outputs
+(('i_L1', 'V_C1'), ('Vs',), ('V_C1',))
+>>> ss.A
+array([[-1., -1.],
+       [ 1.,  0.]])
+>>> ss.C, ss.D
+(array([[0., 1.]]), array([[0.]]))
+"""
+
+from dataclasses import dataclass
+from types import MappingProxyType
+
+import numpy as np
+import scipy.sparse as sps
+
+from ..core.domains import DOMAINS
+from ..core.elements import EnergyType
+from ..core.formulation import elemental_relations
+from ..exceptions import ModelError, ParameterError
+from ..core.tree import gc_paused
+
+__all__ = ["NumericStateSpace", "numeric_state_space", "DENSE_LIMIT"]
+
+#: Largest order for which ``sparse=None`` returns dense numpy arrays.
+DENSE_LIMIT = 200
+
+# relative size below which a numeric coefficient counts as zero
+_TOL = 1e-12
+
+
+@dataclass(frozen=True)
+class NumericStateSpace:
+    """``x' = A x + B u``, ``y = C x + D u`` with numbers.
+
+    Attributes
+    ----------
+    A, B, C, D : numpy.ndarray or scipy.sparse.csr_matrix
+    states, inputs, outputs : tuple of str
+        Names, in the order of the symbolic model (``model.states`` etc.).
+    state_branches : tuple of str
+        The branch of each state.
+    values : mapping
+        The parameter values used (name to float; source inputs excluded, as in
+        ``StateModel.values``).
+    """
+
+    A: object
+    B: object
+    C: object
+    D: object
+    states: tuple
+    inputs: tuple
+    outputs: tuple
+    state_branches: tuple
+    values: MappingProxyType
+
+    @property
+    def order(self):
+        """Number of states."""
+        return len(self.states)
+
+    @property
+    def is_sparse(self):
+        """Whether the matrices are scipy.sparse."""
+        return sps.issparse(self.A)
+
+    def dense(self):
+        """The same state space with dense numpy arrays.
+
+        >>> from lineargraph.core.generators import rlc_ladder
+        >>> numeric_state_space(rlc_ladder(2), sparse=True).dense().A.shape
+        (4, 4)
+        """
+        def d(M):
+            return M.toarray() if sps.issparse(M) else M
+
+        return NumericStateSpace(d(self.A), d(self.B), d(self.C), d(self.D), self.states,
+                                 self.inputs, self.outputs, self.state_branches, self.values)
+
+    def __repr__(self):
+        kind = "sparse" if self.is_sparse else "dense"
+        return (f"<NumericStateSpace order {self.order}, {len(self.inputs)} inputs, "
+                f"{len(self.outputs)} outputs ({kind})>")
+
+
+class _Symbols(dict):
+    """Branch key -> sympy symbol, made on demand (only nonlinear laws need one)."""
+
+    def __init__(self, system, which):
+        super().__init__()
+        self._system, self._which = system, which
+
+    def __missing__(self, b):
+        import sympy as sp
+
+        dom = DOMAINS[self._system.branch(b)[2]["domain"]]
+        name = dom.across_name(b) if self._which == "a" else dom.through_name(b)
+        self[b] = sp.Symbol(name)
+        return self[b]
+
+
+def _param_value(p, vals, element):
+    """The number of parameter expression ``p`` of ``element``."""
+    if p.is_Symbol:
+        try:
+            return float(vals[p.name])
+        except KeyError:
+            raise ParameterError(
+                f"element {element!r}: parameter {p.name} has no value; pass values= or "
+                "System.set_values, or use the symbolic state_model"
+            ) from None
+    missing = sorted(s.name for s in p.free_symbols if s.name not in vals)
+    if missing:
+        raise ParameterError(
+            f"element {element!r}: parameter {missing[0]} has no value; pass values= or "
+            "System.set_values, or use the symbolic state_model"
+        )
+    import sympy as sp
+
+    return float(p.xreplace({s: sp.Float(vals[s.name]) for s in p.free_symbols}))
+
+
+def _combine(out, row, c):
+    for k, v in row.items():
+        out[k] = out.get(k, 0.0) + c * v
+
+
+def numeric_state_space(system, outputs=None, values=None, *, keep_in_tree=None,
+                        keep_in_links=None, sparse=None):
+    """The numeric state-space matrices of a linear ``system``.
+
+    Parameters
+    ----------
+    system : lineargraph.System
+    outputs : sequence of str, optional
+        Names of branch variables (``"V_R1"``, ``"i_L2"``), states or
+        inputs; default none (``C`` and ``D`` have no rows).
+    values : dict, optional
+        Parameter values by name, overriding ``system.values``.
+    keep_in_tree, keep_in_links : sequence of str, optional
+        Tree requests as for :meth:`lineargraph.System.state_model`
+        (default: the system's own).
+    sparse : bool, optional
+        scipy.sparse CSR matrices (True), dense numpy arrays (False) or
+        by size (None: sparse above :data:`DENSE_LIMIT` states).
+
+    Returns
+    -------
+    NumericStateSpace
+
+    Raises
+    ------
+    ModelError
+        For a nonlinear element (named), a singular algebraic loop, a
+        higher-index dependent storage or a model that needs the
+        derivative of an input.
+    ParameterError
+        For a parameter without a value or an unknown name in ``values``.
+
+    Examples
+    --------
+    Two inertias through a gear: ``J1`` is dependent storage, reflected
+    onto ``J2`` (``J2 + n**2 J1 = 5``).
+
+    >>> import lineargraph as lg
+    >>> s = lg.System()
+    >>> s.torque_source("Ts", "w1"); s.inertia("J1", "w1", value=1.0)
+    >>> s.transformer("gear", ("w1", "gnd_r"), ("w2", "gnd_r"), "n", value=2.0)
+    >>> s.inertia("J2", "w2", value=1.0); s.rot_damper("B2", "w2", value=0.5)
+    >>> ss = numeric_state_space(s)
+    >>> ss.states, ss.A, ss.B
+    (('Omega_J2',), array([[-0.1]]), array([[0.4]]))
+    """
+    with gc_paused():
+        return _numeric_state_space(system, outputs, values, keep_in_tree, keep_in_links, sparse)
+
+
+def _numeric_state_space(system, outputs, values, keep_in_tree, keep_in_links, sparse):
+    vals = dict(system.values)
+    if values is not None:
+        known = system.parameter_names() | system.input_names()
+        for k in values:
+            if k not in known:
+                raise ParameterError(f"unknown parameter {k!r} in values=")
+        vals.update({k: float(v) for k, v in values.items()})
+    if sparse not in (None, True, False):
+        raise ParameterError(f"sparse must be None, True or False, got {sparse!r}")
+    tree = system.normal_tree(keep_in_tree, keep_in_links)
+    et, ends = tree.etypes, tree.ends
+    in_tree = tree._tree_set
+    order = sorted(et, key={b: i for i, b in enumerate(system.branches)}.get)
+
+    # columns: states, then inputs, then derivatives of dependent storage
+    states = tuple(tree.states)
+    xcol = {b: i for i, b in enumerate(states)}
+    src = [b for b in order if et[b].is_source]
+    nx, nu = len(states), len(src)
+    ucol = {b: nx + j for j, b in enumerate(src)}
+    known_col = dict(xcol)
+    known_col.update(ucol)
+
+    def secondary(b):
+        """The secondary variable of ``b`` as ``[(branch, coef)]`` over primaries."""
+        return tree.cutsets[b] if b in in_tree else tree.loops[b]
+
+    def across(b):
+        return ((b, 1.0),) if b in in_tree else tree.loops[b]
+
+    def through(b):
+        return ((b, 1.0),) if b not in in_tree else tree.cutsets[b]
+
+    # one equation per unknown primary: z_b = sum(c * primary) + sum(c * D)
+    eqs = {}
+    owner = {}
+    state_eq = {}
+    dep = []  # dependent storage branches, in declaration order of their elements
+    dep_coef = {}
+    for name, b, kind, p in elemental_relations(system, _Symbols(system, "a"), _Symbols(system, "f")):
+        if kind in ("NLf", "NLa"):
+            raise ModelError(
+                f"element {name!r} is nonlinear; the numeric fast path handles linear systems "
+                "only (use System.state_model and linearize it)"
+            )
+        k = _param_value(p, vals, name)
+        if kind in ("TF", "GY"):
+            b1, b2 = b
+            if kind == "TF":
+                if b1 in in_tree:
+                    eqs[b1] = [(x, k * c) for x, c in across(b2)]
+                    eqs[b2] = [(x, -k * c) for x, c in through(b1)]
+                else:
+                    eqs[b2] = [(x, c / k) for x, c in across(b1)]
+                    eqs[b1] = [(x, -c / k) for x, c in through(b2)]
+            else:
+                if b1 in in_tree and b2 in in_tree:
+                    eqs[b1] = [(x, k * c) for x, c in through(b2)]
+                    eqs[b2] = [(x, -k * c) for x, c in through(b1)]
+                else:
+                    eqs[b2] = [(x, c / k) for x, c in across(b1)]
+                    eqs[b1] = [(x, -c / k) for x, c in across(b2)]
+            owner[b1] = owner[b2] = name
+            continue
+        tb = b in in_tree
+        owner[b] = name
+        if kind == "A":
+            if tb:
+                state_eq[b] = [(x, c / k) for x, c in secondary(b)]
+            else:
+                dep.append(b)
+                dep_coef[b] = k  # f = C * dV/dt
+                eqs[b] = []
+        elif kind in ("T", "Tk"):
+            s = 1.0 / k if kind == "T" else k
+            if not tb:
+                state_eq[b] = [(x, s * c) for x, c in secondary(b)]
+            else:
+                dep.append(b)
+                dep_coef[b] = k if kind == "T" else 1.0 / k  # a = L * di/dt
+                eqs[b] = []
+        elif kind == "R":
+            eqs[b] = [(x, (k if tb else 1.0 / k) * c) for x, c in secondary(b)]
+        elif kind == "G":
+            eqs[b] = [(x, (1.0 / k if tb else k) * c) for x, c in secondary(b)]
+    nD = len(dep)
+    dcol = {b: nx + nu + j for j, b in enumerate(dep)}
+    for b in dep:
+        eqs[b] = [((b, "D"), dep_coef[b])]
+
+    # dependency order of the unknowns (strongly connected components)
+    unknown = list(eqs)
+    zidx = {b: i for i, b in enumerate(unknown)}
+    rows, cols = [], []
+    for b, terms in eqs.items():
+        j = zidx[b]
+        for x, c in terms:
+            i = zidx.get(x)
+            if i is not None:
+                rows.append(i)  # z_j needs z_i
+                cols.append(j)
+    nz = len(unknown)
+    from scipy.sparse.csgraph import connected_components
+
+    G = sps.csr_matrix((np.ones(len(rows)), (rows, cols)), shape=(nz, nz))
+    ncomp, label = connected_components(G, directed=True, connection="strong") if nz else (0, [])
+    members = [[] for _ in range(ncomp)]
+    for i, c in enumerate(label):
+        members[c].append(i)
+    # topological order of the components (Kahn)
+    indeg = [0] * ncomp
+    succ = [[] for _ in range(ncomp)]
+    self_loop = set()
+    for i, j in zip(rows, cols):
+        ci, cj = label[i], label[j]
+        if ci != cj:
+            succ[ci].append(cj)
+            indeg[cj] += 1
+        elif i == j:
+            self_loop.add(ci)
+    ready = [c for c in range(ncomp) if indeg[c] == 0]
+    ready.reverse()
+    topo = []
+    while ready:
+        c = ready.pop()
+        topo.append(c)
+        for d in succ[c]:
+            indeg[d] -= 1
+            if indeg[d] == 0:
+                ready.append(d)
+
+    R = {}  # unknown branch -> {column: value}
+
+    def resolve(terms, skip=()):
+        out = {}
+        for x, c in terms:
+            if isinstance(x, tuple):  # ("branch", "D")
+                out[dcol[x[0]]] = out.get(dcol[x[0]], 0.0) + c
+                continue
+            col = known_col.get(x)
+            if col is not None:
+                out[col] = out.get(col, 0.0) + c
+            elif x not in skip:
+                _combine(out, R[x], c)
+        return out
+
+    for comp in topo:
+        mem = members[comp]
+        if len(mem) == 1 and comp not in self_loop:
+            b = unknown[mem[0]]
+            R[b] = resolve(eqs[b])
+            continue
+        block = [unknown[i] for i in mem]
+        bset = set(block)
+        pos = {b: i for i, b in enumerate(block)}
+        m = len(block)
+        M = np.eye(m)
+        rhs_rows = []
+        for i, b in enumerate(block):
+            for x, c in eqs[b]:
+                if not isinstance(x, tuple) and x in bset:
+                    M[i, pos[x]] -= c
+            rhs_rows.append(resolve(eqs[b], skip=bset))
+        used = sorted({k for r in rhs_rows for k in r})
+        cidx = {k: j for j, k in enumerate(used)}
+        Rhs = np.zeros((m, len(used)))
+        for i, r in enumerate(rhs_rows):
+            for k, v in r.items():
+                Rhs[i, cidx[k]] = v
+        names = sorted({owner[b] for b in block})
+        what = "algebraic loop among " + ", ".join(names)
+        if not np.all(np.isfinite(M)) or np.linalg.matrix_rank(M) < m:
+            raise ModelError(
+                f"{what}: the equations are singular (the elements over- or under-determine "
+                "each other's variables)"
+            )
+        Xs = np.linalg.solve(M, Rhs) if used else np.zeros((m, 0))
+        scale = np.abs(Xs).max() if Xs.size else 0.0
+        for i, b in enumerate(block):
+            R[b] = {k: Xs[i, j] for j, k in enumerate(used) if abs(Xs[i, j]) > _TOL * scale}
+
+    # assemble: h = Hx x + Hu u + HD D
+    def to_matrix(row_dicts, ncols, offset=0):
+        r, c, v = [], [], []
+        for i, row in enumerate(row_dicts):
+            for k, val in row.items():
+                if offset <= k < offset + ncols and val != 0.0:
+                    r.append(i)
+                    c.append(k - offset)
+                    v.append(val)
+        return sps.csr_matrix((v, (r, c)), shape=(len(row_dicts), ncols))
+
+    H = [resolve(state_eq[b]) for b in states]
+    Hx, Hu, HD = to_matrix(H, nx), to_matrix(H, nu, nx), to_matrix(H, nD, nx + nu)
+    A, B = Hx, Hu
+    Dx = Du = None
+    if nD:
+        # energy variables of the dependent storage as functions of x and u
+        Grows = []
+        for b in dep:
+            g = resolve(across(b) if et[b] is EnergyType.A else through(b))
+            scale = max((abs(v) for v in g.values()), default=0.0)
+            if any(k >= nx + nu and abs(v) > _TOL * max(scale, 1.0) for k, v in g.items()):
+                raise ModelError(
+                    f"dependent storage element {owner[b]!r}: its energy variable depends on "
+                    "another storage element's derivative (higher-index model); add a small "
+                    "dissipative element to decouple them"
+                )
+            Grows.append(g)
+        Gx, Gu = to_matrix(Grows, nx), to_matrix(Grows, nu, nx)
+        # D = Gx x' + Gu u' and x' = Hx x + Hu u + HD D, so
+        # (I - HD Gx) x' = Hx x + Hu u + HD Gu u'.  Solving this (rather than
+        # forming Hx + HD (I - Gx HD)^-1 Gx Hx) avoids the cancellation of
+        # large terms when the reflected storage dwarfs the state's own.
+        A, B, Bud = _solve_push_through(HD, Gx, Hx, Hu, (HD @ Gu).tocsr(), dep, owner)
+        big = np.abs(Bud) > _TOL * max(1.0, abs(B).max() if B.nnz else 1.0)
+        if np.any(big):
+            i, j = np.argwhere(big)[0]
+            u = system.graph.edges[(*ends[src[j]], src[j])]["element"]
+            raise ModelError(
+                f"the state equation of {_name(system, states[i], et)} needs the derivative of "
+                f"input {u}: a dependent storage element ({', '.join(owner[b] for b in dep)}) is "
+                f"driven directly by source {u}; add a series resistance or make it an "
+                "independent storage"
+            )
+        Dx = (Gx @ A).tocsr()
+        Du = (Gx @ B).tocsr()
+        Dud = Gx @ Bud + Gu.toarray()
+
+    # outputs
+    out_names = tuple(str(o) for o in outputs) if outputs is not None else ()
+    Crows = []
+    if out_names:
+        lookup = {}
+        for b in order:
+            dom = DOMAINS[system.branch(b)[2]["domain"]]
+            lookup[dom.across_name(b)] = ("a", b)
+            lookup[dom.through_name(b)] = ("f", b)
+        for b in src:
+            lookup.setdefault(system.graph.edges[(*ends[b], b)]["element"], ("u", b))
+        for o in out_names:
+            if o not in lookup:
+                raise ModelError(
+                    f"output {o!r}: the numeric fast path takes names of branch variables, states "
+                    "or inputs (e.g. " + ", ".join(list(lookup)[:4]) + " ...)"
+                )
+            which, b = lookup[o]
+            if which == "u":
+                Crows.append({ucol[b]: 1.0})
+            else:
+                Crows.append(resolve(across(b) if which == "a" else through(b)))
+        if nD:
+            Crows_D = to_matrix(Crows, nD, nx + nu)
+            Cx = (to_matrix(Crows, nx) + Crows_D @ Dx).tocsr()
+            Cu = (to_matrix(Crows, nu, nx) + Crows_D @ Du).tocsr()
+            if np.any(np.abs(Crows_D @ Dud) > _TOL):
+                raise ModelError("an output needs the derivative of an input (dependent storage "
+                                 "driven directly by a source)")
+        else:
+            Cx, Cu = to_matrix(Crows, nx), to_matrix(Crows, nu, nx)
+    else:
+        Cx, Cu = sps.csr_matrix((0, nx)), sps.csr_matrix((0, nu))
+
+    use_sparse = sparse if sparse is not None else nx > DENSE_LIMIT
+    mats = [sps.csr_matrix(M) for M in (A, B, Cx, Cu)]
+    for M in mats:
+        M.eliminate_zeros()
+    if not use_sparse:
+        mats = [M.toarray() for M in mats]
+    inputs = tuple(system.graph.edges[(*ends[b], b)]["element"] for b in src)
+    params = {k: v for k, v in vals.items() if k not in set(inputs)}
+    return NumericStateSpace(*mats, tuple(_name(system, b, et) for b in states), inputs,
+                             out_names, states, MappingProxyType(params))
+
+
+def _solve_push_through(HD, Gx, Hx, Hu, HDGu, dep, owner):
+    """Solve ``(I - HD Gx) [A, B, Bud] = [Hx, Hu, HD Gu]``.
+
+    ``I - HD Gx`` differs from the identity only in the rows where ``HD``
+    has entries (the states driven by dependent storage), so only those
+    rows need a solve: with ``r`` those rows and ``o`` the rest,
+    ``X_o = Y_o`` and ``M_rr X_r = Y_r - M_ro Y_o``."""
+    nx = Hx.shape[0]
+    M = (sps.identity(nx, format="csr") - HD @ Gx).tocsr()
+    r = np.unique(HD.nonzero()[0])
+    o = np.setdiff1d(np.arange(nx), r)
+    Y = sps.hstack([Hx, Hu, HDGu]).tocsr()
+    Mrr = M[r][:, r].toarray()
+    if np.linalg.matrix_rank(Mrr) < len(r):
+        raise ModelError("dependent storage " + ", ".join(owner[b] for b in dep)
+                         + ": the equations are singular")
+    Yr = (Y[r] - M[r][:, o] @ Y[o]).toarray()
+    Xr = np.linalg.solve(Mrr, Yr)
+    X = Y.tolil()
+    for k, i in enumerate(r):
+        X[i, :] = Xr[k]
+    X = X.tocsr()
+    X.eliminate_zeros()
+    n1, n2 = Hx.shape[1], Hu.shape[1]
+    return X[:, :n1], X[:, n1:n1 + n2], X[:, n1 + n2:].toarray()
+
+
+def _name(system, b, et):
+    dom = DOMAINS[system.branch(b)[2]["domain"]]
+    return dom.across_name(b) if et[b] is EnergyType.A else dom.through_name(b)

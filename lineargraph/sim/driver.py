@@ -1,0 +1,810 @@
+"""Simulation of state models, hybrid stick-slip friction included.
+
+:func:`simulate` integrates a :class:`~lineargraph.StateModel` or a
+:class:`~lineargraph.System` (whose friction elements, see
+:mod:`lineargraph.sim.friction`, make it a hybrid system) with one of
+scipy's ODE solvers (:mod:`scipy.integrate`, the classes behind
+``solve_ivp``), stepped here so that every simulation is bounded in steps
+and in wall time and switches modes at events.
+
+* Right-hand side and Jacobian are generated (:mod:`lineargraph.numeric.codegen`)
+  with the parameter values folded in.
+* Inputs are numbers, sympy expressions of ``t`` (or strings of them) or
+  Python callables ``u(t)``; by default the model's own source values.
+* The method is chosen from the stiffness at ``x0``: if the eigenvalues
+  of the Jacobian span more than two decades (largest modulus over
+  smallest non-zero real part) and the fastest one is more than a
+  thousand times faster than the horizon (``|l|max * t_end > 1e3``), the implicit ``Radau`` method with the analytic Jacobian is
+  used, otherwise ``RK45``.
+* The result gives every state and output by name, every branch variable
+  on request (from the model's observed expressions), ``to_dataframe()``
+  and ``plot()``.
+
+Examples
+--------
+>>> import lineargraph as lg
+>>> s = lg.System("RC"); s.voltage_source("Vs", "a", value=1.0)
+>>> s.resistor("R", "a", "b", 1.0); s.capacitor("C", "b", value=1.0)
+>>> r = lg.simulate(s, 5.0, rtol=1e-8, atol=1e-10)
+>>> round(float(r["V_C"][-1]), 6), r.status
+(0.993262, 'finished')
+>>> round(float(r.branch("i_R")[-1]), 6)
+0.006738
+"""
+
+import math
+import numbers
+import time
+
+import numpy as np
+import sympy as sp
+from scipy import integrate, optimize
+
+from ..numeric.codegen import generate
+from ..core.domains import DOMAINS
+from ..exceptions import ModelError, ParameterError, SimulationError
+from ..core.parsing import to_expr
+from ..core.reduction import StateModel
+from ..core.classification import t as T_SYMBOL
+
+__all__ = ["simulate", "SimulationResult", "choose_method", "unit_of", "register_cli"]
+
+_METHODS = {"RK45": integrate.RK45, "RK23": integrate.RK23, "DOP853": integrate.DOP853,
+            "Radau": integrate.Radau, "BDF": integrate.BDF, "LSODA": integrate.LSODA}
+_IMPLICIT = {"Radau", "BDF", "LSODA"}
+
+_UNIT = {}
+for _d in DOMAINS.values():
+    _UNIT[_d.across_letter] = _d.across_unit
+    _UNIT[_d.through_letter] = _d.through_unit
+
+
+def unit_of(name):
+    """The SI unit of a branch variable from its name (``U_m`` -> ``m/s``),
+    or ``""`` when the name is not a branch variable.
+
+    >>> unit_of("i_L"), unit_of("F_K"), unit_of("Omega_J1")
+    ('A', 'N', 'rad/s')
+    """
+    name = str(name)
+    if "_" in name:
+        pre = name.split("_", 1)[0]
+        return _UNIT.get(pre, "")
+    return ""
+
+
+def choose_method(jac, t_end):
+    """``(method, info)`` from the eigenvalues of the Jacobian ``jac``
+    (an array) at the initial state.
+
+    >>> import numpy as np
+    >>> choose_method(np.array([[-1e4, 0], [0, -1.0]]), 10.0)[0]
+    'Radau'
+    >>> choose_method(np.array([[-2.0, 0], [0, -1.0]]), 10.0)[0]
+    'RK45'
+    """
+    jac = np.asarray(jac, dtype=float)
+    if jac.size == 0 or not np.all(np.isfinite(jac)):
+        return "RK45", "no finite Jacobian at x0"
+    lam = np.linalg.eigvals(jac)
+    # fastest decay against the slowest mode (by magnitude, so that a slow
+    # oscillation with a tiny real part still counts as slow)
+    fast = float(np.abs(lam.real).max()) if lam.size else 0.0
+    mag = np.abs(lam)
+    nz = mag[mag > 0]
+    slow = float(nz.min()) if nz.size else 0.0
+    spread = fast / slow if slow > 0 else (math.inf if fast > 0 else 1.0)
+    stiff = spread > 1e2 and fast * t_end > 1e3
+    info = (f"Jacobian eigenvalues at x0: smallest |l| {slow:.3g} 1/s, largest |Re l| {fast:.3g} 1/s "
+            f"(spread {spread:.3g}; fastest x horizon {fast * t_end:.3g})")
+    return ("Radau" if stiff else "RK45"), info
+
+
+# ----------------------------------------------------------------- engine
+class _Budget:
+    def __init__(self, max_steps, max_wall_time):
+        self.max_steps = max_steps
+        self.max_wall_time = max_wall_time
+        self.steps = 0
+        self.start = time.perf_counter()
+
+    def check(self, t):
+        if self.steps >= self.max_steps:
+            raise SimulationError(
+                f"step bound reached: max_steps={self.max_steps} steps taken by t={t:.6g} s "
+                "(raise max_steps=, or look for chattering or a stiff model on an explicit method)")
+        el = time.perf_counter() - self.start
+        if el > self.max_wall_time:
+            raise SimulationError(
+                f"wall-time bound reached: max_wall_time={self.max_wall_time} s elapsed by "
+                f"t={t:.6g} s after {self.steps} steps (raise max_wall_time=)")
+
+
+class _Binding:
+    """A mode with its bound functions."""
+
+    def __init__(self, mode, key, bound, events):
+        self.mode = mode
+        self.key = key  # (stuck, dirs)
+        self.bound = bound
+        self.events = events  # list of (fn(t,x)->float, direction, label, element, kind)
+
+
+class _Engine:
+    """Modes of a model or a system, bound to parameter values and inputs."""
+
+    def __init__(self, obj, outputs, params, inputs, backend="numpy"):
+        self.backend = backend
+        from . import friction
+        from ..core.system import System
+
+        self.transform = None
+        if _is_controlled(obj):
+            self.transform = obj.transform
+            obj = obj.system
+        self.hybrid = None
+        if isinstance(obj, System):
+            specs = friction.elements(obj)
+            if specs:
+                # cached on the system (dropped when it changes), so repeated runs
+                # reuse the derived modes and their generated code
+                key = ("hybrid", self.transform, tuple(str(o) for o in outputs or ()))
+                self.hybrid = obj._cached(key, lambda: friction.HybridModel(
+                    obj, transform=self.transform, outputs=outputs))
+                base = self.hybrid.mode(frozenset()).model
+            else:
+                base = obj.state_model()
+                if outputs:
+                    base = base.with_outputs(outputs)
+                if self.transform is not None:
+                    base = self.transform(base)
+        elif isinstance(obj, StateModel):
+            base = obj.with_outputs(outputs) if outputs else obj
+        else:
+            raise SimulationError(
+                f"simulate() needs a System, a StateModel or a controlled system, got "
+                f"{type(obj).__name__}")
+        self.base = base
+        self.gen = {}
+        # names the user may set
+        self.param_names = set(str(p) for p in base.parameters)
+        if self.hybrid is not None:
+            self.param_names |= set(self.hybrid.parameter_values())
+            self.param_names -= {f"{n}_dir" for n in self.hybrid.specs}
+        self.input_names = [str(u) for u in base.inputs]
+        self.params, self.inputs = self._split(params, inputs)
+        self._bindings = {}
+        self._maps = {}
+
+    def _split(self, params, inputs):
+        params = dict(params or {})
+        inputs = dict(inputs or {})
+        for k in inputs:
+            if k not in self.input_names:
+                raise SimulationError(
+                    f"unknown input {k!r} of model {self.base.name!r}; its inputs are "
+                    + (", ".join(self.input_names) or "none"))
+        p = {}
+        for k, v in params.items():
+            if k in self.input_names:
+                inputs[k] = v
+                continue
+            if k not in self.param_names:
+                raise ParameterError(
+                    f"unknown parameter {k!r} of model {self.base.name!r}; its parameters are "
+                    + ", ".join(sorted(self.param_names)) + " (inputs: "
+                    + (", ".join(self.input_names) or "none") + ")")
+            if isinstance(v, bool) or not isinstance(v, numbers.Real) or not math.isfinite(v):
+                raise ParameterError(f"parameter {k!r}: value {v!r} is not a finite number")
+            p[k] = float(v)
+        vals = {}
+        for name in self.input_names:
+            v = inputs.get(name, self.base.input_values.get(name))
+            if v is None:
+                raise SimulationError(
+                    f"input {name!r} of model {self.base.name!r} has no value; pass inputs="
+                    f"{{{name!r}: ...}} (a number, an expression of t or a function of t)")
+            if isinstance(v, str):
+                v = to_expr(v, f"input {name!r}")
+            if isinstance(v, sp.Basic):
+                if v.is_number:
+                    v = float(v)
+                else:
+                    bad = v.free_symbols - {T_SYMBOL} - set(self.base.parameters)
+                    if bad:
+                        raise SimulationError(
+                            f"input {name!r}: expression {v} uses unknown name(s) "
+                            + ", ".join(sorted(map(str, bad))))
+            if not callable(v) or isinstance(v, sp.Basic):
+                if isinstance(v, (numbers.Real,)) and not isinstance(v, bool):
+                    if not math.isfinite(float(v)):
+                        raise ParameterError(f"input {name!r}: value {v!r} is not finite")
+                elif not isinstance(v, sp.Basic):
+                    raise SimulationError(
+                        f"input {name!r}: {v!r} is neither a number, an expression of t nor a "
+                        "callable")
+            vals[name] = v
+        return p, vals
+
+    def generated(self, model):
+        key = id(model)
+        if key not in self.gen:
+            self.gen[key] = (model, generate(model))
+        return self.gen[key][1]
+
+    def binding(self, stuck=frozenset(), dirs=()):
+        key = (frozenset(stuck), tuple(sorted(dirs)))
+        if key in self._bindings:
+            return self._bindings[key]
+        if self.hybrid is None:
+            mode = None
+            model = self.base
+        else:
+            mode = self.hybrid.mode(key[0])
+            model = mode.model
+        gen = self.generated(model)
+        pv = {k: v for k, v in self.params.items() if k in gen.parameter_names}
+        for name, d in key[1]:
+            pv[f"{name}_dir"] = float(d)
+        inputs = {k: v for k, v in self.inputs.items() if k in gen.input_names}
+        bound = gen.bind(pv, inputs, backend=self.backend)
+        events = []
+        if mode is not None:
+            dmap = dict(key[1])
+            for name, U in mode.velocity.items():
+                if name not in self.hybrid.hybrid:
+                    continue
+                f = bound.function([U], f"velocity of {name}")
+                events.append((lambda t, x, f=f: float(f(t, x)[0]), -dmap[name],
+                               f"{name} stops", name, "stop"))
+            for name, F in mode.force.items():
+                fs = self._value(f"{name}_static", self.hybrid.specs[name].static)
+                f = bound.function([F], f"friction force of {name}")
+                events.append((lambda t, x, f=f, fs=fs: float(f(t, x)[0]) - fs, +1,
+                               f"{name} breaks away (+)", name, "break+"))
+                events.append((lambda t, x, f=f, fs=fs: float(f(t, x)[0]) + fs, -1,
+                               f"{name} breaks away (-)", name, "break-"))
+        b = _Binding(mode, key, bound, events)
+        self._bindings[key] = b
+        return b
+
+    def _value(self, name, default):
+        return self.params.get(name, default)
+
+    def mapper(self, src, dst):
+        """Function mapping the state of binding ``src`` to that of ``dst``."""
+        k = (src.key, dst.key)
+        if k not in self._maps:
+            sm, dm = self._model(src), self._model(dst)
+            if sm is dm:
+                self._maps[k] = lambda t, x: np.array(x, dtype=float)
+            else:
+                exprs = []
+                for s in dm.states:
+                    if s in sm.states:
+                        exprs.append(s)
+                    elif s in sm.observed:
+                        exprs.append(sm.observed[s])
+                    else:
+                        raise ModelError(f"state {s} of a stick-slip mode has no value in another "
+                                         "mode")
+                self._maps[k] = src.bound.function(exprs, "mode map")
+        return self._maps[k]
+
+    def _model(self, b):
+        return self.base if b.mode is None else b.mode.model
+
+    def friction_force(self, b, name, t, x):
+        mode = b.mode
+        if name in mode.force:
+            F = mode.force[name]
+        else:
+            F = mode.model.observed[sp.Symbol(f"{'F' if self._trans(name) else 'T'}_{name}")]
+        return float(b.bound.function([F])(t, x)[0])
+
+    def _trans(self, name):
+        return self.hybrid.system.branch(name)[2]["domain"] == "translational"
+
+    # -------------------------------------------------------- mode logic
+    def settle(self, t, x_base, stuck, dirs):
+        """The consistent mode at a switching instant: iterate until every
+        stuck element's constraint force is within its static limit."""
+        stuck = set(stuck)
+        dirs = dict(dirs)
+        base_b = self.binding(frozenset(), tuple((n, dirs.get(n, 1.0)) for n in self.hybrid.hybrid))
+        for _ in range(2 * len(self.hybrid.hybrid) + 2):
+            b = self.binding(frozenset(stuck), tuple((n, dirs[n]) for n in self.hybrid.hybrid
+                                                     if n not in stuck))
+            x = self.mapper(base_b, b)(t, x_base)
+            released = False
+            for n in sorted(stuck):
+                F = self.friction_force(b, n, t, x)
+                fs = self._value(f"{n}_static", self.hybrid.specs[n].static)
+                if abs(F) >= fs:
+                    stuck.discard(n)
+                    dirs[n] = 1.0 if F > 0 else -1.0
+                    released = True
+                    break
+            if not released:
+                return b, x
+        raise SimulationError(f"friction: no consistent stick/slip mode at t={t:.6g} s")
+
+
+def _is_controlled(obj):
+    return hasattr(obj, "transform") and hasattr(obj, "system") and not isinstance(obj, StateModel)
+
+
+# ------------------------------------------------------------- stepping
+def _crossed(g_old, g_new, direction):
+    if direction > 0:
+        return g_old < 0 <= g_new
+    if direction < 0:
+        return g_old > 0 >= g_new
+    return (g_old < 0 <= g_new) or (g_old > 0 >= g_new)
+
+
+def _segment(b, t0, x0, t_end, method, opts, budget, record, t_eval):
+    """Integrate binding ``b`` from ``t0`` until ``t_end`` or the first
+    event.  Returns ``(t, x, event_index or None, nfev, njev)``."""
+    fun = b.bound.rhs
+    kw = dict(rtol=opts["rtol"], atol=opts["atol"], max_step=opts["max_step"])
+    if opts.get("first_step"):
+        kw["first_step"] = min(opts["first_step"], t_end - t0)
+    if method in _IMPLICIT:
+        kw["jac"] = b.bound.jac if b.bound.jac_matrix is None else b.bound.jac_matrix
+    if t_end - t0 <= 0:
+        return t0, x0, None, 0, 0
+    solver = _METHODS[method](fun, t0, np.array(x0, dtype=float), t_end, **kw)
+    evs = b.events
+    g_old = [e[0](t0, x0) for e in evs]
+    while True:
+        budget.check(solver.t)
+        msg = solver.step()
+        budget.steps += 1
+        if solver.status == "failed":
+            raise SimulationError(f"the solver ({method}) failed at t={solver.t:.6g} s: {msg}")
+        t_old, t_new = solver.t_old, solver.t
+        y_new = solver.y
+        if not np.all(np.isfinite(y_new)):
+            raise SimulationError(f"the state became non-finite at t={t_new:.6g} s")
+        g_new = [e[0](t_new, y_new) for e in evs]
+        hits = [i for i, e in enumerate(evs) if _crossed(g_old[i], g_new[i], e[1])]
+        if hits:
+            sol = solver.dense_output()
+            best = None
+            for i in hits:
+                f = evs[i][0]
+                if g_new[i] == 0:
+                    tr = t_new
+                else:
+                    tr = optimize.brentq(lambda tt: f(tt, sol(tt)), t_old, t_new,
+                                         xtol=4 * np.finfo(float).eps * max(abs(t_new), 1e-300),
+                                         rtol=4 * np.finfo(float).eps)
+                if best is None or tr < best[0]:
+                    best = (tr, i)
+            tr, i = best
+            xr = sol(tr)
+            record(b, sol, t_old, tr, t_eval, xr)
+            return tr, xr, i, solver.nfev, solver.njev
+        if t_eval is not None:
+            sol = solver.dense_output()
+        else:
+            sol = None
+        record(b, sol, t_old, t_new, t_eval, y_new)
+        g_old = g_new
+        if solver.status == "finished":
+            return t_new, y_new, None, solver.nfev, solver.njev
+
+
+class SimulationResult:
+    """The result of :func:`simulate`.
+
+    Attributes
+    ----------
+    t : ndarray
+        Times, s.
+    x : ndarray
+        States, shape ``(len(t), order)``, in the order of ``state_names``.
+    y : ndarray
+        Outputs, shape ``(len(t), n_outputs)``.
+    state_names, output_names : tuple of str
+    model : StateModel
+        The model whose states are reported (for a system with friction:
+        the all-sliding mode, whose states are the plain model's).
+    method : str
+    method_info : str
+        Why that method (the stiffness estimate).
+    nfev, njev, n_steps, n_events : int
+    events : list of (t, description)
+    status : str
+        ``"finished"``.
+    message : str
+    """
+
+    def __init__(self, engine, t, x, modes, method, info, nfev, njev, nsteps, events, wall):
+        self._engine = engine
+        self.model = engine.base
+        self.t = np.asarray(t, dtype=float)
+        self.x = np.asarray(x, dtype=float).reshape(len(self.t), engine.base.order)
+        self._modes = modes
+        self.state_names = tuple(str(s) for s in engine.base.states)
+        self.output_names = tuple(str(s) for s in engine.base.outputs)
+        self.method = method
+        self.method_info = info
+        self.nfev = nfev
+        self.njev = njev
+        self.n_steps = nsteps
+        self.events = events
+        self.n_events = len(events)
+        self.wall_time = wall
+        self.status = "finished"
+        self.message = (f"reached t_end={self.t[-1]:.6g} s in {nsteps} steps, {len(events)} "
+                        f"events, {nfev} rhs evaluations ({method})")
+        self.y = (np.column_stack([self.branch(n) for n in self.output_names])
+                  if self.output_names else np.zeros((len(self.t), 0)))
+
+    def __repr__(self):
+        return f"<SimulationResult of {self.model.name!r}: {self.message}>"
+
+    def __getitem__(self, name):
+        name = str(name)
+        if name == "t":
+            return self.t
+        if name in self.state_names:
+            return self.x[:, self.state_names.index(name)]
+        return self.branch(name)
+
+    def branch(self, name):
+        """Any branch variable (or expression of them, states, inputs and
+        parameters) at every time of the result, from the observed
+        expressions of each sample's mode."""
+        name = str(name)
+        if name in self.state_names:
+            return self.x[:, self.state_names.index(name)].copy()
+        eng = self._engine
+        out = np.empty(len(self.t))
+        for key in set(self._modes):
+            idx = [i for i, k in enumerate(self._modes) if k == key]
+            b = eng.binding(*key)
+            model = eng._model(b)
+            sym = sp.Symbol(name)
+            if sym in model.observed:
+                e = model.observed[sym]  # as derived (express() would re-simplify it)
+            elif sym in model.states or sym in model.inputs:
+                e = sym
+            else:
+                e = model.express(name)
+            f = b.bound.function([e], name)
+            m = eng.mapper(self._base_binding(key), b) if eng.hybrid is not None else None
+            for i in idx:
+                xi = self.x[i]
+                if m is not None:
+                    xi = m(self.t[i], xi)
+                out[i] = f(self.t[i], xi)[0]
+        return out
+
+    def _base_binding(self, key):
+        eng = self._engine
+        dirs = dict(key[1])
+        return eng.binding(frozenset(), tuple((n, dirs.get(n, 1.0)) for n in eng.hybrid.hybrid))
+
+    @property
+    def branch_names(self):
+        """Names of every branch variable :meth:`branch` can give."""
+        return sorted(str(k) for k in self.model.observed if not str(k).endswith("/dt"))
+
+    def to_dataframe(self, variables=None):
+        """A pandas DataFrame indexed by ``t``: the states, the outputs and
+        the extra ``variables`` (names of branch variables)."""
+        try:
+            import pandas as pd
+        except ImportError:
+            raise SimulationError("to_dataframe() needs pandas: pip install 'lineargraph[dataframe]'"
+                                  ) from None
+        cols = {n: self[n] for n in self.state_names + self.output_names}
+        for v in variables or ():
+            cols[str(v)] = self.branch(v)
+        return pd.DataFrame(cols, index=pd.Index(self.t, name="t"))
+
+    def to_csv(self, path, variables=None):
+        """Write ``t``, the states and the outputs (and ``variables``) as CSV."""
+        cols = list(self.state_names + self.output_names) + [str(v) for v in variables or ()]
+        data = np.column_stack([self.t] + [self[c] for c in cols])
+        np.savetxt(path, data, delimiter=",", header=",".join(["t"] + cols), comments="",
+                   fmt="%.12g")
+
+    def plot(self, variables=None, path=None, title=None):
+        """Plot ``variables`` (default: every state and output) against time,
+        one labelled axis per variable with its SI unit.  Uses matplotlib
+        (imported here); with ``path`` the figure is saved there.  Returns
+        the figure."""
+        import matplotlib.pyplot as plt  # headless: matplotlib falls back to Agg by itself
+
+        names = [str(v) for v in (variables or self.state_names + self.output_names)]
+        fig, axes = plt.subplots(len(names), 1, sharex=True, figsize=(7, 1.9 * len(names) + 0.6),
+                                 squeeze=False)
+        for ax, n in zip(axes[:, 0], names):
+            ax.plot(self.t, self[n], lw=1.2)
+            u = unit_of(n)
+            ax.set_ylabel(f"{n} [{u}]" if u else n)
+            ax.grid(True, alpha=0.3)
+        axes[-1, 0].set_xlabel("t [s]")
+        fig.suptitle(title or self.model.name)
+        fig.tight_layout()
+        if path is not None:
+            fig.savefig(path, dpi=110)
+        return fig
+
+
+def _as_x0(x0, names):
+    n = len(names)
+    if x0 is None:
+        return np.zeros(n)
+    if isinstance(x0, dict):
+        unknown = [k for k in x0 if k not in names]
+        if unknown:
+            raise SimulationError(f"x0: unknown state(s) {', '.join(unknown)}; the states are "
+                                  + ", ".join(names))
+        x = np.zeros(n)
+        for k, v in x0.items():
+            x[names.index(k)] = v
+    else:
+        try:
+            x = np.array(x0, dtype=float).reshape(-1)
+        except (TypeError, ValueError):
+            raise SimulationError(f"x0 must be numbers, got {x0!r}") from None
+        if x.size != n:
+            raise SimulationError(f"x0 has {x.size} values but the model has {n} states "
+                                  f"({', '.join(names)})")
+    if not np.all(np.isfinite(x)):
+        bad = [names[i] for i in range(n) if not np.isfinite(x[i])]
+        raise SimulationError(f"x0: non-finite initial value of {', '.join(bad)}")
+    return x
+
+
+def _positive(name, v, allow_none=False):
+    if v is None and allow_none:
+        return None
+    if isinstance(v, bool) or not isinstance(v, numbers.Real) or not math.isfinite(v) or v <= 0:
+        raise SimulationError(f"{name} must be a positive finite number, got {v!r}")
+    return float(v)
+
+
+def simulate(model, t_end, x0=None, inputs=None, params=None, *, outputs=None, method=None,
+             rtol=1e-6, atol=1e-9, max_step=None, first_step=None, t_eval=None,
+             max_steps=200_000, max_wall_time=120.0, backend="numpy", **kwargs):
+    """Simulate a model from ``t = 0`` to ``t_end``.
+
+    Parameters
+    ----------
+    model : System, StateModel or controlled system
+        A System with friction elements is simulated as a hybrid
+        stick-slip system.
+    t_end : float
+        End time, s (> 0).
+    x0 : sequence or dict, optional
+        Initial state, in the model's state order (or by name); default 0.
+    inputs : dict, optional
+        Input name -> number, sympy expression of ``t``, string of one, or
+        callable ``u(t)``; default: the model's own source values.
+    params : dict, optional
+        Parameter (or constant input) values overriding the model's.
+    outputs : sequence of str, optional
+        Output expressions of branch variables.
+    method : str, optional
+        ``RK45``, ``RK23``, ``DOP853``, ``Radau``, ``BDF`` or ``LSODA``;
+        default from the stiffness at ``x0`` (see :func:`choose_method`).
+    rtol, atol : float
+        Tolerances.
+    max_step, first_step : float, optional
+    t_eval : sequence, optional
+        Report only these times (from the dense output); by default every
+        accepted step and both sides of each event.
+    max_steps : int
+        Bound on the number of solver steps (all modes together).
+    max_wall_time : float
+        Bound on the wall time, s.
+    backend : str
+        ``"numpy"`` (default, always available) or ``"numba"`` (compiled
+        right-hand side and Jacobian; optional extra ``lineargraph[numba]``;
+        inputs must be numbers or expressions of ``t``).
+
+    Returns
+    -------
+    SimulationResult
+
+    Raises
+    ------
+    SimulationError
+        For bad arguments (``t_end <= 0``, wrong ``x0``), a solver failure,
+        or when ``max_steps`` or ``max_wall_time`` is reached (the message
+        says which).
+    ParameterError
+        For an unknown parameter name or a non-finite value.
+
+    Examples
+    --------
+    >>> import lineargraph as lg
+    >>> s = lg.System(); s.force_source("F", "v", value=1.0); s.mass("m", "v", value=2.0)
+    >>> r = lg.simulate(s, 2.0)
+    >>> round(float(r["U_m"][-1]), 9)
+    1.0
+    >>> lg.simulate(s, 0.0)
+    Traceback (most recent call last):
+    ...
+    lineargraph.exceptions.SimulationError: t_end must be a positive finite number, got 0.0
+    """
+    if kwargs:
+        raise SimulationError(f"simulate() got unknown keyword argument(s): "
+                              f"{', '.join(sorted(kwargs))}")
+    t_end = _positive("t_end", t_end)
+    rtol = _positive("rtol", rtol)
+    atol = _positive("atol", atol)
+    max_step = math.inf if max_step is None else _positive("max_step", max_step)
+    first_step = _positive("first_step", first_step, allow_none=True)
+    if isinstance(max_steps, bool) or not isinstance(max_steps, numbers.Integral) or max_steps < 1:
+        raise SimulationError(f"max_steps must be a positive integer, got {max_steps!r}")
+    max_wall_time = _positive("max_wall_time", max_wall_time)
+    if method is not None and method not in _METHODS:
+        raise SimulationError(f"unknown method {method!r}; use one of {', '.join(_METHODS)}")
+    if t_eval is not None:
+        t_eval = np.asarray(t_eval, dtype=float).reshape(-1)
+        if t_eval.size == 0 or np.any(np.diff(t_eval) <= 0) or t_eval[0] < 0 or t_eval[-1] > t_end:
+            raise SimulationError("t_eval must be increasing times within [0, t_end]")
+
+    eng = _Engine(model, outputs, params, inputs, backend)
+    names = [str(s) for s in eng.base.states]
+    x = _as_x0(x0, names)
+    budget = _Budget(int(max_steps), max_wall_time)
+
+    # initial mode
+    if eng.hybrid is not None and eng.hybrid.hybrid:
+        b0 = eng.binding(frozenset(), tuple((n, 1.0) for n in eng.hybrid.hybrid))
+        stuck, dirs = set(), {}
+        for n in eng.hybrid.hybrid:
+            U = float(b0.bound.function([b0.mode.velocity[n]])(0.0, x)[0])
+            if U == 0.0:
+                stuck.add(n)
+                dirs[n] = 1.0
+            else:
+                dirs[n] = 1.0 if U > 0 else -1.0
+        b, xm = eng.settle(0.0, x, stuck, dirs)
+    else:
+        b = eng.binding()
+        xm = x
+
+    if method is None:
+        method, info = choose_method(b.bound.jac(0.0, xm), t_end)
+    else:
+        info = "method given by the caller"
+    opts = dict(rtol=rtol, atol=atol, max_step=max_step, first_step=first_step)
+
+    T, X, M = [0.0], [x.copy()], [b.key]
+
+    def to_base(bb, tt, xx):
+        if eng.hybrid is None or not eng.hybrid.hybrid:
+            return np.array(xx, dtype=float)
+        base_b = eng.binding(frozenset(), tuple(
+            (n, dict(bb.key[1]).get(n, 1.0)) for n in eng.hybrid.hybrid))
+        return eng.mapper(bb, base_b)(tt, xx)
+
+    def record(bb, sol, t_old, t_new, te, y_new):
+        if te is not None:
+            sel = te[(te > t_old) & (te <= t_new)]
+            for tt in sel:
+                T.append(float(tt))
+                X.append(to_base(bb, tt, sol(tt)))
+                M.append(bb.key)
+        else:
+            T.append(float(t_new))
+            X.append(to_base(bb, t_new, y_new))
+            M.append(bb.key)
+
+    if t_eval is not None:
+        if t_eval[0] > 0:
+            T, X, M = [], [], []
+
+    nfev = njev = 0
+    events = []
+    t = 0.0
+    stall = 0
+    while True:
+        t_new, x_new, ev, nf, nj = _segment(b, t, xm, t_end, method, opts, budget, record, t_eval)
+        nfev += nf
+        njev += nj
+        if ev is None:
+            break
+        _, _, label, name, kind = b.events[ev]
+        events.append((float(t_new), label))
+        stall = stall + 1 if t_new - t <= 1e-12 * max(1.0, abs(t_end)) else 0
+        if stall > 4 * len(eng.hybrid.hybrid) + 4:
+            raise SimulationError(f"friction {name!r}: stick/slip switching without progress at "
+                                  f"t={t_new:.6g} s (Zeno behaviour)")
+        budget.steps += 1
+        budget.check(t_new)
+        x_base = to_base(b, t_new, x_new)
+        stuck = set(b.key[0])
+        dirs = dict(b.key[1])
+        if kind == "stop":
+            stuck.add(name)
+            dirs[name] = 1.0
+        else:
+            stuck.discard(name)
+            dirs[name] = 1.0 if kind == "break+" else -1.0
+        # a slipping element reaching zero velocity sticks if its constraint force is
+        # within the static limit (else it slides on in the direction of that force)
+        b, xm = eng.settle(t_new, x_base, stuck, dirs)
+        if t_eval is None:
+            T.append(float(t_new))
+            X.append(to_base(b, t_new, xm))
+            M.append(b.key)
+        t = t_new
+        if t >= t_end:
+            break
+    wall = time.perf_counter() - budget.start
+    return SimulationResult(eng, T, X, M, method, info, nfev, njev, budget.steps, events, wall)
+
+
+# --------------------------------------------------------------------- CLI
+def _parse_assignments(items):
+    out = {}
+    for it in items or ():
+        if "=" not in it:
+            raise ParameterError(f"--param {it!r}: expected NAME=VALUE")
+        k, v = it.split("=", 1)
+        k = k.strip()
+        try:
+            out[k] = float(v)
+        except ValueError:
+            raise ParameterError(f"--param {k}: value {v!r} is not a number") from None
+    return out
+
+
+def _cli(args):
+    from ..core.io import load_model
+
+    system = load_model(args.model, args.parameter_set)
+    r = simulate(system, args.t_end, params=_parse_assignments(args.param),
+                 max_steps=args.max_steps, max_wall_time=args.max_wall_time)
+    print(r.message)
+    print(f"method: {r.method} ({r.method_info})")
+    for n in r.state_names:
+        print(f"  {n}(t_end) = {r[n][-1]:.6g} {unit_of(n)}")
+    for tt, lab in r.events[:20]:
+        print(f"  event t={tt:.6g} s: {lab}")
+    if len(r.events) > 20:
+        print(f"  ... {len(r.events) - 20} more events")
+    if args.csv:
+        r.to_csv(args.csv)
+        print(f"wrote {args.csv}")
+    if args.plot:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        r.plot(path=args.plot)
+        print(f"wrote {args.plot}")
+    return 0
+
+
+def register_cli(subparsers):
+    """Add ``lineargraph simulate MODEL [--t-end T] [--param NAME=VALUE ...]
+    [--plot FILE.png] [--csv FILE] [--parameter-set NAME]``.
+
+    >>> import argparse
+    >>> p = argparse.ArgumentParser(); sub = p.add_subparsers()
+    >>> register_cli(sub)
+    >>> p.parse_args(["simulate", "m.py", "--t-end", "2"]).t_end
+    2.0
+    """
+    p = subparsers.add_parser("simulate", help="simulate a model and write its plot / CSV")
+    p.add_argument("model", help="model .py file or saved .json system")
+    p.add_argument("--t-end", type=float, default=5.0, help="end time in s (default 5)")
+    p.add_argument("--param", action="append", metavar="NAME=VALUE",
+                   help="override a parameter or constant input (repeatable)")
+    p.add_argument("--plot", default=None, metavar="FILE.png", help="write a plot")
+    p.add_argument("--csv", default=None, metavar="FILE",
+                   help="write t, the states (as `equations --format json` lists them) and outputs")
+    p.add_argument("--parameter-set", default=None, help="named parameter set of a model file")
+    p.add_argument("--max-steps", type=int, default=200_000, help="step bound")
+    p.add_argument("--max-wall-time", type=float, default=120.0, help="wall-time bound, s")
+    p.set_defaults(func=_cli)

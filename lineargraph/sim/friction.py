@@ -1,0 +1,393 @@
+"""Coulomb, static (breakaway), viscous and Stribeck friction as an element.
+
+A friction element is a **through source** branch between a mechanical
+node and its reference (``n1 -> n2``), carrying friction metadata.  Its
+through variable ``F_<name>`` is the force it takes from the node (the
+package's sign convention: ``U*F`` is the power it takes in), its across
+variable ``U_<name>`` the sliding velocity.  In the plain
+:meth:`System.state_model` it stays an ordinary through source: the input
+``<name>`` is a constant force drawn from the node (thesis eq. 4.28, where
+the Coulomb force ``F_c`` is a source).  :func:`lineargraph.sim.driver.simulate`
+sees the metadata and simulates it as a hybrid system:
+
+slip (``U != 0``)
+    the element is the through source ``F = d*(Fc + (Fs - Fc)*exp(-(U/vs)^2)) + Bv*U``
+    with the sliding direction ``d = +1`` or ``-1`` held fixed while
+    sliding (so the right-hand side is smooth inside a mode); the
+    Stribeck term is present only if ``vs`` is given.
+stick (``U == 0``)
+    the same graph with the friction branch replaced by an across source
+    of value 0: the velocity is exactly zero, the friction force is the
+    constraint force ``F_<name>`` of that model's observed variables.
+
+Events switch between them: sliding -> stick when ``U`` reaches 0 and
+``|F| < Fs`` in the stuck model (else the element slides on, in the
+direction of ``F``); stick -> slide when ``|F|`` reaches ``Fs``.  Both
+models are derived from the same graph, so no hand-written equation is
+involved and the step count does not blow up near ``U = 0`` (no
+chattering, no ``DUm`` band as in the thesis' code).
+
+``smooth=eps`` replaces all of this by the smooth law
+``F = Fc*tanh(U/eps) + Bv*U`` (+ Stribeck): an *approximation*, a plain
+ODE without events, which never truly sticks (under a net force below
+``Fs`` it creeps at a velocity of order ``eps*F/Fc``).
+
+Parameter names (for ``simulate(..., params={...})``): the Coulomb level is
+the source's own name (its input value), the others are
+``<name>_static``, ``<name>_viscous`` and ``<name>_vs``.
+
+Examples
+--------
+>>> import lineargraph as lg
+>>> s = lg.System("block"); s.force_source("F", "v", value=0.0); s.mass("m", "v", value=1.0)
+>>> lg.friction.attach(s, "Ffr", "v", Fc=2.0, Fs=3.0)
+>>> sorted(lg.friction.elements(s))
+['Ffr']
+>>> s.state_model().inputs
+(F, Ffr)
+"""
+
+from dataclasses import dataclass, fields
+import math
+import numbers
+
+import sympy as sp
+
+from ..core.elements import EnergyType
+from ..exceptions import ElementError, ModelError, ParameterError, TreeError
+from ..core.reduction import StateModel
+from ..core.classification import derivative_symbol
+
+__all__ = ["FrictionSpec", "attach", "mark", "elements", "HybridModel",
+           "friction_law"]
+
+
+@dataclass(frozen=True)
+class FrictionSpec:
+    """Friction data of one element (values in SI units).
+
+    Attributes
+    ----------
+    name : str
+        The element (through source) name; also the Coulomb level's name.
+    coulomb : float
+        Coulomb (kinetic) friction force ``Fc``, N (or N*m rotational).
+    static : float
+        Breakaway limit ``Fs >= Fc``.
+    viscous : float
+        Viscous coefficient ``Bv`` (0 for none).
+    stribeck_velocity : float or None
+        Stribeck velocity ``vs``; None for no Stribeck term.
+    smooth : float or None
+        Velocity scale of the tanh approximation; None for the hybrid
+        (exact) stick-slip simulation.
+    """
+
+    name: str
+    coulomb: float
+    static: float
+    viscous: float = 0.0
+    stribeck_velocity: float | None = None
+    smooth: float | None = None
+
+    def parameter_values(self):
+        """The friction parameters by name."""
+        out = {self.name: self.coulomb, f"{self.name}_static": self.static}
+        if self.viscous:
+            out[f"{self.name}_viscous"] = self.viscous
+        if self.stribeck_velocity is not None:
+            out[f"{self.name}_vs"] = self.stribeck_velocity
+        if self.smooth is not None:
+            out[f"{self.name}_eps"] = self.smooth
+        return out
+
+
+def _num(name, what, v, positive=False, allow_zero=True):
+    if isinstance(v, bool) or not isinstance(v, numbers.Real) or not math.isfinite(float(v)):
+        raise ParameterError(f"friction {name!r}: {what} must be a finite number, got {v!r}")
+    v = float(v)
+    if v < 0 or (positive and v == 0) or (not allow_zero and v == 0):
+        raise ParameterError(f"friction {name!r}: {what} must be "
+                             f"{'positive' if positive else 'non-negative'}, got {v}")
+    return v
+
+
+def _mech_ground(system, node):
+    dom = system._node_domain(node)
+    if dom == "translational":
+        return "gnd_t"
+    if dom == "rotational":
+        return "gnd_r"
+    raise ElementError(
+        f"friction: node {node!r} must belong to the translational or rotational domain "
+        f"(it is {dom or 'of unknown domain'}); declare a mass or inertia on it first")
+
+
+def attach(system, name, node, n2=None, *, Fc, Fs=None, Bv=0.0, vs=None, smooth=None, **kwargs):
+    """Attach a friction element to a mechanical node.
+
+    Parameters
+    ----------
+    system : System
+    name : str
+        Element name (the branch ``node -> n2``; variables ``U_<name>``,
+        ``F_<name>``).
+    node : str
+        The moving node (translational or rotational).
+    n2 : str, optional
+        The surface it rubs on (default: the domain's reference node).
+    Fc : float
+        Coulomb friction force (N, or N*m for a rotational node).
+    Fs : float, optional
+        Static (breakaway) limit, ``Fs >= Fc`` (default ``Fc``).
+    Bv : float, optional
+        Viscous coefficient (N*s/m), default 0.
+    vs : float, optional
+        Stribeck velocity (m/s): the force falls from ``Fs`` at rest to
+        ``Fc`` as ``exp(-(U/vs)^2)``.
+    smooth : float, optional
+        Use the smooth approximation ``Fc*tanh(U/smooth)`` instead of the
+        exact stick-slip (documented approximation: no true sticking).
+
+    Examples
+    --------
+    >>> import lineargraph as lg
+    >>> s = lg.System(); s.mass("m", "v", value=1.0)
+    >>> lg.friction.attach(s, "Ffr", "v", Fc=1.0, Fs=1.5, Bv=0.1)
+    >>> lg.friction.elements(s)["Ffr"].static
+    1.5
+    """
+    if kwargs:
+        raise ElementError(f"friction.attach() got unknown keyword argument(s): "
+                           f"{', '.join(sorted(kwargs))}")
+    if n2 is None:
+        n2 = _mech_ground(system, str(node))
+    Fc = _num(name, "Fc", Fc)
+    system.through_source(name, node, n2, Fc)
+    try:
+        mark(system, name, Fs=Fs, Bv=Bv, vs=vs, smooth=smooth)
+    except Exception:
+        system.remove(name)
+        raise
+
+
+def mark(system, name, *, Fs=None, Bv=0.0, vs=None, smooth=None, **kwargs):
+    """Make the existing through source ``name`` a friction element whose
+    Coulomb level is the source's value.
+
+    >>> import lineargraph as lg
+    >>> s = lg.System(); s.mass("m", "v", value=1.0); s.through_source("Fc", "v", "gnd_t", 2.0)
+    >>> lg.friction.mark(s, "Fc", Fs=2.5)
+    >>> lg.friction.elements(s)["Fc"].coulomb
+    2.0
+    """
+    if kwargs:
+        raise ElementError(f"friction.mark() got unknown keyword argument(s): "
+                           f"{', '.join(sorted(kwargs))}")
+    el = system.elements.get(name)
+    if el is None or el.etype is not EnergyType.THROUGH_SOURCE:
+        raise ElementError(f"friction: {name!r} is not a through source of the system")
+    u, v, d = system.branch(name)
+    if d["domain"] not in ("translational", "rotational"):
+        raise ElementError(f"friction {name!r}: the branch must be mechanical, not {d['domain']}")
+    # the metadata is an attribute of the branch, so it is part of the graph and
+    # round-trips through JSON like everything else
+    d["friction"] = {"Fs": None if Fs is None else _num(name, "Fs", Fs),
+                     "Bv": _num(name, "Bv", Bv),
+                     "vs": None if vs is None else _num(name, "vs", vs, positive=True),
+                     "smooth": None if smooth is None else _num(name, "smooth", smooth,
+                                                                positive=True)}
+    system._changed()
+    spec = elements(system)[name]  # validates Fs >= Fc
+    del spec
+
+
+def elements(system):
+    """The friction elements of ``system``: a dict name -> :class:`FrictionSpec`."""
+    out = {}
+    for name, el in system.elements.items():
+        if not el.etype.is_source:
+            continue
+        meta = system.branch(name)[2].get("friction")
+        if meta is None:
+            continue
+        fc = system.values.get(name)
+        if fc is None:
+            fc = float(el.value) if el.value is not None and el.value.is_number else None
+        if fc is None:
+            raise ParameterError(f"friction {name!r}: the Coulomb level (input {name}) has no "
+                                 "numeric value")
+        fs = fc if meta["Fs"] is None else meta["Fs"]
+        if fs < fc:
+            raise ParameterError(f"friction {name!r}: static limit Fs={fs} is below the Coulomb "
+                                 f"level Fc={fc}")
+        out[name] = FrictionSpec(name, fc, fs, meta["Bv"], meta["vs"], meta["smooth"])
+    return out
+
+
+def friction_law(spec, U, direction):
+    """The slip law ``F(U)`` of ``spec`` in symbols (direction a symbol or
+    +-1): ``d*(Fc + (Fs-Fc)*exp(-(U/vs)^2)) + Bv*U``; with ``smooth`` the
+    direction is replaced by ``tanh(U/eps)``.
+
+    >>> import sympy as sp
+    >>> spec = FrictionSpec("Ffr", 1.0, 1.0, 0.5)
+    >>> friction_law(spec, sp.Symbol("U"), 1)
+    Ffr + Ffr_viscous*U
+    """
+    n = spec.name
+    Fc = sp.Symbol(n)
+    level = Fc
+    if spec.stribeck_velocity is not None:
+        level = Fc + (sp.Symbol(f"{n}_static") - Fc) * sp.exp(-(U / sp.Symbol(f"{n}_vs")) ** 2)
+    d = sp.tanh(U / sp.Symbol(f"{n}_eps")) if spec.smooth is not None else direction
+    law = d * level
+    if spec.viscous:
+        law += sp.Symbol(f"{n}_viscous") * U
+    return law
+
+
+#: Stuck-mode state models by (system JSON, tree requests, stuck set): the
+#: derivation is the costly part of a hybrid simulation.
+_STUCK_CACHE = {}
+
+
+def _replace(model, **changes):
+    d = {f.name: getattr(model, f.name) for f in fields(StateModel)}
+    d.update(changes)
+    return StateModel(**d)
+
+
+@dataclass
+class Mode:
+    """One mode of a hybrid model: which elements stick, its state model."""
+
+    stuck: frozenset
+    model: StateModel
+    velocity: dict  # slipping element -> expression of U
+    force: dict  # stuck element -> expression of F (constraint force)
+
+
+class HybridModel:
+    """The modes of a system with friction elements, derived on demand.
+
+    ``HybridModel(system, transform=None)``: ``transform`` (a function
+    StateModel -> StateModel, e.g. closing a control loop) is applied to
+    every mode's model.  ``mode(stuck)`` returns the :class:`Mode` with the
+    elements in ``stuck`` stuck and the others sliding (their direction is
+    the parameter ``<name>_dir``).
+    """
+
+    def __init__(self, system, transform=None, outputs=None):
+        self.system = system
+        self.transform = transform
+        self.outputs = tuple(outputs or ())
+        self.specs = elements(system)
+        self.smooth = {n for n, s in self.specs.items() if s.smooth is not None}
+        self.hybrid = [n for n in self.specs if n not in self.smooth]
+        self._modes = {}
+
+    def parameter_values(self):
+        out = {}
+        for s in self.specs.values():
+            out.update(s.parameter_values())
+        return out
+
+    def mode(self, stuck=frozenset()):
+        stuck = frozenset(stuck)
+        if stuck not in self._modes:
+            self._modes[stuck] = self._derive(stuck)
+        return self._modes[stuck]
+
+    def _derive(self, stuck):
+        s = self.system
+        key = None
+        if stuck:
+            key = (s.to_json(), tuple(s.keep_in_tree), stuck)
+        if key is not None and key in _STUCK_CACHE:
+            base = _STUCK_CACHE[key]
+        elif stuck:
+            s = self.system.copy()
+            for name in self.hybrid:
+                if name in stuck:
+                    u, v, d = s.branch(name)
+                    s.remove(name)
+                    s.across_source(name, u, v, 0.0, domain=d["domain"])
+            try:
+                base = s.state_model()
+            except TreeError:
+                kept = list(s.keep_in_tree)
+                s.keep_in_tree = []
+                try:
+                    base = s.state_model()
+                except TreeError as exc:
+                    raise ModelError(f"friction: the stuck model ({', '.join(sorted(stuck))}) "
+                                     f"cannot be derived: {exc}") from None
+                s.keep_in_tree = kept
+            if len(_STUCK_CACHE) > 32:
+                _STUCK_CACHE.clear()
+            _STUCK_CACHE[key] = base
+        else:
+            base = s.state_model()
+        obs = dict(base.observed)
+        sub = {}
+        vel = {}
+        for name in self.specs:
+            if name in stuck:
+                sub[sp.Symbol(name)] = sp.Integer(0)
+                sub[derivative_symbol(sp.Symbol(name))] = sp.Integer(0)
+        for name, spec in self.specs.items():
+            if name in stuck:
+                continue
+            U = obs[sp.Symbol(f"{self._across_prefix(name)}_{name}")]
+            if U.free_symbols & {sp.Symbol(n) for n in self.specs}:
+                raise ModelError(
+                    f"friction {name!r}: the sliding velocity depends on a friction force "
+                    "(no mass or inertia on its node); attach a mass to the node")
+            vel[name] = U
+            sub[sp.Symbol(name)] = friction_law(spec, U, sp.Symbol(f"{name}_dir"))
+
+        def r(e):
+            return e.xreplace(sub)
+
+        rhs = tuple(r(e) for e in base.rhs)
+        observed = {k: r(e) for k, e in obs.items()}
+        values = dict(base.values)
+        params = set(base.parameters)
+        for name, spec in self.specs.items():
+            for k, v in spec.parameter_values().items():
+                values[k] = v
+        for e in rhs + tuple(observed.values()):
+            params |= {x for x in e.free_symbols}
+        fr = {sp.Symbol(n) for n in self.specs}
+        inputs = tuple(u for u in base.inputs if u not in fr)
+        params -= set(base.states) | set(inputs) | {sp.Symbol("t")}
+        params = {p for p in params if not p.name.endswith("/dt")}
+        for name in self.specs:
+            if name not in stuck and name in self.hybrid:
+                values[f"{name}_dir"] = 1.0
+        force = {}
+        for name in stuck:
+            force[name] = observed[sp.Symbol(f"{self._through_prefix(name)}_{name}")]
+        m = _replace(base, rhs=rhs, inputs=inputs,
+                     parameters=tuple(sorted(params, key=lambda x: x.name)),
+                     observed=type(base.observed)(observed),
+                     values=type(base.values)({k: v for k, v in values.items()
+                                               if sp.Symbol(k) in params}),
+                     input_values=type(base.input_values)(
+                         {k: v for k, v in base.input_values.items()
+                          if sp.Symbol(k) in set(inputs)}),
+                     outputs=(), output_exprs=())
+        if self.outputs:
+            m = m.with_outputs(self.outputs)
+        if self.transform is not None:
+            m = self.transform(m)
+        return Mode(stuck, m, vel, force)
+
+    def _across_prefix(self, name):
+        d = self.system.branch(name)[2]["domain"]
+        return "U" if d == "translational" else "Omega"
+
+    def _through_prefix(self, name):
+        d = self.system.branch(name)[2]["domain"]
+        return "F" if d == "translational" else "T"
