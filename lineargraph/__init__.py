@@ -29,7 +29,7 @@ _LAZY = {
     "simulate": ("lineargraph.sim.driver", "simulate"),
     "numeric_state_space": ("lineargraph.numeric.fastpath", "numeric_state_space"),
     "core": ("lineargraph.core", None),
-    "numeric": ("lineargraph.numeric.fastpath", None),
+    "numeric": ("lineargraph.numeric", None),
     "sim": ("lineargraph.sim", None),
     "analysis": ("lineargraph.analysis", None),
     "units": ("lineargraph.units", None),

@@ -30,7 +30,7 @@ MOVED = {
 }
 
 # names that are still the same package path (lineargraph.analysis, lineargraph.units,
-# lineargraph.numeric.fastpath) are real packages now; only the rest are proxied
+# lineargraph.numeric) are real packages now; only the rest are proxied
 _PROXIED = {k: v for k, v in MOVED.items() if k not in ("numeric",)}
 
 
