@@ -10,7 +10,7 @@ import sympy as sp
 
 import lineargraph as lg
 from lineargraph.core.generators import msd_chain, rlc_ladder
-from lineargraph.numeric.fastpath import NumericStateSpace, numeric_state_space
+from lineargraph.numeric import LTI, numeric_state_space
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 MODELS = sorted(glob.glob(os.path.join(ROOT, "models", "*.py")))
@@ -114,7 +114,7 @@ def test_sparse_and_dense_agree():
     a, b = numeric_state_space(s, sparse=True), numeric_state_space(s, sparse=False)
     assert a.is_sparse and not b.is_sparse
     np.testing.assert_array_equal(a.A.toarray(), b.A)
-    assert isinstance(a.dense(), NumericStateSpace) and not a.dense().is_sparse
+    assert isinstance(a.dense(), LTI) and not a.dense().is_sparse
     assert numeric_state_space(rlc_ladder(150)).is_sparse
 
 

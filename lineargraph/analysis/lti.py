@@ -9,9 +9,12 @@
   inputs and outputs keep their names and absolute meaning, so its
   ``A, B, C, D`` are the Jacobians at the point and it can be simulated
   like any model.
-* :class:`LTI` is the numeric form ``(A, B, C, D)`` of a linear model with
-  parameter values substituted (:func:`lti`); every numeric function below
-  takes a linear StateModel or an LTI.
+* :class:`LTI` (:mod:`lineargraph.numeric.lti`, the one numeric type, also
+  what :func:`lineargraph.numeric_state_space` returns) is the numeric form
+  ``(A, B, C, D)`` of a linear model with parameter values substituted
+  (:func:`lti`); every numeric function below takes a linear StateModel
+  (with ``values=``) or an LTI, and computes its numbers with the batched
+  :mod:`lineargraph.numeric.metrics` (one parameter set).
 * :func:`modes` (eigenvalues, natural frequencies, damping ratios, time
   constants, stiffness ratio), :func:`transfer_function` (symbolic
   ``C (sI - A)^-1 B + D``), :func:`step_response`, :func:`impulse_response`,
@@ -41,13 +44,17 @@ array([0.001])
 
 from dataclasses import dataclass, replace
 from types import MappingProxyType
-import numbers
 
 import numpy as np
 import sympy as sp
 
-from ..exceptions import AnalysisError, ModelError
+from ..exceptions import AnalysisError
 from ..core.classification import t as _t
+from ..core.reduction import StateModel
+from ..core.system import System
+from ..numeric import metrics as _metrics
+from ..numeric.lti import (LTI, _aslist, _model_name, _name_index, _sympy_number,
+                           parameter_values, symbolic_matrices)
 
 __all__ = [
     "s", "OperatingPoint", "operating_point", "linearize", "LTI", "lti", "Modes", "modes",
@@ -65,67 +72,6 @@ s = sp.Symbol("s")
 def _check_kwargs(func, kwargs):
     if kwargs:
         raise TypeError(f"{func}() got unexpected keyword argument(s): {', '.join(sorted(kwargs))}")
-
-
-def _model_name(model):
-    return getattr(model, "name", "model")
-
-
-def parameter_values(model, values=None, *, allow_missing=False):
-    """The numeric value of every parameter of ``model``: its own
-    ``values`` updated with ``values``.
-
-    Raises
-    ------
-    AnalysisError
-        When ``values`` names something that is not a parameter of the
-        model, or a parameter has no value (unless ``allow_missing``).
-
-    Examples
-    --------
-    >>> import lineargraph as lg
-    >>> s = lg.System(); s.voltage_source("Vs", "a"); s.resistor("R", "a", "b", 2.0)
-    >>> s.capacitor("C", "b", value=1e-3)
-    >>> parameter_values(s.state_model(), {"R": 5})
-    {C: 0.001, R: 5.0}
-    """
-    params = {p.name: p for p in model.parameters}
-    values = dict(values or {})
-    unknown = sorted(k for k in values if str(k) not in params)
-    if unknown:
-        raise AnalysisError(
-            f"model {_model_name(model)!r} has no parameter(s) {', '.join(map(str, unknown))}; "
-            f"its parameters are {', '.join(params) or '(none)'}")
-    out = {}
-    for name, p in params.items():
-        if str(name) in {str(k) for k in values}:
-            v = values[next(k for k in values if str(k) == name)]
-        elif name in model.values:
-            v = model.values[name]
-        elif allow_missing:
-            continue
-        else:
-            raise AnalysisError(
-                f"parameter {name!r} of model {_model_name(model)!r} has no value; give it in values=")
-        try:
-            out[p] = float(v)
-        except (TypeError, ValueError):
-            raise AnalysisError(f"parameter {name!r}: value {v!r} is not a number") from None
-    return out
-
-
-def _name_index(names, which, what, model):
-    """Index of ``which`` (name, symbol or int) in ``names``."""
-    names = [str(n) for n in names]
-    if isinstance(which, numbers.Integral) and not isinstance(which, bool):
-        if not 0 <= which < len(names):
-            raise AnalysisError(f"{what} index {which} out of range for {model} "
-                                f"({len(names)} {what}s)")
-        return int(which)
-    if str(which) not in names:
-        raise AnalysisError(f"{model} has no {what} {str(which)!r}; its {what}s are "
-                            f"{', '.join(names) or '(none)'}")
-    return names.index(str(which))
 
 
 def _signal_value(u, value, where):
@@ -520,72 +466,28 @@ def _check_equilibrium(model, f0, values, tol, point):
 
 
 # ------------------------------------------------------------ numeric LTI
-@dataclass(frozen=True)
-class LTI:
-    """A numeric linear time-invariant model ``x' = A x + B u``,
-    ``y = C x + D u``.
-
-    Attributes
-    ----------
-    A, B, C, D : numpy.ndarray
-    states, inputs, outputs : tuple of str
-    name : str
-    """
-
-    A: np.ndarray
-    B: np.ndarray
-    C: np.ndarray
-    D: np.ndarray
-    states: tuple
-    inputs: tuple
-    outputs: tuple
-    name: str = "LTI"
-
-    @property
-    def order(self):
-        return self.A.shape[0]
-
-    def select(self, inputs=None, outputs=None):
-        """The sub-system from ``inputs`` to ``outputs`` (names or indices)."""
-        ii = (range(len(self.inputs)) if inputs is None else
-              [_name_index(self.inputs, i, "input", repr(self.name)) for i in _aslist(inputs)])
-        oo = (range(len(self.outputs)) if outputs is None else
-              [_name_index(self.outputs, o, "output", repr(self.name)) for o in _aslist(outputs)])
-        ii, oo = list(ii), list(oo)
-        return LTI(self.A, self.B[:, ii], self.C[oo, :], self.D[np.ix_(oo, ii)], self.states,
-                   tuple(self.inputs[i] for i in ii), tuple(self.outputs[o] for o in oo),
-                   self.name)
-
-
-def _aslist(x):
-    return list(x) if isinstance(x, (list, tuple)) else [x]
-
-
-def symbolic_matrices(model):
-    """``(A, B, C, D)`` of a linear StateModel as sympy matrices (``C = I``,
-    ``D = 0`` when it has no outputs) and the output names."""
-    try:
-        A, B = model.A, model.B
-        if model.outputs:
-            C, D = model.C, model.D
-            outs = tuple(str(o) for o in model.outputs)
-        else:
-            C, D = sp.eye(model.order), sp.zeros(model.order, len(model.inputs))
-            outs = tuple(str(x) for x in model.states)
-    except ModelError as exc:
-        raise AnalysisError(f"{exc}") from None
-    return A, B, C, D, outs
-
-
 def lti(model, values=None, **kwargs):
-    """The numeric LTI form of a linear model.
+    """The numeric LTI form of a linear model: :meth:`LTI.from_model
+    <lineargraph.numeric.lti.LTI.from_model>` for a StateModel, the LTI
+    itself for an LTI (from here or from
+    :func:`~lineargraph.numeric.numeric_state_space`).
 
     Parameters
     ----------
     model : StateModel or LTI
         A linear model (use :func:`linearize` on a nonlinear one).
     values : dict, optional
-        Parameter values overriding the model's.
+        Parameter values overriding the model's (StateModel only).
+
+    Returns
+    -------
+    LTI
+
+    Raises
+    ------
+    AnalysisError
+        For a nonlinear model, a parameter without a value, ``values=``
+        with an LTI (its numbers are fixed), or something else.
 
     Examples
     --------
@@ -598,34 +500,33 @@ def lti(model, values=None, **kwargs):
     _check_kwargs("lti", kwargs)
     if isinstance(model, LTI):
         if values:
-            raise AnalysisError("values= cannot be applied to a numeric LTI")
+            raise AnalysisError(f"values= cannot be applied to the numeric LTI {model.name!r} "
+                                f"(its parameter values are fixed: {dict(model.values)})")
         return model
-    A, B, C, D, outs = symbolic_matrices(model)
-    pv = parameter_values(model, values)
-
-    def num(M, what):
-        Mn = M.xreplace(pv)
-        try:
-            return np.array(Mn.tolist(), dtype=float).reshape(M.shape)
-        except TypeError:
-            free = sorted(map(str, Mn.free_symbols))
-            raise AnalysisError(f"matrix {what} of {_model_name(model)!r} is not numeric: "
-                                f"no value for {', '.join(free)}") from None
-
-    return LTI(num(A, "A"), num(B, "B"), num(C, "C"), num(D, "D"),
-               tuple(str(x) for x in model.states), tuple(str(u) for u in model.inputs), outs,
-               _model_name(model))
+    if not isinstance(model, StateModel):
+        hint = (" (use its state_model(), or lineargraph.numeric_state_space for the numbers)"
+                if isinstance(model, System) else "")
+        raise AnalysisError(f"expected a linear StateModel or an LTI, got "
+                            f"{type(model).__name__}{hint}")
+    return LTI.from_model(model, values)
 
 
 def _sys(model, values, input=None, output=None):
-    sys = lti(model, values)
-    return sys.select(None if input is None else input, None if output is None else output)
+    """The dense LTI of ``model`` from ``input`` to ``output`` (default all)."""
+    return lti(model, values).select(input, output).dense()
+
+
+def _one(sys):
+    """The stacks ``(1, ...)`` of one LTI's matrices, for :mod:`~lineargraph.numeric.metrics`."""
+    return tuple(np.asarray(M)[None] for M in (sys.A, sys.B, sys.C, sys.D))
 
 
 # ------------------------------------------------------------------- modes
 @dataclass(frozen=True)
 class Modes:
-    """The modes of a linear model, sorted by increasing ``|Re|``.
+    """The modes of a linear model, in the order of
+    :func:`lineargraph.numeric.metrics.eigenvalues` (increasing ``|Re|``,
+    ties by increasing ``Im``).
 
     Attributes
     ----------
@@ -653,9 +554,7 @@ class Modes:
     def stiffness_ratio(self):
         """``max |Re lambda| / min |Re lambda|`` over the eigenvalues with
         nonzero real part."""
-        re = np.abs(self.eigenvalues.real)
-        re = re[re > 0]
-        return float(re.max() / re.min()) if re.size else 1.0
+        return float(_metrics.stiffness_ratio(self.eigenvalues[None])[0])
 
     def table(self):
         """A text table of the modes."""
@@ -664,17 +563,6 @@ class Modes:
                                   self.damping_ratios, self.time_constants):
             rows.append(f"{lam.real:13.6g} {lam.imag:+13.6g}j  {w:11.5g} {z:8.4f} {tau:12.5g}")
         return "\n".join(rows)
-
-
-def _modes_from_eig(lam):
-    lam = np.asarray(lam, dtype=complex)
-    order = np.lexsort((lam.imag, np.abs(lam.real)))
-    lam = lam[order]
-    wn = np.abs(lam)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        zeta = np.where(wn > 0, -lam.real / np.where(wn > 0, wn, 1), 1.0)
-        tau = np.where(lam.real != 0, -1.0 / np.where(lam.real != 0, lam.real, 1), np.inf)
-    return Modes(lam, wn, zeta, tau)
 
 
 def eigenvalues(model, values=None):
@@ -712,8 +600,9 @@ def modes(model, values=None):
     >>> print(md.table().splitlines()[1])
              -0.2      -1.98997j            2   0.1000            5
     """
-    A = lti(model, values).A
-    return _modes_from_eig(np.linalg.eigvals(A) if A.size else np.zeros(0))
+    lam = _metrics.eigenvalues(_one(_sys(model, values))[0])
+    return Modes(lam[0], _metrics.natural_frequencies(lam)[0], _metrics.damping_ratios(lam)[0],
+                 _metrics.time_constants(lam)[0])
 
 
 def stiffness_ratio(model, values=None):
@@ -736,32 +625,53 @@ def transfer_matrix(model, *, values=None, inputs=None, outputs=None):
 
     Parameters
     ----------
-    model : StateModel (linear)
+    model : StateModel (linear) or LTI
+        An LTI gives rational functions with float coefficients.
     values : dict, optional
-        Parameter values to substitute first (numeric coefficients).
+        Parameter values to substitute first (numeric coefficients;
+        StateModel only).
     inputs, outputs : list, optional
         Names (default all).
 
     Returns
     -------
     sympy.Matrix
+
+    Examples
+    --------
+    >>> import lineargraph as lg
+    >>> sy = lg.System("RC"); sy.voltage_source("Vs", "a"); sy.resistor("R", "a", "b", 2.0)
+    >>> sy.capacitor("C", "b", value=0.5)
+    >>> m = sy.state_model(outputs=["V_C"])
+    >>> transfer_matrix(m), transfer_matrix(lti(m))
+    (Matrix([[1/(C*R*s + 1)]]), Matrix([[1/(s + 1)]]))
     """
-    A, B, C, D, outs = symbolic_matrices(model)
-    ins = [str(u) for u in model.inputs]
+    if isinstance(model, LTI):
+        sys = lti(model, values).dense()
+        A, B, C, D = (sp.Matrix(*M.shape, [_sympy_number(v) for v in np.ravel(M)])
+                      for M in (sys.A, sys.B, sys.C, sys.D))
+        outs, ins, numeric = sys.outputs, sys.inputs, True
+    else:
+        if not isinstance(model, StateModel):
+            lti(model)  # the error for anything else
+        A, B, C, D, outs = symbolic_matrices(model)
+        ins = [str(u) for u in model.inputs]
+        numeric = values is not None
+        if numeric:
+            pv = parameter_values(model, values, allow_missing=True)
+            A, B, C, D = (M.xreplace(pv) for M in (A, B, C, D))
+    where = repr(_model_name(model))
     ii = list(range(len(ins))) if inputs is None else \
-        [_name_index(ins, i, "input", repr(_model_name(model))) for i in _aslist(inputs)]
+        [_name_index(ins, i, "input", where) for i in _aslist(inputs)]
     oo = list(range(len(outs))) if outputs is None else \
-        [_name_index(outs, o, "output", repr(_model_name(model))) for o in _aslist(outputs)]
-    if values is not None:
-        pv = parameter_values(model, values, allow_missing=True)
-        A, B, C, D = (M.xreplace(pv) for M in (A, B, C, D))
+        [_name_index(outs, o, "output", where) for o in _aslist(outputs)]
     n = A.shape[0]
     M = s * sp.eye(n) - A
     Bs = B[:, ii]
     X = M.LUsolve(Bs) if n else sp.zeros(0, len(ii))
     G = C[oo, :] * X + D[oo, ii]
-    return G.applyfunc(lambda e: sp.factor(sp.cancel(sp.together(e)), s)
-                       if values is None else sp.cancel(sp.together(e)))
+    return G.applyfunc(lambda e: sp.cancel(sp.together(e)) if numeric
+                       else sp.factor(sp.cancel(sp.together(e)), s))
 
 
 def transfer_function(model, input, output, *, values=None):
@@ -837,69 +747,34 @@ class Response:
 
 def step_info(t, y, *, settling=0.02):
     """Final value, overshoot (percent), rise time (10-90 %) and settling
-    time (last exit from the ``settling`` band) of a step response.
+    time (last exit from the ``settling`` band) of a step response: one
+    output of :func:`lineargraph.numeric.metrics.step_info`.
 
+    Returns
+    -------
+    dict of float
+        ``final_value``, ``overshoot``, ``rise_time``, ``settling_time``,
+        ``peak``.
+
+    Examples
+    --------
     >>> import numpy as np
     >>> tt = np.linspace(0, 10, 2001)
     >>> info = step_info(tt, 1 - np.exp(-tt))
     >>> round(info["settling_time"], 2), info["overshoot"]
     (3.91, 0.0)
     """
-    t, y = np.asarray(t, float), np.asarray(y, float)
-    yf = y[-1]
-    y0 = y[0]
-    span = yf - y0
-    if span == 0:
-        return dict(final_value=yf, overshoot=0.0, rise_time=0.0, settling_time=0.0, peak=yf)
-    rel = (y - y0) / span
-    over = max(0.0, float(rel.max() - 1.0) * 100.0)
-    i10 = np.argmax(rel >= 0.1)
-    i90 = np.argmax(rel >= 0.9)
-    out = np.nonzero(np.abs(rel - 1.0) > settling)[0]
-    ts = 0.0 if out.size == 0 else (t[out[-1] + 1] if out[-1] + 1 < t.size else np.inf)
-    return dict(final_value=float(yf), overshoot=over, rise_time=float(t[i90] - t[i10]),
-                settling_time=float(ts - t[0]), peak=float(y0 + span * rel.max()))
-
-
-def _default_time(A, n=1000):
-    lam = np.linalg.eigvals(A) if A.size else np.array([-1.0])
-    re = np.abs(lam.real[lam.real < 0])
-    slow = re.min() if re.size else max(np.abs(lam).max(), 1.0) / 10
-    return np.linspace(0.0, 7.0 / slow, n)
-
-
-def _propagate(A, B, C, D, t, x0, u):
-    """Exact response to a constant input ``u`` from ``x0`` at ``t``."""
-    from scipy.linalg import expm
-
-    n, m = B.shape
-    t = np.asarray(t, dtype=float)
-    if t.ndim != 1 or t.size == 0 or np.any(np.diff(t) <= 0):
-        raise AnalysisError("time vector t must be 1-D and strictly increasing")
-    M = np.zeros((n + m, n + m))
-    M[:n, :n], M[:n, n:] = A, B
-    xs = np.empty((t.size, n))
-    x = np.array(x0, dtype=float)
-    if t[0] != 0:
-        E = expm(M * t[0])
-        x = E[:n, :n] @ x + E[:n, n:] @ u
-    xs[0] = x
-    dt = np.diff(t)
-    uniform = np.allclose(dt, dt[0], rtol=1e-9, atol=0) if dt.size else True
-    E = expm(M * dt[0]) if dt.size else None
-    for k in range(1, t.size):
-        if not uniform:
-            E = expm(M * dt[k - 1])
-        x = E[:n, :n] @ x + E[:n, n:] @ u
-        xs[k] = x
-    return xs @ C.T + (D @ u)[None, :]
+    y = np.asarray(y, float)
+    if y.ndim != 1:
+        raise AnalysisError(f"step_info: y must be one response (1-D), got shape {y.shape}")
+    return {k: float(v) for k, v in _metrics.step_info(t, y, settling=settling).items()}
 
 
 def step_response(model, input=0, output=None, t=None, *, values=None, amplitude=1.0, **kwargs):
     """Response of the outputs to a step of one input, from rest.
 
-    Computed exactly (matrix exponential of the augmented system), so any
-    time grid, even uneven, gives samples of the true response.
+    Computed exactly (:func:`lineargraph.numeric.metrics.step_response`),
+    so any time grid, even uneven, gives samples of the true response.
 
     Parameters
     ----------
@@ -927,9 +802,9 @@ def step_response(model, input=0, output=None, t=None, *, values=None, amplitude
     """
     _check_kwargs("step_response", kwargs)
     sys = _sys(model, values, input, output)
-    t = _default_time(sys.A) if t is None else np.asarray(t, float)
-    u = np.array([float(amplitude)])
-    y = _propagate(sys.A, sys.B, sys.C, sys.D, t, np.zeros(sys.order), u)
+    A, B, C, D = _one(sys)
+    t = _metrics.time_grid(_metrics.eigenvalues(A)[0]) if t is None else np.asarray(t, float)
+    y = _metrics.step_response(A, B, C, D, t)[0, :, :, 0] * float(amplitude)
     return Response(t, y, sys.outputs, sys.inputs[0], "step")
 
 
@@ -947,9 +822,9 @@ def impulse_response(model, input=0, output=None, t=None, *, values=None, **kwar
     """
     _check_kwargs("impulse_response", kwargs)
     sys = _sys(model, values, input, output)
-    t = _default_time(sys.A) if t is None else np.asarray(t, float)
-    y = _propagate(sys.A, np.zeros((sys.order, 1)), sys.C, np.zeros((len(sys.outputs), 1)),
-                   t, sys.B[:, 0], np.zeros(1))
+    A, B, C, _ = _one(sys)
+    t = _metrics.time_grid(_metrics.eigenvalues(A)[0]) if t is None else np.asarray(t, float)
+    y = _metrics.impulse_response(A, B, C, t)[0, :, :, 0]
     return Response(t, y, sys.outputs, sys.inputs[0], "impulse")
 
 
@@ -1005,14 +880,6 @@ class FrequencyResponse:
         return fig
 
 
-def _freq(A, B, C, D, omega):
-    n = A.shape[0]
-    jw = 1j * np.asarray(omega, float)
-    M = jw[:, None, None] * np.eye(n)[None] - A[None]
-    X = np.linalg.solve(M, np.broadcast_to(B, (jw.size,) + B.shape))
-    return C[None] @ X + D[None]
-
-
 def frequency_response(model, omega=None, *, input=None, output=None, values=None, **kwargs):
     """``H(j omega) = C (j omega I - A)^-1 B + D`` on a grid (vectorised).
 
@@ -1027,13 +894,11 @@ def frequency_response(model, omega=None, *, input=None, output=None, values=Non
     """
     _check_kwargs("frequency_response", kwargs)
     sys = _sys(model, values, input, output)
-    if omega is None:
-        lam = np.abs(np.linalg.eigvals(sys.A)) if sys.order else np.array([1.0])
-        lam = lam[lam > 0] if np.any(lam > 0) else np.array([1.0])
-        omega = np.logspace(np.log10(lam.min()) - 2, np.log10(lam.max()) + 2, 500)
-    omega = np.asarray(omega, float)
-    return FrequencyResponse(omega, _freq(sys.A, sys.B, sys.C, sys.D, omega), sys.inputs,
-                             sys.outputs)
+    A, B, C, D = _one(sys)
+    omega = (_metrics.frequency_grid(_metrics.eigenvalues(A)[0]) if omega is None
+             else np.asarray(omega, float))
+    return FrequencyResponse(omega, _metrics.frequency_response(A, B, C, D, omega)[0],
+                             sys.inputs, sys.outputs)
 
 
 def bode_plot(model, input=0, output=0, omega=None, *, values=None, axes=None):
@@ -1058,7 +923,8 @@ def steady_state_gain(model, *, inputs=None, outputs=None, values=None):
     Raises
     ------
     AnalysisError
-        When ``A`` is singular (a free integrator: no unique steady state).
+        When ``A`` is singular (a pole at zero, a free integrator: no unique
+        steady state); the message names the states that integrate freely.
 
     Examples
     --------
@@ -1068,15 +934,8 @@ def steady_state_gain(model, *, inputs=None, outputs=None, values=None):
     >>> steady_state_gain(s.state_model())
     array([[1.]])
     """
-    sys = lti(model, values).select(inputs, outputs)
-    try:
-        if np.linalg.cond(sys.A) > 1e14:
-            raise np.linalg.LinAlgError
-        X = np.linalg.solve(sys.A, sys.B)
-    except np.linalg.LinAlgError:
-        raise AnalysisError(f"model {sys.name!r}: the state matrix is singular, so there is no "
-                            "unique steady state (a free integrator)") from None
-    return sys.D - sys.C @ X
+    sys = _sys(model, values, inputs, outputs)
+    return _metrics.dc_gain(*_one(sys), states=sys.states, name=sys.name)[0]
 
 
 @dataclass(frozen=True)
@@ -1117,9 +976,9 @@ def controllability(model, inputs=None, *, values=None, tol=1e-9):
     >>> controllability(s.state_model()).controllable
     True
     """
-    sys = lti(model, values).select(inputs, None)
+    sys = _sys(model, values, inputs, None)
     n = sys.order
-    lam = np.linalg.eigvals(sys.A) if n else np.zeros(0)
+    lam = _metrics.eigenvalues(sys.A[None])[0]
     # balance the scales: columns of A and rows by the state's magnitude
     margins = np.ones(lam.size)
     unc = []
@@ -1174,7 +1033,7 @@ def to_control(model, *, values=None, kind="ss", inputs=None, outputs=None, **kw
     if kind not in ("ss", "tf"):
         raise AnalysisError(f"to_control: kind must be 'ss' or 'tf', not {kind!r}")
     control = _import_control()
-    sys = lti(model, values).select(inputs, outputs)
+    sys = _sys(model, values, inputs, outputs)
     ss = control.ss(sys.A, sys.B, sys.C, sys.D, inputs=list(sys.inputs),
                     outputs=list(sys.outputs), states=list(sys.states), name=_clean(sys.name))
     if kind == "ss":
@@ -1200,5 +1059,5 @@ def to_scipy(model, *, values=None, inputs=None, outputs=None, **kwargs):
     _check_kwargs("to_scipy", kwargs)
     from scipy import signal
 
-    sys = lti(model, values).select(inputs, outputs)
+    sys = _sys(model, values, inputs, outputs)
     return signal.StateSpace(sys.A, sys.B, sys.C, sys.D)

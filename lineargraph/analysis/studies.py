@@ -3,9 +3,10 @@
 * :func:`sweep` evaluates metrics of a linear model over a parameter grid
   and :func:`monte_carlo` over samples of parameter distributions; both go
   through :func:`evaluate`, which lambdifies ``A, B, C, D`` once and
-  evaluates them on whole arrays of parameter sets: batched
-  ``numpy.linalg.eigvals`` / ``solve`` and a batched matrix exponential
-  for step responses, no Python loop per parameter set.  Long runs show a
+  evaluates them on whole arrays of parameter sets with the batched
+  metrics of :mod:`lineargraph.numeric.metrics` (the same functions the
+  scalar :mod:`lineargraph.analysis` calls use), no Python loop per
+  parameter set.  Long runs show a
   tqdm progress bar (the ``progress`` extra) and run on Dask with
   ``dask=True`` (a ``LocalCluster``), ``dask="tcp://host:port"`` (any
   cluster) or ``dask=client``: the same chunks are evaluated in the same
@@ -43,6 +44,7 @@ import numpy as np
 import sympy as sp
 
 from .lti import (_check_kwargs, _name_index, parameter_values, symbolic_matrices)
+from ..numeric import metrics as _metrics
 from ..exceptions import AnalysisError
 from ..core.classification import t as _t
 
@@ -107,109 +109,28 @@ class _BatchEvaluator:
                 res[getattr(m, "__name__", "metric")] = np.asarray(m(A, B, C, D))
                 continue
             if m in ("eigenvalues", "spectral_abscissa", "min_damping") and lam is None:
-                lam = np.linalg.eigvals(A) if A.shape[1] else np.zeros((A.shape[0], 0))
-                order = np.lexsort((lam.imag, np.abs(lam.real)), axis=-1)
-                lam = np.take_along_axis(lam, order, axis=-1)
+                lam = _metrics.eigenvalues(A)
             if m == "eigenvalues":
                 res[m] = lam
             elif m == "spectral_abscissa":
-                res[m] = lam.real.max(axis=-1)
+                res[m] = _metrics.spectral_abscissa(lam)
             elif m == "min_damping":
-                wn = np.abs(lam)
-                res[m] = np.min(np.where(wn > 0, -lam.real / np.where(wn > 0, wn, 1), 1.0),
-                                axis=-1)
+                res[m] = _metrics.min_damping(lam)
             elif m == "dc_gain":
-                res[m] = D - C @ np.linalg.solve(A, B)
+                res[m] = _metrics.dc_gain(A, B, C, D, states=self.states, name=self.name)
             elif m == "frequency_response":
-                w = np.asarray(opts["omega"], float)
-                n = A.shape[1]
-                M = 1j * w[None, :, None, None] * np.eye(n) - A[:, None]
-                X = np.linalg.solve(M, np.broadcast_to(B[:, None], M.shape[:2] + B.shape[1:]))
-                res[m] = C[:, None] @ X + D[:, None]
+                res[m] = _metrics.frequency_response(A, B, C, D, opts["omega"])
         if _STEP_METRICS & {m for m in metrics if isinstance(m, str)}:
             j = opts["input_index"]
-            y = _batched_step(A, B[:, :, j:j + 1], C, D[:, :, j:j + 1], opts["t"])
-            info = _batched_info(opts["t"], y)
+            y = _metrics.step_response(A, B[:, :, j:j + 1], C, D[:, :, j:j + 1],
+                                       opts["t"])[..., 0]  # (N, nt, ny)
+            info = _metrics.step_info(opts["t"], np.swapaxes(y, 1, 2))  # (N, ny)
             for m in metrics:
                 if m == "step":
                     res[m] = y
                 elif m in info:
                     res[m] = info[m]
         return res
-
-
-def _batched_step(A, B, C, D, t):
-    """Unit step responses (N, nt, ny) of N systems, exact at the samples.
-
-    By the eigendecomposition ``A = V diag(lambda) V^-1`` (fully
-    vectorised) where ``V`` is well conditioned; by the matrix exponential
-    of the augmented system for the others (defective ``A``)."""
-    N, n, _ = A.shape
-    t = np.asarray(t, float)
-    ny = C.shape[1]
-    y = np.empty((N, t.size, ny))
-    if n == 0:
-        y[:] = D[:, None, :, 0]
-        return y
-    lam, V = np.linalg.eig(A)
-    cond = np.linalg.cond(V)
-    good = np.isfinite(cond) & (cond < 1e8)
-    real = good & np.all(lam.imag == 0, axis=1)
-    for sel, dtype in ((real, float), (good & ~real, complex)):
-        if not sel.any():
-            continue
-        lg, Vg = (lam[sel].real, V[sel].real) if dtype is float else (lam[sel], V[sel])
-        W = np.linalg.solve(Vg, B[sel].astype(dtype))  # (G, n, 1)
-        CVW = C[sel] @ (Vg * W[:, None, :, 0])  # (G, ny, n): C V diag(V^-1 B)
-        with np.errstate(over="ignore"):
-            phi = np.expm1(lg[:, None, :] * t[None, :, None])  # (G, nt, n)
-        zero = lg == 0
-        phi /= np.where(zero, 1, lg)[:, None, :]  # (e^(lambda t) - 1)/lambda, accurate
-        if zero.any():  # ... and t in the limit lambda -> 0
-            gi, ki = np.nonzero(zero)
-            phi[gi, :, ki] = t
-        yy = phi @ np.swapaxes(CVW, 1, 2)  # (G, nt, ny)
-        y[sel] = (yy.real if dtype is complex else yy) + D[sel][:, None, :, 0]
-    bad = np.nonzero(~good)[0]
-    if bad.size:
-        from scipy.linalg import expm
-
-        Ab, Bb = A[bad], B[bad]
-        M = np.zeros((bad.size, n + 1, n + 1))
-        M[:, :n, :n], M[:, :n, n:] = Ab, Bb
-        dt = np.diff(t)
-        if dt.size and np.allclose(dt, dt[0], rtol=1e-9, atol=0):
-            xs = np.empty((bad.size, t.size, n))
-            x = expm(M * t[0])[:, :n, n] if t[0] != 0 else np.zeros((bad.size, n))
-            xs[:, 0] = x
-            E = expm(M * dt[0])
-            for k in range(1, t.size):
-                x = np.einsum("nij,nj->ni", E[:, :n, :n], x) + E[:, :n, n]
-                xs[:, k] = x
-        else:
-            xs = expm(M[:, None] * t[None, :, None, None])[:, :, :n, n]  # (nb, nt, n)
-        y[bad] = np.einsum("nij,ntj->nti", C[bad], xs) + D[bad][:, None, :, 0]
-    return y
-
-
-def _batched_info(t, y, settling=0.02):
-    """Step characteristics along axis 1 of ``y`` (N, nt, ny)."""
-    y0, yf = y[:, 0], y[:, -1]
-    span = yf - y0
-    safe = np.where(span != 0, span, 1.0)
-    rel = (y - y0[:, None]) / safe[:, None]
-    over = np.maximum(0.0, rel.max(axis=1) - 1.0) * 100.0
-    i10 = np.argmax(rel >= 0.1, axis=1)
-    i90 = np.argmax(rel >= 0.9, axis=1)
-    outside = np.abs(rel - 1.0) > settling
-    last = t.size - 1 - np.argmax(outside[:, ::-1], axis=1)
-    any_out = outside.any(axis=1)
-    nxt = np.minimum(last + 1, t.size - 1)
-    ts = np.where(any_out, np.where(last + 1 < t.size, t[nxt], np.inf), t[0]) - t[0]
-    zero = span == 0
-    return dict(final_value=yf, overshoot=np.where(zero, 0.0, over),
-                rise_time=np.where(zero, 0.0, t[i90] - t[i10]),
-                settling_time=np.where(zero, 0.0, ts))
 
 
 def _chunk_eval(evaluator, pv, metrics, opts):
@@ -388,9 +309,9 @@ def evaluate(model, samples, metrics=("eigenvalues",), *, values=None, input=Non
         opts["input_index"] = 0 if input is None else _name_index(ev.inputs, input, "input",
                                                                   repr(model.name))
         if t is None:
-            from .lti import _default_time, lti
+            from .lti import eigenvalues
 
-            t = _default_time(lti(model, {k.name: v for k, v in base.items()}).A, 400)
+            t = _metrics.time_grid(eigenvalues(model, {k.name: v for k, v in base.items()}), 400)
         opts["t"] = np.asarray(t, float)
     full = {}
     for n in ev.names:

@@ -60,6 +60,20 @@ from .classification import derivative_symbol, t, variables
 __all__ = ["StateModel", "state_model"]
 
 
+def source_values(system, names, values):
+    """The default signal of each source in ``names``: ``values[name]``, else
+    the element's own value (a float, or an expression of ``t``); sources
+    with neither are left out."""
+    out = {}
+    for name in names:
+        el = system.elements[name]
+        if name in values:
+            out[name] = values[name]
+        elif el.value is not None:
+            out[name] = float(el.value) if el.value.is_number else el.value
+    return out
+
+
 @dataclass(frozen=True)
 class StateModel:
     """An explicit symbolic state model ``x' = f(x, u)``, ``y = g(x, u)``.
@@ -612,13 +626,7 @@ def _state_model(system, tree, outputs):
     params = observed.add_free_symbols(params, set(xs) | set(us) | {t})
     params -= set(xs) | set(us) | {t}
     params -= {derivative_symbol(u) for u in us}
-    input_values = {}
-    for u in us:
-        el = system.elements[u.name]
-        if u.name in system.values:
-            input_values[u.name] = system.values[u.name]
-        elif el.value is not None:
-            input_values[u.name] = float(el.value) if el.value.is_number else el.value
+    input_values = source_values(system, [u.name for u in us], system.values)
     model = StateModel(
         name=system.name, states=tuple(xs), state_branches=tuple(tree.states), inputs=tuple(us),
         parameters=tuple(sorted(params, key=lambda s: s.name)), rhs=rhs, outputs=(),

@@ -33,8 +33,7 @@ array([[-1., -1.],
 (array([[0., 1.]]), array([[0.]]))
 """
 
-from dataclasses import dataclass
-from types import MappingProxyType
+import warnings
 
 import numpy as np
 import scipy.sparse as sps
@@ -42,71 +41,18 @@ import scipy.sparse as sps
 from ..core.domains import DOMAINS
 from ..core.elements import EnergyType
 from ..core.formulation import elemental_relations
+from ..core.reduction import source_values
 from ..exceptions import ModelError, ParameterError
 from ..core.tree import gc_paused
+from .lti import LTI
 
-__all__ = ["NumericStateSpace", "numeric_state_space", "DENSE_LIMIT"]
+__all__ = ["numeric_state_space", "DENSE_LIMIT"]
 
 #: Largest order for which ``sparse=None`` returns dense numpy arrays.
 DENSE_LIMIT = 200
 
 # relative size below which a numeric coefficient counts as zero
 _TOL = 1e-12
-
-
-@dataclass(frozen=True)
-class NumericStateSpace:
-    """``x' = A x + B u``, ``y = C x + D u`` with numbers.
-
-    Attributes
-    ----------
-    A, B, C, D : numpy.ndarray or scipy.sparse.csr_matrix
-    states, inputs, outputs : tuple of str
-        Names, in the order of the symbolic model (``model.states`` etc.).
-    state_branches : tuple of str
-        The branch of each state.
-    values : mapping
-        The parameter values used (name to float; source inputs excluded, as in
-        ``StateModel.values``).
-    """
-
-    A: object
-    B: object
-    C: object
-    D: object
-    states: tuple
-    inputs: tuple
-    outputs: tuple
-    state_branches: tuple
-    values: MappingProxyType
-
-    @property
-    def order(self):
-        """Number of states."""
-        return len(self.states)
-
-    @property
-    def is_sparse(self):
-        """Whether the matrices are scipy.sparse."""
-        return sps.issparse(self.A)
-
-    def dense(self):
-        """The same state space with dense numpy arrays.
-
-        >>> from lineargraph.core.generators import rlc_ladder
-        >>> numeric_state_space(rlc_ladder(2), sparse=True).dense().A.shape
-        (4, 4)
-        """
-        def d(M):
-            return M.toarray() if sps.issparse(M) else M
-
-        return NumericStateSpace(d(self.A), d(self.B), d(self.C), d(self.D), self.states,
-                                 self.inputs, self.outputs, self.state_branches, self.values)
-
-    def __repr__(self):
-        kind = "sparse" if self.is_sparse else "dense"
-        return (f"<NumericStateSpace order {self.order}, {len(self.inputs)} inputs, "
-                f"{len(self.outputs)} outputs ({kind})>")
 
 
 class _Symbols(dict):
@@ -172,7 +118,7 @@ def numeric_state_space(system, outputs=None, values=None, *, keep_in_tree=None,
 
     Returns
     -------
-    NumericStateSpace
+    lineargraph.numeric.lti.LTI
 
     Raises
     ------
@@ -473,8 +419,9 @@ def _numeric_state_space(system, outputs, values, keep_in_tree, keep_in_links, s
         mats = [M.toarray() for M in mats]
     inputs = tuple(system.graph.edges[(*ends[b], b)]["element"] for b in src)
     params = {k: v for k, v in vals.items() if k not in set(inputs)}
-    return NumericStateSpace(*mats, tuple(_name(system, b, et) for b in states), inputs,
-                             out_names, states, MappingProxyType(params))
+    return LTI(*mats, tuple(_name(system, b, et) for b in states), inputs, out_names,
+               state_branches=states, values=params,
+               input_values=source_values(system, inputs, vals), name=system.name)
 
 
 def _solve_push_through(HD, Gx, Hx, Hu, HDGu, dep, owner):
@@ -507,3 +454,11 @@ def _solve_push_through(HD, Gx, Hx, Hu, HDGu, dep, owner):
 def _name(system, b, et):
     dom = DOMAINS[system.branch(b)[2]["domain"]]
     return dom.across_name(b) if et[b] is EnergyType.A else dom.through_name(b)
+
+
+def __getattr__(name):
+    if name == "NumericStateSpace":
+        warnings.warn("NumericStateSpace is deprecated: it is lineargraph.numeric.LTI now (the "
+                      "alias goes in the next release)", DeprecationWarning, stacklevel=2)
+        return LTI
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -41,6 +41,7 @@ import sympy as sp
 from scipy import integrate, optimize
 
 from ..numeric.codegen import generate
+from ..numeric.lti import LTI
 from ..core.domains import DOMAINS
 from ..exceptions import ModelError, ParameterError, SimulationError
 from ..core.parsing import to_expr
@@ -577,9 +578,11 @@ def simulate(model, t_end, x0=None, inputs=None, params=None, *, outputs=None, m
 
     Parameters
     ----------
-    model : System, StateModel or controlled system
+    model : System, StateModel, LTI or controlled system
         A System with friction elements is simulated as a hybrid
-        stick-slip system.
+        stick-slip system; a numeric :class:`~lineargraph.numeric.LTI` as
+        the linear model ``x' = A x + B u`` of its numbers (its outputs
+        ``C x + D u`` as outputs).
     t_end : float
         End time, s (> 0).
     x0 : sequence or dict, optional
@@ -652,6 +655,8 @@ def simulate(model, t_end, x0=None, inputs=None, params=None, *, outputs=None, m
         if t_eval.size == 0 or np.any(np.diff(t_eval) <= 0) or t_eval[0] < 0 or t_eval[-1] > t_end:
             raise SimulationError("t_eval must be increasing times within [0, t_end]")
 
+    if isinstance(model, LTI):  # a numeric LTI: simulated as the linear model of its numbers
+        model = model.to_state_model()
     eng = _Engine(model, outputs, params, inputs, backend)
     names = [str(s) for s in eng.base.states]
     x = _as_x0(x0, names)

@@ -32,16 +32,30 @@ __all__ = ["LinearSimResult", "discretize", "simulate_linear", "sparse_rhs"]
 
 
 def _as_ss(model, outputs):
-    from ..numeric.fastpath import NumericStateSpace, numeric_state_space
+    """The numeric LTI of ``model`` (System, StateModel or LTI)."""
+    from ..core.reduction import StateModel
     from ..core.system import System
+    from ..exceptions import AnalysisError
+    from ..numeric.fastpath import numeric_state_space
+    from ..numeric.lti import LTI
 
-    if isinstance(model, NumericStateSpace):
+    if isinstance(model, LTI):
         if outputs is not None:
-            raise SimulationError("outputs= needs a System (a NumericStateSpace has its outputs)")
+            raise SimulationError(f"outputs= needs a System or a StateModel (the LTI "
+                                  f"{model.name!r} has its outputs: "
+                                  f"{', '.join(model.outputs) or 'none'})")
         return model
     if isinstance(model, System):
         return numeric_state_space(model, outputs=outputs)
-    raise SimulationError(f"expected a System or NumericStateSpace, got {type(model).__name__}")
+    if isinstance(model, StateModel):
+        if outputs is not None:
+            model = model.with_outputs(outputs)
+        try:
+            return LTI.from_model(model)
+        except AnalysisError as exc:
+            raise SimulationError(f"simulate_linear: {exc}") from None
+    raise SimulationError(f"expected a System, a StateModel or an LTI, got "
+                          f"{type(model).__name__}")
 
 
 @dataclass(frozen=True)
@@ -114,9 +128,11 @@ def simulate_linear(model, t, x0=None, u=None, *, outputs=None, method="auto"):
 
     Parameters
     ----------
-    model : System or NumericStateSpace
+    model : System, StateModel or LTI
         A System is turned into numbers by
-        :func:`lineargraph.numeric.fastpath.numeric_state_space`.
+        :func:`lineargraph.numeric.fastpath.numeric_state_space`, a (linear)
+        StateModel by :meth:`lineargraph.numeric.LTI.from_model` at its own
+        parameter values.
     t : array_like
         Uniform, increasing output times.
     x0 : array_like, optional
@@ -125,7 +141,7 @@ def simulate_linear(model, t, x0=None, u=None, *, outputs=None, method="auto"):
         Inputs held over each step: a constant (per input), an array of
         shape ``(len(t), n_inputs)`` or ``u(t) -> array``; default zero.
     outputs : sequence of str, optional
-        Output names (only with a System).
+        Output names (with a System or a StateModel).
     method : {"auto", "dense", "sparse"}
         ``dense``: expm once and matrix-vector steps; ``sparse``:
         expm_multiply on the augmented state; ``auto``: dense when the model
@@ -197,7 +213,7 @@ def sparse_rhs(model, u=None):
 
     Parameters
     ----------
-    model : System or NumericStateSpace
+    model : System, StateModel or LTI
     u : float, array_like or callable, optional
         Constant inputs or ``u(t) -> array``; default zero.
 
