@@ -261,6 +261,40 @@ def test_against_scipy_signal(motor):
     assert isinstance(sys, signal.lti)
 
 
+def test_analysis_takes_the_fast_path_lti_of_the_motor(motor):
+    """analysis on numeric_state_space(system) (it used to end in an AttributeError) gives
+    the numbers of the StateModel."""
+    from lineargraph.numeric import numeric_state_space
+
+    system = lg.load_model(os.path.join(MODELS, "dc_motor_rack_pinion.py"))
+    ss = numeric_state_space(system, outputs=["Omega_J2", "i_L"])
+    m = motor.with_outputs(["Omega_J2", "i_L"])
+    assert np.allclose(an.modes(ss).eigenvalues, an.modes(m).eigenvalues, rtol=1e-12)
+    t = np.linspace(0, 0.3, 61)
+    assert np.allclose(an.step_response(ss, "Vs", "Omega_J2", t).y,
+                       an.step_response(m, "Vs", "Omega_J2", t).y, rtol=1e-10, atol=1e-14)
+    assert np.allclose(an.steady_state_gain(ss), an.steady_state_gain(m), rtol=1e-12)
+    w = np.logspace(0, 4, 9)
+    assert np.allclose(an.frequency_response(ss, w).H, an.frequency_response(m, w).H,
+                       rtol=1e-12)
+    assert an.controllability(ss).controllable
+    G = an.transfer_function(ss, "Vs", "Omega_J2")
+    G_ref = an.transfer_function(m, "Vs", "Omega_J2", values={})
+    for sv in (3j, 300j, -5.0 + 2j):
+        assert complex(G.subs(an.s, sv)) == pytest.approx(complex(G_ref.subs(an.s, sv)),
+                                                          rel=1e-10)
+
+
+def test_dc_gain_of_a_free_integrator_names_it():
+    s = lg.System("rack")
+    s.force_source("F", "v", value=1.0)
+    s.mass("m", "v", value=2.0)
+    s.spring("k", "v", "w", value=10.0)
+    s.mass("m2", "w", value=1.0)  # the pair floats: a pole at zero
+    with pytest.raises(AnalysisError, match="pole at zero .*free integrator in U_m, U_m2"):
+        an.steady_state_gain(s.state_model())
+
+
 def test_controllability_pbh():
     s = lg.System("two equal RC branches")
     s.voltage_source("Vs", "a")

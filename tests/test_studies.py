@@ -44,6 +44,48 @@ def test_sweep_matches_per_set_analysis(motor):
     assert list(r.parameters["R"][:6]) == [0.05] * 6
 
 
+def test_batched_metrics_equal_the_scalar_ones_exactly(motor):
+    """One implementation: a sweep and the scalar analysis calls give identical numbers."""
+    t = np.linspace(0, 0.3, 101)
+    w = [1.0, 50.0, 2000.0]
+    grid = {"R": [0.05, 0.0788, 0.12]}
+    r = studies.sweep(motor, grid, ["eigenvalues", "min_damping", "spectral_abscissa",
+                                    "dc_gain", "frequency_response", "step", "final_value",
+                                    "rise_time", "settling_time", "overshoot"],
+                      input="Vs", t=t, omega=w, progress=False)
+    for i, R in enumerate(grid["R"]):
+        vals = {"R": R}
+        md = an.modes(motor, vals)
+        assert np.array_equal(r["eigenvalues"][i], md.eigenvalues)
+        assert r["min_damping"][i] == md.damping_ratios.min()
+        assert r["spectral_abscissa"][i] == md.eigenvalues.real.max()
+        assert np.array_equal(r["dc_gain"][i], an.steady_state_gain(motor, values=vals))
+        assert np.array_equal(r["frequency_response"][i],
+                              an.frequency_response(motor, w, values=vals).H)
+        step = an.step_response(motor, "Vs", None, t, values=vals)
+        assert np.array_equal(r["step"][i], step.y)
+        for j in range(2):
+            info = step.info(j)
+            for k in ("final_value", "rise_time", "settling_time", "overshoot"):
+                assert r[k][i, j] == info[k], k
+
+
+def test_sweep_dc_gain_of_a_free_integrator_is_the_analysis_error():
+    s = lg.System("free mass")
+    s.force_source("F", "v", value=1.0)
+    s.mass("m", "v", value=2.0)
+    m = s.state_model()
+    with pytest.raises(AnalysisError) as batched:  # was a bare numpy LinAlgError
+        studies.sweep(m, {"m": [1.0]}, ["dc_gain"])
+    with pytest.raises(AnalysisError) as scalar:
+        an.steady_state_gain(m, values={"m": 1.0})
+    assert str(batched.value) == str(scalar.value)
+    assert "free integrator in U_m" in str(batched.value)
+    # the other metrics of that model are fine
+    assert studies.sweep(m, {"m": [1.0, 2.0]}, ["spectral_abscissa"])["spectral_abscissa"] \
+        .tolist() == [0.0, 0.0]
+
+
 def test_monte_carlo_reproducible_and_distributions(motor):
     from scipy import stats
 
