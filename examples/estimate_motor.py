@@ -36,7 +36,7 @@ def simulated_csv(model, t, noise, path, seed, gaps=0):
     rng = np.random.default_rng(seed)
     res = lg.simulate(model, float(t[-1]), t_eval=t, rtol=1e-10, atol=1e-12)
     data = {}
-    for j, name in enumerate(res.output_names):
+    for j, name in enumerate(res.outputs):
         col = res.y[:, j] + noise[name] * rng.standard_normal(t.size)
         if gaps:
             col[rng.choice(t.size, gaps, replace=False)] = np.nan

@@ -63,7 +63,7 @@ def main(out=None):
           f"{d.settling_time * 1e3:.1f} ms, overshoot {d.overshoot:.2f} % "
           f"({d.feasible} grid points met the targets)")
     print("closed-loop poles: " + ", ".join(f"{p:.4g}" for p in d.poles))
-    ax = d.response.plot()
+    ax = d.response.plot().axes[0]
     ax.axhline(1.02, ls=":", c="k")
     ax.axhline(0.98, ls=":", c="k")
     plt.savefig(os.path.join(out, "pi_step.png"), dpi=80)

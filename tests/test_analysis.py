@@ -217,8 +217,8 @@ def test_msd_step_final_value_and_bode_plot():
     assert np.allclose(an.steady_state_gain(d), [[0.0], [1.0]], atol=1e-12)
     fig = an.bode_plot(d, "F", "U_m")
     assert len(fig.axes) == 2
-    ax = r.plot()
-    assert ax.get_xlabel() == "t [s]"
+    fig = r.plot()
+    assert fig.axes[-1].get_xlabel() == "t [s]" and fig.axes[0].get_ylabel() == "F_k [N]"
 
 
 def test_against_python_control(motor, robot):

@@ -48,10 +48,12 @@ import sympy as sp
 
 from ..exceptions import AnalysisError, ModelError
 from ..core.classification import t as _t
+from ..core.reduction import StateModel
+from ..sim.result import SimulationResult, step_info
 
 __all__ = [
     "s", "OperatingPoint", "operating_point", "linearize", "LTI", "lti", "Modes", "modes",
-    "eigenvalues", "stiffness_ratio", "transfer_function", "transfer_matrix", "Response",
+    "eigenvalues", "stiffness_ratio", "transfer_function", "transfer_matrix",
     "step_response", "impulse_response", "FrequencyResponse", "frequency_response",
     "bode_plot", "steady_state_gain", "Controllability", "controllability", "to_control",
     "to_scipy", "parameter_values", "step_info", "symbolic_matrices",
@@ -793,74 +795,6 @@ def transfer_function(model, input, output, *, values=None):
 
 
 # --------------------------------------------------------------- responses
-@dataclass(frozen=True)
-class Response:
-    """A time response.
-
-    Attributes
-    ----------
-    t : ndarray (nt,)
-    y : ndarray (nt, ny)
-    outputs : tuple of str
-    input : str
-    kind : str
-        ``"step"`` or ``"impulse"``.
-    """
-
-    t: np.ndarray
-    y: np.ndarray
-    outputs: tuple
-    input: str
-    kind: str
-
-    def __getitem__(self, output):
-        return self.y[:, _name_index(self.outputs, output, "output", "response")]
-
-    def info(self, output=0, settling=0.02):
-        """Step characteristics of one output: see :func:`step_info`."""
-        return step_info(self.t, self[output], settling=settling)
-
-    def plot(self, ax=None, **kwargs):
-        """Plot every output against time (matplotlib); returns the axes."""
-        import matplotlib.pyplot as plt
-
-        if ax is None:
-            _, ax = plt.subplots()
-        for j, o in enumerate(self.outputs):
-            ax.plot(self.t, self.y[:, j], label=o, **kwargs)
-        ax.set_xlabel("t [s]")
-        ax.set_title(f"{self.kind} response to {self.input}")
-        ax.legend()
-        ax.grid(True)
-        return ax
-
-
-def step_info(t, y, *, settling=0.02):
-    """Final value, overshoot (percent), rise time (10-90 %) and settling
-    time (last exit from the ``settling`` band) of a step response.
-
-    >>> import numpy as np
-    >>> tt = np.linspace(0, 10, 2001)
-    >>> info = step_info(tt, 1 - np.exp(-tt))
-    >>> round(info["settling_time"], 2), info["overshoot"]
-    (3.91, 0.0)
-    """
-    t, y = np.asarray(t, float), np.asarray(y, float)
-    yf = y[-1]
-    y0 = y[0]
-    span = yf - y0
-    if span == 0:
-        return dict(final_value=yf, overshoot=0.0, rise_time=0.0, settling_time=0.0, peak=yf)
-    rel = (y - y0) / span
-    over = max(0.0, float(rel.max() - 1.0) * 100.0)
-    i10 = np.argmax(rel >= 0.1)
-    i90 = np.argmax(rel >= 0.9)
-    out = np.nonzero(np.abs(rel - 1.0) > settling)[0]
-    ts = 0.0 if out.size == 0 else (t[out[-1] + 1] if out[-1] + 1 < t.size else np.inf)
-    return dict(final_value=float(yf), overshoot=over, rise_time=float(t[i90] - t[i10]),
-                settling_time=float(ts - t[0]), peak=float(y0 + span * rel.max()))
-
-
 def _default_time(A, n=1000):
     lam = np.linalg.eigvals(A) if A.size else np.array([-1.0])
     re = np.abs(lam.real[lam.real < 0])
@@ -868,8 +802,9 @@ def _default_time(A, n=1000):
     return np.linspace(0.0, 7.0 / slow, n)
 
 
-def _propagate(A, B, C, D, t, x0, u):
-    """Exact response to a constant input ``u`` from ``x0`` at ``t``."""
+def _propagate(A, B, t, x0, u):
+    """Exact states under a constant input ``u`` from ``x0`` at ``t = 0``,
+    at the times ``t``."""
     from scipy.linalg import expm
 
     n, m = B.shape
@@ -892,7 +827,25 @@ def _propagate(A, B, C, D, t, x0, u):
             E = expm(M * dt[k - 1])
         x = E[:n, :n] @ x + E[:n, n:] @ u
         xs[k] = x
-    return xs @ C.T + (D @ u)[None, :]
+    return xs
+
+
+def _response(model, sys, values, kind, t, x0, u):
+    """The :class:`~lineargraph.sim.result.SimulationResult` of a step or
+    impulse response of the selected ``sys`` (one input) of ``model``."""
+    t = _default_time(sys.A) if t is None else np.asarray(t, float)
+    X = _propagate(sys.A, sys.B if kind == "step" else np.zeros((sys.order, 1)), t, x0, u)
+    U = np.broadcast_to(u, (t.size, 1))
+
+    def branch(name):
+        one = _sys(model.with_outputs([name]), values, sys.inputs[0])
+        return (X @ one.C.T + U @ one.D.T)[:, 0]
+
+    known = isinstance(model, StateModel)
+    return SimulationResult(t, X, y=X @ sys.C.T + U @ sys.D.T, u=U, states=sys.states,
+                            outputs=sys.outputs, inputs=sys.inputs, name=sys.name, kind=kind,
+                            model=model if known else None, branch=branch if known else None,
+                            method="expm")
 
 
 def step_response(model, input=0, output=None, t=None, *, values=None, amplitude=1.0, **kwargs):
@@ -914,7 +867,10 @@ def step_response(model, input=0, output=None, t=None, *, values=None, amplitude
 
     Returns
     -------
-    Response
+    SimulationResult
+        ``kind="step"``: the states, the outputs and the input (the step);
+        :meth:`~lineargraph.sim.result.SimulationResult.info` gives the step
+        characteristics.
 
     Examples
     --------
@@ -927,15 +883,21 @@ def step_response(model, input=0, output=None, t=None, *, values=None, amplitude
     """
     _check_kwargs("step_response", kwargs)
     sys = _sys(model, values, input, output)
-    t = _default_time(sys.A) if t is None else np.asarray(t, float)
-    u = np.array([float(amplitude)])
-    y = _propagate(sys.A, sys.B, sys.C, sys.D, t, np.zeros(sys.order), u)
-    return Response(t, y, sys.outputs, sys.inputs[0], "step")
+    return _response(model, sys, values, "step", t, np.zeros(sys.order),
+                     np.array([float(amplitude)]))
 
 
 def impulse_response(model, input=0, output=None, t=None, *, values=None, **kwargs):
     """Response to a unit impulse of one input: ``y = C e^(At) B`` (the
     ``D delta(t)`` term left out, as python-control does).
+
+    Parameters are those of :func:`step_response` (no ``amplitude``).
+
+    Returns
+    -------
+    SimulationResult
+        ``kind="impulse"``; its input ``u`` is zero (the impulse, at
+        ``t = 0-``, has set ``x(0+) = B``).
 
     Examples
     --------
@@ -947,10 +909,7 @@ def impulse_response(model, input=0, output=None, t=None, *, values=None, **kwar
     """
     _check_kwargs("impulse_response", kwargs)
     sys = _sys(model, values, input, output)
-    t = _default_time(sys.A) if t is None else np.asarray(t, float)
-    y = _propagate(sys.A, np.zeros((sys.order, 1)), sys.C, np.zeros((len(sys.outputs), 1)),
-                   t, sys.B[:, 0], np.zeros(1))
-    return Response(t, y, sys.outputs, sys.inputs[0], "impulse")
+    return _response(model, sys, values, "impulse", t, sys.B[:, 0], np.zeros(1))
 
 
 @dataclass(frozen=True)

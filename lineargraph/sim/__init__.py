@@ -1,9 +1,10 @@
-"""Simulation: the integration driver, hybrid friction modes, linear stepping.
+"""Simulation: the integration driver, hybrid friction modes, linear stepping,
+and their one time-series result.
 """
 
 from . import friction
 from .driver import SimulationResult, choose_method, simulate, unit_of
-from .linear import LinearSimResult, discretize, simulate_linear, sparse_rhs
+from .linear import discretize, simulate_linear, sparse_rhs
 
 __all__ = ["simulate", "SimulationResult", "choose_method", "unit_of", "friction",
-           "simulate_linear", "LinearSimResult", "discretize", "sparse_rhs"]
+           "simulate_linear", "discretize", "sparse_rhs"]

@@ -41,37 +41,17 @@ import sympy as sp
 from scipy import integrate, optimize
 
 from ..numeric.codegen import generate
-from ..core.domains import DOMAINS
 from ..exceptions import ModelError, ParameterError, SimulationError
 from ..core.parsing import to_expr
 from ..core.reduction import StateModel
 from ..core.classification import t as T_SYMBOL
+from .result import SimulationResult, unit_of
 
 __all__ = ["simulate", "SimulationResult", "choose_method", "unit_of", "register_cli"]
 
 _METHODS = {"RK45": integrate.RK45, "RK23": integrate.RK23, "DOP853": integrate.DOP853,
             "Radau": integrate.Radau, "BDF": integrate.BDF, "LSODA": integrate.LSODA}
 _IMPLICIT = {"Radau", "BDF", "LSODA"}
-
-_UNIT = {}
-for _d in DOMAINS.values():
-    _UNIT[_d.across_letter] = _d.across_unit
-    _UNIT[_d.through_letter] = _d.through_unit
-
-
-def unit_of(name):
-    """The SI unit of a branch variable from its name (``U_m`` -> ``m/s``),
-    or ``""`` when the name is not a branch variable.
-
-    >>> unit_of("i_L"), unit_of("F_K"), unit_of("Omega_J1")
-    ('A', 'N', 'rad/s')
-    """
-    name = str(name)
-    if "_" in name:
-        pre = name.split("_", 1)[0]
-        return _UNIT.get(pre, "")
-    return ""
-
 
 def choose_method(jac, t_end):
     """``(method, info)`` from the eigenvalues of the Jacobian ``jac``
@@ -343,19 +323,20 @@ def _crossed(g_old, g_new, direction):
     return (g_old < 0 <= g_new) or (g_old > 0 >= g_new)
 
 
-def _segment(b, t0, x0, t_end, method, opts, budget, record, t_eval):
-    """Integrate binding ``b`` from ``t0`` until ``t_end`` or the first
-    event.  Returns ``(t, x, event_index or None, nfev, njev)``."""
-    fun = b.bound.rhs
+def _segment(fun, jac, evs, t0, x0, t_end, method, opts, budget, record, t_eval):
+    """Integrate ``x' = fun(t, x)`` (Jacobian ``jac``, a function or an
+    array, for the implicit methods) from ``t0`` until ``t_end`` or the
+    first of the events ``evs``, within ``budget``; ``record(sol, t_old,
+    t_new, t_eval, x_new)`` takes each step.  Returns ``(t, x, event_index
+    or None, nfev, njev)``."""
     kw = dict(rtol=opts["rtol"], atol=opts["atol"], max_step=opts["max_step"])
     if opts.get("first_step"):
         kw["first_step"] = min(opts["first_step"], t_end - t0)
-    if method in _IMPLICIT:
-        kw["jac"] = b.bound.jac if b.bound.jac_matrix is None else b.bound.jac_matrix
+    if method in _IMPLICIT and jac is not None:
+        kw["jac"] = jac
     if t_end - t0 <= 0:
         return t0, x0, None, 0, 0
     solver = _METHODS[method](fun, t0, np.array(x0, dtype=float), t_end, **kw)
-    evs = b.events
     g_old = [e[0](t0, x0) for e in evs]
     while True:
         budget.check(solver.t)
@@ -384,156 +365,70 @@ def _segment(b, t0, x0, t_end, method, opts, budget, record, t_eval):
                     best = (tr, i)
             tr, i = best
             xr = sol(tr)
-            record(b, sol, t_old, tr, t_eval, xr)
+            record(sol, t_old, tr, t_eval, xr)
             return tr, xr, i, solver.nfev, solver.njev
         if t_eval is not None:
             sol = solver.dense_output()
         else:
             sol = None
-        record(b, sol, t_old, t_new, t_eval, y_new)
+        record(sol, t_old, t_new, t_eval, y_new)
         g_old = g_new
         if solver.status == "finished":
             return t_new, y_new, None, solver.nfev, solver.njev
 
 
-class SimulationResult:
-    """The result of :func:`simulate`.
+def _branch_values(eng, t, x, modes, name):
+    """Branch variable ``name`` at every sample, from the observed
+    expressions of each sample's mode (the states ``x`` are the base
+    model's)."""
+    out = np.empty(len(t))
+    for key in set(modes):
+        idx = [i for i, k in enumerate(modes) if k == key]
+        b = eng.binding(*key)
+        model = eng._model(b)
+        sym = sp.Symbol(name)
+        if sym in model.observed:
+            e = model.observed[sym]  # as derived (express() would re-simplify it)
+        elif sym in model.states or sym in model.inputs:
+            e = sym
+        else:
+            e = model.express(name)
+        f = b.bound.function([e], name)
+        m = None
+        if eng.hybrid is not None:
+            dirs = dict(key[1])
+            base = eng.binding(frozenset(), tuple((n, dirs.get(n, 1.0)) for n in eng.hybrid.hybrid))
+            m = eng.mapper(base, b)
+        for i in idx:
+            xi = x[i] if m is None else m(t[i], x[i])
+            out[i] = f(t[i], xi)[0]
+    return out
 
-    Attributes
-    ----------
-    t : ndarray
-        Times, s.
-    x : ndarray
-        States, shape ``(len(t), order)``, in the order of ``state_names``.
-    y : ndarray
-        Outputs, shape ``(len(t), n_outputs)``.
-    state_names, output_names : tuple of str
-    model : StateModel
-        The model whose states are reported (for a system with friction:
-        the all-sliding mode, whose states are the plain model's).
-    method : str
-    method_info : str
-        Why that method (the stiffness estimate).
-    nfev, njev, n_steps, n_events : int
-    events : list of (t, description)
-    status : str
-        ``"finished"``.
-    message : str
-    """
 
-    def __init__(self, engine, t, x, modes, method, info, nfev, njev, nsteps, events, wall):
-        self._engine = engine
-        self.model = engine.base
-        self.t = np.asarray(t, dtype=float)
-        self.x = np.asarray(x, dtype=float).reshape(len(self.t), engine.base.order)
-        self._modes = modes
-        self.state_names = tuple(str(s) for s in engine.base.states)
-        self.output_names = tuple(str(s) for s in engine.base.outputs)
-        self.method = method
-        self.method_info = info
-        self.nfev = nfev
-        self.njev = njev
-        self.n_steps = nsteps
-        self.events = events
-        self.n_events = len(events)
-        self.wall_time = wall
-        self.status = "finished"
-        self.message = (f"reached t_end={self.t[-1]:.6g} s in {nsteps} steps, {len(events)} "
-                        f"events, {nfev} rhs evaluations ({method})")
-        self.y = (np.column_stack([self.branch(n) for n in self.output_names])
-                  if self.output_names else np.zeros((len(self.t), 0)))
+def _result(eng, T, X, modes, method, info, nfev, njev, nsteps, events, wall):
+    """The :class:`SimulationResult` of a run of ``eng``."""
+    t = np.asarray(T, dtype=float)
+    x = np.asarray(X, dtype=float).reshape(len(t), eng.base.order)
+    model = eng.base
 
-    def __repr__(self):
-        return f"<SimulationResult of {self.model.name!r}: {self.message}>"
+    def branch(name):
+        return _branch_values(eng, t, x, modes, name)
 
-    def __getitem__(self, name):
-        name = str(name)
-        if name == "t":
-            return self.t
-        if name in self.state_names:
-            return self.x[:, self.state_names.index(name)]
-        return self.branch(name)
+    def inputs():
+        if not model.inputs:
+            return np.zeros((len(t), 0))
+        b = eng.binding(frozenset(), tuple((n, 1.0) for n in eng.hybrid.hybrid)) \
+            if eng.hybrid is not None else eng.binding()
+        return np.array([b.bound.u(tt) for tt in t], dtype=float)
 
-    def branch(self, name):
-        """Any branch variable (or expression of them, states, inputs and
-        parameters) at every time of the result, from the observed
-        expressions of each sample's mode."""
-        name = str(name)
-        if name in self.state_names:
-            return self.x[:, self.state_names.index(name)].copy()
-        eng = self._engine
-        out = np.empty(len(self.t))
-        for key in set(self._modes):
-            idx = [i for i, k in enumerate(self._modes) if k == key]
-            b = eng.binding(*key)
-            model = eng._model(b)
-            sym = sp.Symbol(name)
-            if sym in model.observed:
-                e = model.observed[sym]  # as derived (express() would re-simplify it)
-            elif sym in model.states or sym in model.inputs:
-                e = sym
-            else:
-                e = model.express(name)
-            f = b.bound.function([e], name)
-            m = eng.mapper(self._base_binding(key), b) if eng.hybrid is not None else None
-            for i in idx:
-                xi = self.x[i]
-                if m is not None:
-                    xi = m(self.t[i], xi)
-                out[i] = f(self.t[i], xi)[0]
-        return out
-
-    def _base_binding(self, key):
-        eng = self._engine
-        dirs = dict(key[1])
-        return eng.binding(frozenset(), tuple((n, dirs.get(n, 1.0)) for n in eng.hybrid.hybrid))
-
-    @property
-    def branch_names(self):
-        """Names of every branch variable :meth:`branch` can give."""
-        return sorted(str(k) for k in self.model.observed if not str(k).endswith("/dt"))
-
-    def to_dataframe(self, variables=None):
-        """A pandas DataFrame indexed by ``t``: the states, the outputs and
-        the extra ``variables`` (names of branch variables)."""
-        try:
-            import pandas as pd
-        except ImportError:
-            raise SimulationError("to_dataframe() needs pandas: pip install 'lineargraph[dataframe]'"
-                                  ) from None
-        cols = {n: self[n] for n in self.state_names + self.output_names}
-        for v in variables or ():
-            cols[str(v)] = self.branch(v)
-        return pd.DataFrame(cols, index=pd.Index(self.t, name="t"))
-
-    def to_csv(self, path, variables=None):
-        """Write ``t``, the states and the outputs (and ``variables``) as CSV."""
-        cols = list(self.state_names + self.output_names) + [str(v) for v in variables or ()]
-        data = np.column_stack([self.t] + [self[c] for c in cols])
-        np.savetxt(path, data, delimiter=",", header=",".join(["t"] + cols), comments="",
-                   fmt="%.12g")
-
-    def plot(self, variables=None, path=None, title=None):
-        """Plot ``variables`` (default: every state and output) against time,
-        one labelled axis per variable with its SI unit.  Uses matplotlib
-        (imported here); with ``path`` the figure is saved there.  Returns
-        the figure."""
-        import matplotlib.pyplot as plt  # headless: matplotlib falls back to Agg by itself
-
-        names = [str(v) for v in (variables or self.state_names + self.output_names)]
-        fig, axes = plt.subplots(len(names), 1, sharex=True, figsize=(7, 1.9 * len(names) + 0.6),
-                                 squeeze=False)
-        for ax, n in zip(axes[:, 0], names):
-            ax.plot(self.t, self[n], lw=1.2)
-            u = unit_of(n)
-            ax.set_ylabel(f"{n} [{u}]" if u else n)
-            ax.grid(True, alpha=0.3)
-        axes[-1, 0].set_xlabel("t [s]")
-        fig.suptitle(title or self.model.name)
-        fig.tight_layout()
-        if path is not None:
-            fig.savefig(path, dpi=110)
-        return fig
+    outputs = tuple(str(s) for s in model.outputs)
+    y = np.column_stack([branch(n) for n in outputs]) if outputs else None
+    return SimulationResult(
+        t, x, states=model.states, y=y, outputs=outputs, u=inputs, inputs=model.inputs,
+        name=model.name, kind="simulation", model=model, branch=branch, method=method,
+        method_info=info, status="finished", nfev=nfev, njev=njev, n_steps=nsteps, events=events,
+        wall_time=wall, message=(f"reached t_end={t[-1]:.6g} s in {nsteps} steps, {len(events)} "
+                                 f"events, {nfev} rhs evaluations ({method})"))
 
 
 def _as_x0(x0, names):
@@ -568,6 +463,51 @@ def _positive(name, v, allow_none=False):
     if isinstance(v, bool) or not isinstance(v, numbers.Real) or not math.isfinite(v) or v <= 0:
         raise SimulationError(f"{name} must be a positive finite number, got {v!r}")
     return float(v)
+
+
+def _options(method, rtol, atol, max_step, first_step, max_steps, max_wall_time):
+    """The checked solver options (``max_steps`` and ``max_wall_time`` for
+    a :class:`_Budget` among them)."""
+    rtol = _positive("rtol", rtol)
+    atol = _positive("atol", atol)
+    max_step = math.inf if max_step is None else _positive("max_step", max_step)
+    first_step = _positive("first_step", first_step, allow_none=True)
+    if isinstance(max_steps, bool) or not isinstance(max_steps, numbers.Integral) or max_steps < 1:
+        raise SimulationError(f"max_steps must be a positive integer, got {max_steps!r}")
+    max_wall_time = _positive("max_wall_time", max_wall_time)
+    if method is not None and method not in _METHODS:
+        raise SimulationError(f"unknown method {method!r}; use one of {', '.join(_METHODS)}")
+    return dict(rtol=rtol, atol=atol, max_step=max_step, first_step=first_step,
+                max_steps=int(max_steps), max_wall_time=max_wall_time)
+
+
+def _integrate(fun, x0, t, *, t0=0.0, jac=None, method="RK45", rtol=1e-6, atol=1e-9,
+               max_step=None, first_step=None, max_steps=200_000, max_wall_time=120.0):
+    """Integrate ``x' = fun(t, x)`` from ``x0`` at ``t0``, reporting at the
+    increasing times ``t`` (``>= t0``), with the stepping and the budgets
+    of :func:`simulate` (no events).  Returns ``(X, info)``: the states,
+    shape ``(len(t), len(x0))``, and a dict of ``nfev``, ``njev``,
+    ``n_steps``, ``wall_time``.
+
+    Raises :class:`SimulationError` as :func:`simulate` does (a budget
+    reached, a solver failure, a non-finite state).
+    """
+    opts = _options(method, rtol, atol, max_step, first_step, max_steps, max_wall_time)
+    budget = _Budget(opts["max_steps"], opts["max_wall_time"])
+    t = np.asarray(t, dtype=float).reshape(-1)
+    x0 = np.array(x0, dtype=float)
+    X = [x0.copy()] if t.size and t[0] == t0 else []
+
+    def record(sol, t_old, t_new, te, y_new):
+        X.extend(sol(tt) for tt in te[(te > t_old) & (te <= t_new)])
+
+    nfev = njev = 0
+    if t.size and t[-1] > t0:
+        _, _, _, nfev, njev = _segment(fun, jac, (), float(t0), x0, float(t[-1]), method, opts,
+                                       budget, record, t)
+    X = np.array(X, dtype=float).reshape(len(X), x0.size)
+    return X, dict(nfev=nfev, njev=njev, n_steps=budget.steps,
+                   wall_time=time.perf_counter() - budget.start)
 
 
 def simulate(model, t_end, x0=None, inputs=None, params=None, *, outputs=None, method=None,
@@ -638,15 +578,7 @@ def simulate(model, t_end, x0=None, inputs=None, params=None, *, outputs=None, m
         raise SimulationError(f"simulate() got unknown keyword argument(s): "
                               f"{', '.join(sorted(kwargs))}")
     t_end = _positive("t_end", t_end)
-    rtol = _positive("rtol", rtol)
-    atol = _positive("atol", atol)
-    max_step = math.inf if max_step is None else _positive("max_step", max_step)
-    first_step = _positive("first_step", first_step, allow_none=True)
-    if isinstance(max_steps, bool) or not isinstance(max_steps, numbers.Integral) or max_steps < 1:
-        raise SimulationError(f"max_steps must be a positive integer, got {max_steps!r}")
-    max_wall_time = _positive("max_wall_time", max_wall_time)
-    if method is not None and method not in _METHODS:
-        raise SimulationError(f"unknown method {method!r}; use one of {', '.join(_METHODS)}")
+    opts = _options(method, rtol, atol, max_step, first_step, max_steps, max_wall_time)
     if t_eval is not None:
         t_eval = np.asarray(t_eval, dtype=float).reshape(-1)
         if t_eval.size == 0 or np.any(np.diff(t_eval) <= 0) or t_eval[0] < 0 or t_eval[-1] > t_end:
@@ -655,7 +587,7 @@ def simulate(model, t_end, x0=None, inputs=None, params=None, *, outputs=None, m
     eng = _Engine(model, outputs, params, inputs, backend)
     names = [str(s) for s in eng.base.states]
     x = _as_x0(x0, names)
-    budget = _Budget(int(max_steps), max_wall_time)
+    budget = _Budget(opts["max_steps"], opts["max_wall_time"])
 
     # initial mode
     if eng.hybrid is not None and eng.hybrid.hybrid:
@@ -677,7 +609,6 @@ def simulate(model, t_end, x0=None, inputs=None, params=None, *, outputs=None, m
         method, info = choose_method(b.bound.jac(0.0, xm), t_end)
     else:
         info = "method given by the caller"
-    opts = dict(rtol=rtol, atol=atol, max_step=max_step, first_step=first_step)
 
     T, X, M = [0.0], [x.copy()], [b.key]
 
@@ -709,7 +640,10 @@ def simulate(model, t_end, x0=None, inputs=None, params=None, *, outputs=None, m
     t = 0.0
     stall = 0
     while True:
-        t_new, x_new, ev, nf, nj = _segment(b, t, xm, t_end, method, opts, budget, record, t_eval)
+        t_new, x_new, ev, nf, nj = _segment(
+            b.bound.rhs, b.bound.jac if b.bound.jac_matrix is None else b.bound.jac_matrix,
+            b.events, t, xm, t_end, method, opts, budget,
+            lambda *a, b=b: record(b, *a), t_eval)
         nfev += nf
         njev += nj
         if ev is None:
@@ -742,7 +676,7 @@ def simulate(model, t_end, x0=None, inputs=None, params=None, *, outputs=None, m
         if t >= t_end:
             break
     wall = time.perf_counter() - budget.start
-    return SimulationResult(eng, T, X, M, method, info, nfev, njev, budget.steps, events, wall)
+    return _result(eng, T, X, M, method, info, nfev, njev, budget.steps, events, wall)
 
 
 # --------------------------------------------------------------------- CLI
@@ -768,7 +702,7 @@ def _cli(args):
                  max_steps=args.max_steps, max_wall_time=args.max_wall_time)
     print(r.message)
     print(f"method: {r.method} ({r.method_info})")
-    for n in r.state_names:
+    for n in r.states:
         print(f"  {n}(t_end) = {r[n][-1]:.6g} {unit_of(n)}")
     for tt, lab in r.events[:20]:
         print(f"  event t={tt:.6g} s: {lab}")

@@ -18,17 +18,18 @@ Examples
 ...                     outputs=["V_C1"])
 >>> round(float(r.y[-1, 0]), 6)  # the capacitor charges to the 1 V source
 1.0
+>>> bool(np.allclose(r.branch("V_R1"), r["i_L1"]))  # any branch variable: V_R = R i, R = 1
+True
 """
-
-from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sps
 
 from ..exceptions import SimulationError
+from .result import SimulationResult
 
-__all__ = ["LinearSimResult", "discretize", "simulate_linear", "sparse_rhs"]
+__all__ = ["discretize", "simulate_linear", "sparse_rhs"]
 
 
 def _as_ss(model, outputs):
@@ -42,34 +43,6 @@ def _as_ss(model, outputs):
     if isinstance(model, System):
         return numeric_state_space(model, outputs=outputs)
     raise SimulationError(f"expected a System or NumericStateSpace, got {type(model).__name__}")
-
-
-@dataclass(frozen=True)
-class LinearSimResult:
-    """Trajectories on the output grid.
-
-    Attributes
-    ----------
-    t : ndarray, shape (n,)
-    x : ndarray, shape (n, order)
-    y : ndarray, shape (n, n_outputs)
-    states, outputs : tuple of str
-    """
-
-    t: np.ndarray
-    x: np.ndarray
-    y: np.ndarray
-    states: tuple
-    outputs: tuple
-
-    def __getitem__(self, name):
-        """A state's or an output's trajectory by name."""
-        if name in self.states:
-            return self.x[:, self.states.index(name)]
-        if name in self.outputs:
-            return self.y[:, self.outputs.index(name)]
-        raise KeyError(f"no state or output named {name!r}; states: {', '.join(self.states[:6])}"
-                       f"{' ...' if len(self.states) > 6 else ''}")
 
 
 def discretize(ss, dt):
@@ -133,7 +106,10 @@ def simulate_linear(model, t, x0=None, u=None, *, outputs=None, method="auto"):
 
     Returns
     -------
-    LinearSimResult
+    SimulationResult
+        ``kind="linear"``, ``method`` ``"zoh-dense"`` or ``"zoh-sparse"``;
+        with a System, :meth:`~SimulationResult.branch` gives any branch
+        variable.
 
     Examples
     --------
@@ -147,6 +123,9 @@ def simulate_linear(model, t, x0=None, u=None, *, outputs=None, method="auto"):
     """
     if method not in ("auto", "dense", "sparse"):
         raise SimulationError(f"method must be 'auto', 'dense' or 'sparse', got {method!r}")
+    from ..numeric.fastpath import numeric_state_space
+    from ..core.system import System
+
     ss = _as_ss(model, outputs)
     t = np.asarray(t, dtype=float)
     if t.ndim != 1 or len(t) < 2:
@@ -184,10 +163,18 @@ def simulate_linear(model, t, x0=None, u=None, *, outputs=None, method="auto"):
                 v = expm_multiply(Maug * dt, np.concatenate([x, U[k]]))
                 x = v[:n]
                 X[k + 1] = x
-    C = ss.C.toarray() if sps.issparse(ss.C) else ss.C
-    D = ss.D.toarray() if sps.issparse(ss.D) else ss.D
-    Y = X @ C.T + U @ D.T
-    return LinearSimResult(t, X, Y, ss.states, ss.outputs)
+    branch = None if not isinstance(model, System) else (
+        lambda name: _linear_outputs(numeric_state_space(model, outputs=[name]), X, U)[:, 0])
+    return SimulationResult(t, X, y=_linear_outputs(ss, X, U), u=U, states=ss.states,
+                            outputs=ss.outputs, inputs=ss.inputs,
+                            name=getattr(model, "name", "state space"), kind="linear",
+                            method="zoh-sparse" if use_sparse else "zoh-dense", branch=branch)
+
+
+def _linear_outputs(ss, X, U):
+    C = ss.C.toarray() if sps.issparse(ss.C) else np.asarray(ss.C, dtype=float)
+    D = ss.D.toarray() if sps.issparse(ss.D) else np.asarray(ss.D, dtype=float)
+    return X @ C.T + U @ D.T
 
 
 def sparse_rhs(model, u=None):

@@ -1,0 +1,436 @@
+"""The one time-series result of the package.
+
+:class:`SimulationResult` is what :func:`lineargraph.simulate`,
+:func:`lineargraph.sim.linear.simulate_linear`,
+:func:`lineargraph.analysis.step_response`,
+:func:`lineargraph.analysis.impulse_response` and
+:func:`lineargraph.sim.sensitivity.sensitivities` return: times ``t``,
+states ``x``, outputs ``y`` and inputs ``u`` with their names (``states``,
+``outputs``, ``inputs``), every signal by name (``r["V_C"]``), any branch
+variable recomputed from the model (``r.branch("i_R")``) when the result
+knows its model, ``to_dataframe()``, ``to_csv()``, and one ``plot()``.
+Results of a numerical integration carry the solver's report (``method``,
+``status``, ``message``, ``nfev``, ``n_steps``, ``events``); a sensitivity
+run carries ``S`` (``dy/dp``) and its signals ``"dy/dp"``.
+
+Examples
+--------
+>>> import numpy as np
+>>> from lineargraph.sim.result import SimulationResult
+>>> t = np.linspace(0.0, 1.0, 3)
+>>> r = SimulationResult(t, np.exp(-t)[:, None], states=("V_C",), name="RC")
+>>> r["V_C"].round(4), r.states, r.outputs
+(array([1.    , 0.6065, 0.3679]), ('V_C',), ())
+"""
+
+import warnings
+
+import numpy as np
+
+from ..exceptions import SimulationError
+from ..core.domains import DOMAINS
+
+__all__ = ["SimulationResult", "unit_of", "step_info"]
+
+_UNIT = {}
+for _d in DOMAINS.values():
+    _UNIT[_d.across_letter] = _d.across_unit
+    _UNIT[_d.through_letter] = _d.through_unit
+
+
+def unit_of(name):
+    """The SI unit of a branch variable from its name (``U_m`` -> ``m/s``),
+    or ``""`` when the name is not a branch variable.
+
+    >>> unit_of("i_L"), unit_of("F_K"), unit_of("Omega_J1")
+    ('A', 'N', 'rad/s')
+    """
+    name = str(name)
+    if "_" in name:
+        pre = name.split("_", 1)[0]
+        return _UNIT.get(pre, "")
+    return ""
+
+
+def step_info(t, y, *, settling=0.02):
+    """Final value, overshoot (percent), rise time (10-90 %) and settling
+    time (last exit from the ``settling`` band) of a step response.
+
+    >>> import numpy as np
+    >>> tt = np.linspace(0, 10, 2001)
+    >>> info = step_info(tt, 1 - np.exp(-tt))
+    >>> round(info["settling_time"], 2), info["overshoot"]
+    (3.91, 0.0)
+    """
+    t, y = np.asarray(t, float), np.asarray(y, float)
+    yf = y[-1]
+    y0 = y[0]
+    span = yf - y0
+    if span == 0:
+        return dict(final_value=yf, overshoot=0.0, rise_time=0.0, settling_time=0.0, peak=yf)
+    rel = (y - y0) / span
+    over = max(0.0, float(rel.max() - 1.0) * 100.0)
+    i10 = np.argmax(rel >= 0.1)
+    i90 = np.argmax(rel >= 0.9)
+    out = np.nonzero(np.abs(rel - 1.0) > settling)[0]
+    ts = 0.0 if out.size == 0 else (t[out[-1] + 1] if out[-1] + 1 < t.size else np.inf)
+    return dict(final_value=float(yf), overshoot=over, rise_time=float(t[i90] - t[i10]),
+                settling_time=float(ts - t[0]), peak=float(y0 + span * rel.max()))
+
+
+def _frozen(a, shape=None):
+    a = np.array(a, dtype=float)
+    if shape is not None:
+        a = a.reshape(shape)
+    a.flags.writeable = False
+    return a
+
+
+_DEPRECATED = {"state_names": "states", "output_names": "outputs"}
+
+
+class SimulationResult:
+    """A time series of a model: states, outputs and inputs at times ``t``.
+
+    Immutable: its attributes cannot be set and its arrays are read-only.
+
+    Attributes
+    ----------
+    t : ndarray, shape (nt,)
+        Times, s.
+    x : ndarray, shape (nt, n_states)
+        States, in the order of ``states``.
+    y : ndarray, shape (nt, n_outputs)
+        Outputs, in the order of ``outputs``.
+    u : ndarray, shape (nt, n_inputs)
+        Inputs, in the order of ``inputs`` (a step response: the step; an
+        impulse response: zero, the impulse having set ``x(0+) = B``).
+    states, outputs, inputs : tuple of str
+    name : str
+        The model's name.
+    kind : str
+        ``"simulation"``, ``"linear"`` (exact discretisation), ``"step"``,
+        ``"impulse"`` or ``"sensitivity"``.
+    model : StateModel or None
+        The model whose states are reported (for a system with friction:
+        the all-sliding mode), when the producer had one.
+    method : str or None
+        The integration method (``"RK45"`` ...) or how the result was
+        computed exactly (``"zoh-dense"``, ``"zoh-sparse"``, ``"expm"``).
+    method_info : str or None
+        Why that method (the stiffness estimate).
+    status, message : str or None
+        The solver's report (``"finished"``); None without a solver.
+    nfev, njev, n_steps : int or None
+        Right-hand-side and Jacobian evaluations, solver steps.
+    events : tuple of (t, description)
+        Mode switches (stick/slip) of a hybrid simulation.
+    wall_time : float or None
+        Seconds spent integrating.
+    S : ndarray, shape (nt, n_outputs, n_parameters), or None
+        Sensitivities of a sensitivity run: ``S[i, j, k] = d y_j / d p_k``
+        at ``t[i]``; also the signals ``"d<output>/d<parameter>"``
+        (:attr:`sensitivity_names`).
+    parameters : tuple of str
+        The parameters of ``S``.
+    values : dict
+        Their values (name to float).
+    """
+
+    def __init__(self, t, x, *, states, y=None, outputs=(), u=None, inputs=(), name="",
+                 kind="simulation", model=None, branch=None, method=None, method_info=None,
+                 status=None, message=None, nfev=None, njev=None, n_steps=None, events=(),
+                 wall_time=None, S=None, parameters=(), values=None):
+        """Made by the producers listed in the module docstring.  ``y`` and
+        ``u`` may be zero-argument callables (computed on first use);
+        ``branch`` is ``f(name) -> (nt,) array`` or None."""
+        d = self.__dict__
+        d["t"] = _frozen(t).reshape(-1)
+        nt = d["t"].size
+        d["states"] = tuple(str(s) for s in states)
+        d["outputs"] = tuple(str(s) for s in outputs)
+        d["inputs"] = tuple(str(s) for s in inputs)
+        d["x"] = _frozen(x, (nt, len(d["states"])))
+        d["_lazy"] = {}
+        for key, val, n in (("y", y, len(d["outputs"])), ("u", u, len(d["inputs"]))):
+            if callable(val):
+                d["_lazy"][key] = (val, n)
+            else:
+                d[key] = _frozen(np.zeros((nt, n)) if val is None else val, (nt, n))
+        d.update(name=str(name), kind=kind, model=model, _branch=branch, method=method,
+                 method_info=method_info, status=status, message=message, nfev=nfev, njev=njev,
+                 n_steps=n_steps, events=tuple(events), wall_time=wall_time,
+                 S=None if S is None else _frozen(S, (nt, len(d["outputs"]), len(parameters))),
+                 parameters=tuple(str(p) for p in parameters), values=dict(values or {}))
+
+    def __getattr__(self, attr):
+        lazy = self.__dict__.get("_lazy", {})
+        if attr in lazy:
+            f, n = lazy.pop(attr)
+            self.__dict__[attr] = _frozen(f(), (self.t.size, n))
+            return self.__dict__[attr]
+        if attr in _DEPRECATED:
+            new = _DEPRECATED[attr]
+            warnings.warn(f"SimulationResult.{attr} is deprecated; use .{new}",
+                          DeprecationWarning, stacklevel=2)
+            return getattr(self, new)
+        if attr == "input":
+            warnings.warn("SimulationResult.input is deprecated; use .inputs[0]",
+                          DeprecationWarning, stacklevel=2)
+            return self.inputs[0]
+        raise AttributeError(f"'SimulationResult' object has no attribute {attr!r}")
+
+    def __setattr__(self, attr, value):
+        raise AttributeError(f"SimulationResult is immutable: cannot set {attr!r}")
+
+    def __delattr__(self, attr):
+        raise AttributeError(f"SimulationResult is immutable: cannot delete {attr!r}")
+
+    def __repr__(self):
+        what = self.message or f"{self.t.size} samples, t = {self.t[0]:.6g} .. {self.t[-1]:.6g} s"
+        return f"<SimulationResult ({self.kind}) of {self.name!r}: {what}>"
+
+    # ---------------------------------------------------------- signals
+    @property
+    def n_events(self):
+        """Number of mode switches."""
+        return len(self.events)
+
+    @property
+    def sensitivity_names(self):
+        """Names ``"d<output>/d<parameter>"`` of the sensitivity signals."""
+        return tuple(f"d{o}/d{p}" for o in self.outputs for p in self.parameters)
+
+    @property
+    def branch_names(self):
+        """Names of every branch variable :meth:`branch` can give (none when
+        the result does not know its model)."""
+        if self._branch is None or self.model is None:
+            return []
+        return sorted(str(k) for k in self.model.observed if not str(k).endswith("/dt"))
+
+    def _signals(self):
+        return ", ".join(("t",) + self.states + self.outputs + self.inputs
+                         + self.sensitivity_names)
+
+    def __getitem__(self, name):
+        """A signal by name: ``"t"``, a state, an output, an input, a
+        sensitivity ``"dy/dp"`` (or ``r[output, parameter]``), else any
+        branch variable (see :meth:`branch`)."""
+        if isinstance(name, tuple):
+            return self.sensitivity(*name)
+        name = str(name)
+        if name == "t":
+            return self.t
+        for names, arr in ((self.states, "x"), (self.outputs, "y"), (self.inputs, "u")):
+            if name in names:
+                return getattr(self, arr)[:, names.index(name)]
+        if name in self.sensitivity_names:
+            k = self.sensitivity_names.index(name)
+            return self.S[:, k // len(self.parameters), k % len(self.parameters)]
+        return self.branch(name)
+
+    def _index(self, names, which, what):
+        if isinstance(which, (int, np.integer)) and not isinstance(which, bool):
+            if not 0 <= which < len(names):
+                raise SimulationError(f"{what} index {which} out of range for the result of "
+                                      f"{self.name!r} ({len(names)} {what}s)")
+            return int(which)
+        if str(which) not in names:
+            raise SimulationError(f"the result of {self.name!r} has no {what} {str(which)!r}; "
+                                  f"its {what}s are {', '.join(names) or '(none)'}")
+        return names.index(str(which))
+
+    def sensitivity(self, output, parameter):
+        """``dy/dp`` of one output (name or index) to one parameter, (nt,)."""
+        if self.S is None:
+            raise SimulationError(f"the {self.kind} result of {self.name!r} has no sensitivities; "
+                                  "use lineargraph.sim.sensitivity.sensitivities()")
+        return self.S[:, self._index(self.outputs, output, "output"),
+                      self._index(self.parameters, parameter, "parameter")]
+
+    def _pvalues(self):
+        if self.S is None:
+            self.sensitivity(0, 0)  # raises the error naming the remedy
+        return np.array([self.values[k] for k in self.parameters])
+
+    def relative(self):
+        """Relative sensitivities ``(p / y) dy/dp``, NaN where ``y = 0``."""
+        p = self._pvalues()
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return np.where(self.y[:, :, None] != 0, self.S * p / self.y[:, :, None], np.nan)
+
+    def scaled(self):
+        """``p dy/dp``: the change of ``y`` per relative change of ``p``."""
+        return self.S * self._pvalues()
+
+    def branch(self, name):
+        """Any branch variable (or expression of branch variables, states,
+        inputs and parameters) at every time of the result, recomputed from
+        the model's observed expressions.
+
+        Raises
+        ------
+        SimulationError
+            When the result does not know its model (made from a numeric
+            state space or LTI).
+        ModelError
+            For a name that is no branch variable of the model.
+        """
+        name = str(name)
+        if name in self.states:
+            return self.x[:, self.states.index(name)].copy()
+        if name in self.outputs:
+            return self.y[:, self.outputs.index(name)].copy()
+        if self._branch is None:
+            raise SimulationError(
+                f"{name!r} is not a signal of the {self.kind} result of {self.name!r} "
+                f"({self._signals()}), and branch variables need the model, which this result "
+                "does not know (it was computed from numeric matrices; pass the System or "
+                "StateModel instead)")
+        return np.asarray(self._branch(name), dtype=float).reshape(self.t.size)
+
+    def info(self, output=0, settling=0.02):
+        """Step characteristics of one output (name or index): see
+        :func:`step_info`."""
+        j = self._index(self.outputs, output, "output")
+        return step_info(self.t, self.y[:, j], settling=settling)
+
+    # ------------------------------------------------------------ export
+    def _columns(self, variables):
+        cols = list(self.states + self.outputs + self.sensitivity_names)
+        return cols + [str(v) for v in variables or ()]
+
+    def to_dataframe(self, variables=None):
+        """A pandas DataFrame indexed by ``t``: the states, the outputs, the
+        sensitivities and the extra ``variables`` (names of branch
+        variables).  Needs the ``dataframe`` extra (pandas).
+
+        Raises
+        ------
+        SimulationError
+            When pandas is not installed (naming the extra).
+        """
+        try:
+            import pandas as pd
+        except ImportError:
+            raise SimulationError("to_dataframe() needs pandas, the optional extra 'dataframe': "
+                                  "pip install 'lineargraph[dataframe]'") from None
+        cols = {c: self[c] for c in self._columns(variables)}
+        return pd.DataFrame(cols, index=pd.Index(self.t, name="t"))
+
+    def to_csv(self, path, variables=None):
+        """Write ``t``, the states, the outputs, the sensitivities (and
+        ``variables``) as CSV."""
+        cols = self._columns(variables)
+        data = np.column_stack([self.t] + [self[c] for c in cols])
+        np.savetxt(path, data, delimiter=",", header=",".join(["t"] + cols), comments="",
+                   fmt="%.12g")
+
+    # -------------------------------------------------------------- plot
+    def unit(self, name):
+        """The SI unit of a signal: from the domain of a branch variable
+        (``U_m`` -> ``m/s``), of the source of an input (``Vs`` -> ``V``),
+        ``unit(y)/unit(p)`` of a sensitivity; ``""`` when unknown (an
+        expression)."""
+        name = str(name)
+        if name in self.sensitivity_names:
+            k = self.sensitivity_names.index(name)
+            o, p = self.outputs[k // len(self.parameters)], self.parameters[k % len(self.parameters)]
+            uo, up = self.unit(o), self.unit(p)
+            if not uo and not up:
+                return ""
+            return f"({uo or '1'})/({up})" if up else f"{uo} per unit of {p}"
+        u = unit_of(name)
+        if u or self.model is None:
+            return u
+        for k, e in self.model.observed.items():  # V_Vs: Vs -> the source's unit
+            if str(e) == name and unit_of(k):
+                return unit_of(k)
+        return ""
+
+    def label(self, name):
+        """``"name [unit]"`` (or the name when its unit is unknown)."""
+        u = self.unit(name)
+        return f"{name} [{u}]" if u else str(name)
+
+    def _default_names(self):
+        if self.kind == "sensitivity":
+            return list(self.sensitivity_names)
+        if self.kind in ("step", "impulse"):
+            return list(self.outputs)
+        return list(self.states + self.outputs)
+
+    def plot(self, names=None, *, ax=None, title=None, path=None, **kwargs):
+        """Plot signals against time; returns the matplotlib Figure.
+
+        Parameters
+        ----------
+        names : str or sequence of str, optional
+            Signals (anything ``r[name]`` gives); default the states and
+            outputs (a step or impulse response: the outputs; a sensitivity
+            run: the sensitivities).
+        ax : matplotlib Axes or sequence of Axes, optional
+            One Axes: every signal on it (with a legend); a sequence: one
+            signal on each; default a new figure with one Axes per signal.
+        title : str, optional
+            Default the model's name (a new figure only).
+        path : str or path, optional
+            Save the figure there.
+        **kwargs
+            Passed to ``Axes.plot``.
+
+        Every y axis is labelled with its signal's SI unit, the x axis
+        ``t [s]``.
+
+        Examples
+        --------
+        >>> import matplotlib; matplotlib.use("Agg")
+        >>> import numpy as np
+        >>> r = SimulationResult(np.linspace(0, 1, 5), np.ones((5, 1)), states=("V_C",))
+        >>> fig = r.plot()
+        >>> fig.axes[0].get_ylabel(), fig.axes[0].get_xlabel()
+        ('V_C [V]', 't [s]')
+        """
+        import matplotlib.pyplot as plt  # headless: matplotlib falls back to Agg by itself
+
+        names = [names] if isinstance(names, str) else list(names or self._default_names())
+        if not names:
+            raise SimulationError(f"the result of {self.name!r} has no signal to plot")
+        data = [self[n] for n in names]  # unknown names fail before a figure is made
+        if ax is None:
+            fig, axs = plt.subplots(len(names), 1, sharex=True, squeeze=False,
+                                    figsize=(7, 1.9 * len(names) + 0.6))
+            axes = list(axs[:, 0])
+        elif hasattr(ax, "plot"):
+            axes, fig = [ax] * len(names), ax.figure
+        else:
+            axes = list(ax)
+            if len(axes) != len(names) or not all(hasattr(a, "plot") for a in axes):
+                raise SimulationError(f"ax: {len(axes)} axes given for {len(names)} signals "
+                                      f"({', '.join(names)}); give one Axes or one per signal")
+            fig = axes[0].figure
+        for a, n, v in zip(axes, names, data):
+            a.plot(self.t, v, label=self.label(n), **{"lw": 1.2, **kwargs})
+        for a in dict.fromkeys(axes):  # each distinct Axes once, in order
+            mine = [n for b, n in zip(axes, names) if b is a]
+            units = {self.unit(n) for n in mine}
+            if len(mine) == 1:
+                a.set_ylabel(self.label(mine[0]))
+            elif len(units) == 1 and units != {""}:
+                a.set_ylabel(f"{', '.join(mine)} [{units.pop()}]")
+            else:
+                a.set_ylabel("; ".join(self.label(n) for n in mine))
+            if len(mine) > 1:
+                a.legend()
+            a.grid(True, alpha=0.3)
+        for a in (axes[-1:] if ax is None else dict.fromkeys(axes)):  # a new figure shares t
+            a.set_xlabel("t [s]")
+        if ax is None:
+            fig.suptitle(title or self.name)
+            fig.tight_layout()
+        elif title is not None:
+            axes[0].set_title(title)
+        if path is not None:
+            fig.savefig(path, dpi=110)
+        return fig
