@@ -120,7 +120,11 @@ def test_sensitivity_of_nonlinear_model_and_plot():
     assert sens.y[-1, 0] == pytest.approx(2.0, rel=1e-6)
     assert sens["U_m", "c"][-1] == pytest.approx(-1.0, rel=1e-5)
     assert sens["U_m", "F"][-1] == pytest.approx(0.25, rel=1e-5)
-    ax = sens.plot("U_m")
-    assert len(ax.get_lines()) == 2
+    import matplotlib.pyplot as plt
+
+    _, ax = plt.subplots()
+    fig = sens.plot(["dU_m/dc", "dU_m/dF"], ax=ax)
+    assert fig is ax.figure and len(ax.get_lines()) == 2
+    plt.close(fig)
     with pytest.raises(AnalysisError, match="no parameter 'k'"):
         studies.sensitivities(m, ["k"], t)

@@ -4,8 +4,8 @@
 or ``nan`` cells are gaps; the sampling may be uneven);
 :func:`estimate` fits named parameters of a state model to it with
 :func:`scipy.optimize.least_squares`, the Jacobian coming from the
-forward sensitivity equations of the symbolic model
-(:mod:`lineargraph.analysis.studies`).  The result gives the estimates, standard
+forward sensitivity equations of the symbolic model, integrated by the
+simulator's driver (:mod:`lineargraph.sim.sensitivity`).  The result gives the estimates, standard
 errors (from the residual variance and ``(J^T J)^-1``), the correlation
 matrix, and an :class:`IdentifiabilityWarning` when the data cannot pin
 the parameters down (rank-deficient or ill-conditioned scaled sensitivity
@@ -33,8 +33,8 @@ import warnings
 import numpy as np
 
 from .lti import _check_kwargs
-from ..exceptions import AnalysisError
-from .studies import _SensitivitySystem
+from ..exceptions import AnalysisError, SimulationError
+from ..sim.sensitivity import _SensitivitySystem
 
 __all__ = ["IdentifiabilityWarning", "Measurements", "read_measurements", "write_measurements",
            "Estimate", "estimate"]
@@ -368,8 +368,8 @@ def estimate(model, data, parameters, *, initial=None, inputs=None, x0=None, val
             cache.clear()
             p = theta * scale
             try:
-                Y, S = sysm.solve(tt, p, x0, t0=t0, method=method, rtol=rtol, atol=atol)
-            except AnalysisError:
+                _, Y, S, _ = sysm.solve(tt, p, x0, t0=t0, method=method, rtol=rtol, atol=atol)
+            except SimulationError:  # the solver failed for these values: a huge residual
                 Y = np.full((tt.size, len(outs)), 1e150)
                 S = np.zeros((tt.size, len(outs), len(pnames)))
             cache[key] = (Y, S)
