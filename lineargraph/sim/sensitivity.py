@@ -141,17 +141,12 @@ class _SensitivitySystem:
         self.model = model
         self.name = name
 
-    def pvector(self, p=None):
-        if p is None:
-            missing = [k for k in self.parameters if k not in self.nominal]
-            if missing:
-                raise AnalysisError(f"no value for {', '.join(missing)}; give values=")
-            return np.array([self.nominal[k] for k in self.parameters])
-        if isinstance(p, dict):
-            d = dict(self.nominal)
-            d.update({str(k): float(v) for k, v in p.items()})
-            return np.array([d[k] for k in self.parameters])
-        return np.asarray(p, float)
+    def pvector(self):
+        """The nominal values of the varied parameters, in their order."""
+        missing = [k for k in self.parameters if k not in self.nominal]
+        if missing:
+            raise AnalysisError(f"no value for {', '.join(missing)}; give values=")
+        return np.array([self.nominal[k] for k in self.parameters])
 
     def solve(self, t, p, x0=None, *, t0=0.0, method="LSODA", rtol=1e-8, atol=None,
               max_steps=200_000, max_wall_time=120.0):
