@@ -374,7 +374,8 @@ class SimulationResult:
             One Axes: every signal on it (with a legend); a sequence: one
             signal on each; default a new figure with one Axes per signal.
         title : str, optional
-            Default the model's name (a new figure only).
+            Default the model's name (a response: which one, to which
+            input); on given axes only when given.
         path : str or path, optional
             Save the figure there.
         **kwargs
@@ -394,6 +395,9 @@ class SimulationResult:
         """
         import matplotlib.pyplot as plt  # headless: matplotlib falls back to Agg by itself
 
+        if hasattr(names, "plot"):
+            raise SimulationError("plot(): the first argument is the signal names; give the "
+                                  "matplotlib Axes as ax=")
         names = [names] if isinstance(names, str) else list(names or self._default_names())
         if not names:
             raise SimulationError(f"the result of {self.name!r} has no signal to plot")
@@ -427,6 +431,8 @@ class SimulationResult:
         for a in (axes[-1:] if ax is None else dict.fromkeys(axes)):  # a new figure shares t
             a.set_xlabel("t [s]")
         if ax is None:
+            if title is None and self.kind in ("step", "impulse"):
+                title = f"{self.kind} response of {self.name} to {self.inputs[0]}"
             fig.suptitle(title or self.name)
             fig.tight_layout()
         elif title is not None:
