@@ -150,6 +150,7 @@ def test_sensitivity_signals_are_named_and_match_S(results):
     # V_R = exp(-t/(R C)): dV_R/dR = t C / (R C)^2 exp(-t/(R C))
     np.testing.assert_allclose(sens["dV_R/dR"], T * 0.5 * np.exp(-T), atol=1e-7)
     np.testing.assert_allclose(sens.scaled()[:, 0, 0], 2.0 * T * 0.5 * np.exp(-T), atol=1e-7)
+    np.testing.assert_allclose(sens.relative()[:, 0, 0], T / (2.0 * 0.5), atol=1e-6)  # t / (R C)
     with pytest.raises(lg.SimulationError, match="no parameter 'L'; its parameters are R, C"):
         sens["V_R", "L"]
     with pytest.raises(lg.SimulationError, match="has no sensitivities"):
@@ -183,8 +184,9 @@ def test_plot_returns_the_figure_with_units_on_every_axis(results, tmp_path):
         assert fig.axes[-1].get_xlabel() == "t [s]", name
         assert all(a.get_ylabel() for a in fig.axes), name
         plt.close(fig)
-    fig = results["simulate"].plot(["V_C", "i_R", "Vs"], path=tmp_path / "r.png")
-    assert [a.get_ylabel() for a in fig.axes] == ["V_C [V]", "i_R [A]", "Vs [V]"]
+    fig = results["simulate"].plot(["V_C", "i_R", "Vs", "V_R*i_R"], path=tmp_path / "r.png")
+    # an expression has no unit of its own: no wrong one from its first name
+    assert [a.get_ylabel() for a in fig.axes] == ["V_C [V]", "i_R [A]", "Vs [V]", "V_R*i_R"]
     assert (tmp_path / "r.png").stat().st_size > 1000
     plt.close(fig)
     # the default: states and outputs; a response: its outputs; sensitivities: dy/dp

@@ -40,13 +40,14 @@ for _d in DOMAINS.values():
 
 def unit_of(name):
     """The SI unit of a branch variable from its name (``U_m`` -> ``m/s``),
-    or ``""`` when the name is not a branch variable.
+    or ``""`` when the name is not a branch variable (an expression such as
+    ``V_R*i_R`` included).
 
-    >>> unit_of("i_L"), unit_of("F_K"), unit_of("Omega_J1")
-    ('A', 'N', 'rad/s')
+    >>> unit_of("i_L"), unit_of("F_K"), unit_of("Omega_J1"), unit_of("V_R*i_R")
+    ('A', 'N', 'rad/s', '')
     """
     name = str(name)
-    if "_" in name:
+    if "_" in name and name.isidentifier():
         pre = name.split("_", 1)[0]
         return _UNIT.get(pre, "")
     return ""
@@ -276,6 +277,15 @@ class SimulationResult:
             state space or LTI).
         ModelError
             For a name that is no branch variable of the model.
+
+        Examples
+        --------
+        >>> import lineargraph as lg
+        >>> s = lg.System(); s.voltage_source("Vs", "a", value=1.0)
+        >>> s.resistor("R", "a", "b", 2.0); s.capacitor("C", "b", value=0.5)
+        >>> r = lg.simulate(s, 1.0, t_eval=[0.0, 1.0])
+        >>> r.branch("i_R").round(4)  # (Vs - V_C) / R
+        array([0.5   , 0.1839])
         """
         name = str(name)
         if name in self.states:
@@ -310,6 +320,16 @@ class SimulationResult:
         ------
         SimulationError
             When pandas is not installed (naming the extra).
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> r = SimulationResult([0.0, 1.0], [[0.0], [1.0]], states=("V_C",))
+        >>> r.to_dataframe()
+               V_C
+        t
+        0.0    0.0
+        1.0    1.0
         """
         try:
             import pandas as pd
@@ -332,7 +352,12 @@ class SimulationResult:
         """The SI unit of a signal: from the domain of a branch variable
         (``U_m`` -> ``m/s``), of the source of an input (``Vs`` -> ``V``),
         ``unit(y)/unit(p)`` of a sensitivity; ``""`` when unknown (an
-        expression)."""
+        expression).
+
+        >>> r = SimulationResult([0.0], [[0.0]], states=("U_m",))
+        >>> r.unit("U_m"), r.label("U_m"), r.unit("U_m**2")
+        ('m/s', 'U_m [m/s]', '')
+        """
         name = str(name)
         if name in self.sensitivity_names:
             k = self.sensitivity_names.index(name)
