@@ -56,7 +56,7 @@ def test_modes_and_step_response_take_the_fast_path_result():
     t = np.linspace(0, 3, 31)
     r = an.step_response(ss, "Vs", t=t)
     assert np.allclose(r.y[:, 0], 1 - np.exp(-t), atol=1e-14)
-    assert r.outputs == ("V_C",) and r.input == "Vs"
+    assert r.outputs == ("V_C",) and r.inputs == ("Vs",)
 
 
 def test_simulate_linear_takes_a_state_model_and_an_lti():
@@ -90,7 +90,7 @@ def test_lg_simulate_takes_an_lti_and_gives_the_same_result_type():
     for sys in (ss, an.lti(s.state_model(outputs=["V_C"]))):
         r = lg.simulate(sys, 3.0, t_eval=t_eval, rtol=1e-10, atol=1e-12)
         assert type(r) is SimulationResult is type(ref)
-        assert r.state_names == ref.state_names and r.output_names == ("V_C",)
+        assert r.states == ref.states and r.outputs == ("V_C",)
         assert np.allclose(r.x, ref.x, atol=1e-8)
         assert np.allclose(r["V_C"], ref["V_C"], atol=1e-8)
     # the source's own value is the default input, and inputs= overrides it

@@ -145,7 +145,7 @@ class PIDesign:
     poles : ndarray
     closed_loop : StateModel
         The loop (reference input ``<source>_ref``) with the gains set.
-    response : lineargraph.analysis.Response
+    response : lineargraph.sim.SimulationResult
         The verifying step response.
     feasible : int
         How many grid points met the targets.

@@ -55,10 +55,11 @@ from ..core.system import System
 from ..numeric import metrics as _metrics
 from ..numeric.lti import (LTI, _aslist, _model_name, _name_index, _sympy_number,
                            parameter_values, symbolic_matrices)
+from ..sim.result import SimulationResult, step_info
 
 __all__ = [
     "s", "OperatingPoint", "operating_point", "linearize", "LTI", "lti", "Modes", "modes",
-    "eigenvalues", "stiffness_ratio", "transfer_function", "transfer_matrix", "Response",
+    "eigenvalues", "stiffness_ratio", "transfer_function", "transfer_matrix",
     "step_response", "impulse_response", "FrequencyResponse", "frequency_response",
     "bode_plot", "steady_state_gain", "Controllability", "controllability", "to_control",
     "to_scipy", "parameter_values", "step_info", "symbolic_matrices",
@@ -703,71 +704,33 @@ def transfer_function(model, input, output, *, values=None):
 
 
 # --------------------------------------------------------------- responses
-@dataclass(frozen=True)
-class Response:
-    """A time response.
+def _response(model, sys, values, kind, t, amplitude):
+    """The :class:`~lineargraph.sim.result.SimulationResult` of a step or
+    impulse response of the selected ``sys`` (one input) of ``model``: the
+    states from :mod:`lineargraph.numeric.metrics` (exact at the samples),
+    the outputs from them."""
+    A, B, C, D = _one(sys)
+    t = _metrics.time_grid(_metrics.eigenvalues(A)[0]) if t is None else np.asarray(t, float)
+    eye = np.eye(sys.order)[None]  # the states are the outputs of (A, B, I, 0)
+    if kind == "step":
+        zero = np.zeros((1, sys.order, 1))
+        X = _metrics.step_response(A, B, eye, zero, t)[0, :, :, 0] * amplitude
+        Y = _metrics.step_response(A, B, C, D, t)[0, :, :, 0] * amplitude
+        U = np.full((t.size, 1), amplitude)
+    else:
+        X = _metrics.impulse_response(A, B, eye, t)[0, :, :, 0]
+        Y = _metrics.impulse_response(A, B, C, t)[0, :, :, 0]
+        U = np.zeros((t.size, 1))
 
-    Attributes
-    ----------
-    t : ndarray (nt,)
-    y : ndarray (nt, ny)
-    outputs : tuple of str
-    input : str
-    kind : str
-        ``"step"`` or ``"impulse"``.
-    """
+    def branch(name):
+        one = _sys(model.with_outputs([name]), values, sys.inputs[0])
+        return (X @ one.C.T + U @ one.D.T)[:, 0]
 
-    t: np.ndarray
-    y: np.ndarray
-    outputs: tuple
-    input: str
-    kind: str
-
-    def __getitem__(self, output):
-        return self.y[:, _name_index(self.outputs, output, "output", "response")]
-
-    def info(self, output=0, settling=0.02):
-        """Step characteristics of one output: see :func:`step_info`."""
-        return step_info(self.t, self[output], settling=settling)
-
-    def plot(self, ax=None, **kwargs):
-        """Plot every output against time (matplotlib); returns the axes."""
-        import matplotlib.pyplot as plt
-
-        if ax is None:
-            _, ax = plt.subplots()
-        for j, o in enumerate(self.outputs):
-            ax.plot(self.t, self.y[:, j], label=o, **kwargs)
-        ax.set_xlabel("t [s]")
-        ax.set_title(f"{self.kind} response to {self.input}")
-        ax.legend()
-        ax.grid(True)
-        return ax
-
-
-def step_info(t, y, *, settling=0.02):
-    """Final value, overshoot (percent), rise time (10-90 %) and settling
-    time (last exit from the ``settling`` band) of a step response: one
-    output of :func:`lineargraph.numeric.metrics.step_info`.
-
-    Returns
-    -------
-    dict of float
-        ``final_value``, ``overshoot``, ``rise_time``, ``settling_time``,
-        ``peak``.
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> tt = np.linspace(0, 10, 2001)
-    >>> info = step_info(tt, 1 - np.exp(-tt))
-    >>> round(info["settling_time"], 2), info["overshoot"]
-    (3.91, 0.0)
-    """
-    y = np.asarray(y, float)
-    if y.ndim != 1:
-        raise AnalysisError(f"step_info: y must be one response (1-D), got shape {y.shape}")
-    return {k: float(v) for k, v in _metrics.step_info(t, y, settling=settling).items()}
+    known = isinstance(model, StateModel)
+    return SimulationResult(t, X, y=Y, u=U, states=sys.states,
+                            outputs=sys.outputs, inputs=sys.inputs, name=sys.name, kind=kind,
+                            model=model if known else None, branch=branch if known else None,
+                            method="expm")
 
 
 def step_response(model, input=0, output=None, t=None, *, values=None, amplitude=1.0, **kwargs):
@@ -789,7 +752,10 @@ def step_response(model, input=0, output=None, t=None, *, values=None, amplitude
 
     Returns
     -------
-    Response
+    SimulationResult
+        ``kind="step"``: the states, the outputs and the input (the step);
+        :meth:`~lineargraph.sim.result.SimulationResult.info` gives the step
+        characteristics.
 
     Examples
     --------
@@ -802,15 +768,20 @@ def step_response(model, input=0, output=None, t=None, *, values=None, amplitude
     """
     _check_kwargs("step_response", kwargs)
     sys = _sys(model, values, input, output)
-    A, B, C, D = _one(sys)
-    t = _metrics.time_grid(_metrics.eigenvalues(A)[0]) if t is None else np.asarray(t, float)
-    y = _metrics.step_response(A, B, C, D, t)[0, :, :, 0] * float(amplitude)
-    return Response(t, y, sys.outputs, sys.inputs[0], "step")
+    return _response(model, sys, values, "step", t, float(amplitude))
 
 
 def impulse_response(model, input=0, output=None, t=None, *, values=None, **kwargs):
     """Response to a unit impulse of one input: ``y = C e^(At) B`` (the
     ``D delta(t)`` term left out, as python-control does).
+
+    Parameters are those of :func:`step_response` (no ``amplitude``).
+
+    Returns
+    -------
+    SimulationResult
+        ``kind="impulse"``; its input ``u`` is zero (the impulse, at
+        ``t = 0-``, has set ``x(0+) = B``).
 
     Examples
     --------
@@ -822,10 +793,7 @@ def impulse_response(model, input=0, output=None, t=None, *, values=None, **kwar
     """
     _check_kwargs("impulse_response", kwargs)
     sys = _sys(model, values, input, output)
-    A, B, C, _ = _one(sys)
-    t = _metrics.time_grid(_metrics.eigenvalues(A)[0]) if t is None else np.asarray(t, float)
-    y = _metrics.impulse_response(A, B, C, t)[0, :, :, 0]
-    return Response(t, y, sys.outputs, sys.inputs[0], "impulse")
+    return _response(model, sys, values, "impulse", t, 1.0)
 
 
 @dataclass(frozen=True)
