@@ -2,8 +2,12 @@
 
 Every exception also derives from the builtin a caller would expect
 (``ValueError`` for bad input, ``RuntimeError`` for a derivation or a
-simulation that cannot go on), so ``except ValueError`` keeps working.
-Messages name the element, node, parameter or field at fault.
+simulation that cannot go on, ``TypeError`` for an unknown keyword,
+``ImportError`` for a missing optional extra), so ``except ValueError``
+keeps working.  Messages name the element, node, parameter, keyword or
+field at fault.  :mod:`lineargraph._api` raises :class:`ArgumentError` and
+:class:`MissingExtraError`; :mod:`lineargraph.core.parameters` raises
+:class:`ParameterError`.
 """
 
 __all__ = [
@@ -17,6 +21,8 @@ __all__ = [
     "UnitError",
     "SimulationError",
     "AnalysisError",
+    "ArgumentError",
+    "MissingExtraError",
 ]
 
 
@@ -41,7 +47,8 @@ class TreeError(LineargraphError, ValueError):
 
 
 class ParameterError(LineargraphError, ValueError):
-    """A parameter value is missing, non-finite or out of range."""
+    """A parameter is unknown to the model, has no value, or its value is
+    not a finite real number or out of range."""
 
 
 class ParseError(LineargraphError, ValueError):
@@ -63,3 +70,43 @@ class SimulationError(LineargraphError, RuntimeError):
 
 class AnalysisError(LineargraphError, ValueError):
     """Bad input to an analysis (operating point, estimation, study)."""
+
+
+class ArgumentError(LineargraphError, TypeError):
+    """A function got an unknown keyword argument, an argument of the wrong
+    type, an option outside its choices (``view=``, ``prefer=``) or a name
+    the object does not have (a table's column).
+
+    Raised by :func:`lineargraph._api.check_kwargs`.  Where a function
+    raised a stage error for an unknown keyword before (an element
+    declaration: :class:`ElementError`; :func:`lineargraph.simulate`:
+    :class:`SimulationError`; the controller builders:
+    :class:`ParameterError`), the error is also an instance of that stage
+    error, so existing ``except`` clauses keep working.
+    """
+
+    def __reduce__(self):
+        # the stage-compatible subclasses are made on the fly: pickle as the base
+        return (ArgumentError, self.args)
+
+
+class MissingExtraError(LineargraphError, ImportError):
+    """An optional dependency is not installed.
+
+    Attributes
+    ----------
+    extra : str
+        The extra of ``pyproject.toml`` that installs it
+        (``pip install 'lineargraph[<extra>]'``).
+    """
+
+    def __init__(self, message, *, extra=None, name=None):
+        super().__init__(message, name=name)
+        self.extra = extra
+
+    def __reduce__(self):
+        return (_missing_extra, (str(self), self.extra, self.name))
+
+
+def _missing_extra(message, extra, name):
+    return MissingExtraError(message, extra=extra, name=name)

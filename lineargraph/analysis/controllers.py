@@ -44,6 +44,7 @@ import numbers
 
 import sympy as sp
 
+from .._api import check_kwargs
 from ..exceptions import ModelError, ParameterError
 from ..core.reduction import StateModel
 from ..core.classification import t as T_SYMBOL
@@ -225,7 +226,7 @@ def p(model, *, output, source, setpoint, Kp, limits=None, **kwargs):
     >>> lg.controllers.p(s.state_model(), output="U_m", source="F", setpoint=1.0, Kp=9.0).rhs
     (F_Kp*(F_ref - U_m)/m - U_m*b/m,)
     """
-    _no_kwargs("p", kwargs)
+    check_kwargs(p, kwargs, stage=ParameterError)
     return close_loop(model, Controller(output, source, setpoint, Kp, limits=limits))
 
 
@@ -233,19 +234,14 @@ def pi(model, *, output, source, setpoint, Kp, Ki, limits=None, Tt=None, **kwarg
     """Proportional-integral control (integrator state ``z_<source>``); with
     ``limits`` the actuator saturates, with ``Tt`` back-calculation
     anti-windup is added.  See :func:`p`."""
-    _no_kwargs("pi", kwargs)
+    check_kwargs(pi, kwargs, stage=ParameterError)
     return close_loop(model, Controller(output, source, setpoint, Kp, Ki=Ki, limits=limits, Tt=Tt))
 
 
 def pid(model, *, output, source, setpoint, Kp, Ki, Kd, Tf, limits=None, Tt=None, **kwargs):
     """PID control with a first-order filtered derivative (time constant
     ``Tf``, state ``w_<source>``).  See :func:`p`."""
-    _no_kwargs("pid", kwargs)
+    check_kwargs(pid, kwargs, stage=ParameterError)
     return close_loop(model, Controller(output, source, setpoint, Kp, Ki=Ki, Kd=Kd, Tf=Tf,
                                         limits=limits, Tt=Tt))
 
-
-def _no_kwargs(fn, kwargs):
-    if kwargs:
-        raise ParameterError(f"control.{fn}() got unknown keyword argument(s): "
-                             f"{', '.join(sorted(kwargs))}")

@@ -33,6 +33,7 @@ import sympy as sp
 
 from . import lti as an
 from . import studies
+from .._api import check_kwargs, params_alias
 from ..exceptions import AnalysisError
 
 __all__ = ["RootLocus", "root_locus", "PIDesign", "design_pi", "InputAuthority",
@@ -201,7 +202,7 @@ def design_pi(model, *, output, source, settling_time, overshoot, values=None, k
     >>> d.settling_time <= 0.5 and d.overshoot <= 5
     True
     """
-    an._check_kwargs("design_pi", kwargs)
+    check_kwargs(design_pi, kwargs)
     if settling_time <= 0 or overshoot < 0:
         raise AnalysisError("design_pi: settling_time must be > 0 and overshoot >= 0")
     g0 = an.steady_state_gain(model.with_outputs([output]) if output not in

@@ -32,7 +32,7 @@ import warnings
 
 import numpy as np
 
-from .lti import _check_kwargs
+from .._api import check_kwargs, params_alias
 from ..exceptions import AnalysisError
 from .studies import _SensitivitySystem
 
@@ -99,7 +99,7 @@ def read_measurements(path, *, time="t", **kwargs):
     >>> m.t, m.data["y"]
     (array([0. , 0.5, 2. ]), array([ 1., nan,  3.]))
     """
-    _check_kwargs("read_measurements", kwargs)
+    check_kwargs(read_measurements, kwargs)
     close = False
     if hasattr(path, "read"):
         fh, source = path, getattr(path, "name", "CSV data")
@@ -291,7 +291,7 @@ def estimate(model, data, parameters, *, initial=None, inputs=None, x0=None, val
     IdentifiabilityWarning
         When the parameters are not identifiable from these data.
     """
-    _check_kwargs("estimate", kwargs)
+    check_kwargs(estimate, kwargs)
     meas = _as_measurements(data, time)
     if not meas.data:
         raise AnalysisError(f"{meas.source}: no measured output columns besides {time!r}")

@@ -46,6 +46,7 @@ import numbers
 import numpy as np
 import sympy as sp
 
+from .._api import check_kwargs, params_alias, require_extra
 from ..exceptions import AnalysisError, ModelError
 from ..core.classification import t as _t
 
@@ -62,11 +63,6 @@ s = sp.Symbol("s")
 
 
 # ------------------------------------------------------------------ helpers
-def _check_kwargs(func, kwargs):
-    if kwargs:
-        raise TypeError(f"{func}() got unexpected keyword argument(s): {', '.join(sorted(kwargs))}")
-
-
 def _model_name(model):
     return getattr(model, "name", "model")
 
@@ -234,7 +230,7 @@ def operating_point(model, inputs=None, *, values=None, method="auto", guess=Non
     >>> operating_point(m, {"F": 8}, values={"c": 1.0, "m": 1.0}).states
     {U_m: 2*(1/c)**(1/3)}
     """
-    _check_kwargs("operating_point", kwargs)
+    check_kwargs(operating_point, kwargs)
     if method not in ("auto", "symbolic", "numeric"):
         raise AnalysisError(f"operating_point: unknown method {method!r} "
                             "(use 'auto', 'symbolic' or 'numeric')")
@@ -416,7 +412,7 @@ def linearize(model, point=None, *, states=None, inputs=None, values=None, tol=1
     ...
     lineargraph.exceptions.AnalysisError: ...is not an equilibrium: dU_m/dt = 2 there, not 0
     """
-    _check_kwargs("linearize", kwargs)
+    check_kwargs(linearize, kwargs)
     name = _model_name(model)
     user_point = point is None and states is not None
     if point is None:
@@ -595,7 +591,7 @@ def lti(model, values=None, **kwargs):
     >>> lti(s.state_model()).A
     array([[-1.]])
     """
-    _check_kwargs("lti", kwargs)
+    check_kwargs(lti, kwargs)
     if isinstance(model, LTI):
         if values:
             raise AnalysisError("values= cannot be applied to a numeric LTI")
@@ -925,7 +921,7 @@ def step_response(model, input=0, output=None, t=None, *, values=None, amplitude
     >>> r.y[:, 0].round(4)
     array([0.    , 0.6321, 0.8647])
     """
-    _check_kwargs("step_response", kwargs)
+    check_kwargs(step_response, kwargs)
     sys = _sys(model, values, input, output)
     t = _default_time(sys.A) if t is None else np.asarray(t, float)
     u = np.array([float(amplitude)])
@@ -945,7 +941,7 @@ def impulse_response(model, input=0, output=None, t=None, *, values=None, **kwar
     >>> impulse_response(s.state_model(), "Vs", t=[0, 1]).y[:, 0].round(4)
     array([1.    , 0.3679])
     """
-    _check_kwargs("impulse_response", kwargs)
+    check_kwargs(impulse_response, kwargs)
     sys = _sys(model, values, input, output)
     t = _default_time(sys.A) if t is None else np.asarray(t, float)
     y = _propagate(sys.A, np.zeros((sys.order, 1)), sys.C, np.zeros((len(sys.outputs), 1)),
@@ -1025,7 +1021,7 @@ def frequency_response(model, omega=None, *, input=None, output=None, values=Non
     >>> round(float(fr.magnitude_db()[0]), 3), round(float(fr.phase_deg()[0]), 1)
     (-3.01, -45.0)
     """
-    _check_kwargs("frequency_response", kwargs)
+    check_kwargs(frequency_response, kwargs)
     sys = _sys(model, values, input, output)
     if omega is None:
         lam = np.abs(np.linalg.eigvals(sys.A)) if sys.order else np.array([1.0])
@@ -1140,15 +1136,6 @@ def controllability(model, inputs=None, *, values=None, tol=1e-9):
 
 
 # ------------------------------------------------------------------ export
-def _import_control():
-    try:
-        import control
-    except ImportError:
-        raise ImportError("python-control is needed: pip install 'lineargraph[control]'") \
-            from None
-    return control
-
-
 def to_control(model, *, values=None, kind="ss", inputs=None, outputs=None, **kwargs):
     """Export to python-control (the ``control`` extra).
 
@@ -1170,10 +1157,10 @@ def to_control(model, *, values=None, kind="ss", inputs=None, outputs=None, **kw
     >>> sys.input_labels, sys.output_labels
     (['Vs'], ['V_C'])
     """
-    _check_kwargs("to_control", kwargs)
+    check_kwargs(to_control, kwargs)
     if kind not in ("ss", "tf"):
         raise AnalysisError(f"to_control: kind must be 'ss' or 'tf', not {kind!r}")
-    control = _import_control()
+    control = require_extra("control", "to_control()")
     sys = lti(model, values).select(inputs, outputs)
     ss = control.ss(sys.A, sys.B, sys.C, sys.D, inputs=list(sys.inputs),
                     outputs=list(sys.outputs), states=list(sys.states), name=_clean(sys.name))
@@ -1197,7 +1184,7 @@ def to_scipy(model, *, values=None, inputs=None, outputs=None, **kwargs):
     >>> to_scipy(s.state_model()).A
     array([[-1.]])
     """
-    _check_kwargs("to_scipy", kwargs)
+    check_kwargs(to_scipy, kwargs)
     from scipy import signal
 
     sys = lti(model, values).select(inputs, outputs)

@@ -37,12 +37,12 @@ Examples
 """
 
 from dataclasses import dataclass
-import warnings
 
 import numpy as np
 import sympy as sp
 
-from .lti import (_check_kwargs, _name_index, parameter_values, symbolic_matrices)
+from .lti import (_name_index, parameter_values, symbolic_matrices)
+from .._api import check_kwargs, params_alias, require_extra
 from ..exceptions import AnalysisError
 from ..core.classification import t as _t
 
@@ -253,8 +253,7 @@ class StudyResult:
     def to_dataframe(self):
         """A pandas DataFrame of the parameters and the scalar metrics
         (per output for (N, ny) metrics)."""
-        import pandas as pd
-
+        pd = require_extra("pandas", "to_dataframe()")
         cols = {k: v for k, v in self.parameters.items()}
         for k, v in self.results.items():
             if v.ndim == 1:
@@ -287,21 +286,18 @@ class StudyResult:
 def _progress_bar(total, progress, n_sets):
     if progress is False or (progress is None and (total < 2 or n_sets < 20_000)):
         return None
-    try:
-        from tqdm.auto import tqdm
-    except ImportError:
-        if progress:
-            warnings.warn("progress=True needs tqdm: pip install 'lineargraph[progress]'",
-                          stacklevel=3)
-        return None
+    if progress is None:
+        try:
+            import tqdm  # noqa: F401  (the bar is optional when not asked for)
+        except ImportError:
+            return None
+    tqdm = require_extra("tqdm.auto", "progress=True").tqdm
     return tqdm(total=total, unit="chunk", desc="lineargraph study")
 
 
 def _dask_client(dask, dask_options):
-    try:
-        from distributed import Client, LocalCluster
-    except ImportError:
-        raise ImportError("dask.distributed is needed: pip install 'lineargraph[dask]'") from None
+    distributed = require_extra("distributed", "dask=")
+    Client, LocalCluster = distributed.Client, distributed.LocalCluster
     if dask is True:
         cluster = LocalCluster(**(dask_options or {}))
         return Client(cluster), cluster
@@ -358,7 +354,7 @@ def evaluate(model, samples, metrics=("eigenvalues",), *, values=None, input=Non
         For unknown parameters or metrics, samples of unequal length, or a
         nonlinear model.
     """
-    _check_kwargs("evaluate", kwargs)
+    check_kwargs(evaluate, kwargs)
     ev = _BatchEvaluator(model)
     base = parameter_values(model, values, allow_missing=True)
     samples = {str(k): np.atleast_1d(np.asarray(v, float)) for k, v in samples.items()}
@@ -780,7 +776,7 @@ def sensitivities(model, parameters, t, *, outputs=None, inputs=None, x0=None, v
     >>> round(float(sens["V_C", "R"][1]), 5)  # d/dR (1 - exp(-t/R)) = -t/R^2 exp(-t/R)
     -0.36788
     """
-    _check_kwargs("sensitivities", kwargs)
+    check_kwargs(sensitivities, kwargs)
     sysm = _SensitivitySystem(model, parameters, outputs=outputs, inputs=inputs, values=values)
     p = sysm.pvector()
     t = np.asarray(t, float)

@@ -24,6 +24,7 @@ from fractions import Fraction
 import sympy as sp
 
 from .domains import DOMAINS
+from .._api import require_extra
 from ..exceptions import UnitError
 
 __all__ = ["ureg", "Dimension", "dimension", "variable_unit", "parameter_unit",
@@ -40,12 +41,7 @@ def ureg():
     """
     global _UREG
     if _UREG is None:
-        try:
-            import pint
-        except ImportError:
-            raise UnitError(
-                "values with units need pint: pip install 'lineargraph[units]'"
-            ) from None
+        pint = require_extra("pint", "values with units")
         _UREG = pint.UnitRegistry()
     return _UREG
 

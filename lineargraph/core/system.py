@@ -43,6 +43,7 @@ import sympy as sp
 
 from .domains import DOMAINS, domain_of_ground, get_domain
 from .elements import KINDS, Element, EnergyType
+from .._api import check_kwargs
 from ..exceptions import ElementError, ParameterError, TopologyError
 from .parsing import IDENTIFIER, to_expr
 
@@ -256,12 +257,6 @@ class System:
         self._names_n = len(self._elements) + 1  # count after the pending registration
         return used
 
-    def _check_kwargs(self, method, kwargs):
-        if kwargs:
-            raise ElementError(
-                f"{method}() got unknown keyword argument(s): {', '.join(sorted(kwargs))}"
-            )
-
     # ------------------------------------------------------------ one-ports
     def add(self, kind, name, n1, n2=None, value=None, *, symbol=None, domain=None, **kwargs):
         """Add a linear one-port of kind ``kind`` (a key of
@@ -290,7 +285,7 @@ class System:
         >>> s.values
         {'R1': 10.0}
         """
-        self._check_kwargs("add", kwargs)
+        check_kwargs(self.add, kwargs, stage=ElementError)
         if kind not in KINDS:
             close = difflib.get_close_matches(str(kind), list(KINDS), n=1)
             hint = f"; did you mean {close[0]!r}?" if close else ""
@@ -347,7 +342,7 @@ class System:
         k = KINDS[kind]
 
         def method(self, name, n1, n2=None, value=None, *, symbol=None, **kwargs):
-            self._check_kwargs(kind, kwargs)
+            check_kwargs(method, kwargs, stage=ElementError)
             self.add(kind, name, n1, n2, value, symbol=symbol)
 
         method.__name__ = kind
@@ -410,7 +405,7 @@ class System:
         >>> s.state_model().rhs
         ((F - U_m**3*c)/m,)
         """
-        self._check_kwargs("nonlinear", kwargs)
+        check_kwargs(self.nonlinear, kwargs, stage=ElementError)
         _check_name(name)
         if (through is None) == (across is None):
             raise ElementError(f"element {name!r}: give exactly one of through= or across=")
@@ -473,7 +468,7 @@ class System:
         >>> s.elements["Vs"].value
         12.0000000000000
         """
-        self._check_kwargs("across_source", kwargs)
+        check_kwargs(self.across_source, kwargs, stage=ElementError)
         self._source("across_source", name, n1, n2, value, domain, into=False)
 
     def through_source(self, name, n1, n2=None, value=None, *, domain=None, **kwargs):
@@ -492,12 +487,12 @@ class System:
         >>> s.branch("F")[:2]
         ('gnd_t', 'v')
         """
-        self._check_kwargs("through_source", kwargs)
+        check_kwargs(self.through_source, kwargs, stage=ElementError)
         self._source("through_source", name, n1, n2, value, domain, into=True)
 
     def _typed_source(kind, domain):
         def method(self, name, n1, n2=None, value=None, **kwargs):
-            self._check_kwargs(method.__name__, kwargs)
+            check_kwargs(method, kwargs, stage=ElementError)
             self._source(kind, name, n1, n2, value, domain, into=kind == "through_source")
 
         d = DOMAINS[domain]
@@ -601,7 +596,7 @@ class System:
         >>> s.elements["motor"].branches
         ('motor_1', 'motor_2')
         """
-        self._check_kwargs("transformer", kwargs)
+        check_kwargs(self.transformer, kwargs, stage=ElementError)
         self._two_port("transformer", name, port1, port2, ratio, value, domains)
 
     def gyrator(self, name, port1, port2, modulus=None, *, value=None, domains=None, **kwargs):
@@ -618,7 +613,7 @@ class System:
         >>> s.graph.edges["b", "gnd_e", "gy_2"]["etype"]
         'GY'
         """
-        self._check_kwargs("gyrator", kwargs)
+        check_kwargs(self.gyrator, kwargs, stage=ElementError)
         self._two_port("gyrator", name, port1, port2, modulus, value, domains)
 
     def piston(self, name, mech_port, fluid_port, area=None, *, value=None, **kwargs):
@@ -645,7 +640,7 @@ class System:
         >>> s.elements["pst"].param
         1/A
         """
-        self._check_kwargs("piston", kwargs)
+        check_kwargs(self.piston, kwargs, stage=ElementError)
         sym = area if area is not None else name
         if not isinstance(sym, str):
             raise ElementError(f"element {name!r}: area= must be a symbol name")

@@ -41,6 +41,7 @@ import weakref
 import numpy as np
 import sympy as sp
 
+from .._api import require_extra
 from ..exceptions import ParameterError, SimulationError
 from ..core.classification import t as T_SYMBOL
 
@@ -131,10 +132,7 @@ def numba_array(xs, exprs, what="function", shape=None):
     """
     from ..exceptions import SimulationError
 
-    try:
-        import numba
-    except ImportError:
-        raise SimulationError("backend 'numba' needs numba: pip install 'lineargraph[numba]'") from None
+    numba = require_extra("numba", "backend='numba'")
     xv = [sp.Symbol(f"_x{i}") for i in range(len(xs))]
     exprs = [_no_heaviside(sp.sympify(e)).xreplace(dict(zip(xs, xv))) for e in exprs]
     bad = set().union(*(e.free_symbols for e in exprs)) - set(xv) - {T_SYMBOL}

@@ -42,6 +42,7 @@ from scipy import integrate, optimize
 
 from ..numeric.codegen import generate
 from ..core.domains import DOMAINS
+from .._api import check_kwargs, require_extra
 from ..exceptions import ModelError, ParameterError, SimulationError
 from ..core.parsing import to_expr
 from ..core.reduction import StateModel
@@ -496,11 +497,7 @@ class SimulationResult:
     def to_dataframe(self, variables=None):
         """A pandas DataFrame indexed by ``t``: the states, the outputs and
         the extra ``variables`` (names of branch variables)."""
-        try:
-            import pandas as pd
-        except ImportError:
-            raise SimulationError("to_dataframe() needs pandas: pip install 'lineargraph[dataframe]'"
-                                  ) from None
+        pd = require_extra("pandas", "to_dataframe()")
         cols = {n: self[n] for n in self.state_names + self.output_names}
         for v in variables or ():
             cols[str(v)] = self.branch(v)
@@ -634,9 +631,7 @@ def simulate(model, t_end, x0=None, inputs=None, params=None, *, outputs=None, m
     ...
     lineargraph.exceptions.SimulationError: t_end must be a positive finite number, got 0.0
     """
-    if kwargs:
-        raise SimulationError(f"simulate() got unknown keyword argument(s): "
-                              f"{', '.join(sorted(kwargs))}")
+    check_kwargs(simulate, kwargs, stage=SimulationError)
     t_end = _positive("t_end", t_end)
     rtol = _positive("rtol", rtol)
     atol = _positive("atol", atol)

@@ -54,6 +54,7 @@ import numbers
 import sympy as sp
 
 from ..core.elements import EnergyType
+from .._api import check_kwargs
 from ..exceptions import ElementError, ModelError, ParameterError, TreeError
 from ..core.reduction import StateModel
 from ..core.classification import derivative_symbol
@@ -157,9 +158,7 @@ def attach(system, name, node, n2=None, *, Fc, Fs=None, Bv=0.0, vs=None, smooth=
     >>> lg.friction.elements(s)["Ffr"].static
     1.5
     """
-    if kwargs:
-        raise ElementError(f"friction.attach() got unknown keyword argument(s): "
-                           f"{', '.join(sorted(kwargs))}")
+    check_kwargs(attach, kwargs, stage=ElementError)
     if n2 is None:
         n2 = _mech_ground(system, str(node))
     Fc = _num(name, "Fc", Fc)
@@ -181,9 +180,7 @@ def mark(system, name, *, Fs=None, Bv=0.0, vs=None, smooth=None, **kwargs):
     >>> lg.friction.elements(s)["Fc"].coulomb
     2.0
     """
-    if kwargs:
-        raise ElementError(f"friction.mark() got unknown keyword argument(s): "
-                           f"{', '.join(sorted(kwargs))}")
+    check_kwargs(mark, kwargs, stage=ElementError)
     el = system.elements.get(name)
     if el is None or el.etype is not EnergyType.THROUGH_SOURCE:
         raise ElementError(f"friction: {name!r} is not a through source of the system")

@@ -73,7 +73,8 @@ import networkx as nx
 
 from ..core.domains import DOMAINS
 from ..core.elements import EnergyType
-from ..exceptions import LineargraphError, ModelError
+from .._api import check_kwargs
+from ..exceptions import ArgumentError, ElementError, ModelError
 
 __all__ = ["ROLE", "BGElement", "BondGraph", "Causality", "bond_graph", "assign_causality",
            "causality", "analogy_table", "draw_bond_graph"]
@@ -151,8 +152,8 @@ def _grounds(system):
 
 def _role(domain, what):
     if domain not in ROLE:
-        raise LineargraphError(f"{what}: domain {domain!r} has no bond-graph analogy "
-                               "(give the element a domain)")
+        raise ElementError(f"{what}: domain {domain!r} has no bond-graph analogy "
+                           "(give the element a domain)")
     return ROLE[domain]
 
 
@@ -176,8 +177,7 @@ def bond_graph(system, **kwargs):
     >>> bond_graph(s).counts()
     {'GY': 1, 'I': 1, 'Se': 1}
     """
-    if kwargs:
-        raise TypeError(f"bond_graph() got unknown keyword argument(s): {', '.join(sorted(kwargs))}")
+    check_kwargs(bond_graph, kwargs)
     system.validate()
     grounds = set(_grounds(system))
     # a component without a reference node (a floating mechanism) has its
@@ -473,9 +473,7 @@ def assign_causality(bg, prefer="tree", **kwargs):
     >>> c.integral, c.derivative
     (('C1',), ('C2',))
     """
-    if kwargs:
-        raise TypeError(f"assign_causality() got unknown keyword argument(s): "
-                        f"{', '.join(sorted(kwargs))}")
+    check_kwargs(assign_causality, kwargs)
     g, elements = bg.graph, bg.elements
     system = bg.system
     if isinstance(prefer, str):
@@ -484,13 +482,13 @@ def assign_causality(bg, prefer="tree", **kwargs):
         elif prefer == "declaration":
             tree = None
         else:
-            raise LineargraphError(f"prefer={prefer!r}: use 'tree', 'declaration' or names")
+            raise ArgumentError(f"prefer={prefer!r}: use 'tree', 'declaration' or names")
         stor, rs = _preference(bg, tree)
     else:
         names = list(prefer)
         unknown = [n for n in names if n not in system.elements]
         if unknown:
-            raise LineargraphError(f"prefer: no element named {unknown[0]!r}")
+            raise ElementError(f"prefer: no element named {unknown[0]!r}")
         stor, rs = _preference(bg, None)
         rank = {n: i for i, n in enumerate(names)}
         stor.sort(key=lambda e: rank.get(e.source, len(rank)))
@@ -622,8 +620,7 @@ def causality(system, prefer="tree", **kwargs):
     >>> c.integral == s.normal_tree().states, c.derivative
     (True, ())
     """
-    if kwargs:
-        raise TypeError(f"causality() got unknown keyword argument(s): {', '.join(sorted(kwargs))}")
+    check_kwargs(causality, kwargs)
     return assign_causality(bond_graph(system), prefer=prefer)
 
 
@@ -649,9 +646,7 @@ def analogy_table(system, **kwargs):
     >>> [r[3:5] for r in analogy_table(s).rows]
     [('across source', 'Se'), ('D', 'R'), ('transformer', 'GY'), ('A', 'I')]
     """
-    if kwargs:
-        raise TypeError(f"analogy_table() got unknown keyword argument(s): "
-                        f"{', '.join(sorted(kwargs))}")
+    check_kwargs(analogy_table, kwargs)
     from .tables import ENERGY_TYPE_NAMES, Table
 
     bg = bond_graph(system)
@@ -700,9 +695,7 @@ def draw_bond_graph(bg, causality=None, ax=None, **kwargs):
     >>> sorted(t.get_text() for t in fig.axes[0].texts)
     ['1', 'C:C', 'R:R', 'Se:Vs']
     """
-    if kwargs:
-        raise TypeError(f"draw_bond_graph() got unknown keyword argument(s): "
-                        f"{', '.join(sorted(kwargs))}")
+    check_kwargs(draw_bond_graph, kwargs)
     import numpy as np
     from matplotlib.figure import Figure
 

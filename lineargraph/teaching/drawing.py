@@ -32,7 +32,8 @@ from collections import defaultdict, deque
 
 from ..core.domains import DOMAINS
 from ..core.elements import EnergyType
-from ..exceptions import LineargraphError
+from .._api import check_kwargs
+from ..exceptions import ArgumentError
 
 __all__ = ["draw", "layout", "branch_artists", "TYPE_COLORS", "TREE_STYLE", "LINK_STYLE",
            "register_cli"]
@@ -390,8 +391,8 @@ def draw(system, view="all", *, keep_in_tree=None, keep_in_links=None, figsize=N
 
     Raises
     ------
-    LineargraphError
-        On an unknown view.
+    ArgumentError
+        On an unknown view or keyword.
 
     Examples
     --------
@@ -402,10 +403,9 @@ def draw(system, view="all", *, keep_in_tree=None, keep_in_links=None, figsize=N
     >>> sorted(branch_artists(fig.axes[0]))
     ['m']
     """
-    if kwargs:
-        raise TypeError(f"draw() got unknown keyword argument(s): {', '.join(sorted(kwargs))}")
+    check_kwargs(draw, kwargs)
     if view not in _VIEWS:
-        raise LineargraphError(f"unknown view {view!r}; choose one of {', '.join(_VIEWS)}")
+        raise ArgumentError(f"unknown view {view!r}; choose one of {', '.join(_VIEWS)}")
     from matplotlib.figure import Figure
 
     tree = system.normal_tree(keep_in_tree, keep_in_links)
@@ -466,6 +466,6 @@ def _cli_draw(args):
     try:
         fig.savefig(args.out, dpi=args.dpi)
     except (OSError, ValueError) as exc:
-        raise LineargraphError(f"cannot write drawing to {args.out!r}: {exc}") from None
+        raise ArgumentError(f"cannot write drawing to {args.out!r}: {exc}") from None
     print(f"wrote {args.out}")
     return 0

@@ -26,7 +26,8 @@ from dataclasses import dataclass
 import sympy as sp
 
 from ..core.elements import EnergyType
-from ..exceptions import LineargraphError
+from .._api import check_kwargs, require_extra
+from ..exceptions import ArgumentError
 
 __all__ = ["Table", "variables_table", "counts_table", "element_table", "ENERGY_TYPE_NAMES"]
 
@@ -86,8 +87,8 @@ class Table:
     def column(self, name):
         """The cells of column ``name``."""
         if name not in self.headers:
-            raise LineargraphError(f"table {self.title!r} has no column {name!r}; "
-                                   f"columns: {', '.join(self.headers)}")
+            raise ArgumentError(f"table {self.title!r} has no column {name!r}; "
+                                f"columns: {', '.join(self.headers)}")
         i = self.headers.index(name)
         return tuple(r[i] for r in self.rows)
 
@@ -128,10 +129,7 @@ class Table:
 
     def to_dataframe(self):
         """The table as a pandas DataFrame (needs pandas)."""
-        try:
-            import pandas as pd
-        except ImportError:
-            raise LineargraphError("to_dataframe needs pandas: pip install pandas") from None
+        pd = require_extra("pandas", "to_dataframe()")
         return pd.DataFrame(list(self.rows), columns=list(self.headers))
 
     def value(self, quantity):
@@ -139,8 +137,8 @@ class Table:
         for r in self.rows:
             if r[0] == quantity:
                 return r[2] if len(r) > 2 else r[1]
-        raise LineargraphError(f"table {self.title!r} has no row {quantity!r}; rows: "
-                               + ", ".join(str(r[0]) for r in self.rows))
+        raise ArgumentError(f"table {self.title!r} has no row {quantity!r}; rows: "
+                            + ", ".join(str(r[0]) for r in self.rows))
 
     def __str__(self):
         return self.to_text()
@@ -157,18 +155,13 @@ def _tree_and_vars(system, keep_in_tree, keep_in_links):
 
     if isinstance(system, StateModel):
         if keep_in_tree is not None or keep_in_links is not None:
-            raise LineargraphError("keep_in_tree/keep_in_links apply to a System, "
-                                   "not to an already derived StateModel")
+            raise ArgumentError("keep_in_tree/keep_in_links apply to a System, "
+                                "not to an already derived StateModel")
         return system.tree, system.variables
     tree = system.normal_tree(keep_in_tree, keep_in_links)
     from ..core.classification import variables
 
     return tree, variables(system, tree)
-
-
-def _check_kwargs(fn, kwargs):
-    if kwargs:
-        raise TypeError(f"{fn}() got unknown keyword argument(s): {', '.join(sorted(kwargs))}")
 
 
 def variables_table(system, keep_in_tree=None, keep_in_links=None, **kwargs):
@@ -195,7 +188,7 @@ def variables_table(system, keep_in_tree=None, keep_in_links=None, **kwargs):
     >>> variables_table(s).column("state")
     ('', 'i_L', '')
     """
-    _check_kwargs("variables_table", kwargs)
+    check_kwargs(variables_table, kwargs)
     tree, v = _tree_and_vars(system, keep_in_tree, keep_in_links)
     in_tree = set(tree.tree)
     order = {b: i for i, b in enumerate(list(tree.tree) + list(tree.links))}
@@ -278,7 +271,7 @@ def counts_table(system, keep_in_tree=None, keep_in_links=None, **kwargs):
     >>> t.value("branches"), t.value("continuity equations"), t.value("compatibility equations")
     (3, 1, 1)
     """
-    _check_kwargs("counts_table", kwargs)
+    check_kwargs(counts_table, kwargs)
     tree, v = _tree_and_vars(system, keep_in_tree, keep_in_links)
     c = v.counts.as_dict()
     rows = tuple((q, sym, c[key], note) for q, sym, key, note in _COUNT_ROWS)
@@ -310,12 +303,12 @@ def element_table(system, **kwargs):
     >>> element_table(s).rows[1]
     ('R', 'resistor', 'D', 'electrical', 'a -> gnd_e', 'R', '0.0788', 'ohm')
     """
-    _check_kwargs("element_table", kwargs)
+    check_kwargs(element_table, kwargs)
     from ..core.reduction import StateModel
     from ..core.quantities import parameter_unit
 
     if isinstance(system, StateModel):
-        raise LineargraphError("element_table needs the System (a StateModel has no elements)")
+        raise ArgumentError("element_table needs the System (a StateModel has no elements)")
     rows = []
     vals = system.values
     for name, el in system.elements.items():

@@ -38,6 +38,7 @@ from dataclasses import dataclass
 import sympy as sp
 
 from ..core.formulation import elemental_relations
+from .._api import check_kwargs
 from ..exceptions import ModelError, ParseError
 from ..core.classification import derivative_symbol
 
@@ -224,8 +225,7 @@ def derivation(source, state, system=None, keep_in_tree=None, keep_in_links=None
     >>> d.steps[0].eq, d.final
     (Eq(dU_m/dt, F_m/m), Eq(dU_m/dt, F/m - U_m*b/m))
     """
-    if kwargs:
-        raise TypeError(f"derivation() got unknown keyword argument(s): {', '.join(sorted(kwargs))}")
+    check_kwargs(derivation, kwargs)
     model, system = _model_and_system(source, system, keep_in_tree, keep_in_links)
     i = _state_index(model, state)
     x = model.states[i]
@@ -426,9 +426,7 @@ def check_equation(model, state, student, **kwargs):
     >>> r.equivalent, str(r.differences[0])
     (False, 'wrong coefficient of the term in U_m: derived -b/m, given -1/m')
     """
-    if kwargs:
-        raise TypeError(f"check_equation() got unknown keyword argument(s): "
-                        f"{', '.join(sorted(kwargs))}")
+    check_kwargs(check_equation, kwargs)
     from ..core.parsing import parse_expr
 
     i = _state_index(model, state)

@@ -30,6 +30,7 @@ check 'RC': no unit or dimension problems (3 elements, 1 state equation checked)
 
 from dataclasses import dataclass
 
+from .._api import check_kwargs
 from ..exceptions import ElementError, LineargraphError, UnitError
 
 __all__ = ["CheckReport", "check", "register_cli"]
@@ -112,8 +113,7 @@ def check(system, *, outputs=None, units=None, **kwargs):
     >>> r.ok, r.elements()
     (False, ['J1'])
     """
-    if kwargs:
-        raise ElementError(f"check() got unknown keyword argument(s): {', '.join(sorted(kwargs))}")
+    check_kwargs(check, kwargs, stage=ElementError)
     from . import dimensions as _units
 
     if units:

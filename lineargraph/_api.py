@@ -1,0 +1,198 @@
+"""The package's argument contract: unknown keywords, optional extras and
+the deprecated ``values=`` keyword.
+
+Every public function that takes ``**kwargs`` passes what is left of them
+to :func:`check_kwargs`; every import of an optional dependency goes
+through :func:`require_extra`; every function that took ``values=`` for
+parameter overrides resolves it with :func:`params_alias`.  The errors
+come from :mod:`lineargraph.exceptions`.
+"""
+
+import difflib
+import importlib
+import inspect
+import warnings
+
+from .exceptions import ArgumentError, MissingExtraError
+
+__all__ = ["check_kwargs", "require_extra", "params_alias", "suggest", "EXTRAS"]
+
+#: Top-level module of an optional dependency -> its extra in ``pyproject.toml``.
+EXTRAS = {
+    "pint": "units",
+    "control": "control",
+    "pandas": "dataframe",
+    "dask": "dask",
+    "distributed": "dask",
+    "tqdm": "progress",
+    "numba": "numba",
+}
+
+_STAGED = {}
+
+
+def suggest(name, known):
+    """``"; did you mean 'x'?"`` for the known name closest to ``name``, or ``""``.
+
+    Examples
+    --------
+    >>> suggest("tend", ["t_end", "x0"])
+    "; did you mean 't_end'?"
+    >>> suggest("zzz", ["t_end"])
+    ''
+    """
+    close = difflib.get_close_matches(str(name), sorted(map(str, known)), n=1)
+    return f"; did you mean {close[0]!r}?" if close else ""
+
+
+def _keywords(func):
+    try:
+        sig = inspect.signature(func)
+    except (TypeError, ValueError):
+        return ()
+    return [n for n, p in sig.parameters.items()
+            if p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY) and n != "self"]
+
+
+def _staged(stage):
+    """``ArgumentError`` that is also ``stage`` (made once per stage)."""
+    if stage is None:
+        return ArgumentError
+    if stage not in _STAGED:
+        _STAGED[stage] = type("ArgumentError", (ArgumentError, stage),
+                              {"__module__": ArgumentError.__module__,
+                               "__doc__": ArgumentError.__doc__})
+    return _STAGED[stage]
+
+
+def check_kwargs(func, kwargs, known=None, *, stage=None):
+    """Raise :class:`~lineargraph.exceptions.ArgumentError` if ``kwargs`` is
+    not empty.
+
+    Parameters
+    ----------
+    func : callable or str
+        The function that got ``kwargs`` (its name is used in the message,
+        its keyword parameters for the suggestion), or its name.
+    kwargs : dict
+        The keyword arguments the function did not take.
+    known : iterable of str, optional
+        The keywords the function accepts (default: those of ``func``'s
+        signature).
+    stage : type, optional
+        A stage error the raised error also derives from (for functions
+        that raised it for an unknown keyword before).
+
+    Raises
+    ------
+    ArgumentError
+        Naming the first unknown keyword, with the closest accepted one.
+
+    Examples
+    --------
+    >>> def simulate(model, t_end, **kwargs):
+    ...     check_kwargs(simulate, kwargs)
+    >>> simulate(None, 1.0, tend=2.0)
+    Traceback (most recent call last):
+    ...
+    lineargraph.exceptions.ArgumentError: simulate() got unknown keyword argument 'tend'; did you mean 't_end'?
+    """
+    if not kwargs:
+        return
+    name = func if isinstance(func, str) else getattr(func, "__name__", str(func))
+    if known is None:
+        known = () if isinstance(func, str) else _keywords(func)
+    bad = sorted(kwargs)
+    words = "argument" if len(bad) == 1 else "arguments"
+    raise _staged(stage)(f"{name}() got unknown keyword {words} "
+                         f"{', '.join(map(repr, bad))}{suggest(bad[0], known)}")
+
+
+def require_extra(module, feature):
+    """Import the optional dependency ``module`` or raise
+    :class:`~lineargraph.exceptions.MissingExtraError` naming the extra that
+    installs it.
+
+    Parameters
+    ----------
+    module : str
+        Module to import (``"pandas"``, ``"tqdm.auto"``, ``"distributed"``);
+        its top-level package must be a key of :data:`EXTRAS`.
+    feature : str
+        What needs it, for the message (``"to_dataframe()"``).
+
+    Returns
+    -------
+    module
+        The imported module.
+
+    Raises
+    ------
+    MissingExtraError
+        When the dependency is not installed (an import error inside an
+        installed dependency propagates unchanged).
+
+    Examples
+    --------
+    >>> require_extra("numba", "backend='numba'").__name__   # doctest: +SKIP
+    'numba'
+    >>> import sys; saved = sys.modules.get("pint"); sys.modules["pint"] = None
+    >>> require_extra("pint", "values with units")
+    Traceback (most recent call last):
+    ...
+    lineargraph.exceptions.MissingExtraError: values with units needs pint: pip install 'lineargraph[units]'
+    >>> sys.modules["pint"] = saved
+    """
+    top = module.split(".")[0]
+    extra = EXTRAS[top]
+    try:
+        return importlib.import_module(module)
+    except ImportError as exc:
+        if exc.name is not None and exc.name != top and not exc.name.startswith(top + "."):
+            raise
+        raise MissingExtraError(f"{feature} needs {top}: pip install 'lineargraph[{extra}]'",
+                                extra=extra, name=top) from None
+
+
+def params_alias(func, params, values):
+    """``params``, or the deprecated ``values=`` given instead.
+
+    Parameters
+    ----------
+    func : str
+        Name of the function, for the messages.
+    params : dict or None
+        The ``params=`` argument.
+    values : dict or None
+        The deprecated ``values=`` argument.
+
+    Returns
+    -------
+    dict or None
+
+    Raises
+    ------
+    ArgumentError
+        When both are given.
+
+    Warns
+    -----
+    DeprecationWarning
+        When ``values=`` is given.
+
+    Examples
+    --------
+    >>> import warnings
+    >>> with warnings.catch_warnings(record=True) as w:
+    ...     warnings.simplefilter("always")
+    ...     params_alias("lti", None, {"R": 2.0}), str(w[0].message)
+    ({'R': 2.0}, "lti(values=...) is deprecated; use params=...")
+    """
+    if values is None:
+        return params
+    if params is not None:
+        raise ArgumentError(f"{func}() got both params= and its deprecated alias values=; "
+                            "give params= only")
+    warnings.warn(f"{func}(values=...) is deprecated; use params=...", DeprecationWarning,
+                  stacklevel=3)
+    return values
