@@ -87,8 +87,8 @@ def naive(model, samp, t, n):
     for i in range(n):
         vals = {k: v[i] for k, v in samp.items()}
         an.modes(model, vals)
-        an.steady_state_gain(model, values=vals)
-        r = an.step_response(model, "Vs", None, t, values=vals)
+        an.steady_state_gain(model, params=vals)
+        r = an.step_response(model, "Vs", None, t, params=vals)
         for j in range(r.y.shape[1]):
             an.step_info(t, r.y[:, j])
 

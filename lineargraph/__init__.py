@@ -18,9 +18,9 @@ import importlib
 from . import _compat
 from .core import (DOMAINS, KINDS, Domain, EnergyType, StateModel, System, equations, load,
                    load_model, normal_tree, save, state_model, t, variables)
-from .exceptions import (AnalysisError, ElementError, LineargraphError, ModelError,
-                         ParameterError, ParseError, SimulationError, TopologyError, TreeError,
-                         UnitError)
+from .exceptions import (AnalysisError, ArgumentError, ElementError, LineargraphError,
+                         MissingExtraError, ModelError, ParameterError, ParseError,
+                         SimulationError, TopologyError, TreeError, UnitError)
 
 __version__ = "0.1.0"
 
@@ -49,6 +49,7 @@ __all__ = [
     "normal_tree", "variables", "equations", "state_model", "load", "load_model", "save",
     "LineargraphError", "ElementError", "TopologyError", "TreeError", "ParameterError",
     "ParseError", "ModelError", "UnitError", "SimulationError", "AnalysisError",
+    "ArgumentError", "MissingExtraError",
     *_LAZY,
 ]
 

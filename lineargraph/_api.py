@@ -15,7 +15,7 @@ import warnings
 
 from .exceptions import ArgumentError, MissingExtraError
 
-__all__ = ["check_kwargs", "require_extra", "params_alias", "suggest", "EXTRAS"]
+__all__ = ["check_kwargs", "require_extra", "params_alias", "suggest", "staged", "EXTRAS"]
 
 #: Top-level module of an optional dependency -> its extra in ``pyproject.toml``.
 EXTRAS = {
@@ -54,15 +54,46 @@ def _keywords(func):
             if p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY) and n != "self"]
 
 
-def _staged(stage):
-    """``ArgumentError`` that is also ``stage`` (made once per stage)."""
-    if stage is None:
-        return ArgumentError
-    if stage not in _STAGED:
-        _STAGED[stage] = type("ArgumentError", (ArgumentError, stage),
-                              {"__module__": ArgumentError.__module__,
-                               "__doc__": ArgumentError.__doc__})
-    return _STAGED[stage]
+def _reduce_to_base(self):
+    return (type(self).__bases__[0], self.args)
+
+
+def staged(error, stage=None):
+    """The class ``error``, made to derive from the stage error ``stage`` too.
+
+    For backward compatibility: where a function raised a stage error
+    (``ElementError``, ``SimulationError``, ``AnalysisError`` ...) before the
+    package's contract named :class:`ArgumentError` or :class:`ParameterError`,
+    it raises ``staged(ArgumentError, ElementError)``: an instance of both,
+    named like ``error`` (and pickled as ``error``).
+
+    Parameters
+    ----------
+    error : type
+        The contract's exception class.
+    stage : type, optional
+        The stage error; ``None`` gives ``error`` itself.
+
+    Returns
+    -------
+    type
+
+    Examples
+    --------
+    >>> from lineargraph.exceptions import ArgumentError, ElementError
+    >>> E = staged(ArgumentError, ElementError)
+    >>> E.__name__, issubclass(E, ArgumentError), issubclass(E, ElementError)
+    ('ArgumentError', True, True)
+    """
+    if stage is None or issubclass(error, stage):
+        return error
+    key = (error, stage)
+    if key not in _STAGED:
+        _STAGED[key] = type(error.__name__, (error, stage),
+                            {"__module__": error.__module__, "__doc__": error.__doc__,
+                             "__qualname__": error.__qualname__,
+                             "__reduce__": _reduce_to_base})
+    return _STAGED[key]
 
 
 def check_kwargs(func, kwargs, known=None, *, stage=None):
@@ -104,7 +135,7 @@ def check_kwargs(func, kwargs, known=None, *, stage=None):
         known = () if isinstance(func, str) else _keywords(func)
     bad = sorted(kwargs)
     words = "argument" if len(bad) == 1 else "arguments"
-    raise _staged(stage)(f"{name}() got unknown keyword {words} "
+    raise staged(ArgumentError, stage)(f"{name}() got unknown keyword {words} "
                          f"{', '.join(map(repr, bad))}{suggest(bad[0], known)}")
 
 
@@ -136,12 +167,14 @@ def require_extra(module, feature):
     --------
     >>> require_extra("numba", "backend='numba'").__name__   # doctest: +SKIP
     'numba'
-    >>> import sys; saved = sys.modules.get("pint"); sys.modules["pint"] = None
+    >>> import sys; saved = sys.modules.pop("pint", None)
+    >>> sys.modules["pint"] = None   # as if pint were not installed
     >>> require_extra("pint", "values with units")
     Traceback (most recent call last):
     ...
     lineargraph.exceptions.MissingExtraError: values with units needs pint: pip install 'lineargraph[units]'
-    >>> sys.modules["pint"] = saved
+    >>> del sys.modules["pint"]
+    >>> if saved is not None: sys.modules["pint"] = saved
     """
     top = module.split(".")[0]
     extra = EXTRAS[top]
@@ -186,7 +219,7 @@ def params_alias(func, params, values):
     >>> with warnings.catch_warnings(record=True) as w:
     ...     warnings.simplefilter("always")
     ...     params_alias("lti", None, {"R": 2.0}), str(w[0].message)
-    ({'R': 2.0}, "lti(values=...) is deprecated; use params=...")
+    ({'R': 2.0}, 'lti(values=...) is deprecated; use params=...')
     """
     if values is None:
         return params

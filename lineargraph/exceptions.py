@@ -48,7 +48,13 @@ class TreeError(LineargraphError, ValueError):
 
 class ParameterError(LineargraphError, ValueError):
     """A parameter is unknown to the model, has no value, or its value is
-    not a finite real number or out of range."""
+    not a finite real number or out of range.
+
+    Raised by :func:`lineargraph.core.parameters.resolve_parameters`; from
+    the functions of :mod:`lineargraph.analysis`, which raised
+    :class:`AnalysisError` for these before, it is also an
+    :class:`AnalysisError`.
+    """
 
 
 class ParseError(LineargraphError, ValueError):
@@ -84,10 +90,6 @@ class ArgumentError(LineargraphError, TypeError):
     :class:`ParameterError`), the error is also an instance of that stage
     error, so existing ``except`` clauses keep working.
     """
-
-    def __reduce__(self):
-        # the stage-compatible subclasses are made on the fly: pickle as the base
-        return (ArgumentError, self.args)
 
 
 class MissingExtraError(LineargraphError, ImportError):

@@ -135,10 +135,10 @@ def test_linearize_thesis_model_is_itself(motor):
 def test_linearize_friction_in_slip_and_error_at_stick():
     m = drag_model("Fc*sign(a) + b*a")
     vals = {"Fc": 1.0, "b": 0.5, "m": 1.0}
-    lin = an.linearize(m, states={"U_m": 6.0}, inputs={"F": 4.0}, values=vals)
+    lin = an.linearize(m, states={"U_m": 6.0}, inputs={"F": 4.0}, params=vals)
     assert float(lin.A[0, 0].subs({S("b"): 0.5, S("m"): 1.0})) == pytest.approx(-0.5)
     with pytest.raises(AnalysisError, match="not differentiable"):
-        an.linearize(m, states={"U_m": 0.0}, inputs={"F": 0.0}, values=vals)
+        an.linearize(m, states={"U_m": 0.0}, inputs={"F": 0.0}, params=vals)
 
 
 def test_point_that_is_no_equilibrium_raises(motor):
@@ -243,7 +243,7 @@ def test_against_python_control(motor, robot):
         assert np.allclose(np.squeeze(mag), fr.magnitude(), rtol=1e-8)
         # the symbolic transfer function, evaluated, agrees with python-control's
         tf = an.to_control(model, inputs=[inp], outputs=[out], kind="tf")
-        G = an.transfer_function(model, inp, out, values={})
+        G = an.transfer_function(model, inp, out, params={})
         f = sp.lambdify(an.s, G)
         for sv in (1j * 3.0, 1j * 300.0, -5.0 + 2j):
             assert complex(f(sv)) == pytest.approx(complex(tf(sv)), rel=1e-6)

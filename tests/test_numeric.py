@@ -120,7 +120,7 @@ def test_sparse_and_dense_agree():
 
 def test_values_override():
     s = rlc_ladder(1, values="unit")
-    ss = numeric_state_space(s, values={"L1": 2.0})
+    ss = numeric_state_space(s, params={"L1": 2.0})
     assert ss.A[0, 0] == -0.5 and ss.values["L1"] == 2.0
 
 
@@ -131,7 +131,7 @@ def test_errors_name_the_culprit():
     with pytest.raises(lg.ModelError, match="diode"):
         numeric_state_space(s)
     with pytest.raises(lg.ParameterError, match="R7"):
-        numeric_state_space(rlc_ladder(2), values={"R7": 1.0})
+        numeric_state_space(rlc_ladder(2), params={"R7": 1.0})
     with pytest.raises(lg.ParameterError, match="L2"):
         numeric_state_space(rlc_ladder(2, values=None).__class__ and _missing_L2())
     with pytest.raises(lg.ModelError, match="V_nope"):

@@ -32,13 +32,13 @@ def test_sweep_matches_per_set_analysis(motor):
         vals = {k: r.parameters[k][i] for k in grid}
         md = an.modes(motor, vals)
         assert np.allclose(r["eigenvalues"][i], md.eigenvalues)
-        assert np.allclose(r["dc_gain"][i], an.steady_state_gain(motor, values=vals))
-        step = an.step_response(motor, "Vs", None, t, values=vals)
+        assert np.allclose(r["dc_gain"][i], an.steady_state_gain(motor, params=vals))
+        step = an.step_response(motor, "Vs", None, t, params=vals)
         assert np.allclose(r["step"][i], step.y, rtol=1e-9, atol=1e-12 * np.abs(step.y).max())
         info = an.step_info(t, step.y[:, 1])
         assert r["settling_time"][i, 1] == pytest.approx(info["settling_time"])
         assert r["overshoot"][i, 1] == pytest.approx(info["overshoot"], abs=1e-9)
-        fr = an.frequency_response(motor, [1.0, 100.0], values=vals)
+        fr = an.frequency_response(motor, [1.0, 100.0], params=vals)
         assert np.allclose(r["frequency_response"][i], fr.H)
     # the first name varies slowest
     assert list(r.parameters["R"][:6]) == [0.05] * 6
@@ -99,8 +99,8 @@ def test_sensitivities_match_finite_differences(motor):
     assert sens.S.shape == (41, 2, 3)
     for k, p in enumerate(["R", "Kt", "B"]):
         h = 1e-2 * motor.values[p]  # central: O(h^2), above the integration noise
-        up = studies.sensitivities(motor, [p], t, values={p: motor.values[p] + h}).y
-        dn = studies.sensitivities(motor, [p], t, values={p: motor.values[p] - h}).y
+        up = studies.sensitivities(motor, [p], t, params={p: motor.values[p] + h}).y
+        dn = studies.sensitivities(motor, [p], t, params={p: motor.values[p] - h}).y
         fd = (up - dn) / (2 * h)
         assert np.allclose(sens.S[:, :, k], fd, rtol=2e-3, atol=2e-3 * np.abs(fd).max()), p
 

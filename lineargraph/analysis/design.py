@@ -110,7 +110,7 @@ class RootLocus:
         return ax
 
 
-def root_locus(model, *, output, source, gains, values=None):
+def root_locus(model, *, output, source, gains, params=None, values=None):
     """Closed-loop poles for proportional gains ``gains``.
 
     Parameters
@@ -121,16 +121,19 @@ def root_locus(model, *, output, source, gains, values=None):
     source : str
         The controlled input.
     gains : array
-    values : dict, optional
+    params : dict, optional
         Parameter values.
+    values : dict, optional
+        Deprecated alias of ``params``.
 
     Returns
     -------
     RootLocus
     """
-    cl, vals = _closed(model, output, source, "p", values)
+    params = params_alias("root_locus", params, values)
+    cl, vals = _closed(model, output, source, "p", params)
     g = np.asarray(gains, float)
-    r = studies.sweep(cl, {f"{source}_Kp": g}, ["eigenvalues"], values=vals, progress=False)
+    r = studies.sweep(cl, {f"{source}_Kp": g}, ["eigenvalues"], params=vals, progress=False)
     return RootLocus(g, r["eigenvalues"])
 
 
@@ -162,8 +165,8 @@ class PIDesign:
     feasible: int
 
 
-def design_pi(model, *, output, source, settling_time, overshoot, values=None, kp=None, ki=None,
-              t=None, band=0.02, **kwargs):
+def design_pi(model, *, output, source, settling_time, overshoot, params=None, kp=None, ki=None,
+              t=None, band=0.02, values=None, **kwargs):
     """A PI controller meeting a settling-time and overshoot target.
 
     Searches a grid of gains (batched closed-loop eigenvalues and exact
@@ -186,6 +189,8 @@ def design_pi(model, *, output, source, settling_time, overshoot, values=None, k
         ``(4/settling_time)/|G(0)|``.
     t : array, optional
         Time grid of the step responses (default 0 to 3 ``settling_time``).
+    values : dict, optional
+        Deprecated alias of ``params``.
 
     Raises
     ------
@@ -202,12 +207,13 @@ def design_pi(model, *, output, source, settling_time, overshoot, values=None, k
     >>> d.settling_time <= 0.5 and d.overshoot <= 5
     True
     """
+    params = params_alias("design_pi", params, values)
     check_kwargs(design_pi, kwargs)
     if settling_time <= 0 or overshoot < 0:
         raise AnalysisError("design_pi: settling_time must be > 0 and overshoot >= 0")
     g0 = an.steady_state_gain(model.with_outputs([output]) if output not in
                               [str(o) for o in model.outputs] else model,
-                              inputs=[source], outputs=[output], values=values)[0, 0]
+                              inputs=[source], outputs=[output], params=params)[0, 0]
     if g0 == 0:
         raise AnalysisError(f"the steady-state gain from {source} to {output} is zero")
     k0 = 1.0 / abs(g0) * np.sign(g0)
@@ -215,11 +221,11 @@ def design_pi(model, *, output, source, settling_time, overshoot, values=None, k
     ki = k0 * (4.0 / settling_time) * np.logspace(-2, 3, 41) if ki is None else \
         np.asarray(ki, float)
     t = np.linspace(0, 3 * settling_time, 601) if t is None else np.asarray(t, float)
-    cl, vals = _closed(model, output, source, "pi", values)
+    cl, vals = _closed(model, output, source, "pi", params)
     ref = f"{source}_ref"
     r = studies.sweep(cl, {f"{source}_Kp": kp, f"{source}_Ki": ki},
                       ["spectral_abscissa", "final_value", "overshoot", "settling_time"],
-                      values=vals, input=ref, t=t, progress=False)
+                      params=vals, input=ref, t=t, progress=False)
     fv = r["final_value"][:, 0]
     ok = (r["spectral_abscissa"] < 0) & (np.abs(fv - 1.0) < band / 2) & \
         (r["settling_time"][:, 0] <= settling_time) & (r["overshoot"][:, 0] <= overshoot)
@@ -291,7 +297,7 @@ class InputAuthority:
     controllable: bool
 
 
-def input_authority(model, inputs, outputs, *, values=None, tol=1e-9):
+def input_authority(model, inputs, outputs, *, params=None, tol=1e-9, values=None):
     """Steady-state gain matrix, its rank and controllability for a choice
     of control inputs.
 
@@ -303,18 +309,19 @@ def input_authority(model, inputs, outputs, *, values=None, tol=1e-9):
     >>> input_authority(s.state_model(), ["Vs"], ["V_C"]).rank
     1
     """
+    params = params_alias("input_authority", params, values)
     m = model.with_outputs(list(outputs))
-    G = an.steady_state_gain(m, inputs=list(inputs), values=values)
+    G = an.steady_state_gain(m, inputs=list(inputs), params=params)
     scale = np.max(np.abs(G), axis=1, keepdims=True)
     Gs = G / np.where(scale > 0, scale, 1.0)
     sv = np.linalg.svd(Gs, compute_uv=False)
     rank = int(np.sum(sv > tol * max(sv.max(initial=0), 1e-300)))
-    c = an.controllability(m, list(inputs), values=values)
+    c = an.controllability(m, list(inputs), params=params)
     return InputAuthority(tuple(map(str, inputs)), tuple(map(str, outputs)), G, rank, sv,
                           c.controllable)
 
 
-def steady_state_inputs(model, targets, inputs, *, values=None, fixed=None, report=()):
+def steady_state_inputs(model, targets, inputs, *, params=None, fixed=None, report=(), values=None):
     """The constant levels of ``inputs`` that bring ``targets`` (output
     name -> value) to steady state, the other inputs held at ``fixed`` (or
     their default values).  Least squares when the targets cannot all be
@@ -334,6 +341,7 @@ def steady_state_inputs(model, targets, inputs, *, values=None, fixed=None, repo
     >>> steady_state_inputs(s.state_model(), {"V_C": 3.0}, ["Vs"])["inputs"]
     {'Vs': 3.0}
     """
+    params = params_alias("steady_state_inputs", params, values)
     outs = list(targets)
     extra = [str(o) for o in report if str(o) not in outs]
     m = model.with_outputs(outs + extra)
@@ -352,7 +360,7 @@ def steady_state_inputs(model, targets, inputs, *, values=None, fixed=None, repo
         if v is None or sp.sympify(v).free_symbols:
             raise AnalysisError(f"input {u!r} has no constant value; give it in fixed=")
         u_fix.append(float(v))
-    Gall = an.steady_state_gain(m, values=values)
+    Gall = an.steady_state_gain(m, params=params)
     G, Ge = Gall[:len(outs)], Gall[len(outs):]
     Gf = G[:, [names.index(u) for u in free]]
     Go = G[:, [names.index(u) for u in others]]

@@ -236,9 +236,9 @@ class Estimate:
         return "\n".join(lines)
 
 
-def estimate(model, data, parameters, *, initial=None, inputs=None, x0=None, values=None,
+def estimate(model, data, parameters, *, initial=None, inputs=None, x0=None, params=None,
              bounds=None, sigma=None, time="t", t0=0.0, method="LSODA", rtol=1e-8, atol=None,
-             max_nfev=100, cond_limit=1e8, corr_limit=0.995, **kwargs):
+             max_nfev=100, cond_limit=1e8, corr_limit=0.995, values=None, **kwargs):
     """Fit ``parameters`` of ``model`` to measured trajectories.
 
     Parameters
@@ -259,7 +259,7 @@ def estimate(model, data, parameters, *, initial=None, inputs=None, x0=None, val
         ``t``); default the model's ``input_values``.
     x0 : array, optional
         The state at ``t0`` (default zeros).
-    values : dict, optional
+    params : dict, optional
         Values of the parameters that are not fitted.
     bounds : dict, optional
         Parameter name to ``(low, high)``; default ``(0, inf)`` for every
@@ -275,6 +275,8 @@ def estimate(model, data, parameters, *, initial=None, inputs=None, x0=None, val
     cond_limit, corr_limit : float
         Identifiability thresholds (condition number of the scaled
         sensitivity matrix, absolute correlation).
+    values : dict, optional
+        Deprecated alias of ``params``.
 
     Returns
     -------
@@ -291,6 +293,7 @@ def estimate(model, data, parameters, *, initial=None, inputs=None, x0=None, val
     IdentifiabilityWarning
         When the parameters are not identifiable from these data.
     """
+    params = params_alias("estimate", params, values)
     check_kwargs(estimate, kwargs)
     meas = _as_measurements(data, time)
     if not meas.data:
@@ -314,10 +317,10 @@ def estimate(model, data, parameters, *, initial=None, inputs=None, x0=None, val
             f"{meas.source}: column(s) {', '.join(map(repr, unknown))} are not outputs of model "
             f"{model.name!r}; use its outputs, states ({', '.join(sorted(known))}) or branch "
             "variables such as " + ", ".join(sorted(str(s) for s in model.observed)[:6]))
-    vals = dict(values or {})
+    vals = dict(params or {})
     clash = sorted(set(vals) & set(pnames))
     if clash:
-        raise AnalysisError(f"{', '.join(clash)} both fitted and fixed in values=")
+        raise AnalysisError(f"{', '.join(clash)} both fitted and fixed in params=")
     sysm = _SensitivitySystem(model, pnames, outputs=outs, inputs=inputs, values=vals)
     init = dict(sysm.nominal)
     init.update({str(k): float(v) for k, v in (initial or {}).items()})
@@ -343,7 +346,7 @@ def estimate(model, data, parameters, *, initial=None, inputs=None, x0=None, val
     Ymeas = np.column_stack([meas.data[o] for o in outs])
     mask = np.isfinite(Ymeas)
     if mask.sum() <= len(pnames):
-        raise AnalysisError(f"{mask.sum()} measured values cannot determine {len(pnames)} "
+        raise AnalysisError(f"{mask.sum()} measured params cannot determine {len(pnames)} "
                             "parameters")
     rows = np.nonzero(mask.any(axis=1))[0]
     tt = meas.t[rows]

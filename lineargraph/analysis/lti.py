@@ -35,7 +35,7 @@ Examples
 >>> op = an.operating_point(m, {"Vs": 2})
 >>> op.states
 {V_C: 2}
->>> an.modes(m, values={"R": 1e3, "C": 1e-6}).time_constants
+>>> an.modes(m, params={"R": 1e3, "C": 1e-6}).time_constants
 array([0.001])
 """
 
@@ -47,6 +47,7 @@ import numpy as np
 import sympy as sp
 
 from .._api import check_kwargs, params_alias, require_extra
+from ..core.parameters import resolve_parameters
 from ..exceptions import AnalysisError, ModelError
 from ..core.classification import t as _t
 
@@ -67,15 +68,31 @@ def _model_name(model):
     return getattr(model, "name", "model")
 
 
-def parameter_values(model, values=None, *, allow_missing=False):
+def parameter_values(model, params=None, *, allow_missing=False, values=None):
     """The numeric value of every parameter of ``model``: its own
-    ``values`` updated with ``values``.
+    ``values`` updated with ``params``.
+
+    Parameters
+    ----------
+    model : StateModel
+    params : dict, optional
+        Values by name (or symbol) overriding the model's own.
+    allow_missing : bool
+        Leave out the parameters without a value instead of raising.
+    values : dict, optional
+        Deprecated alias of ``params``.
+
+    Returns
+    -------
+    dict
+        Parameter symbol to float, in the order of ``model.parameters``.
 
     Raises
     ------
-    AnalysisError
-        When ``values`` names something that is not a parameter of the
-        model, or a parameter has no value (unless ``allow_missing``).
+    ParameterError
+        (also an :class:`AnalysisError`) when ``params`` names something
+        that is not a parameter of the model, a parameter has no value
+        (unless ``allow_missing``) or a value is not a finite number.
 
     Examples
     --------
@@ -85,29 +102,11 @@ def parameter_values(model, values=None, *, allow_missing=False):
     >>> parameter_values(s.state_model(), {"R": 5})
     {C: 0.001, R: 5.0}
     """
-    params = {p.name: p for p in model.parameters}
-    values = dict(values or {})
-    unknown = sorted(k for k in values if str(k) not in params)
-    if unknown:
-        raise AnalysisError(
-            f"model {_model_name(model)!r} has no parameter(s) {', '.join(map(str, unknown))}; "
-            f"its parameters are {', '.join(params) or '(none)'}")
-    out = {}
-    for name, p in params.items():
-        if str(name) in {str(k) for k in values}:
-            v = values[next(k for k in values if str(k) == name)]
-        elif name in model.values:
-            v = model.values[name]
-        elif allow_missing:
-            continue
-        else:
-            raise AnalysisError(
-                f"parameter {name!r} of model {_model_name(model)!r} has no value; give it in values=")
-        try:
-            out[p] = float(v)
-        except (TypeError, ValueError):
-            raise AnalysisError(f"parameter {name!r}: value {v!r} is not a number") from None
-    return out
+    params = params_alias("parameter_values", params, values)
+    syms = {p.name: p for p in model.parameters}
+    vals = resolve_parameters(syms, model.values, params, where=f"model {_model_name(model)!r}",
+                              allow_missing=allow_missing, stage=AnalysisError)
+    return {syms[n]: v for n, v in vals.items()}
 
 
 def _name_index(names, which, what, model):
@@ -190,7 +189,7 @@ def _polynomial(exprs, xs):
         return False
 
 
-def operating_point(model, inputs=None, *, values=None, method="auto", guess=None, **kwargs):
+def operating_point(model, inputs=None, *, params=None, method="auto", guess=None, values=None, **kwargs):
     """An equilibrium of ``model`` for constant inputs.
 
     Parameters
@@ -201,7 +200,7 @@ def operating_point(model, inputs=None, *, values=None, method="auto", guess=Non
         Symbolic solution (``"symbolic"``, and ``"auto"`` when sympy
         succeeds): inputs not given stay symbolic.  Numeric: inputs not
         given take the model's default ``input_values``.
-    values : dict, optional
+    params : dict, optional
         Parameter values (numeric method, and to choose among several
         symbolic solutions); default the model's own.
     method : {"auto", "symbolic", "numeric"}
@@ -210,6 +209,8 @@ def operating_point(model, inputs=None, *, values=None, method="auto", guess=Non
     guess : dict, optional
         State name to initial guess for the numeric solver (default 0),
         also used to pick among several symbolic solutions (the nearest).
+    values : dict, optional
+        Deprecated alias of ``params``.
 
     Returns
     -------
@@ -227,9 +228,10 @@ def operating_point(model, inputs=None, *, values=None, method="auto", guess=Non
     >>> s = lg.System(); s.force_source("F", "v"); s.mass("m", "v")
     >>> s.nonlinear("drag", "v", domain="translational", through="c*a**3")
     >>> m = s.state_model()
-    >>> operating_point(m, {"F": 8}, values={"c": 1.0, "m": 1.0}).states
+    >>> operating_point(m, {"F": 8}, params={"c": 1.0, "m": 1.0}).states
     {U_m: 2*(1/c)**(1/3)}
     """
+    params = params_alias("operating_point", params, values)
     check_kwargs(operating_point, kwargs)
     if method not in ("auto", "symbolic", "numeric"):
         raise AnalysisError(f"operating_point: unknown method {method!r} "
@@ -254,11 +256,11 @@ def operating_point(model, inputs=None, *, values=None, method="auto", guess=Non
         if not xs:
             sol = {}
         elif method == "symbolic" or _polynomial(rhs, xs):
-            sol = _solve_symbolic(model, rhs, xs, values, guess, method)
+            sol = _solve_symbolic(model, rhs, xs, params, guess, method)
         if sol is not None:
             return OperatingPoint({x: _simplify(sol[x]) for x in xs}, u_sym, True, name)
     # numeric
-    pv = parameter_values(model, values)
+    pv = parameter_values(model, params)
     u_num = {}
     for u in model.inputs:
         v = given.get(u, model.input_values.get(u.name))
@@ -335,7 +337,7 @@ def _solve_symbolic(model, rhs, xs, values, guess, method):
             if method == "symbolic":
                 raise AnalysisError(
                     f"operating point of {name!r}: {len(sols)} symbolic equilibria; give "
-                    "parameter values= and a guess= to choose one") from None
+                    "parameter values (params=) and a guess= to choose one") from None
             return None
         if np.max(np.abs(v.imag), initial=0) > 1e-9 * (1 + np.max(np.abs(v))):
             continue
@@ -362,15 +364,15 @@ def _delta_zero(e, sub):
     return e.replace(lambda z: isinstance(z, sp.DiracDelta), rep)
 
 
-def linearize(model, point=None, *, states=None, inputs=None, values=None, tol=1e-8,
-              check=True, **kwargs):
+def linearize(model, point=None, *, states=None, inputs=None, params=None, tol=1e-8,
+              check=True, values=None, **kwargs):
     """Linearize ``model`` about an operating point, symbolically.
 
     Parameters
     ----------
     model : StateModel
     point : OperatingPoint, optional
-        Default: ``operating_point(model, inputs, values=values)``, unless
+        Default: ``operating_point(model, inputs, params=params)``, unless
         ``states`` is given.
     states : dict, optional
         A user-supplied operating point: state name to value (number or
@@ -378,12 +380,14 @@ def linearize(model, point=None, *, states=None, inputs=None, values=None, tol=1
         ``input_values``).
     inputs : dict, optional
         Input name to constant value.
-    values : dict, optional
+    params : dict, optional
         Parameter values used to check a numeric point.
     tol : float
         Relative tolerance of the equilibrium check.
     check : bool
         Verify that the point is an equilibrium (``f(x0, u0) = 0``).
+    values : dict, optional
+        Deprecated alias of ``params``.
 
     Returns
     -------
@@ -407,17 +411,18 @@ def linearize(model, point=None, *, states=None, inputs=None, values=None, tol=1
     >>> lin.A, lin.B
     (Matrix([[-4*c/m]]), Matrix([[1/m]]))
     >>> linearize(s.state_model(), states={"U_m": 1}, inputs={"F": 3},
-    ...           values={"c": 1, "m": 1})
+    ...           params={"c": 1, "m": 1})
     Traceback (most recent call last):
     ...
     lineargraph.exceptions.AnalysisError: ...is not an equilibrium: dU_m/dt = 2 there, not 0
     """
+    params = params_alias("linearize", params, values)
     check_kwargs(linearize, kwargs)
     name = _model_name(model)
     user_point = point is None and states is not None
     if point is None:
         if states is None:
-            point = operating_point(model, inputs, values=values)
+            point = operating_point(model, inputs, params=params)
         else:
             snames = {x.name: x for x in model.states}
             bad = sorted(str(k) for k in states if str(k) not in snames)
@@ -446,7 +451,7 @@ def linearize(model, point=None, *, states=None, inputs=None, values=None, tol=1
     sub.update({u: sp.sympify(point.inputs.get(u, u)) for u in us})
     f0 = [sp.sympify(f).xreplace(sub) for f in model.rhs]
     if check and (user_point or not point.symbolic):
-        _check_equilibrium(model, f0, values, tol, point)
+        _check_equilibrium(model, f0, params, tol, point)
     dx = [x - sub[x] for x in xs]
     du = [u - sub[u] for u in us]
 
@@ -454,7 +459,7 @@ def linearize(model, point=None, *, states=None, inputs=None, values=None, tol=1
     # Heaviside have derivatives (DiracDelta, sign)
     real = {v: sp.Dummy(v.name, real=True) for v in xs + us}
     back_sub = {real[v]: sub[v] for v in xs + us}
-    nsub = _numeric_sub(model, values, sub)
+    nsub = _numeric_sub(model, params, sub)
 
     def lin(e, const=None):
         e = sp.sympify(e)
@@ -471,13 +476,13 @@ def linearize(model, point=None, *, states=None, inputs=None, values=None, tol=1
     rhs = tuple(lin(f, sp.S.Zero if check else None) for f in model.rhs)
     outs = tuple(lin(g) for g in model.output_exprs)
     observed = {k: lin(v) for k, v in model.observed.items()}
-    params = set()
+    psyms = set()
     for e in rhs + outs + tuple(observed.values()):
-        params |= e.free_symbols
-    params -= set(xs) | set(us) | {_t}
+        psyms |= e.free_symbols
+    psyms -= set(xs) | set(us) | {_t}
     return replace(model, name=f"{name} (linearized)", rhs=rhs, output_exprs=outs,
                    observed=MappingProxyType(observed),
-                   parameters=tuple(sorted(params, key=lambda p: p.name)))
+                   parameters=tuple(sorted(psyms, key=lambda p: p.name)))
 
 
 def _numeric_sub(model, values, sub):
@@ -500,7 +505,7 @@ def _check_equilibrium(model, f0, values, tol, point):
                 continue
             raise AnalysisError(
                 f"operating point of {name!r}: cannot decide whether d{x}/dt = {e} is zero; "
-                f"give values= for {', '.join(sorted(map(str, v.free_symbols)))}") from None
+                f"give params= for {', '.join(sorted(map(str, v.free_symbols)))}") from None
         # scale: the size of the terms of f at the point
         scale = 0.0
         for a in sp.Add.make_args(sp.expand(e)):
@@ -573,15 +578,17 @@ def symbolic_matrices(model):
     return A, B, C, D, outs
 
 
-def lti(model, values=None, **kwargs):
+def lti(model, params=None, *, values=None, **kwargs):
     """The numeric LTI form of a linear model.
 
     Parameters
     ----------
     model : StateModel or LTI
         A linear model (use :func:`linearize` on a nonlinear one).
-    values : dict, optional
+    params : dict, optional
         Parameter values overriding the model's.
+    values : dict, optional
+        Deprecated alias of ``params``.
 
     Examples
     --------
@@ -591,13 +598,14 @@ def lti(model, values=None, **kwargs):
     >>> lti(s.state_model()).A
     array([[-1.]])
     """
+    params = params_alias("lti", params, values)
     check_kwargs(lti, kwargs)
     if isinstance(model, LTI):
-        if values:
-            raise AnalysisError("values= cannot be applied to a numeric LTI")
+        if params:
+            raise AnalysisError("params= cannot be applied to a numeric LTI")
         return model
     A, B, C, D, outs = symbolic_matrices(model)
-    pv = parameter_values(model, values)
+    pv = parameter_values(model, params)
 
     def num(M, what):
         Mn = M.xreplace(pv)
@@ -673,7 +681,7 @@ def _modes_from_eig(lam):
     return Modes(lam, wn, zeta, tau)
 
 
-def eigenvalues(model, values=None):
+def eigenvalues(model, params=None, *, values=None):
     """Eigenvalues of the state matrix, sorted by increasing ``|Re|``.
 
     >>> import lineargraph as lg
@@ -682,16 +690,19 @@ def eigenvalues(model, values=None):
     >>> eigenvalues(s.state_model())
     array([-1.+0.j])
     """
-    return modes(model, values).eigenvalues
+    params = params_alias("eigenvalues", params, values)
+    return modes(model, params).eigenvalues
 
 
-def modes(model, values=None):
+def modes(model, params=None, *, values=None):
     """Eigenvalues, natural frequencies, damping ratios and time constants.
 
     Parameters
     ----------
     model : StateModel (linear) or LTI
+    params : dict, optional
     values : dict, optional
+        Deprecated alias of ``params``.
 
     Returns
     -------
@@ -708,11 +719,12 @@ def modes(model, values=None):
     >>> print(md.table().splitlines()[1])
              -0.2      -1.98997j            2   0.1000            5
     """
-    A = lti(model, values).A
+    params = params_alias("modes", params, values)
+    A = lti(model, params).A
     return _modes_from_eig(np.linalg.eigvals(A) if A.size else np.zeros(0))
 
 
-def stiffness_ratio(model, values=None):
+def stiffness_ratio(model, params=None, *, values=None):
     """``max |Re lambda| / min |Re lambda|`` of the state matrix.
 
     >>> import lineargraph as lg
@@ -722,34 +734,38 @@ def stiffness_ratio(model, values=None):
     >>> round(stiffness_ratio(s.state_model()))
     1002
     """
-    return modes(model, values).stiffness_ratio
+    params = params_alias("stiffness_ratio", params, values)
+    return modes(model, params).stiffness_ratio
 
 
 # --------------------------------------------------------- transfer functions
-def transfer_matrix(model, *, values=None, inputs=None, outputs=None):
+def transfer_matrix(model, *, params=None, inputs=None, outputs=None, values=None):
     """The symbolic transfer matrix ``C (sI - A)^-1 B + D`` in :data:`s`,
     each entry cancelled.
 
     Parameters
     ----------
     model : StateModel (linear)
-    values : dict, optional
+    params : dict, optional
         Parameter values to substitute first (numeric coefficients).
     inputs, outputs : list, optional
         Names (default all).
+    values : dict, optional
+        Deprecated alias of ``params``.
 
     Returns
     -------
     sympy.Matrix
     """
+    params = params_alias("transfer_matrix", params, values)
     A, B, C, D, outs = symbolic_matrices(model)
     ins = [str(u) for u in model.inputs]
     ii = list(range(len(ins))) if inputs is None else \
         [_name_index(ins, i, "input", repr(_model_name(model))) for i in _aslist(inputs)]
     oo = list(range(len(outs))) if outputs is None else \
         [_name_index(outs, o, "output", repr(_model_name(model))) for o in _aslist(outputs)]
-    if values is not None:
-        pv = parameter_values(model, values, allow_missing=True)
+    if params is not None:
+        pv = parameter_values(model, params, allow_missing=True)
         A, B, C, D = (M.xreplace(pv) for M in (A, B, C, D))
     n = A.shape[0]
     M = s * sp.eye(n) - A
@@ -757,10 +773,10 @@ def transfer_matrix(model, *, values=None, inputs=None, outputs=None):
     X = M.LUsolve(Bs) if n else sp.zeros(0, len(ii))
     G = C[oo, :] * X + D[oo, ii]
     return G.applyfunc(lambda e: sp.factor(sp.cancel(sp.together(e)), s)
-                       if values is None else sp.cancel(sp.together(e)))
+                       if params is None else sp.cancel(sp.together(e)))
 
 
-def transfer_function(model, input, output, *, values=None):
+def transfer_function(model, input, output, *, params=None, values=None):
     """The symbolic transfer function from ``input`` to ``output``.
 
     Parameters
@@ -769,8 +785,10 @@ def transfer_function(model, input, output, *, values=None):
     input, output : str or int
         An input name, an output name (a state name when the model has no
         outputs).
-    values : dict, optional
+    params : dict, optional
         Substitute parameter values first.
+    values : dict, optional
+        Deprecated alias of ``params``.
 
     Returns
     -------
@@ -785,7 +803,8 @@ def transfer_function(model, input, output, *, values=None):
     >>> transfer_function(sy.state_model(outputs=["V_C"]), "Vs", "V_C")
     1/(C*L*s**2 + C*R*s + 1)
     """
-    return transfer_matrix(model, values=values, inputs=[input], outputs=[output])[0, 0]
+    params = params_alias("transfer_function", params, values)
+    return transfer_matrix(model, params=params, inputs=[input], outputs=[output])[0, 0]
 
 
 # --------------------------------------------------------------- responses
@@ -891,7 +910,7 @@ def _propagate(A, B, C, D, t, x0, u):
     return xs @ C.T + (D @ u)[None, :]
 
 
-def step_response(model, input=0, output=None, t=None, *, values=None, amplitude=1.0, **kwargs):
+def step_response(model, input=0, output=None, t=None, *, params=None, amplitude=1.0, values=None, **kwargs):
     """Response of the outputs to a step of one input, from rest.
 
     Computed exactly (matrix exponential of the augmented system), so any
@@ -905,8 +924,10 @@ def step_response(model, input=0, output=None, t=None, *, values=None, amplitude
         Default all outputs.
     t : array, optional
         Default: 1000 points over 7 slowest time constants.
-    values : dict, optional
+    params : dict, optional
     amplitude : float
+    values : dict, optional
+        Deprecated alias of ``params``.
 
     Returns
     -------
@@ -921,15 +942,16 @@ def step_response(model, input=0, output=None, t=None, *, values=None, amplitude
     >>> r.y[:, 0].round(4)
     array([0.    , 0.6321, 0.8647])
     """
+    params = params_alias("step_response", params, values)
     check_kwargs(step_response, kwargs)
-    sys = _sys(model, values, input, output)
+    sys = _sys(model, params, input, output)
     t = _default_time(sys.A) if t is None else np.asarray(t, float)
     u = np.array([float(amplitude)])
     y = _propagate(sys.A, sys.B, sys.C, sys.D, t, np.zeros(sys.order), u)
     return Response(t, y, sys.outputs, sys.inputs[0], "step")
 
 
-def impulse_response(model, input=0, output=None, t=None, *, values=None, **kwargs):
+def impulse_response(model, input=0, output=None, t=None, *, params=None, values=None, **kwargs):
     """Response to a unit impulse of one input: ``y = C e^(At) B`` (the
     ``D delta(t)`` term left out, as python-control does).
 
@@ -941,8 +963,9 @@ def impulse_response(model, input=0, output=None, t=None, *, values=None, **kwar
     >>> impulse_response(s.state_model(), "Vs", t=[0, 1]).y[:, 0].round(4)
     array([1.    , 0.3679])
     """
+    params = params_alias("impulse_response", params, values)
     check_kwargs(impulse_response, kwargs)
-    sys = _sys(model, values, input, output)
+    sys = _sys(model, params, input, output)
     t = _default_time(sys.A) if t is None else np.asarray(t, float)
     y = _propagate(sys.A, np.zeros((sys.order, 1)), sys.C, np.zeros((len(sys.outputs), 1)),
                    t, sys.B[:, 0], np.zeros(1))
@@ -1009,7 +1032,7 @@ def _freq(A, B, C, D, omega):
     return C[None] @ X + D[None]
 
 
-def frequency_response(model, omega=None, *, input=None, output=None, values=None, **kwargs):
+def frequency_response(model, omega=None, *, input=None, output=None, params=None, values=None, **kwargs):
     """``H(j omega) = C (j omega I - A)^-1 B + D`` on a grid (vectorised).
 
     Examples
@@ -1021,8 +1044,9 @@ def frequency_response(model, omega=None, *, input=None, output=None, values=Non
     >>> round(float(fr.magnitude_db()[0]), 3), round(float(fr.phase_deg()[0]), 1)
     (-3.01, -45.0)
     """
+    params = params_alias("frequency_response", params, values)
     check_kwargs(frequency_response, kwargs)
-    sys = _sys(model, values, input, output)
+    sys = _sys(model, params, input, output)
     if omega is None:
         lam = np.abs(np.linalg.eigvals(sys.A)) if sys.order else np.array([1.0])
         lam = lam[lam > 0] if np.any(lam > 0) else np.array([1.0])
@@ -1032,7 +1056,7 @@ def frequency_response(model, omega=None, *, input=None, output=None, values=Non
                              sys.outputs)
 
 
-def bode_plot(model, input=0, output=0, omega=None, *, values=None, axes=None):
+def bode_plot(model, input=0, output=0, omega=None, *, params=None, axes=None, values=None):
     """Bode plot of one input-output pair; returns the matplotlib figure.
 
     >>> import matplotlib; matplotlib.use("Agg")
@@ -1043,12 +1067,13 @@ def bode_plot(model, input=0, output=0, omega=None, *, values=None, axes=None):
     >>> len(fig.axes)
     2
     """
-    fr = frequency_response(model, omega, input=input, output=output, values=values)
+    params = params_alias("bode_plot", params, values)
+    fr = frequency_response(model, omega, input=input, output=output, params=params)
     return fr.plot(axes=axes)
 
 
 # --------------------------------------------------- gains, controllability
-def steady_state_gain(model, *, inputs=None, outputs=None, values=None):
+def steady_state_gain(model, *, inputs=None, outputs=None, params=None, values=None):
     """DC gain ``G(0) = D - C A^-1 B`` (outputs x inputs).
 
     Raises
@@ -1064,7 +1089,8 @@ def steady_state_gain(model, *, inputs=None, outputs=None, values=None):
     >>> steady_state_gain(s.state_model())
     array([[1.]])
     """
-    sys = lti(model, values).select(inputs, outputs)
+    params = params_alias("steady_state_gain", params, values)
+    sys = lti(model, params).select(inputs, outputs)
     try:
         if np.linalg.cond(sys.A) > 1e14:
             raise np.linalg.LinAlgError
@@ -1102,7 +1128,7 @@ class Controllability:
     margins: np.ndarray
 
 
-def controllability(model, inputs=None, *, values=None, tol=1e-9):
+def controllability(model, inputs=None, *, params=None, tol=1e-9, values=None):
     """Which modes ``inputs`` can move (PBH test, robust to stiffness).
 
     Examples
@@ -1113,7 +1139,8 @@ def controllability(model, inputs=None, *, values=None, tol=1e-9):
     >>> controllability(s.state_model()).controllable
     True
     """
-    sys = lti(model, values).select(inputs, None)
+    params = params_alias("controllability", params, values)
+    sys = lti(model, params).select(inputs, None)
     n = sys.order
     lam = np.linalg.eigvals(sys.A) if n else np.zeros(0)
     # balance the scales: columns of A and rows by the state's magnitude
@@ -1136,7 +1163,7 @@ def controllability(model, inputs=None, *, values=None, tol=1e-9):
 
 
 # ------------------------------------------------------------------ export
-def to_control(model, *, values=None, kind="ss", inputs=None, outputs=None, **kwargs):
+def to_control(model, *, params=None, kind="ss", inputs=None, outputs=None, values=None, **kwargs):
     """Export to python-control (the ``control`` extra).
 
     Parameters
@@ -1146,6 +1173,8 @@ def to_control(model, *, values=None, kind="ss", inputs=None, outputs=None, **kw
         ``control.StateSpace`` or ``control.TransferFunction``.
     inputs, outputs : list, optional
         Sub-system (default all).
+    values : dict, optional
+        Deprecated alias of ``params``.
 
     Examples
     --------
@@ -1157,11 +1186,12 @@ def to_control(model, *, values=None, kind="ss", inputs=None, outputs=None, **kw
     >>> sys.input_labels, sys.output_labels
     (['Vs'], ['V_C'])
     """
+    params = params_alias("to_control", params, values)
     check_kwargs(to_control, kwargs)
     if kind not in ("ss", "tf"):
         raise AnalysisError(f"to_control: kind must be 'ss' or 'tf', not {kind!r}")
     control = require_extra("control", "to_control()")
-    sys = lti(model, values).select(inputs, outputs)
+    sys = lti(model, params).select(inputs, outputs)
     ss = control.ss(sys.A, sys.B, sys.C, sys.D, inputs=list(sys.inputs),
                     outputs=list(sys.outputs), states=list(sys.states), name=_clean(sys.name))
     if kind == "ss":
@@ -1173,7 +1203,7 @@ def _clean(name):
     return "".join(c if c.isalnum() else "_" for c in str(name))
 
 
-def to_scipy(model, *, values=None, inputs=None, outputs=None, **kwargs):
+def to_scipy(model, *, params=None, inputs=None, outputs=None, values=None, **kwargs):
     """Export to ``scipy.signal.StateSpace`` (an ``lti`` subclass).
 
     Examples
@@ -1184,8 +1214,9 @@ def to_scipy(model, *, values=None, inputs=None, outputs=None, **kwargs):
     >>> to_scipy(s.state_model()).A
     array([[-1.]])
     """
+    params = params_alias("to_scipy", params, values)
     check_kwargs(to_scipy, kwargs)
     from scipy import signal
 
-    sys = lti(model, values).select(inputs, outputs)
+    sys = lti(model, params).select(inputs, outputs)
     return signal.StateSpace(sys.A, sys.B, sys.C, sys.D)

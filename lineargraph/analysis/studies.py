@@ -43,6 +43,7 @@ import sympy as sp
 
 from .lti import (_name_index, parameter_values, symbolic_matrices)
 from .._api import check_kwargs, params_alias, require_extra
+from ..core.parameters import resolve_parameters
 from ..exceptions import AnalysisError
 from ..core.classification import t as _t
 
@@ -309,8 +310,8 @@ def _dask_client(dask, dask_options):
                         f"not {type(dask).__name__}")
 
 
-def evaluate(model, samples, metrics=("eigenvalues",), *, values=None, input=None, t=None,
-             omega=None, chunk_size=2000, progress=None, dask=None, dask_options=None, **kwargs):
+def evaluate(model, samples, metrics=("eigenvalues",), *, params=None, input=None, t=None,
+             omega=None, chunk_size=2000, progress=None, dask=None, dask_options=None, values=None, **kwargs):
     """Evaluate ``metrics`` of a linear model on arrays of parameter values.
 
     Parameters
@@ -319,11 +320,11 @@ def evaluate(model, samples, metrics=("eigenvalues",), *, values=None, input=Non
         Linear (:func:`lineargraph.analysis.linearize` a nonlinear one).
     samples : dict
         Parameter name to an array of N values (all the same length);
-        parameters not named keep their value (``values``, then the
+        parameters not named keep their value (``params``, then the
         model's).
     metrics : sequence
         Names from :data:`METRICS`, or callables ``f(A, B, C, D)``.
-    values : dict, optional
+    params : dict, optional
         Fixed parameter values overriding the model's.
     input : str, optional
         The stepped input for the step metrics (default the first).
@@ -343,6 +344,8 @@ def evaluate(model, samples, metrics=("eigenvalues",), *, values=None, input=Non
         (``dask_options`` are its arguments) and closes it afterwards; a
         string is a scheduler address.
     dask_options : dict, optional
+    values : dict, optional
+        Deprecated alias of ``params``.
 
     Returns
     -------
@@ -354,9 +357,10 @@ def evaluate(model, samples, metrics=("eigenvalues",), *, values=None, input=Non
         For unknown parameters or metrics, samples of unequal length, or a
         nonlinear model.
     """
+    params = params_alias("evaluate", params, values)
     check_kwargs(evaluate, kwargs)
     ev = _BatchEvaluator(model)
-    base = parameter_values(model, values, allow_missing=True)
+    base = parameter_values(model, params, allow_missing=True)
     samples = {str(k): np.atleast_1d(np.asarray(v, float)) for k, v in samples.items()}
     unknown = sorted(set(samples) - set(ev.names))
     if unknown:
@@ -369,7 +373,7 @@ def evaluate(model, samples, metrics=("eigenvalues",), *, values=None, input=Non
     missing = [n for n in ev.names if n not in samples and sp.Symbol(n) not in base]
     if missing:
         raise AnalysisError(f"parameter(s) {', '.join(missing)} of model {model.name!r} have no "
-                            "value; give them in values= or samples")
+                            "value; give them in params= or samples")
     metrics = list(metrics)
     for m in metrics:
         if not callable(m) and m not in METRICS:
@@ -556,26 +560,17 @@ class _SensitivitySystem:
                         raise AnalysisError(
                             f"model {name!r} has no output {o!r}: {exc}") from None
         self.outputs = tuple(outs)
-        # values: parameters not varied, inputs
-        vals = dict(values or {})
-        fixed_names = [p for p in params if p not in pnames]
-        unknown = sorted(str(k) for k in vals if str(k) not in params and str(k) not in in_syms)
-        if unknown:
-            raise AnalysisError(f"model {name!r} has no parameter or input {', '.join(unknown)}")
-        sub = {}
-        for p in fixed_names:
-            v = vals.get(p, model.values.get(p))
-            if v is None:
-                raise AnalysisError(f"parameter {p!r} of model {name!r} has no value")
-            sub[params[p]] = sp.Float(float(v))
-        self.nominal = {}
-        for p, sym in zip(pnames, self.psyms):
-            v = vals.get(p, model.values.get(p) if p in params else model.input_values.get(p))
-            if v is not None:
-                try:
-                    self.nominal[p] = float(v)
-                except (TypeError, ValueError):
-                    raise AnalysisError(f"{p!r}: value {v!r} is not a constant number") from None
+        # values: the parameters not varied (folded in), the nominal varied ones
+        vals = {str(k): v for k, v in (values or {}).items()}
+        self._where = where = f"model {name!r}"
+        fixed = resolve_parameters([p for p in params if p not in pnames], model.values,
+                                   {k: v for k, v in vals.items() if k not in pnames},
+                                   where=where, also=list(in_syms), stage=AnalysisError)
+        sub = {params[p]: sp.Float(v) for p, v in fixed.items()}
+        own = {p: model.values.get(p) if p in params else model.input_values.get(p)
+               for p in pnames}
+        self.nominal = resolve_parameters(pnames, own, {k: vals[k] for k in pnames if k in vals},
+                                          where=where, allow_missing=True, stage=AnalysisError)
         inputs = dict(inputs or {})
         bad = sorted(str(k) for k in inputs if str(k) not in in_syms)
         if bad:
@@ -616,14 +611,9 @@ class _SensitivitySystem:
         self.name = name
 
     def pvector(self, p=None):
-        if p is None:
-            missing = [k for k in self.parameters if k not in self.nominal]
-            if missing:
-                raise AnalysisError(f"no value for {', '.join(missing)}; give values=")
-            return np.array([self.nominal[k] for k in self.parameters])
-        if isinstance(p, dict):
-            d = dict(self.nominal)
-            d.update({str(k): float(v) for k, v in p.items()})
+        if p is None or isinstance(p, dict):
+            d = resolve_parameters(self.parameters, self.nominal, p, where=self._where,
+                                   stage=AnalysisError)
             return np.array([d[k] for k in self.parameters])
         return np.asarray(p, float)
 
@@ -738,8 +728,8 @@ class Sensitivity:
         return ax
 
 
-def sensitivities(model, parameters, t, *, outputs=None, inputs=None, x0=None, values=None,
-                  method="LSODA", rtol=1e-8, atol=None, **kwargs):
+def sensitivities(model, parameters, t, *, outputs=None, inputs=None, x0=None, params=None,
+                  method="LSODA", rtol=1e-8, atol=None, values=None, **kwargs):
     """Local sensitivities of outputs to parameters by the forward
     sensitivity equations, derived from the symbolic model.
 
@@ -760,8 +750,10 @@ def sensitivities(model, parameters, t, *, outputs=None, inputs=None, x0=None, v
         model's ``input_values``.
     x0 : array, optional
         Initial state (default zeros).
-    values : dict, optional
+    params : dict, optional
         Parameter values overriding the model's.
+    values : dict, optional
+        Deprecated alias of ``params``.
 
     Returns
     -------
@@ -776,8 +768,9 @@ def sensitivities(model, parameters, t, *, outputs=None, inputs=None, x0=None, v
     >>> round(float(sens["V_C", "R"][1]), 5)  # d/dR (1 - exp(-t/R)) = -t/R^2 exp(-t/R)
     -0.36788
     """
+    params = params_alias("sensitivities", params, values)
     check_kwargs(sensitivities, kwargs)
-    sysm = _SensitivitySystem(model, parameters, outputs=outputs, inputs=inputs, values=values)
+    sysm = _SensitivitySystem(model, parameters, outputs=outputs, inputs=inputs, values=params)
     p = sysm.pvector()
     t = np.asarray(t, float)
     if t.ndim != 1 or t.size == 0 or np.any(np.diff(t) <= 0) or t[0] < 0:

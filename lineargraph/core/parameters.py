@@ -19,7 +19,7 @@ lineargraph.exceptions.ParameterError: model 'RC' has no parameter 'Rx'; did you
 import math
 import numbers
 
-from .._api import suggest
+from .._api import staged, suggest
 from ..exceptions import ArgumentError, ParameterError
 
 __all__ = ["resolve_parameters", "parameter_number"]
@@ -52,7 +52,7 @@ def parameter_number(name, value):
     >>> parameter_number("L", float("nan"))
     Traceback (most recent call last):
     ...
-    lineargraph.exceptions.ParameterError: parameter 'L': value nan is not finite
+    lineargraph.exceptions.ParameterError: parameter 'L': value nan is not a finite number (nan and inf are not finite)
     """
     if isinstance(value, bool):
         raise ParameterError(f"parameter {name!r}: value {value!r} is not a number")
@@ -66,12 +66,13 @@ def parameter_number(name, value):
             raise ParameterError(f"parameter {name!r}: value {value!r} is not a number")
     v = float(value)
     if not math.isfinite(v):
-        raise ParameterError(f"parameter {name!r}: value {value!r} is not finite")
+        raise ParameterError(f"parameter {name!r}: value {value!r} is not a finite number "
+                             "(nan and inf are not finite)")
     return v
 
 
 def resolve_parameters(names, own=None, params=None, *, where="model", also=(),
-                       allow_missing=False):
+                       allow_missing=False, stage=None):
     """The numeric value of every parameter in ``names``: ``params``
     overriding ``own``.
 
@@ -92,6 +93,9 @@ def resolve_parameters(names, own=None, params=None, *, where="model", also=(),
         same dict); they are checked by the caller and not returned.
     allow_missing : bool
         Leave out parameters without a value instead of raising.
+    stage : type, optional
+        A stage error the raised :class:`ParameterError` also derives from
+        (see :func:`lineargraph._api.staged`).
 
     Returns
     -------
@@ -116,6 +120,15 @@ def resolve_parameters(names, own=None, params=None, *, where="model", also=(),
     >>> resolve_parameters(["R", "C"], {"R": 2.0}, allow_missing=True)
     {'R': 2.0}
     """
+    try:
+        return _resolve(names, own, params, where, also, allow_missing)
+    except ParameterError as exc:
+        if stage is None:
+            raise
+        raise staged(ParameterError, stage)(*exc.args) from None
+
+
+def _resolve(names, own, params, where, also, allow_missing):
     names = [str(n) for n in names]
     known = set(names)
     given = {}

@@ -50,7 +50,9 @@ from sympy.polys.matrices import DomainMatrix
 from sympy.polys.matrices.exceptions import DMNonInvertibleMatrixError
 from sympy.polys.polyerrors import CoercionFailed
 
+from .._api import params_alias
 from .elements import EnergyType
+from .parameters import resolve_parameters
 from .formulation import elemental_relations
 from ..exceptions import ModelError
 from .tree import gc_paused
@@ -234,17 +236,38 @@ class StateModel:
         d.update(outputs=tuple(names), output_exprs=tuple(exprs))
         return StateModel(**d)
 
-    def numeric_values(self, values=None):
-        """Every parameter's numeric value (name to float), ``values``
-        overriding the model's own; raises ParameterError naming those missing.
+    def numeric_values(self, params=None, *, values=None):
+        """Every parameter's numeric value (name to float).
 
+        Parameters
+        ----------
+        params : dict, optional
+            Values by name overriding the model's own.
+        values : dict, optional
+            Deprecated alias of ``params``.
+
+        Returns
+        -------
+        dict
+            Parameter name to float.
+
+        Raises
+        ------
+        ParameterError
+            Naming an unknown parameter in ``params``, the parameters
+            without a value, or a value that is not a finite real number.
+
+        Examples
+        --------
         >>> import lineargraph as lg
         >>> s = lg.System(); s.voltage_source("Vs", "a"); s.resistor("R", "a", "b", 2.0)
         >>> s.capacitor("C", "b")
         >>> s.state_model().numeric_values({"C": 1e-3})
         {'C': 0.001, 'R': 2.0}
         """
-        return _numeric_values(self, values)
+        params = params_alias("numeric_values", params, values)
+        return resolve_parameters([p.name for p in self.parameters], self.values, params,
+                                  where=f"model {self.name!r}")
 
     def __str__(self):
         from .printing import model_text
@@ -723,16 +746,3 @@ def _check_regular(M, what, system):
             "each other's variables)"
         )
 
-
-def _numeric_values(model, values=None):
-    """All parameter values of ``model`` as floats, ``values`` overriding."""
-    from ..exceptions import ParameterError
-
-    vals = dict(model.values)
-    for k, v in (values or {}).items():
-        vals[str(k)] = v
-    missing = [p.name for p in model.parameters if p.name not in vals]
-    if missing:
-        raise ParameterError(
-            f"model {model.name!r}: no numeric value for parameter(s) {', '.join(missing)}")
-    return {p.name: float(vals[p.name]) for p in model.parameters}

@@ -35,13 +35,13 @@ array([[-1.]])
 """
 
 import math
-import numbers
 import weakref
 
 import numpy as np
 import sympy as sp
 
 from .._api import require_extra
+from ..core.parameters import resolve_parameters
 from ..exceptions import ParameterError, SimulationError
 from ..core.classification import t as T_SYMBOL
 
@@ -157,15 +157,6 @@ def numba_array(xs, exprs, what="function", shape=None):
     return fn
 
 
-def _check_finite_value(name, value, what="parameter"):
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise ParameterError(f"{what} {name!r}: value {value!r} is not a number")
-    v = float(value)
-    if not math.isfinite(v):
-        raise ParameterError(f"{what} {name!r}: value {value!r} is not finite")
-    return v
-
-
 class GeneratedModel:
     """Numpy functions of a state model (made by :func:`generate`).
 
@@ -187,10 +178,8 @@ class GeneratedModel:
         self.input_names = tuple(str(u) for u in model.inputs)
         self.parameter_names = tuple(str(p) for p in model.parameters)
         self.output_names = tuple(str(y) for y in model.outputs)
-        self.defaults = {k: float(v) for k, v in model.values.items()
-                         if k in self.parameter_names}
-        if params:
-            self.defaults.update(self._overrides(params))
+        self.defaults = resolve_parameters(self.parameter_names, model.values, params,
+                                           where=f"model {model.name!r}", allow_missing=True)
         self._x = list(model.states)
         self._u = list(model.inputs)
         self._ps = list(model.parameters)
@@ -206,30 +195,12 @@ class GeneratedModel:
         self.orderings = order
 
     # ----------------------------------------------------------- parameters
-    def _overrides(self, params):
-        if not isinstance(params, dict):
-            raise ParameterError(f"params must be a dict of name to value, got {type(params).__name__}")
-        out = {}
-        for k, v in params.items():
-            if k not in self.parameter_names:
-                raise ParameterError(
-                    f"unknown parameter {k!r} of model {self.model.name!r}; its parameters are "
-                    + ", ".join(self.parameter_names))
-            out[k] = _check_finite_value(k, v)
-        return out
-
     def parameter_vector(self, params=None):
         """The parameter vector ``p``: the defaults with ``params`` (a dict by
         name) overriding them.  Raises :class:`ParameterError` naming a
         parameter that is unknown, non-finite or has no value."""
-        vals = dict(self.defaults)
-        if params:
-            vals.update(self._overrides(params))
-        missing = [n for n in self.parameter_names if n not in vals]
-        if missing:
-            raise ParameterError(
-                f"model {self.model.name!r}: no value for parameter(s) {', '.join(missing)}; "
-                "set them on the system or pass params={...}")
+        vals = resolve_parameters(self.parameter_names, self.defaults, params,
+                                  where=f"model {self.model.name!r}")
         return np.array([vals[n] for n in self.parameter_names], dtype=float)
 
     def _pvec(self, p):

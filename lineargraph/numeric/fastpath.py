@@ -42,6 +42,8 @@ import scipy.sparse as sps
 from ..core.domains import DOMAINS
 from ..core.elements import EnergyType
 from ..core.formulation import elemental_relations
+from .._api import params_alias
+from ..core.parameters import resolve_parameters
 from ..exceptions import ModelError, ParameterError
 from ..core.tree import gc_paused
 
@@ -132,13 +134,13 @@ def _param_value(p, vals, element):
             return float(vals[p.name])
         except KeyError:
             raise ParameterError(
-                f"element {element!r}: parameter {p.name} has no value; pass values= or "
+                f"element {element!r}: parameter {p.name} has no value; pass params= or "
                 "System.set_values, or use the symbolic state_model"
             ) from None
     missing = sorted(s.name for s in p.free_symbols if s.name not in vals)
     if missing:
         raise ParameterError(
-            f"element {element!r}: parameter {missing[0]} has no value; pass values= or "
+            f"element {element!r}: parameter {missing[0]} has no value; pass params= or "
             "System.set_values, or use the symbolic state_model"
         )
     import sympy as sp
@@ -151,8 +153,8 @@ def _combine(out, row, c):
         out[k] = out.get(k, 0.0) + c * v
 
 
-def numeric_state_space(system, outputs=None, values=None, *, keep_in_tree=None,
-                        keep_in_links=None, sparse=None):
+def numeric_state_space(system, outputs=None, params=None, *, keep_in_tree=None,
+                        keep_in_links=None, sparse=None, values=None):
     """The numeric state-space matrices of a linear ``system``.
 
     Parameters
@@ -161,7 +163,7 @@ def numeric_state_space(system, outputs=None, values=None, *, keep_in_tree=None,
     outputs : sequence of str, optional
         Names of branch variables (``"V_R1"``, ``"i_L2"``), states or
         inputs; default none (``C`` and ``D`` have no rows).
-    values : dict, optional
+    params : dict, optional
         Parameter values by name, overriding ``system.values``.
     keep_in_tree, keep_in_links : sequence of str, optional
         Tree requests as for :meth:`lineargraph.System.state_model`
@@ -169,6 +171,8 @@ def numeric_state_space(system, outputs=None, values=None, *, keep_in_tree=None,
     sparse : bool, optional
         scipy.sparse CSR matrices (True), dense numpy arrays (False) or
         by size (None: sparse above :data:`DENSE_LIMIT` states).
+    values : dict, optional
+        Deprecated alias of ``params``.
 
     Returns
     -------
@@ -181,7 +185,7 @@ def numeric_state_space(system, outputs=None, values=None, *, keep_in_tree=None,
         higher-index dependent storage or a model that needs the
         derivative of an input.
     ParameterError
-        For a parameter without a value or an unknown name in ``values``.
+        For a parameter without a value or an unknown name in ``params``.
 
     Examples
     --------
@@ -197,18 +201,15 @@ def numeric_state_space(system, outputs=None, values=None, *, keep_in_tree=None,
     >>> ss.states, ss.A, ss.B
     (('Omega_J2',), array([[-0.1]]), array([[0.4]]))
     """
+    params = params_alias("numeric_state_space", params, values)
     with gc_paused():
-        return _numeric_state_space(system, outputs, values, keep_in_tree, keep_in_links, sparse)
+        return _numeric_state_space(system, outputs, params, keep_in_tree, keep_in_links, sparse)
 
 
-def _numeric_state_space(system, outputs, values, keep_in_tree, keep_in_links, sparse):
-    vals = dict(system.values)
-    if values is not None:
-        known = system.parameter_names() | system.input_names()
-        for k in values:
-            if k not in known:
-                raise ParameterError(f"unknown parameter {k!r} in values=")
-        vals.update({k: float(v) for k, v in values.items()})
+def _numeric_state_space(system, outputs, params, keep_in_tree, keep_in_links, sparse):
+    vals = resolve_parameters(sorted(system.parameter_names()), system.values, params,
+                              where=f"system {system.name!r}", also=system.input_names(),
+                              allow_missing=True)
     if sparse not in (None, True, False):
         raise ParameterError(f"sparse must be None, True or False, got {sparse!r}")
     tree = system.normal_tree(keep_in_tree, keep_in_links)

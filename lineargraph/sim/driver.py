@@ -43,6 +43,7 @@ from scipy import integrate, optimize
 from ..numeric.codegen import generate
 from ..core.domains import DOMAINS
 from .._api import check_kwargs, require_extra
+from ..core.parameters import resolve_parameters
 from ..exceptions import ModelError, ParameterError, SimulationError
 from ..core.parsing import to_expr
 from ..core.reduction import StateModel
@@ -185,19 +186,10 @@ class _Engine:
                 raise SimulationError(
                     f"unknown input {k!r} of model {self.base.name!r}; its inputs are "
                     + (", ".join(self.input_names) or "none"))
-        p = {}
-        for k, v in params.items():
-            if k in self.input_names:
-                inputs[k] = v
-                continue
-            if k not in self.param_names:
-                raise ParameterError(
-                    f"unknown parameter {k!r} of model {self.base.name!r}; its parameters are "
-                    + ", ".join(sorted(self.param_names)) + " (inputs: "
-                    + (", ".join(self.input_names) or "none") + ")")
-            if isinstance(v, bool) or not isinstance(v, numbers.Real) or not math.isfinite(v):
-                raise ParameterError(f"parameter {k!r}: value {v!r} is not a finite number")
-            p[k] = float(v)
+        for k in [k for k in params if k in self.input_names]:
+            inputs[k] = params.pop(k)  # a constant input given with the parameters
+        p = resolve_parameters(sorted(self.param_names), None, params,
+                               where=f"model {self.base.name!r}", allow_missing=True)
         vals = {}
         for name in self.input_names:
             v = inputs.get(name, self.base.input_values.get(name))
