@@ -37,6 +37,7 @@ Examples
 """
 
 from dataclasses import dataclass
+import inspect
 
 import numpy as np
 import sympy as sp
@@ -430,6 +431,14 @@ def evaluate(model, samples, metrics=("eigenvalues",), *, params=None, input=Non
                        ev.outputs, model.name)
 
 
+def _evaluate_options(func, kwargs):
+    """Reject the keywords of ``func`` (which forwards to :func:`evaluate`)
+    that :func:`evaluate` does not take, naming ``func``."""
+    opts = [n for n, p in inspect.signature(evaluate).parameters.items()
+            if p.kind is p.KEYWORD_ONLY]
+    check_kwargs(func, {k: v for k, v in kwargs.items() if k not in opts}, known=opts)
+
+
 def sweep(model, grid, metrics=("eigenvalues",), *, product=True, **kwargs):
     """Evaluate ``metrics`` over a parameter grid (see :func:`evaluate` for
     the keyword arguments, including ``dask=``).
@@ -450,6 +459,7 @@ def sweep(model, grid, metrics=("eigenvalues",), *, product=True, **kwargs):
     ...       product=False)["spectral_abscissa"]
     array([-1.  , -0.5 , -0.25])
     """
+    _evaluate_options(sweep, kwargs)
     grid = {str(k): np.atleast_1d(np.asarray(v, float)) for k, v in grid.items()}
     if product and grid:
         mesh = np.meshgrid(*grid.values(), indexing="ij")
@@ -507,6 +517,7 @@ def monte_carlo(model, distributions, n, metrics=("eigenvalues",), *, seed=None,
     >>> bool(((-1 <= r["spectral_abscissa"]) & (r["spectral_abscissa"] <= -0.5)).all())
     True
     """
+    _evaluate_options(monte_carlo, kwargs)
     rng = np.random.default_rng(seed)
     samples = {str(k): _draw(k, d, int(n), rng) for k, d in distributions.items()}
     return evaluate(model, samples, metrics, **kwargs)

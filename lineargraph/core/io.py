@@ -28,6 +28,7 @@ import os
 import networkx as nx
 
 from .elements import KINDS
+from .._api import suggest
 from ..exceptions import ElementError, LineargraphError, ParseError
 from .parsing import parse_expr
 
@@ -107,12 +108,8 @@ def from_dict(data):
         e = edges[0]
         kind = _field(e, "kind", where, str)
         if kind not in KINDS:
-            import difflib
-
-            close = difflib.get_close_matches(kind, list(KINDS), n=1)
-            hint = f"; did you mean {close[0]!r}?" if close else ""
             raise ElementError(f"saved system, {where}: field 'kind' names an unknown element "
-                               f"kind {kind!r}{hint}")
+                               f"kind {kind!r}{suggest(kind, KINDS)}")
         src, dst = _field(e, "source", where), _field(e, "target", where)
         dom = _field(e, "domain", where, str, required=False)
         param = _field(e, "param", where, str, required=False)

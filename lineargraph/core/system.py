@@ -34,7 +34,6 @@ Examples
 (-V_C/(C*R) + Vs/(C*R),)
 """
 
-import difflib
 import math
 import numbers
 
@@ -43,7 +42,7 @@ import sympy as sp
 
 from .domains import DOMAINS, domain_of_ground, get_domain
 from .elements import KINDS, Element, EnergyType
-from .._api import check_kwargs
+from .._api import check_kwargs, suggest
 from ..exceptions import ElementError, ParameterError, TopologyError
 from .parsing import IDENTIFIER, to_expr
 
@@ -287,9 +286,8 @@ class System:
         """
         check_kwargs(self.add, kwargs, stage=ElementError)
         if kind not in KINDS:
-            close = difflib.get_close_matches(str(kind), list(KINDS), n=1)
-            hint = f"; did you mean {close[0]!r}?" if close else ""
-            raise ElementError(f"element {name!r}: unknown element kind {kind!r}{hint}")
+            raise ElementError(f"element {name!r}: unknown element kind {kind!r}"
+                               f"{suggest(kind, KINDS)}")
         k = KINDS[kind]
         if k.domain is None or k.etype not in (EnergyType.A, EnergyType.T, EnergyType.D):
             raise ElementError(
@@ -497,10 +495,24 @@ class System:
 
         d = DOMAINS[domain]
         var = d.across if kind == "across_source" else d.through
-        method.__doc__ = (f"Add an ideal {var} source ({domain}); see "
-                          f":meth:`{kind}`.\n\n        >>> import lineargraph as lg\n"
-                          f"        >>> s = lg.System(); s.{{}}('u', 'n')\n"
-                          f"        >>> s.branch('u')[2]['domain']\n        '{domain}'\n")
+        method.__doc__ = f"""Add an ideal {var} source ({domain}); see :meth:`{kind}`.
+
+        Parameters
+        ----------
+        name : str
+            Element name, branch key and input symbol.
+        n1, n2 : str
+            Nodes; ``n2`` defaults to ``{d.ground}``.
+        value : float, str or callable, optional
+            The source's default value (a number, an expression of ``t``).
+
+        Examples
+        --------
+        >>> import lineargraph as lg
+        >>> s = lg.System(); s.{{}}('u', 'n')
+        >>> s.branch('u')[2]['domain']
+        '{domain}'
+        """
         return method
 
     voltage_source = _typed_source("across_source", "electrical")
@@ -690,9 +702,7 @@ class System:
         known = self.parameter_names() | self.input_names()
         for k, v in vals.items():
             if k not in known:
-                close = difflib.get_close_matches(k, sorted(known), n=1)
-                hint = f"; did you mean {close[0]!r}?" if close else ""
-                raise ParameterError(f"unknown parameter {k!r}{hint}")
+                raise ParameterError(f"unknown parameter {k!r}{suggest(k, known)}")
             owner = self._owner_of(k)
             el = self._elements.get(owner)
             positive = el is not None and el.kind.etype in (EnergyType.A, EnergyType.T, EnergyType.D) \

@@ -65,6 +65,7 @@ from dataclasses import dataclass
 import sympy as sp
 
 from ..core.domains import DOMAINS
+from .._api import suggest
 from ..exceptions import LineargraphError, ParameterError, UnitError
 
 __all__ = ["declare", "declared_units", "Finding", "unit_table",
@@ -105,11 +106,8 @@ def declare(system, units=None, **kwargs):
     out = dict(system.graph.graph.get("units") or {})
     for name, unit in table.items():
         if name not in known:
-            import difflib
-
-            close = difflib.get_close_matches(str(name), sorted(known), n=1)
-            hint = f"; did you mean {close[0]!r}?" if close else ""
-            raise ParameterError(f"cannot declare the unit of {name!r}: no such parameter or input{hint}")
+            raise ParameterError(f"cannot declare the unit of {name!r}: no such parameter or "
+                                 f"input{suggest(name, known)}")
         if not isinstance(unit, str):
             raise UnitError(f"parameter {name!r}: a declared unit must be a string, got {unit!r}")
         try:
