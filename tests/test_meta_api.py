@@ -264,3 +264,220 @@ def test_parameters_are_documented(qualname):
     undocumented = [n for n in _needs_doc(fn, qualname) if n not in documented]
     assert not undocumented, (f"{qualname}: parameter(s) {', '.join(undocumented)} not in the "
                               "numpydoc Parameters section")
+
+
+# ------------------------------------------------- params= across the package
+# public callables whose ``values`` is not a parameter override, and why
+VALUES_NOT_OVERRIDES = {
+    "lineargraph.core.system.System.set_values": "sets the system's own stored values",
+    "lineargraph.core.system.System.nonlinear": "the element declaration's values",
+    "lineargraph.core.generators.rlc_ladder": "how to choose the stored values",
+    "lineargraph.core.generators.msd_chain": "how to choose the stored values",
+    "lineargraph.analysis.design.with_values": "the copy's stored values",
+    "lineargraph.analysis.lti.OperatingPoint.evalf": "a substitution of parameters and inputs",
+}
+
+
+def test_every_values_keyword_has_params():
+    offenders = sorted(q for q, fn in PUBLIC.items()
+                       if "values" in inspect.signature(fn).parameters
+                       and "params" not in inspect.signature(fn).parameters
+                       and q not in VALUES_NOT_OVERRIDES)
+    assert not offenders, f"take values= but not params=: {offenders}"
+
+
+# the renamed callables, called with the RC model (R = 2, C = 0.5) and R -> 4
+RENAMED = {
+    "eigenvalues": lambda m, kw: lg.analysis.eigenvalues(m, **kw)[0].real,
+    "modes": lambda m, kw: lg.analysis.modes(m, **kw).time_constants[0],
+    "lti": lambda m, kw: lg.analysis.lti(m, **kw).A[0, 0],
+    "parameter_values": lambda m, kw: lg.analysis.parameter_values(m, **kw)[sp.Symbol("R")],
+    "steady_state_gain": lambda m, kw: lg.analysis.steady_state_gain(m, **kw)[0, 0],
+    "transfer_function":
+        lambda m, kw: lg.analysis.transfer_function(m, "Vs", "V_C", **kw).subs(lg.analysis.s, 0),
+    "step_response": lambda m, kw: lg.analysis.step_response(m, "Vs", t=[0.0, 2.0], **kw).y[1, 0],
+    "numeric_values": lambda m, kw: m.numeric_values(**kw)["R"],
+    "numeric_state_space": lambda m, kw: lg.numeric_state_space(_rc(), **kw).A[0, 0],
+    "evaluate":
+        lambda m, kw: lg.studies.evaluate(m, {"C": [0.5]}, ["spectral_abscissa"],
+                                          **kw)["spectral_abscissa"][0],
+}
+# R = 4, C = 0.5: time constant R*C = 2, eigenvalue -1/(R*C), DC gain 1
+EXPECTED = {"eigenvalues": -0.5, "modes": 2.0, "lti": -0.5, "parameter_values": 4.0,
+            "steady_state_gain": 1.0, "transfer_function": 1.0,
+            "step_response": 1 - np.exp(-1.0), "numeric_values": 4.0,
+            "numeric_state_space": -0.5, "evaluate": -0.5}
+
+
+@pytest.mark.parametrize("name", sorted(RENAMED))
+def test_params_and_deprecated_values_give_the_same_result(name):
+    m = _model()
+    got = RENAMED[name](m, {"params": {"R": 4.0}})
+    assert float(got) == pytest.approx(EXPECTED[name])
+    with pytest.warns(DeprecationWarning, match=r"values=\.\.\.\) is deprecated; use params="):
+        old = RENAMED[name](m, {"values": {"R": 4.0}})
+    assert float(old) == pytest.approx(EXPECTED[name])
+    with pytest.raises(ArgumentError, match="both params= and its deprecated alias values="):
+        RENAMED[name](m, {"params": {"R": 4.0}, "values": {"R": 4.0}})
+
+
+# ------------------------------------------------------- the parameter resolver
+def test_resolver_overrides_and_orders():
+    assert resolve_parameters(["R", "C"], {"R": 2.0, "C": 0.5, "Vs": 1.0}, {"C": 1}) == \
+        {"R": 2.0, "C": 1.0}
+    assert list(resolve_parameters([sp.Symbol("b"), "a"], {"a": 1, "b": 2})) == ["b", "a"]
+    assert resolve_parameters(["R"], None, {sp.Symbol("R"): np.float32(3)}) == {"R": 3.0}
+    assert resolve_parameters(["k"], {"k": sp.pi / 2}) == {"k": pytest.approx(np.pi / 2)}
+
+
+def test_resolver_names_unknown_missing_and_bad_values():
+    with pytest.raises(ParameterError, match=r"^model 'RC' has no parameter 'Rx'; did you mean "
+                                             r"'R'\? Its parameters are R, C$"):
+        resolve_parameters(["R", "C"], {}, {"Rx": 1.0}, where="model 'RC'")
+    with pytest.raises(ParameterError, match=r"has no parameter 'zz'; its parameters are R$"):
+        resolve_parameters(["R"], {}, {"zz": 1.0})
+    with pytest.raises(ParameterError, match=r"^model 'RC': no value for parameter\(s\) R, C;"):
+        resolve_parameters(["R", "C"], {}, where="model 'RC'")
+    assert resolve_parameters(["R", "C"], {"C": 1.0}, allow_missing=True) == {"C": 1.0}
+    for bad, what in [(float("nan"), "not a finite number"), (float("inf"), "not a finite number"),
+                      (1 + 2j, "is complex"), (sp.I, "is complex"), (True, "not a number"),
+                      ("2", "not a number"), ([1.0], "not a number")]:
+        with pytest.raises(ParameterError, match=rf"^parameter 'R': value .* {what}"):
+            resolve_parameters(["R"], {}, {"R": bad})
+    with pytest.raises(ArgumentError, match="params must be a dict"):
+        resolve_parameters(["R"], {}, [("R", 1.0)])
+    with pytest.raises(ParameterError, match="'L'.*not a finite number"):
+        parameter_number("L", float("-inf"))
+
+
+def test_resolver_accepts_extra_names_without_returning_them():
+    assert resolve_parameters(["R"], {"R": 1.0}, {"Vs": 5.0}, also=["Vs"]) == {"R": 1.0}
+
+
+# every place that turns parameters into numbers, with the bad params
+RESOLVING = {
+    "StateModel.numeric_values": (lambda p: _model().numeric_values(p), None),
+    "numeric_state_space": (lambda p: lg.numeric_state_space(_rc(), params=p), None),
+    "parameter_values": (lambda p: lg.analysis.parameter_values(_model(), p), AnalysisError),
+    "lti": (lambda p: lg.analysis.lti(_model(), p), AnalysisError),
+    "codegen": (lambda p: lg.codegen.generate(_model()).parameter_vector(p), None),
+    "codegen.generate": (lambda p: lg.codegen.generate(_model(), p), None),
+    "simulate": (lambda p: lg.simulate(_rc(), 1.0, params=p), None),
+    "evaluate": (lambda p: lg.studies.evaluate(_model(), {"C": [0.5]}, params=p), AnalysisError),
+    "sensitivities":
+        (lambda p: lg.studies.sensitivities(_model(), ["C"], [0.0, 1.0], params=p), AnalysisError),
+    "estimate": (lambda p: lg.estimation.estimate(_model(), _measurements(), ["R"], params=p),
+                 AnalysisError),
+    "root_locus": (lambda p: lg.design.root_locus(_mass().state_model(outputs=["U_m"]),
+                                                  output="U_m", source="F", gains=[1.0],
+                                                  params={"m" + k[1:] if k == "Rx" else k: v
+                                                          for k, v in p.items()}),
+                   AnalysisError),
+}
+
+
+@pytest.mark.parametrize("where", sorted(RESOLVING))
+def test_every_resolver_site_names_an_unknown_parameter(where):
+    call, stage = RESOLVING[where]
+    with pytest.raises(ParameterError, match=r"has no parameter '(Rx|mx)'; did you mean") as e:
+        call({"Rx": 1.0})
+    if stage is not None:  # backward compatible: analysis raised AnalysisError before
+        assert isinstance(e.value, stage)
+
+
+@pytest.mark.parametrize("where", sorted(set(RESOLVING) - {"root_locus"}))
+def test_every_resolver_site_refuses_a_non_finite_value(where):
+    call, _ = RESOLVING[where]
+    with pytest.raises(ParameterError, match=r"parameter 'C': value nan is not a finite number"):
+        call({"C": float("nan")})
+
+
+def test_numeric_values_no_longer_ignores_an_unknown_name():
+    with pytest.raises(ParameterError, match="model 'RC' has no parameter 'Cx'; did you mean 'C'"):
+        _model().numeric_values({"Cx": 1.0})
+
+
+def test_simulate_takes_constant_inputs_with_the_parameters():
+    # Vs given among params: a step of 3 V into RC (tau = 1): V_C(1) = 3 (1 - 1/e)
+    r = lg.simulate(_rc(), 1.0, params={"Vs": 3.0, "R": 2.0})
+    assert r["V_C"][-1] == pytest.approx(3 * (1 - np.exp(-1.0)), rel=1e-4)
+
+
+# --------------------------------------------------------------- error contract
+def test_argument_error_is_a_type_error_and_keeps_the_old_stage_error():
+    with pytest.raises(ArgumentError) as e:
+        lg.System().resistor("R", "a", "b", resistance=3)
+    assert isinstance(e.value, TypeError) and isinstance(e.value, ElementError)
+    assert type(e.value).__name__ == "ArgumentError"
+    assert str(e.value) == "resistor() got unknown keyword argument 'resistance'"
+    back = pickle.loads(pickle.dumps(e.value))
+    assert type(back) is ArgumentError and back.args == e.value.args
+    with pytest.raises(ArgumentError, match=r"simulate\(\) got unknown keyword argument 'tend'; "
+                                            r"did you mean 't_end'\?") as e:
+        lg.simulate(_rc(), 1.0, tend=2.0)
+    assert isinstance(e.value, SimulationError)
+    with pytest.raises(ArgumentError, match=r"unknown keyword arguments 'a', 'b'"):
+        lg.analysis.lti(_model(), b=1, a=2)
+
+
+def test_no_bare_lineargraph_error_for_bad_options():
+    with pytest.raises(ArgumentError, match="unknown view 'side'"):
+        lg.teaching.draw(_rc(), view="side")
+    with pytest.raises(ArgumentError, match="prefer='sideways'"):
+        lg.teaching.causality(_rc(), prefer="sideways")
+    with pytest.raises(ElementError, match="no element named 'x'"):
+        lg.teaching.causality(_rc(), prefer=["x"])
+    with pytest.raises(ArgumentError, match="no column 'x'"):
+        lg.teaching.counts_table(_rc()).column("x")
+    with pytest.raises(ArgumentError, match="element_table needs the System"):
+        lg.teaching.element_table(_model())
+
+
+def _hide(monkeypatch, *modules):
+    for m in modules:
+        for k in [k for k in sys.modules if k == m or k.startswith(m + ".")]:
+            monkeypatch.delitem(sys.modules, k)
+        monkeypatch.setitem(sys.modules, m, None)
+
+
+MISSING = {
+    "pandas": ("dataframe", lambda: lg.simulate(_rc(), 1.0).to_dataframe()),
+    "control": ("control", lambda: lg.analysis.to_control(_model())),
+    "tqdm": ("progress", lambda: lg.studies.evaluate(_model(), {"C": [0.5, 1.0]}, progress=True,
+                                                     chunk_size=1)),
+    "distributed": ("dask", lambda: lg.studies.evaluate(_model(), {"C": [0.5]}, dask=True)),
+    "numba": ("numba", lambda: lg.simulate(_mass(), 1.0, backend="numba")),
+    "pint": ("units", lambda: lg.System().inductor("L", "a", "b", "1 mH")),
+}
+
+
+@pytest.mark.parametrize("module", sorted(MISSING))
+def test_a_missing_extra_names_what_to_install(monkeypatch, module):
+    extra, call = MISSING[module]
+    if module == "pint":
+        from lineargraph.core import quantities
+        monkeypatch.setattr(quantities, "_UREG", None)
+    _hide(monkeypatch, module)
+    with pytest.raises(MissingExtraError, match=rf"needs {module}: pip install "
+                                                rf"'lineargraph\[{extra}\]'") as e:
+        call()
+    assert isinstance(e.value, ImportError) and isinstance(e.value, LineargraphError)
+    assert e.value.extra == extra and e.value.name == module
+    back = pickle.loads(pickle.dumps(e.value))
+    assert type(back) is MissingExtraError and back.extra == extra
+
+
+def test_progress_left_to_default_does_not_need_tqdm(monkeypatch):
+    _hide(monkeypatch, "tqdm")
+    r = lg.studies.evaluate(_model(), {"C": [0.5, 1.0]}, ["spectral_abscissa"])
+    assert r["spectral_abscissa"] == pytest.approx([-1.0, -0.5])
+
+
+def test_an_import_error_inside_an_installed_extra_is_not_masked(monkeypatch):
+    def broken(name):
+        raise ImportError("No module named 'pytz'", name="pytz")
+
+    monkeypatch.setattr(_api.importlib, "import_module", broken)
+    with pytest.raises(ImportError, match="pytz") as e:
+        _api.require_extra("pandas", "to_dataframe()")
+    assert not isinstance(e.value, MissingExtraError)

@@ -208,7 +208,15 @@ class ControlledSystem:
 
 def close_loop(model, controller):
     """Close ``controller`` around ``model`` (StateModel -> StateModel;
-    System -> ControlledSystem).  The output is checked at once."""
+    System -> ControlledSystem).  The output is checked at once.
+
+    Parameters
+    ----------
+    model : StateModel
+        The plant.
+    controller : Controller
+        The controller (output, source, setpoint, gains, limits).
+    """
     from ..core.system import System
 
     if isinstance(model, System):
@@ -220,6 +228,23 @@ def close_loop(model, controller):
 def p(model, *, output, source, setpoint, Kp, limits=None, **kwargs):
     """Proportional control: ``u = Kp*(r - y)`` (optionally saturated).
 
+    Parameters
+    ----------
+    model : StateModel
+        The plant.
+    output : str
+        The measured output (a state, output or branch variable of ``model``).
+    source : str
+        The source the controller drives (an input of ``model``).
+    setpoint : float, str or sympy expression
+        The reference ``r`` (a number or an expression of ``t``).
+    Kp : float
+        Proportional gain.
+    limits : (float, float), optional
+        Actuator saturation ``(u_min, u_max)``.
+
+    Examples
+    --------
     >>> import lineargraph as lg
     >>> s = lg.System(); s.force_source("F", "v"); s.mass("m", "v", value=1.0)
     >>> s.damper("b", "v", value=1.0)
@@ -233,14 +258,34 @@ def p(model, *, output, source, setpoint, Kp, limits=None, **kwargs):
 def pi(model, *, output, source, setpoint, Kp, Ki, limits=None, Tt=None, **kwargs):
     """Proportional-integral control (integrator state ``z_<source>``); with
     ``limits`` the actuator saturates, with ``Tt`` back-calculation
-    anti-windup is added.  See :func:`p`."""
+    anti-windup is added.  See :func:`p`.
+
+    Parameters
+    ----------
+    model, output, source, setpoint, Kp, limits
+        As for :func:`p`.
+    Ki : float
+        Integral gain.
+    Tt : float, optional
+        Time constant of the back-calculation anti-windup (needs ``limits``).
+    """
     check_kwargs(pi, kwargs, stage=ParameterError)
     return close_loop(model, Controller(output, source, setpoint, Kp, Ki=Ki, limits=limits, Tt=Tt))
 
 
 def pid(model, *, output, source, setpoint, Kp, Ki, Kd, Tf, limits=None, Tt=None, **kwargs):
     """PID control with a first-order filtered derivative (time constant
-    ``Tf``, state ``w_<source>``).  See :func:`p`."""
+    ``Tf``, state ``w_<source>``).  See :func:`p`.
+
+    Parameters
+    ----------
+    model, output, source, setpoint, Kp, Ki, limits, Tt
+        As for :func:`pi`.
+    Kd : float
+        Derivative gain.
+    Tf : float
+        Time constant of the derivative filter.
+    """
     check_kwargs(pid, kwargs, stage=ParameterError)
     return close_loop(model, Controller(output, source, setpoint, Kp, Ki=Ki, Kd=Kd, Tf=Tf,
                                         limits=limits, Tt=Tt))

@@ -191,6 +191,10 @@ def design_pi(model, *, output, source, settling_time, overshoot, params=None, k
         Time grid of the step responses (default 0 to 3 ``settling_time``).
     values : dict, optional
         Deprecated alias of ``params``.
+    params : dict, optional
+        Parameter values overriding the model's.
+    band : float
+        Settling band, as a fraction of the final value.
 
     Raises
     ------
@@ -256,6 +260,15 @@ def design_pi(model, *, output, source, settling_time, overshoot, params=None, k
 def with_values(model, values):
     """A copy of ``model`` with parameter ``values`` (name -> float) set.
 
+    Parameters
+    ----------
+    model : StateModel
+        The model to copy.
+    values : dict
+        Parameter name to its new stored value.
+
+    Examples
+    --------
     >>> import lineargraph as lg
     >>> s = lg.System(); s.voltage_source("Vs", "a"); s.resistor("R", "a", "b", 1.0)
     >>> s.capacitor("C", "b", value=1.0)
@@ -301,6 +314,21 @@ def input_authority(model, inputs, outputs, *, params=None, tol=1e-9, values=Non
     """Steady-state gain matrix, its rank and controllability for a choice
     of control inputs.
 
+    Parameters
+    ----------
+    model : StateModel (linear)
+        The model.
+    inputs : list of str
+        The inputs to choose.
+    outputs : list of str
+        The outputs they should move.
+    params : dict, optional
+        Parameter values overriding the model's.
+    tol : float
+        Relative tolerance of the rank decisions.
+    values : dict, optional
+        Deprecated alias of ``params``.
+
     Examples
     --------
     >>> import lineargraph as lg
@@ -327,6 +355,23 @@ def steady_state_inputs(model, targets, inputs, *, params=None, fixed=None, repo
     their default values).  Least squares when the targets cannot all be
     met: ``residual`` says by how much they are missed.  ``report`` names
     further outputs whose steady-state values are returned too.
+
+    Parameters
+    ----------
+    model : StateModel (linear)
+        The model.
+    targets : dict
+        Output name to its steady-state target.
+    inputs : list of str
+        The inputs to solve for.
+    params : dict, optional
+        Parameter values overriding the model's.
+    fixed : dict, optional
+        Levels of the other inputs (default: their default values).
+    report : sequence of str
+        Further outputs whose steady-state values are returned.
+    values : dict, optional
+        Deprecated alias of ``params``.
 
     Returns
     -------

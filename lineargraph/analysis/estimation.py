@@ -86,6 +86,13 @@ def read_measurements(path, *, time="t", **kwargs):
     """Read a CSV file: a header row, a time column named ``time``, one
     column per measured output; empty cells and ``nan`` are gaps.
 
+    Parameters
+    ----------
+    path : str or path-like or file
+        The CSV file.
+    time : str
+        Name of the time column.
+
     Raises
     ------
     AnalysisError
@@ -136,7 +143,19 @@ def read_measurements(path, *, time="t", **kwargs):
 
 
 def write_measurements(path, t, data, *, time="t"):
-    """Write a CSV readable by :func:`read_measurements` (NaN as empty cells)."""
+    """Write a CSV readable by :func:`read_measurements` (NaN as empty cells).
+
+    Parameters
+    ----------
+    path : str or path-like
+        The CSV file to write.
+    t : array
+        Times.
+    data : dict
+        Column name to an array of values at ``t``.
+    time : str
+        Name of the time column.
+    """
     names = list(data)
     with open(path, "w", newline="") as fh:
         w = csv.writer(fh)
@@ -277,6 +296,10 @@ def estimate(model, data, parameters, *, initial=None, inputs=None, x0=None, par
         sensitivity matrix, absolute correlation).
     values : dict, optional
         Deprecated alias of ``params``.
+    method : str
+        ``scipy.integrate.solve_ivp`` method of the model and sensitivity equations.
+    rtol, atol : float, optional
+        Tolerances of the integration.
 
     Returns
     -------

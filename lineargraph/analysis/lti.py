@@ -157,6 +157,11 @@ class OperatingPoint:
         """The point as floats, ``values`` mapping parameter (and symbolic
         input) symbols or names to numbers.
 
+        Parameters
+        ----------
+        values : dict
+            Parameter (and symbolic input) symbols or names to numbers.
+
         Returns
         -------
         (dict, dict)
@@ -547,7 +552,13 @@ class LTI:
         return self.A.shape[0]
 
     def select(self, inputs=None, outputs=None):
-        """The sub-system from ``inputs`` to ``outputs`` (names or indices)."""
+        """The sub-system from ``inputs`` to ``outputs`` (names or indices).
+
+        Parameters
+        ----------
+        inputs, outputs : list of str or int, optional
+            Names or indices (default all).
+        """
         ii = (range(len(self.inputs)) if inputs is None else
               [_name_index(self.inputs, i, "input", repr(self.name)) for i in _aslist(inputs)])
         oo = (range(len(self.outputs)) if outputs is None else
@@ -564,7 +575,13 @@ def _aslist(x):
 
 def symbolic_matrices(model):
     """``(A, B, C, D)`` of a linear StateModel as sympy matrices (``C = I``,
-    ``D = 0`` when it has no outputs) and the output names."""
+    ``D = 0`` when it has no outputs) and the output names.
+
+    Parameters
+    ----------
+    model : StateModel (linear)
+        The model.
+    """
     try:
         A, B = model.A, model.B
         if model.outputs:
@@ -684,6 +701,17 @@ def _modes_from_eig(lam):
 def eigenvalues(model, params=None, *, values=None):
     """Eigenvalues of the state matrix, sorted by increasing ``|Re|``.
 
+    Parameters
+    ----------
+    model : StateModel (linear) or LTI
+        The model.
+    params : dict, optional
+        Parameter values overriding the model's.
+    values : dict, optional
+        Deprecated alias of ``params``.
+
+    Examples
+    --------
     >>> import lineargraph as lg
     >>> s = lg.System(); s.voltage_source("Vs", "a"); s.resistor("R", "a", "b", 2.0)
     >>> s.capacitor("C", "b", value=0.5)
@@ -701,6 +729,7 @@ def modes(model, params=None, *, values=None):
     ----------
     model : StateModel (linear) or LTI
     params : dict, optional
+        Parameter values overriding the model's.
     values : dict, optional
         Deprecated alias of ``params``.
 
@@ -727,6 +756,17 @@ def modes(model, params=None, *, values=None):
 def stiffness_ratio(model, params=None, *, values=None):
     """``max |Re lambda| / min |Re lambda|`` of the state matrix.
 
+    Parameters
+    ----------
+    model : StateModel (linear) or LTI
+        The model.
+    params : dict, optional
+        Parameter values overriding the model's.
+    values : dict, optional
+        Deprecated alias of ``params``.
+
+    Examples
+    --------
     >>> import lineargraph as lg
     >>> s = lg.System(); s.voltage_source("Vs", "a"); s.resistor("R", "a", "b", 1.0)
     >>> s.capacitor("C1", "b", value=1.0); s.resistor("R2", "b", "c", 1e3)
@@ -832,11 +872,27 @@ class Response:
         return self.y[:, _name_index(self.outputs, output, "output", "response")]
 
     def info(self, output=0, settling=0.02):
-        """Step characteristics of one output: see :func:`step_info`."""
+        """Step characteristics of one output: see :func:`step_info`.
+
+        Parameters
+        ----------
+        output : int or str
+            The output.
+        settling : float
+            Settling band, as a fraction of the final value.
+        """
         return step_info(self.t, self[output], settling=settling)
 
     def plot(self, ax=None, **kwargs):
-        """Plot every output against time (matplotlib); returns the axes."""
+        """Plot every output against time (matplotlib); returns the axes.
+
+        Parameters
+        ----------
+        ax : matplotlib Axes, optional
+            Axes to draw on (default: new ones).
+        **kwargs
+            Line properties passed to ``Axes.plot``.
+        """
         import matplotlib.pyplot as plt
 
         if ax is None:
@@ -854,6 +910,17 @@ def step_info(t, y, *, settling=0.02):
     """Final value, overshoot (percent), rise time (10-90 %) and settling
     time (last exit from the ``settling`` band) of a step response.
 
+    Parameters
+    ----------
+    t : array
+        Times.
+    y : array
+        One output's step response at ``t``.
+    settling : float
+        Settling band, as a fraction of the final value.
+
+    Examples
+    --------
     >>> import numpy as np
     >>> tt = np.linspace(0, 10, 2001)
     >>> info = step_info(tt, 1 - np.exp(-tt))
@@ -925,7 +992,9 @@ def step_response(model, input=0, output=None, t=None, *, params=None, amplitude
     t : array, optional
         Default: 1000 points over 7 slowest time constants.
     params : dict, optional
+        Parameter values overriding the model's.
     amplitude : float
+        Height of the step.
     values : dict, optional
         Deprecated alias of ``params``.
 
@@ -954,6 +1023,21 @@ def step_response(model, input=0, output=None, t=None, *, params=None, amplitude
 def impulse_response(model, input=0, output=None, t=None, *, params=None, values=None, **kwargs):
     """Response to a unit impulse of one input: ``y = C e^(At) B`` (the
     ``D delta(t)`` term left out, as python-control does).
+
+    Parameters
+    ----------
+    model : StateModel (linear) or LTI
+        The model.
+    input : int or str
+        The input.
+    output : int or str, optional
+        Default all outputs.
+    t : array, optional
+        Default: 1000 points over 7 slowest time constants.
+    params : dict, optional
+        Parameter values overriding the model's.
+    values : dict, optional
+        Deprecated alias of ``params``.
 
     Examples
     --------
@@ -990,13 +1074,33 @@ class FrequencyResponse:
     outputs: tuple
 
     def magnitude(self, output=0, input=0):
+        """``|H(j omega)|`` of one entry.
+
+        Parameters
+        ----------
+        output, input : int or str
+            The output and input of the entry.
+        """
         return np.abs(self._h(output, input))
 
     def magnitude_db(self, output=0, input=0):
+        """``20 log10 |H(j omega)|`` of one entry.
+
+        Parameters
+        ----------
+        output, input : int or str
+            The output and input of the entry.
+        """
         return 20 * np.log10(self.magnitude(output, input))
 
     def phase_deg(self, output=0, input=0):
-        """Unwrapped phase in degrees."""
+        """Unwrapped phase in degrees.
+
+        Parameters
+        ----------
+        output, input : int or str
+            The output and input of the entry.
+        """
         return np.degrees(np.unwrap(np.angle(self._h(output, input))))
 
     def _h(self, output, input):
@@ -1004,7 +1108,15 @@ class FrequencyResponse:
                       _name_index(self.inputs, input, "input", "response")]
 
     def plot(self, output=0, input=0, axes=None):
-        """Bode plot (magnitude in dB and phase in degrees); returns the figure."""
+        """Bode plot (magnitude in dB and phase in degrees); returns the figure.
+
+        Parameters
+        ----------
+        output, input : int or str
+            The output and input of the entry.
+        axes : (Axes, Axes), optional
+            Magnitude and phase axes to draw on (default: a new figure).
+        """
         import matplotlib.pyplot as plt
 
         if axes is None:
@@ -1035,6 +1147,19 @@ def _freq(A, B, C, D, omega):
 def frequency_response(model, omega=None, *, input=None, output=None, params=None, values=None, **kwargs):
     """``H(j omega) = C (j omega I - A)^-1 B + D`` on a grid (vectorised).
 
+    Parameters
+    ----------
+    model : StateModel (linear) or LTI
+        The model.
+    omega : array, optional
+        Angular frequencies in rad/s (default: around the model's modes).
+    input, output : int or str, optional
+        One input and one output (default all).
+    params : dict, optional
+        Parameter values overriding the model's.
+    values : dict, optional
+        Deprecated alias of ``params``.
+
     Examples
     --------
     >>> import lineargraph as lg
@@ -1059,6 +1184,23 @@ def frequency_response(model, omega=None, *, input=None, output=None, params=Non
 def bode_plot(model, input=0, output=0, omega=None, *, params=None, axes=None, values=None):
     """Bode plot of one input-output pair; returns the matplotlib figure.
 
+    Parameters
+    ----------
+    model : StateModel (linear) or LTI
+        The model.
+    input, output : int or str
+        The input and output of the pair.
+    omega : array, optional
+        Angular frequencies in rad/s (default: around the model's modes).
+    params : dict, optional
+        Parameter values overriding the model's.
+    axes : (Axes, Axes), optional
+        Magnitude and phase axes to draw on.
+    values : dict, optional
+        Deprecated alias of ``params``.
+
+    Examples
+    --------
     >>> import matplotlib; matplotlib.use("Agg")
     >>> import lineargraph as lg
     >>> s = lg.System(); s.voltage_source("Vs", "a"); s.resistor("R", "a", "b", 2.0)
@@ -1075,6 +1217,17 @@ def bode_plot(model, input=0, output=0, omega=None, *, params=None, axes=None, v
 # --------------------------------------------------- gains, controllability
 def steady_state_gain(model, *, inputs=None, outputs=None, params=None, values=None):
     """DC gain ``G(0) = D - C A^-1 B`` (outputs x inputs).
+
+    Parameters
+    ----------
+    model : StateModel (linear) or LTI
+        The model.
+    inputs, outputs : list of str or int, optional
+        Names or indices (default all).
+    params : dict, optional
+        Parameter values overriding the model's.
+    values : dict, optional
+        Deprecated alias of ``params``.
 
     Raises
     ------
@@ -1131,6 +1284,19 @@ class Controllability:
 def controllability(model, inputs=None, *, params=None, tol=1e-9, values=None):
     """Which modes ``inputs`` can move (PBH test, robust to stiffness).
 
+    Parameters
+    ----------
+    model : StateModel (linear) or LTI
+        The model.
+    inputs : list of str or int, optional
+        The inputs (default all).
+    params : dict, optional
+        Parameter values overriding the model's.
+    tol : float
+        Relative tolerance of the rank test.
+    values : dict, optional
+        Deprecated alias of ``params``.
+
     Examples
     --------
     >>> import lineargraph as lg
@@ -1175,6 +1341,8 @@ def to_control(model, *, params=None, kind="ss", inputs=None, outputs=None, valu
         Sub-system (default all).
     values : dict, optional
         Deprecated alias of ``params``.
+    params : dict, optional
+        Parameter values overriding the model's.
 
     Examples
     --------
@@ -1205,6 +1373,17 @@ def _clean(name):
 
 def to_scipy(model, *, params=None, inputs=None, outputs=None, values=None, **kwargs):
     """Export to ``scipy.signal.StateSpace`` (an ``lti`` subclass).
+
+    Parameters
+    ----------
+    model : StateModel (linear) or LTI
+        The model.
+    params : dict, optional
+        Parameter values overriding the model's.
+    inputs, outputs : list of str or int, optional
+        Sub-system (default all).
+    values : dict, optional
+        Deprecated alias of ``params``.
 
     Examples
     --------

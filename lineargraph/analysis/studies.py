@@ -267,7 +267,21 @@ class StudyResult:
 
     def plot(self, x, metric, ax=None, index=None, **kwargs):
         """Scatter of ``metric`` (a scalar metric, or ``index`` into it)
-        against parameter ``x``; returns the axes."""
+        against parameter ``x``; returns the axes.
+
+        Parameters
+        ----------
+        x : str
+            The parameter on the horizontal axis.
+        metric : str
+            A scalar metric (or one indexed by ``index``).
+        ax : matplotlib Axes, optional
+            Axes to draw on (default: new ones).
+        index : int or tuple, optional
+            Index into a non-scalar metric.
+        **kwargs
+            Line properties passed to ``Axes.plot``.
+        """
         import matplotlib.pyplot as plt
 
         if ax is None:
@@ -449,6 +463,14 @@ def sweep(model, grid, metrics=("eigenvalues",), *, product=True, **kwargs):
         Parameter name to a 1-D array of values.  ``product=True``: every
         combination (the first name varies slowest); ``product=False``:
         the arrays are zipped (equal lengths).
+    model : StateModel (linear)
+        The model.
+    metrics : sequence
+        Metric names or callables, as for :func:`evaluate`.
+    product : bool
+        Every combination of the grid (True) or the arrays zipped (False).
+    **kwargs
+        Options of :func:`evaluate` (``params``, ``dask``, ``progress`` ...).
 
     Examples
     --------
@@ -506,6 +528,12 @@ def monte_carlo(model, distributions, n, metrics=("eigenvalues",), *, seed=None,
     seed : int, optional
         Seed of the ``numpy.random.default_rng`` the samples are drawn
         from (in the calling process, so a Dask run sees the same ones).
+    model : StateModel (linear)
+        The model.
+    metrics : sequence
+        Metric names or callables, as for :func:`evaluate`.
+    **kwargs
+        Options of :func:`evaluate` (``params``, ``dask``, ``progress`` ...).
 
     Examples
     --------
@@ -576,7 +604,8 @@ class _SensitivitySystem:
         self._where = where = f"model {name!r}"
         fixed = resolve_parameters([p for p in params if p not in pnames], model.values,
                                    {k: v for k, v in vals.items() if k not in pnames},
-                                   where=where, also=list(in_syms), stage=AnalysisError)
+                                   where=where, also=list(in_syms) + pnames,
+                                   stage=AnalysisError)
         sub = {params[p]: sp.Float(v) for p, v in fixed.items()}
         own = {p: model.values.get(p) if p in params else model.input_values.get(p)
                for p in pnames}
@@ -723,7 +752,17 @@ class Sensitivity:
 
     def plot(self, output=0, *, scaled=True, ax=None):
         """Plot the sensitivities of one output to every parameter (scaled
-        ``p dy/dp`` by default); returns the axes."""
+        ``p dy/dp`` by default); returns the axes.
+
+        Parameters
+        ----------
+        output : int or str
+            The output.
+        scaled : bool
+            Scale by the nominal parameter values (``p dy/dp``).
+        ax : matplotlib Axes, optional
+            Axes to draw on (default: new ones).
+        """
         import matplotlib.pyplot as plt
 
         if ax is None:
@@ -765,6 +804,10 @@ def sensitivities(model, parameters, t, *, outputs=None, inputs=None, x0=None, p
         Parameter values overriding the model's.
     values : dict, optional
         Deprecated alias of ``params``.
+    method : str
+        ``scipy.integrate.solve_ivp`` method.
+    rtol, atol : float, optional
+        Tolerances of the integration.
 
     Returns
     -------

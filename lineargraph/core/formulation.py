@@ -108,6 +108,13 @@ def elemental_relations(system, across, through):
 def equations(system, tree=None):
     """The equations of ``system`` under ``tree`` (default: its normal tree).
 
+    Parameters
+    ----------
+    system : System
+        The system.
+    tree : NormalTree, optional
+        Default: ``system.normal_tree()``.
+
     Returns
     -------
     EquationSet

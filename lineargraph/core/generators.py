@@ -74,6 +74,15 @@ def msd_chain(n, *, values="random", seed=0):
 
     Parameters and returns as :func:`rlc_ladder` (``2 n`` states).
 
+    Parameters
+    ----------
+    n : int
+        Number of masses.
+    values : {"random", "unit", None}
+        The stored parameter values: random (seeded), all 1, or none (symbolic).
+    seed : int
+        Seed of the random values.
+
     Examples
     --------
     >>> msd_chain(1, values="unit").state_model().rhs

@@ -187,13 +187,27 @@ def from_json(text):
 
 
 def save(system, path):
-    """Write ``system`` to ``path`` as JSON."""
+    """Write ``system`` to ``path`` as JSON.
+
+    Parameters
+    ----------
+    system : System
+        The system.
+    path : str or path-like
+        The JSON file to write.
+    """
     with open(path, "w", encoding="utf-8") as fh:
         fh.write(to_json(system))
 
 
 def load(path):
-    """Read a System from a JSON file written by :func:`save`."""
+    """Read a System from a JSON file written by :func:`save`.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The JSON file.
+    """
     try:
         with open(path, encoding="utf-8") as fh:
             text = fh.read()

@@ -116,6 +116,13 @@ def dimension(unit):
 
     Raises :class:`UnitError` for a string pint cannot read.
 
+    Parameters
+    ----------
+    unit : str or Dimension
+        A pint unit string.
+
+    Examples
+    --------
     >>> dimension("Pa*s/m^3") == dimension("kg/(m^4*s)")
     True
     """
@@ -172,6 +179,15 @@ def _named():
 def variable_unit(domain, which):
     """SI unit of the ``"across"`` or ``"through"`` variable of ``domain``.
 
+    Parameters
+    ----------
+    domain : str
+        Domain name.
+    which : {"across", "through"}
+        The variable.
+
+    Examples
+    --------
     >>> variable_unit("fluid", "through")
     'm^3/s'
     """
@@ -211,6 +227,15 @@ def parameter_dimension(system, element):
     have, or None when the kind does not fix it (sources, nonlinear laws,
     a two-port whose port domains are not known yet).
 
+    Parameters
+    ----------
+    system : System
+        The system.
+    element : str
+        Element name.
+
+    Examples
+    --------
     >>> import lineargraph as lg
     >>> s = lg.System(); s.piston("pst", ("v", "gnd_t"), ("p", "gnd_f"), "A")
     >>> str(parameter_dimension(s, "pst"))
@@ -236,6 +261,15 @@ def parameter_unit(system, element):
     parameter is an expression of one symbol (``"1/rho"``, a piston's
     ``1/A``), the unit of that symbol.
 
+    Parameters
+    ----------
+    system : System
+        The system.
+    element : str
+        Element name.
+
+    Examples
+    --------
     >>> import lineargraph as lg
     >>> s = lg.System(); s.transformer("motor", ("c", "gnd_e"), ("w", "gnd_r"), "Kt")
     >>> parameter_unit(s, "motor")

@@ -124,7 +124,13 @@ class System:
         return [b for e in self._elements.values() for b in e.branches]
 
     def branch(self, key):
-        """The edge ``(n1, n2, attrs)`` of branch ``key``."""
+        """The edge ``(n1, n2, attrs)`` of branch ``key``.
+
+        Parameters
+        ----------
+        key : str
+            Branch name.
+        """
         # O(1) through an index of the edges, checked against the live graph on
         # every use (so direct graph edits can never return a stale edge).
         index = self.__dict__.get("_branch_index")
@@ -326,6 +332,15 @@ class System:
         """Declare ``node`` a reference node of ``domain`` (besides the
         default ``gnd_*`` names).
 
+        Parameters
+        ----------
+        node : str
+            The node.
+        domain : str
+            Its domain.
+
+        Examples
+        --------
         >>> import lineargraph as lg
         >>> s = lg.System(); s.ground("earth", "electrical")
         >>> s.capacitor("C", "a", "earth")
@@ -394,6 +409,20 @@ class System:
         variable, written with the symbol ``f``).  Other symbols in the law
         are parameters; ``values`` maps their names to numbers.
 
+        Parameters
+        ----------
+        name : str
+            Element name and branch key.
+        n1, n2 : str
+            Nodes; ``n2`` defaults to the domain's reference node.
+        domain : str, optional
+            The domain (default: inferred from the nodes).
+        through, across : str or sympy expression
+            The law: the through variable as a function of the across variable ``a``, or the
+            across variable as a function of the through variable ``f``; give one.
+        values : dict, optional
+            Values of the law's parameters by name (this element's declaration).
+
         Examples
         --------
         >>> import lineargraph as lg
@@ -458,6 +487,17 @@ class System:
         Its input symbol is ``name``.  ``value`` (optional) is its default
         signal: a number, a symbol or a sympy expression of ``t``.
 
+        Parameters
+        ----------
+        name : str
+            Element name, branch key and input symbol.
+        n1, n2 : str
+            Nodes; ``n2`` defaults to the domain's reference node.
+        value : float, str or callable, optional
+            The source's default value (a number or an expression of ``t``).
+        domain : str, optional
+            The domain (default: inferred from the nodes).
+
         Examples
         --------
         >>> import lineargraph as lg
@@ -476,6 +516,18 @@ class System:
         through the source, i.e. into node ``n2``.  With one node it flows
         from the reference node into ``n1`` (a force pushing a mass, a
         current into a node).  Through sources are always links.
+
+        Parameters
+        ----------
+        name : str
+            Element name, branch key and input symbol.
+        n1, n2 : str
+            Nodes; the value flows through the source into ``n2`` (with one node: from the
+            reference node into ``n1``).
+        value : float, str or callable, optional
+            The source's default value (a number or an expression of ``t``).
+        domain : str, optional
+            The domain (default: inferred from the nodes).
 
         Examples
         --------
@@ -614,8 +666,19 @@ class System:
     def gyrator(self, name, port1, port2, modulus=None, *, value=None, domains=None, **kwargs):
         """Add an ideal gyrator: ``a1 = G*f2`` and ``a2 = -G*f1``.
 
-        Parameters are as for :meth:`transformer`, with ``modulus`` the
-        gyrator modulus ``G``.
+        Parameters
+        ----------
+        name : str
+            Element name.
+        port1, port2 : (str, str)
+            The node pairs of the two ports.
+        modulus : str, optional
+            Name of the symbol of the gyrator modulus ``G`` (as ``ratio`` of
+            :meth:`transformer`).
+        value : float or str, optional
+            The modulus' value.
+        domains : (str, str), optional
+            The ports' domains (default: inferred from the nodes).
 
         Examples
         --------
@@ -670,6 +733,13 @@ class System:
     def remove(self, name):
         """Remove element ``name`` (both branches of a two-port).
 
+        Parameters
+        ----------
+        name : str
+            Element name.
+
+        Examples
+        --------
         >>> import lineargraph as lg
         >>> s = lg.System(); s.resistor("R", "a", "b"); s.remove("R")
         >>> len(s.elements)
@@ -693,6 +763,15 @@ class System:
     def set_values(self, values=None, **kwargs):
         """Set numeric values of parameters and of source inputs by symbol name.
 
+        Parameters
+        ----------
+        values : dict, optional
+            Name to value (a number, or a string with a unit).
+        **kwargs
+            More name-value pairs.
+
+        Examples
+        --------
         >>> import lineargraph as lg
         >>> s = lg.System(); s.resistor("R", "a", "b"); s.set_values(R=2.0)
         >>> s.values["R"]
@@ -772,7 +851,13 @@ class System:
         return self._cache[key]
 
     def normal_tree(self, keep_in_tree=None, keep_in_links=None):
-        """The normal tree (see :func:`lineargraph.core.tree.normal_tree`)."""
+        """The normal tree (see :func:`lineargraph.core.tree.normal_tree`).
+
+        Parameters
+        ----------
+        keep_in_tree, keep_in_links : sequence of str, optional
+            Branches to keep in the tree and in the links.
+        """
         from .tree import normal_tree
 
         kt = tuple(self.keep_in_tree if keep_in_tree is None else keep_in_tree)
@@ -780,21 +865,41 @@ class System:
         return self._cached(("tree", kt, kl), lambda: normal_tree(self, kt, kl))
 
     def variables(self, keep_in_tree=None, keep_in_links=None):
-        """Primary, secondary and state variables (see :mod:`lineargraph.core.classification`)."""
+        """Primary, secondary and state variables (see :mod:`lineargraph.core.classification`).
+
+        Parameters
+        ----------
+        keep_in_tree, keep_in_links : sequence of str, optional
+            Tree requests (default: the system's own).
+        """
         from .classification import variables
 
         return variables(self, self.normal_tree(keep_in_tree, keep_in_links))
 
     def equations(self, keep_in_tree=None, keep_in_links=None):
         """Elemental, continuity and compatibility equations
-        (see :func:`lineargraph.core.formulation.equations`)."""
+        (see :func:`lineargraph.core.formulation.equations`).
+
+        Parameters
+        ----------
+        keep_in_tree, keep_in_links : sequence of str, optional
+            Tree requests (default: the system's own).
+        """
         from .formulation import equations
 
         tree = self.normal_tree(keep_in_tree, keep_in_links)
         return self._cached(("eqs", tree.tree, tree.links), lambda: equations(self, tree))
 
     def state_model(self, outputs=None, keep_in_tree=None, keep_in_links=None):
-        """The symbolic state model (see :func:`lineargraph.core.reduction.state_model`)."""
+        """The symbolic state model (see :func:`lineargraph.core.reduction.state_model`).
+
+        Parameters
+        ----------
+        outputs : sequence of str, optional
+            Output variables (names of branch variables, states or inputs).
+        keep_in_tree, keep_in_links : sequence of str, optional
+            Tree requests (default: the system's own).
+        """
         from .reduction import state_model
 
         tree = self.normal_tree(keep_in_tree, keep_in_links)
@@ -806,27 +911,53 @@ class System:
 
     def draw(self, view="all", **kwargs):
         """Draw the linear graph, normal tree and links (see :func:`lineargraph.teaching.drawing.draw`);
-        returns a matplotlib Figure."""
+        returns a matplotlib Figure.
+
+        Parameters
+        ----------
+        view : str
+            ``"all"``, ``"graph"``, ``"tree"`` ... (see :func:`lineargraph.teaching.draw`).
+        **kwargs
+            Options of :func:`lineargraph.teaching.draw`.
+        """
         from ..teaching.drawing import draw
 
         return draw(self, view, **kwargs)
 
     # ------------------------------------------------------------------ I/O
     def to_json(self, **kwargs):
-        """The system as a JSON string (networkx node-link data)."""
+        """The system as a JSON string (networkx node-link data).
+
+        Parameters
+        ----------
+        **kwargs
+            Options of :func:`lineargraph.core.io.to_json`.
+        """
         from .io import to_json
 
         return to_json(self, **kwargs)
 
     @classmethod
     def from_json(cls, text):
-        """Read a system from a JSON string written by :meth:`to_json`."""
+        """Read a system from a JSON string written by :meth:`to_json`.
+
+        Parameters
+        ----------
+        text : str
+            JSON written by :meth:`to_json`.
+        """
         from .io import from_json
 
         return from_json(text)
 
     def save(self, path):
-        """Write the system to a JSON file."""
+        """Write the system to a JSON file.
+
+        Parameters
+        ----------
+        path : str or path-like
+            The JSON file to write.
+        """
         from .io import save
 
         save(self, path)

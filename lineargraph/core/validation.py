@@ -23,6 +23,11 @@ def validate(system):
     element that fixes the domain of their nodes) take the domain of their
     nodes here.
 
+    Parameters
+    ----------
+    system : System
+        The system.
+
     Examples
     --------
     >>> import lineargraph as lg

@@ -52,6 +52,17 @@ def lambdify(args, exprs, what="function"):
     """``sympy.lambdify`` of a list of expressions with CSE, returning a
     function that gives a float numpy array.
 
+    Parameters
+    ----------
+    args : tuple
+        The arguments (symbols or lists of symbols).
+    exprs : sequence of sympy expressions
+        The expressions.
+    what : str
+        Description, for the docstring.
+
+    Examples
+    --------
     >>> import sympy as sp
     >>> x, y = sp.symbols("x y")
     >>> f = lambdify((x, y), [x + y, (x + y)**2])
@@ -94,6 +105,19 @@ def lambdify_array(args, exprs, what="function", shape=None):
     returns the float array (one Python call per evaluation: what the
     simulator's inner loop calls).  ``shape`` (rows, cols) gives a 2-D array.
 
+    Parameters
+    ----------
+    args : tuple
+        The arguments (symbols or lists of symbols).
+    exprs : sequence of sympy expressions
+        The expressions.
+    what : str
+        Description, for the docstring.
+    shape : tuple, optional
+        Shape of the returned array.
+
+    Examples
+    --------
     >>> import sympy as sp
     >>> x, y = sp.symbols("x y")
     >>> f = lambdify_array((x, y), [x + y, 2])
@@ -198,7 +222,13 @@ class GeneratedModel:
     def parameter_vector(self, params=None):
         """The parameter vector ``p``: the defaults with ``params`` (a dict by
         name) overriding them.  Raises :class:`ParameterError` naming a
-        parameter that is unknown, non-finite or has no value."""
+        parameter that is unknown, non-finite or has no value.
+
+        Parameters
+        ----------
+        params : dict, optional
+            Parameter values by name overriding the defaults.
+        """
         vals = resolve_parameters(self.parameter_names, self.defaults, params,
                                   where=f"model {self.model.name!r}")
         return np.array([vals[n] for n in self.parameter_names], dtype=float)
@@ -218,20 +248,64 @@ class GeneratedModel:
     # ------------------------------------------------------------ functions
     def rhs(self, t, x, u, p=None):
         """``dx/dt`` at ``(t, x, u)`` with parameters ``p`` (vector, dict of
-        overrides, or None for the model's values)."""
+        overrides, or None for the model's values).
+
+        Parameters
+        ----------
+        t : float
+            Time.
+        x : array
+            State vector.
+        u : array
+            Input vector.
+        p : array or dict, optional
+            Parameter vector, dict of overrides by name, or None for the model's values.
+        """
         return self._rhs(t, x, u, self._pvec(p))
 
     def jac(self, t, x, u, p=None):
-        """The Jacobian ``df/dx`` as an ``(n, n)`` array."""
+        """The Jacobian ``df/dx`` as an ``(n, n)`` array.
+
+        Parameters
+        ----------
+        t : float
+            Time.
+        x : array
+            State vector.
+        u : array
+            Input vector.
+        p : array or dict, optional
+            Parameter vector, dict of overrides by name, or None for the model's values.
+        """
         return self._jac(t, x, u, self._pvec(p)).reshape(self._jac_shape)
 
     def outputs(self, t, x, u, p=None):
-        """The model's outputs ``g(t, x, u)``."""
+        """The model's outputs ``g(t, x, u)``.
+
+        Parameters
+        ----------
+        t : float
+            Time.
+        x : array
+            State vector.
+        u : array
+            Input vector.
+        p : array or dict, optional
+            Parameter vector, dict of overrides by name, or None for the model's values.
+        """
         return self._out(t, x, u, self._pvec(p))
 
     def function(self, exprs, what="expressions"):
         """A ``(t, x, u, p)`` function of any expressions of the model's
-        states, inputs and parameters."""
+        states, inputs and parameters.
+
+        Parameters
+        ----------
+        exprs : sequence of sympy expressions
+            Expressions of the states, inputs and parameters.
+        what : str
+            Description, for the docstring and messages.
+        """
         return lambdify((T_SYMBOL, self._x, self._u, self._ps), list(exprs), what)
 
     def bind(self, params=None, inputs=None, backend="numpy"):
@@ -241,6 +315,15 @@ class GeneratedModel:
 
         Bindings without callable inputs are cached (a model is immutable),
         so repeated simulations of one model do not generate code again.
+
+        Parameters
+        ----------
+        params : dict, optional
+            Parameter values overriding the model's.
+        inputs : dict, optional
+            Input name to a number, an expression of ``t`` or a callable ``u(t)``.
+        backend : {"numpy", "numba"}
+            Compiler of ``rhs`` and ``jac``.
         """
         key = _bind_key(params, inputs)
         if key is None:
@@ -336,15 +419,37 @@ class BoundModel:
         return out
 
     def rhs(self, t, x):
-        """``dx/dt`` at ``(t, x)``."""
+        """``dx/dt`` at ``(t, x)``.
+
+        Parameters
+        ----------
+        t : float
+            Time.
+        x : array
+            State vector.
+        """
         return self._rhs(t, x, self._cvals(t) if self._cu else ())
 
     def jac(self, t, x):
-        """``df/dx`` at ``(t, x)``."""
+        """``df/dx`` at ``(t, x)``.
+
+        Parameters
+        ----------
+        t : float
+            Time.
+        x : array
+            State vector.
+        """
         return self._jac(t, x, self._cvals(t) if self._cu else ()).reshape(self._shape)
 
     def u(self, t):
-        """The full input vector at ``t`` (model input order)."""
+        """The full input vector at ``t`` (model input order).
+
+        Parameters
+        ----------
+        t : float
+            Time.
+        """
         vals = self._ufun(t)
         if self._cu:
             cv = dict(zip(self._cu, self._cvals(t)))
@@ -356,7 +461,15 @@ class BoundModel:
     def function(self, exprs, what="expressions"):
         """A ``(t, x)`` function of expressions of states, inputs and
         parameters, with this binding's values folded in (cached per
-        expression list)."""
+        expression list).
+
+        Parameters
+        ----------
+        exprs : sequence of sympy expressions
+            Expressions of the states, inputs and parameters.
+        what : str
+            Description, for the docstring and messages.
+        """
         exprs = tuple(sp.sympify(e) for e in exprs)
         cache = self.__dict__.setdefault("_fn_cache", {})
         if exprs not in cache:

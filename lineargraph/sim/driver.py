@@ -65,6 +65,13 @@ def unit_of(name):
     """The SI unit of a branch variable from its name (``U_m`` -> ``m/s``),
     or ``""`` when the name is not a branch variable.
 
+    Parameters
+    ----------
+    name : str
+        A branch variable name.
+
+    Examples
+    --------
     >>> unit_of("i_L"), unit_of("F_K"), unit_of("Omega_J1")
     ('A', 'N', 'rad/s')
     """
@@ -79,6 +86,15 @@ def choose_method(jac, t_end):
     """``(method, info)`` from the eigenvalues of the Jacobian ``jac``
     (an array) at the initial state.
 
+    Parameters
+    ----------
+    jac : array
+        The Jacobian at ``x0``.
+    t_end : float
+        The simulated time span.
+
+    Examples
+    --------
     >>> import numpy as np
     >>> choose_method(np.array([[-1e4, 0], [0, -1.0]]), 10.0)[0]
     'Radau'
@@ -450,7 +466,14 @@ class SimulationResult:
     def branch(self, name):
         """Any branch variable (or expression of them, states, inputs and
         parameters) at every time of the result, from the observed
-        expressions of each sample's mode."""
+        expressions of each sample's mode.
+
+        Parameters
+        ----------
+        name : str or sympy expression
+            A branch variable name or an expression of branch variables, states, inputs and
+            parameters.
+        """
         name = str(name)
         if name in self.state_names:
             return self.x[:, self.state_names.index(name)].copy()
@@ -488,7 +511,13 @@ class SimulationResult:
 
     def to_dataframe(self, variables=None):
         """A pandas DataFrame indexed by ``t``: the states, the outputs and
-        the extra ``variables`` (names of branch variables)."""
+        the extra ``variables`` (names of branch variables).
+
+        Parameters
+        ----------
+        variables : sequence of str, optional
+            Extra branch variables as columns.
+        """
         pd = require_extra("pandas", "to_dataframe()")
         cols = {n: self[n] for n in self.state_names + self.output_names}
         for v in variables or ():
@@ -496,7 +525,15 @@ class SimulationResult:
         return pd.DataFrame(cols, index=pd.Index(self.t, name="t"))
 
     def to_csv(self, path, variables=None):
-        """Write ``t``, the states and the outputs (and ``variables``) as CSV."""
+        """Write ``t``, the states and the outputs (and ``variables``) as CSV.
+
+        Parameters
+        ----------
+        path : str or path-like
+            The CSV file to write.
+        variables : sequence of str, optional
+            Extra branch variables to write.
+        """
         cols = list(self.state_names + self.output_names) + [str(v) for v in variables or ()]
         data = np.column_stack([self.t] + [self[c] for c in cols])
         np.savetxt(path, data, delimiter=",", header=",".join(["t"] + cols), comments="",
@@ -506,7 +543,17 @@ class SimulationResult:
         """Plot ``variables`` (default: every state and output) against time,
         one labelled axis per variable with its SI unit.  Uses matplotlib
         (imported here); with ``path`` the figure is saved there.  Returns
-        the figure."""
+        the figure.
+
+        Parameters
+        ----------
+        variables : sequence of str, optional
+            Default: every state and output.
+        path : str, optional
+            Save the figure there.
+        title : str, optional
+            Figure title.
+        """
         import matplotlib.pyplot as plt  # headless: matplotlib falls back to Agg by itself
 
         names = [str(v) for v in (variables or self.state_names + self.output_names)]

@@ -174,6 +174,23 @@ def mark(system, name, *, Fs=None, Bv=0.0, vs=None, smooth=None, **kwargs):
     """Make the existing through source ``name`` a friction element whose
     Coulomb level is the source's value.
 
+    Parameters
+    ----------
+    system : System
+        The system.
+    name : str
+        An existing through source of ``system``.
+    Fs : float, optional
+        Static (breakaway) level (default: the Coulomb level).
+    Bv : float
+        Viscous coefficient.
+    vs : float, optional
+        Stribeck velocity.
+    smooth : float, optional
+        Velocity scale of a smooth (tanh) law instead of hybrid stick/slip.
+
+    Examples
+    --------
     >>> import lineargraph as lg
     >>> s = lg.System(); s.mass("m", "v", value=1.0); s.through_source("Fc", "v", "gnd_t", 2.0)
     >>> lg.friction.mark(s, "Fc", Fs=2.5)
@@ -200,7 +217,13 @@ def mark(system, name, *, Fs=None, Bv=0.0, vs=None, smooth=None, **kwargs):
 
 
 def elements(system):
-    """The friction elements of ``system``: a dict name -> :class:`FrictionSpec`."""
+    """The friction elements of ``system``: a dict name -> :class:`FrictionSpec`.
+
+    Parameters
+    ----------
+    system : System
+        The system.
+    """
     out = {}
     for name, el in system.elements.items():
         if not el.etype.is_source:
@@ -227,6 +250,17 @@ def friction_law(spec, U, direction):
     +-1): ``d*(Fc + (Fs-Fc)*exp(-(U/vs)^2)) + Bv*U``; with ``smooth`` the
     direction is replaced by ``tanh(U/eps)``.
 
+    Parameters
+    ----------
+    spec : FrictionSpec
+        The friction data.
+    U : sympy expression
+        The slip velocity.
+    direction : sympy expression or int
+        The sign of the motion.
+
+    Examples
+    --------
     >>> import sympy as sp
     >>> spec = FrictionSpec("Ffr", 1.0, 1.0, 0.5)
     >>> friction_law(spec, sp.Symbol("U"), 1)

@@ -75,6 +75,15 @@ class LinearSimResult:
 def discretize(ss, dt):
     """Exact zero-order-hold discretisation ``(Ad, Bd)`` of ``ss`` (dense).
 
+    Parameters
+    ----------
+    ss : NumericStateSpace
+        The continuous model.
+    dt : float
+        Sampling period.
+
+    Examples
+    --------
     >>> from lineargraph.core.generators import rlc_ladder
     >>> from lineargraph.numeric.fastpath import numeric_state_space
     >>> Ad, Bd = discretize(numeric_state_space(rlc_ladder(1, values="unit")), 0.1)

@@ -613,6 +613,15 @@ def _verify(bg, ef):
 def causality(system, prefer="tree", **kwargs):
     """:func:`assign_causality` of :func:`bond_graph` of ``system``.
 
+    Parameters
+    ----------
+    system : System
+        The system.
+    prefer : {"tree", "declaration"} or sequence of str
+        As for :func:`assign_causality`.
+
+    Examples
+    --------
     >>> import lineargraph as lg
     >>> s = lg.System(); s.voltage_source("Vs", "a"); s.resistor("R", "a", "b")
     >>> s.inductor("L", "b", "c"); s.capacitor("C", "c")

@@ -187,6 +187,13 @@ def _comp_key(system, comp):
 def branch_artists(ax):
     """``{branch: artist}`` of the branch arcs drawn on ``ax``.
 
+    Parameters
+    ----------
+    ax : matplotlib Axes
+        Axes drawn by :func:`draw`.
+
+    Examples
+    --------
     >>> import matplotlib; matplotlib.use("Agg")
     >>> import lineargraph as lg
     >>> s = lg.System(); s.current_source("Is", "a"); s.resistor("R", "a")
@@ -443,6 +450,13 @@ def draw(system, view="all", *, keep_in_tree=None, keep_in_links=None, figsize=N
 def register_cli(subparsers):
     """Add ``lineargraph draw MODEL --out FILE.png [--parameter-set NAME] [--view ...]``.
 
+    Parameters
+    ----------
+    subparsers : argparse subparsers
+        The CLI's subcommands.
+
+    Examples
+    --------
     >>> import argparse
     >>> p = argparse.ArgumentParser(); sub = p.add_subparsers()
     >>> register_cli(sub)

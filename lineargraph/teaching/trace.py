@@ -304,6 +304,13 @@ def derivation(source, state, system=None, keep_in_tree=None, keep_in_links=None
 def derivations(source, system=None, keep_in_tree=None, keep_in_links=None):
     """:func:`derivation` of every state, in state order.
 
+    Parameters
+    ----------
+    source, system, keep_in_tree, keep_in_links
+        As for :func:`derivation`.
+
+    Examples
+    --------
     >>> import lineargraph as lg
     >>> s = lg.System(); s.force_source("F", "v"); s.mass("m", "v"); s.spring("k", "v")
     >>> [d.state for d in derivations(s)]

@@ -119,7 +119,13 @@ def declare(system, units=None, **kwargs):
 
 
 def declared_units(system):
-    """The declared units of ``system`` (name to unit string)."""
+    """The declared units of ``system`` (name to unit string).
+
+    Parameters
+    ----------
+    system : System
+        The system.
+    """
     return dict(system.graph.graph.get("units") or {})
 
 
@@ -163,6 +169,11 @@ def _two_port_hint(system, el, doms):
 def unit_table(system):
     """Units of every parameter, by symbol name, and the findings met
     while building the table.
+
+    Parameters
+    ----------
+    system : System
+        The system.
 
     Returns
     -------
