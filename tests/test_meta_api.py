@@ -331,10 +331,10 @@ def test_resolver_overrides_and_orders():
 
 
 def test_resolver_names_unknown_missing_and_bad_values():
-    with pytest.raises(ParameterError, match=r"^model 'RC' has no parameter 'Rx'; did you mean "
+    with pytest.raises(ParameterError, match=r"^model 'RC': unknown parameter 'Rx'; did you mean "
                                              r"'R'\? Its parameters are R, C$"):
         resolve_parameters(["R", "C"], {}, {"Rx": 1.0}, where="model 'RC'")
-    with pytest.raises(ParameterError, match=r"has no parameter 'zz'; its parameters are R$"):
+    with pytest.raises(ParameterError, match=r": unknown parameter 'zz'; its parameters are R$"):
         resolve_parameters(["R"], {}, {"zz": 1.0})
     with pytest.raises(ParameterError, match=r"^model 'RC': no value for parameter\(s\) R, C;"):
         resolve_parameters(["R", "C"], {}, where="model 'RC'")
@@ -379,7 +379,7 @@ RESOLVING = {
 @pytest.mark.parametrize("where", sorted(RESOLVING))
 def test_every_resolver_site_names_an_unknown_parameter(where):
     call, stage = RESOLVING[where]
-    with pytest.raises(ParameterError, match=r"has no parameter '(Rx|mx)'; did you mean") as e:
+    with pytest.raises(ParameterError, match=r"unknown parameter '(Rx|mx)'; did you mean") as e:
         call({"Rx": 1.0})
     if stage is not None:  # backward compatible: analysis raised AnalysisError before
         assert isinstance(e.value, stage)
@@ -393,7 +393,7 @@ def test_every_resolver_site_refuses_a_non_finite_value(where):
 
 
 def test_numeric_values_no_longer_ignores_an_unknown_name():
-    with pytest.raises(ParameterError, match="model 'RC' has no parameter 'Cx'; did you mean 'C'"):
+    with pytest.raises(ParameterError, match="model 'RC': unknown parameter 'Cx'; did you mean 'C'"):
         _model().numeric_values({"Cx": 1.0})
 
 

@@ -13,7 +13,7 @@ Examples
 >>> resolve_parameters(["R", "C"], {"R": 2.0}, {"Rx": 1.0}, where="model 'RC'")
 Traceback (most recent call last):
 ...
-lineargraph.exceptions.ParameterError: model 'RC' has no parameter 'Rx'; did you mean 'R'? Its parameters are R, C
+lineargraph.exceptions.ParameterError: model 'RC': unknown parameter 'Rx'; did you mean 'R'? Its parameters are R, C
 """
 
 import math
@@ -144,7 +144,7 @@ def _resolve(names, own, params, where, also, allow_missing):
             elif k not in extra:
                 hint = suggest(k, known | extra)
                 raise ParameterError(
-                    f"{where} has no parameter {k!r}{hint}{' Its' if hint else '; its'} "
+                    f"{where}: unknown parameter {k!r}{hint}{' Its' if hint else '; its'} "
                     f"parameters are {', '.join(names) or '(none)'}")
     own = own or {}
     out = {}
