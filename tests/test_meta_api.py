@@ -481,3 +481,8 @@ def test_an_import_error_inside_an_installed_extra_is_not_masked(monkeypatch):
     with pytest.raises(ImportError, match="pytz") as e:
         _api.require_extra("pandas", "to_dataframe()")
     assert not isinstance(e.value, MissingExtraError)
+
+
+def test_simulate_refuses_params_that_are_not_a_mapping():
+    with pytest.raises(ArgumentError, match="params must be a dict of name to value, got list"):
+        lg.simulate(_rc(), 1.0, params=[("R", 1.0)])

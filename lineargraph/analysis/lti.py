@@ -194,7 +194,8 @@ def _polynomial(exprs, xs):
         return False
 
 
-def operating_point(model, inputs=None, *, params=None, method="auto", guess=None, values=None, **kwargs):
+def operating_point(model, inputs=None, *, params=None, method="auto", guess=None, values=None,
+                    **kwargs):
     """An equilibrium of ``model`` for constant inputs.
 
     Parameters
@@ -977,7 +978,8 @@ def _propagate(A, B, C, D, t, x0, u):
     return xs @ C.T + (D @ u)[None, :]
 
 
-def step_response(model, input=0, output=None, t=None, *, params=None, amplitude=1.0, values=None, **kwargs):
+def step_response(model, input=0, output=None, t=None, *, params=None, amplitude=1.0,
+                  values=None, **kwargs):
     """Response of the outputs to a step of one input, from rest.
 
     Computed exactly (matrix exponential of the augmented system), so any
@@ -1144,7 +1146,8 @@ def _freq(A, B, C, D, omega):
     return C[None] @ X + D[None]
 
 
-def frequency_response(model, omega=None, *, input=None, output=None, params=None, values=None, **kwargs):
+def frequency_response(model, omega=None, *, input=None, output=None, params=None, values=None,
+                       **kwargs):
     """``H(j omega) = C (j omega I - A)^-1 B + D`` on a grid (vectorised).
 
     Parameters

@@ -45,7 +45,7 @@ import sympy as sp
 from .lti import (_name_index, parameter_values, symbolic_matrices)
 from .._api import check_kwargs, params_alias, require_extra
 from ..core.parameters import resolve_parameters
-from ..exceptions import AnalysisError
+from ..exceptions import AnalysisError, MissingExtraError
 from ..core.classification import t as _t
 
 __all__ = ["StudyResult", "evaluate", "sweep", "monte_carlo", "Sensitivity", "sensitivities",
@@ -302,12 +302,12 @@ class StudyResult:
 def _progress_bar(total, progress, n_sets):
     if progress is False or (progress is None and (total < 2 or n_sets < 20_000)):
         return None
-    if progress is None:
-        try:
-            import tqdm  # noqa: F401  (the bar is optional when not asked for)
-        except ImportError:
-            return None
-    tqdm = require_extra("tqdm.auto", "progress=True").tqdm
+    try:
+        tqdm = require_extra("tqdm.auto", "progress=True").tqdm
+    except MissingExtraError:
+        if progress:
+            raise
+        return None  # a bar not asked for: shown only when tqdm is there
     return tqdm(total=total, unit="chunk", desc="lineargraph study")
 
 
@@ -326,7 +326,8 @@ def _dask_client(dask, dask_options):
 
 
 def evaluate(model, samples, metrics=("eigenvalues",), *, params=None, input=None, t=None,
-             omega=None, chunk_size=2000, progress=None, dask=None, dask_options=None, values=None, **kwargs):
+             omega=None, chunk_size=2000, progress=None, dask=None, dask_options=None, values=None,
+             **kwargs):
     """Evaluate ``metrics`` of a linear model on arrays of parameter values.
 
     Parameters

@@ -44,7 +44,7 @@ from ..numeric.codegen import generate
 from ..core.domains import DOMAINS
 from .._api import check_kwargs, require_extra
 from ..core.parameters import resolve_parameters
-from ..exceptions import ModelError, ParameterError, SimulationError
+from ..exceptions import ArgumentError, ModelError, ParameterError, SimulationError
 from ..core.parsing import to_expr
 from ..core.reduction import StateModel
 from ..core.classification import t as T_SYMBOL
@@ -195,6 +195,9 @@ class _Engine:
         self._maps = {}
 
     def _split(self, params, inputs):
+        if params is not None and not hasattr(params, "items"):
+            raise ArgumentError(f"simulate(): params must be a dict of name to value, got "
+                                f"{type(params).__name__}")
         params = dict(params or {})
         inputs = dict(inputs or {})
         for k in inputs:
