@@ -74,7 +74,7 @@ def test_simulate_linear_takes_a_state_model_and_an_lti():
     assert np.allclose(r["i_R"], np.exp(-t) / 2.0, atol=1e-13)
     with pytest.raises(SimulationError, match=r"LTI 'RC' has its outputs: V_C"):
         simulate_linear(an.lti(m), t, outputs=["i_R"])
-    with pytest.raises(SimulationError, match="parameter 'C' of model 'RC' has no value"):
+    with pytest.raises(SimulationError, match=r"model 'RC': no value for parameter\(s\) C"):
         s2 = lg.System("RC")
         s2.voltage_source("Vs", "a"); s2.resistor("R", "a", "b", 1.0); s2.capacitor("C", "b")
         simulate_linear(s2.state_model(), t)
@@ -176,7 +176,7 @@ def three():
     m = s.state_model(outputs=outs)
     vals = {"R": 0.8}
     return [(m, vals), (an.lti(m, vals), None),
-            (numeric_state_space(s, outputs=outs, values=vals), None)]
+            (numeric_state_space(s, outputs=outs, params=vals), None)]
 
 
 def _same(results, close=lambda a, b: np.allclose(a, b, rtol=1e-12, atol=1e-12)):
@@ -196,40 +196,40 @@ def test_every_analysis_function_agrees_on_the_three_inputs(three):
     assert np.allclose(md[0].damping_ratios, R / 2 * np.sqrt(C / L))
     _same([an.eigenvalues(m, v) for m, v in three])
     _same([an.stiffness_ratio(m, v) for m, v in three])
-    _same([an.step_response(m, "Vs", None, t, values=v).y for m, v in three])
-    _same([an.impulse_response(m, "Vs", "V_C", t, values=v).y for m, v in three])
-    _same([an.frequency_response(m, w, values=v).H for m, v in three])
-    _same([an.steady_state_gain(m, values=v) for m, v in three])
+    _same([an.step_response(m, "Vs", None, t, params=v).y for m, v in three])
+    _same([an.impulse_response(m, "Vs", "V_C", t, params=v).y for m, v in three])
+    _same([an.frequency_response(m, w, params=v).H for m, v in three])
+    _same([an.steady_state_gain(m, params=v) for m, v in three])
     assert np.allclose(an.steady_state_gain(three[2][0]), [[1.0], [0.0]], atol=1e-14)
-    _same([an.controllability(m, values=v).margins for m, v in three])
-    assert all(an.controllability(m, values=v).controllable for m, v in three)
-    _same([an.step_response(m, "Vs", "V_C", t, values=v).info()["overshoot"]
+    _same([an.controllability(m, params=v).margins for m, v in three])
+    assert all(an.controllability(m, params=v).controllable for m, v in three)
+    _same([an.step_response(m, "Vs", "V_C", t, params=v).info()["overshoot"]
            for m, v in three])
-    fig_lines = [an.bode_plot(m, "Vs", "V_C", w, values=v).axes[0].lines[0].get_ydata()
+    fig_lines = [an.bode_plot(m, "Vs", "V_C", w, params=v).axes[0].lines[0].get_ydata()
                  for m, v in three]
     _same(fig_lines)
     # transfer matrices: symbolic with numbers substituted, or with float coefficients
-    G = [an.transfer_matrix(m, values=v) for m, v in three]
+    G = [an.transfer_matrix(m, params=v) for m, v in three]
     for sv in (0.3j, 2.0 + 1.0j, 7j):
         vals = [complex(g[0, 0].subs(an.s, sv)) for g in G]
         exact = 1 / (L * C * sv**2 + R * C * sv + 1)
         assert all(abs(x - exact) < 1e-12 for x in vals)
-    tf = [an.transfer_function(m, "Vs", "i_L", values=v) for m, v in three]
+    tf = [an.transfer_function(m, "Vs", "i_L", params=v) for m, v in three]
     _same([complex(g.subs(an.s, 1j)) for g in tf], close=lambda a, b: abs(a - b) < 1e-12)
-    sc = [an.to_scipy(m, values=v) for m, v in three]
+    sc = [an.to_scipy(m, params=v) for m, v in three]
     _same([x.A for x in sc])
     _same([x.D for x in sc])
 
 
 def test_to_control_takes_every_input(three):
     pytest.importorskip("control")
-    ss = [an.to_control(m, values=v) for m, v in three]
+    ss = [an.to_control(m, params=v) for m, v in three]
     _same([x.A for x in ss])
     assert all(x.input_labels == ["Vs"] and x.output_labels == ["V_C", "i_L"] for x in ss)
 
 
 def test_values_with_an_lti_and_other_inputs_are_named_errors(three):
-    with pytest.raises(AnalysisError, match=r"values= cannot be applied to the numeric LTI 'RLC'"):
+    with pytest.raises(AnalysisError, match=r"params= cannot be applied to the numeric LTI 'RLC'"):
         an.modes(three[1][0], {"R": 1.0})
     with pytest.raises(AnalysisError, match="got System .*state_model"):
         an.modes(rlc_system())
@@ -293,9 +293,9 @@ def test_lti_is_immutable_validated_and_has_a_clear_repr():
 def test_from_model_errors_name_the_parameter():
     s = lg.System("RC")
     s.voltage_source("Vs", "a"); s.resistor("R", "a", "b", 1.0); s.capacitor("C", "b")
-    with pytest.raises(AnalysisError, match="parameter 'C' of model 'RC' has no value"):
+    with pytest.raises(AnalysisError, match=r"model 'RC': no value for parameter\(s\) C"):
         LTI.from_model(s.state_model())
-    with pytest.raises(AnalysisError, match="has no parameter.*Cx"):
+    with pytest.raises(AnalysisError, match="unknown parameter 'Cx'; did you mean 'C'"):
         LTI.from_model(s.state_model(), {"Cx": 1.0})
     nl = lg.System("nl")
     nl.force_source("F", "v"); nl.mass("m", "v", value=1.0)

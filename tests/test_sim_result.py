@@ -173,7 +173,7 @@ def test_to_dataframe_and_csv(results, tmp_path):
 
 def test_to_dataframe_without_pandas_names_the_extra(results, monkeypatch):
     monkeypatch.setitem(sys.modules, "pandas", None)
-    with pytest.raises(lg.SimulationError, match=r"lineargraph\[dataframe\]"):
+    with pytest.raises(lg.MissingExtraError, match=r"lineargraph\[dataframe\]"):
         results["simulate"].to_dataframe()
 
 

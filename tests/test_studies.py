@@ -32,13 +32,13 @@ def test_sweep_matches_per_set_analysis(motor):
         vals = {k: r.parameters[k][i] for k in grid}
         md = an.modes(motor, vals)
         assert np.allclose(r["eigenvalues"][i], md.eigenvalues)
-        assert np.allclose(r["dc_gain"][i], an.steady_state_gain(motor, values=vals))
-        step = an.step_response(motor, "Vs", None, t, values=vals)
+        assert np.allclose(r["dc_gain"][i], an.steady_state_gain(motor, params=vals))
+        step = an.step_response(motor, "Vs", None, t, params=vals)
         assert np.allclose(r["step"][i], step.y, rtol=1e-9, atol=1e-12 * np.abs(step.y).max())
         info = an.step_info(t, step.y[:, 1])
         assert r["settling_time"][i, 1] == pytest.approx(info["settling_time"])
         assert r["overshoot"][i, 1] == pytest.approx(info["overshoot"], abs=1e-9)
-        fr = an.frequency_response(motor, [1.0, 100.0], values=vals)
+        fr = an.frequency_response(motor, [1.0, 100.0], params=vals)
         assert np.allclose(r["frequency_response"][i], fr.H)
     # the first name varies slowest
     assert list(r.parameters["R"][:6]) == [0.05] * 6
@@ -59,10 +59,10 @@ def test_batched_metrics_equal_the_scalar_ones_exactly(motor):
         assert np.array_equal(r["eigenvalues"][i], md.eigenvalues)
         assert r["min_damping"][i] == md.damping_ratios.min()
         assert r["spectral_abscissa"][i] == md.eigenvalues.real.max()
-        assert np.array_equal(r["dc_gain"][i], an.steady_state_gain(motor, values=vals))
+        assert np.array_equal(r["dc_gain"][i], an.steady_state_gain(motor, params=vals))
         assert np.array_equal(r["frequency_response"][i],
-                              an.frequency_response(motor, w, values=vals).H)
-        step = an.step_response(motor, "Vs", None, t, values=vals)
+                              an.frequency_response(motor, w, params=vals).H)
+        step = an.step_response(motor, "Vs", None, t, params=vals)
         assert np.array_equal(r["step"][i], step.y)
         for j in range(2):
             info = step.info(j)
@@ -78,7 +78,7 @@ def test_sweep_dc_gain_of_a_free_integrator_is_the_analysis_error():
     with pytest.raises(AnalysisError) as batched:  # was a bare numpy LinAlgError
         studies.sweep(m, {"m": [1.0]}, ["dc_gain"])
     with pytest.raises(AnalysisError) as scalar:
-        an.steady_state_gain(m, values={"m": 1.0})
+        an.steady_state_gain(m, params={"m": 1.0})
     assert str(batched.value) == str(scalar.value)
     assert "free integrator in U_m" in str(batched.value)
     # the other metrics of that model are fine
@@ -141,8 +141,8 @@ def test_sensitivities_match_finite_differences(motor):
     assert sens.S.shape == (41, 2, 3)
     for k, p in enumerate(["R", "Kt", "B"]):
         h = 1e-2 * motor.values[p]  # central: O(h^2), above the integration noise
-        up = studies.sensitivities(motor, [p], t, values={p: motor.values[p] + h}).y
-        dn = studies.sensitivities(motor, [p], t, values={p: motor.values[p] - h}).y
+        up = studies.sensitivities(motor, [p], t, params={p: motor.values[p] + h}).y
+        dn = studies.sensitivities(motor, [p], t, params={p: motor.values[p] - h}).y
         fd = (up - dn) / (2 * h)
         assert np.allclose(sens.S[:, :, k], fd, rtol=2e-3, atol=2e-3 * np.abs(fd).max()), p
 

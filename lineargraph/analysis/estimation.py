@@ -32,7 +32,7 @@ import warnings
 
 import numpy as np
 
-from .lti import _check_kwargs
+from .._api import check_kwargs, params_alias
 from ..exceptions import AnalysisError, SimulationError
 from ..sim.sensitivity import _SensitivitySystem
 
@@ -86,6 +86,13 @@ def read_measurements(path, *, time="t", **kwargs):
     """Read a CSV file: a header row, a time column named ``time``, one
     column per measured output; empty cells and ``nan`` are gaps.
 
+    Parameters
+    ----------
+    path : str or path-like or file
+        The CSV file.
+    time : str
+        Name of the time column.
+
     Raises
     ------
     AnalysisError
@@ -99,7 +106,7 @@ def read_measurements(path, *, time="t", **kwargs):
     >>> m.t, m.data["y"]
     (array([0. , 0.5, 2. ]), array([ 1., nan,  3.]))
     """
-    _check_kwargs("read_measurements", kwargs)
+    check_kwargs(read_measurements, kwargs)
     close = False
     if hasattr(path, "read"):
         fh, source = path, getattr(path, "name", "CSV data")
@@ -136,7 +143,19 @@ def read_measurements(path, *, time="t", **kwargs):
 
 
 def write_measurements(path, t, data, *, time="t"):
-    """Write a CSV readable by :func:`read_measurements` (NaN as empty cells)."""
+    """Write a CSV readable by :func:`read_measurements` (NaN as empty cells).
+
+    Parameters
+    ----------
+    path : str or path-like
+        The CSV file to write.
+    t : array
+        Times.
+    data : dict
+        Column name to an array of values at ``t``.
+    time : str
+        Name of the time column.
+    """
     names = list(data)
     with open(path, "w", newline="") as fh:
         w = csv.writer(fh)
@@ -236,9 +255,9 @@ class Estimate:
         return "\n".join(lines)
 
 
-def estimate(model, data, parameters, *, initial=None, inputs=None, x0=None, values=None,
+def estimate(model, data, parameters, *, initial=None, inputs=None, x0=None, params=None,
              bounds=None, sigma=None, time="t", t0=0.0, method="LSODA", rtol=1e-8, atol=None,
-             max_nfev=100, cond_limit=1e8, corr_limit=0.995, **kwargs):
+             max_nfev=100, cond_limit=1e8, corr_limit=0.995, values=None, **kwargs):
     """Fit ``parameters`` of ``model`` to measured trajectories.
 
     Parameters
@@ -259,7 +278,7 @@ def estimate(model, data, parameters, *, initial=None, inputs=None, x0=None, val
         ``t``); default the model's ``input_values``.
     x0 : array, optional
         The state at ``t0`` (default zeros).
-    values : dict, optional
+    params : dict, optional
         Values of the parameters that are not fitted.
     bounds : dict, optional
         Parameter name to ``(low, high)``; default ``(0, inf)`` for every
@@ -275,6 +294,12 @@ def estimate(model, data, parameters, *, initial=None, inputs=None, x0=None, val
     cond_limit, corr_limit : float
         Identifiability thresholds (condition number of the scaled
         sensitivity matrix, absolute correlation).
+    values : dict, optional
+        Deprecated alias of ``params``.
+    method : str
+        ``scipy.integrate.solve_ivp`` method of the model and sensitivity equations.
+    rtol, atol : float, optional
+        Tolerances of the integration.
 
     Returns
     -------
@@ -291,7 +316,8 @@ def estimate(model, data, parameters, *, initial=None, inputs=None, x0=None, val
     IdentifiabilityWarning
         When the parameters are not identifiable from these data.
     """
-    _check_kwargs("estimate", kwargs)
+    params = params_alias("estimate", params, values)
+    check_kwargs(estimate, kwargs)
     meas = _as_measurements(data, time)
     if not meas.data:
         raise AnalysisError(f"{meas.source}: no measured output columns besides {time!r}")
@@ -314,10 +340,10 @@ def estimate(model, data, parameters, *, initial=None, inputs=None, x0=None, val
             f"{meas.source}: column(s) {', '.join(map(repr, unknown))} are not outputs of model "
             f"{model.name!r}; use its outputs, states ({', '.join(sorted(known))}) or branch "
             "variables such as " + ", ".join(sorted(str(s) for s in model.observed)[:6]))
-    vals = dict(values or {})
+    vals = dict(params or {})
     clash = sorted(set(vals) & set(pnames))
     if clash:
-        raise AnalysisError(f"{', '.join(clash)} both fitted and fixed in values=")
+        raise AnalysisError(f"{', '.join(clash)} both fitted and fixed in params=")
     sysm = _SensitivitySystem(model, pnames, outputs=outs, inputs=inputs, values=vals)
     init = dict(sysm.nominal)
     init.update({str(k): float(v) for k, v in (initial or {}).items()})
@@ -343,7 +369,7 @@ def estimate(model, data, parameters, *, initial=None, inputs=None, x0=None, val
     Ymeas = np.column_stack([meas.data[o] for o in outs])
     mask = np.isfinite(Ymeas)
     if mask.sum() <= len(pnames):
-        raise AnalysisError(f"{mask.sum()} measured values cannot determine {len(pnames)} "
+        raise AnalysisError(f"{mask.sum()} measured params cannot determine {len(pnames)} "
                             "parameters")
     rows = np.nonzero(mask.any(axis=1))[0]
     tt = meas.t[rows]

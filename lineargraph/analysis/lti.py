@@ -38,7 +38,7 @@ Examples
 >>> op = an.operating_point(m, {"Vs": 2})
 >>> op.states
 {V_C: 2}
->>> an.modes(m, values={"R": 1e3, "C": 1e-6}).time_constants
+>>> an.modes(m, params={"R": 1e3, "C": 1e-6}).time_constants
 array([0.001])
 """
 
@@ -48,7 +48,8 @@ from types import MappingProxyType
 import numpy as np
 import sympy as sp
 
-from ..exceptions import AnalysisError
+from .._api import check_kwargs, params_alias, require_extra
+from ..exceptions import AnalysisError, ModelError
 from ..core.classification import t as _t
 from ..core.reduction import StateModel
 from ..core.system import System
@@ -70,9 +71,6 @@ s = sp.Symbol("s")
 
 
 # ------------------------------------------------------------------ helpers
-def _check_kwargs(func, kwargs):
-    if kwargs:
-        raise TypeError(f"{func}() got unexpected keyword argument(s): {', '.join(sorted(kwargs))}")
 
 
 def _signal_value(u, value, where):
@@ -109,6 +107,11 @@ class OperatingPoint:
         """The point as floats, ``values`` mapping parameter (and symbolic
         input) symbols or names to numbers.
 
+        Parameters
+        ----------
+        values : dict
+            Parameter (and symbolic input) symbols or names to numbers.
+
         Returns
         -------
         (dict, dict)
@@ -141,7 +144,8 @@ def _polynomial(exprs, xs):
         return False
 
 
-def operating_point(model, inputs=None, *, values=None, method="auto", guess=None, **kwargs):
+def operating_point(model, inputs=None, *, params=None, method="auto", guess=None, values=None,
+                    **kwargs):
     """An equilibrium of ``model`` for constant inputs.
 
     Parameters
@@ -152,7 +156,7 @@ def operating_point(model, inputs=None, *, values=None, method="auto", guess=Non
         Symbolic solution (``"symbolic"``, and ``"auto"`` when sympy
         succeeds): inputs not given stay symbolic.  Numeric: inputs not
         given take the model's default ``input_values``.
-    values : dict, optional
+    params : dict, optional
         Parameter values (numeric method, and to choose among several
         symbolic solutions); default the model's own.
     method : {"auto", "symbolic", "numeric"}
@@ -161,6 +165,8 @@ def operating_point(model, inputs=None, *, values=None, method="auto", guess=Non
     guess : dict, optional
         State name to initial guess for the numeric solver (default 0),
         also used to pick among several symbolic solutions (the nearest).
+    values : dict, optional
+        Deprecated alias of ``params``.
 
     Returns
     -------
@@ -178,10 +184,11 @@ def operating_point(model, inputs=None, *, values=None, method="auto", guess=Non
     >>> s = lg.System(); s.force_source("F", "v"); s.mass("m", "v")
     >>> s.nonlinear("drag", "v", domain="translational", through="c*a**3")
     >>> m = s.state_model()
-    >>> operating_point(m, {"F": 8}, values={"c": 1.0, "m": 1.0}).states
+    >>> operating_point(m, {"F": 8}, params={"c": 1.0, "m": 1.0}).states
     {U_m: 2*(1/c)**(1/3)}
     """
-    _check_kwargs("operating_point", kwargs)
+    params = params_alias("operating_point", params, values)
+    check_kwargs(operating_point, kwargs)
     if method not in ("auto", "symbolic", "numeric"):
         raise AnalysisError(f"operating_point: unknown method {method!r} "
                             "(use 'auto', 'symbolic' or 'numeric')")
@@ -205,11 +212,11 @@ def operating_point(model, inputs=None, *, values=None, method="auto", guess=Non
         if not xs:
             sol = {}
         elif method == "symbolic" or _polynomial(rhs, xs):
-            sol = _solve_symbolic(model, rhs, xs, values, guess, method)
+            sol = _solve_symbolic(model, rhs, xs, params, guess, method)
         if sol is not None:
             return OperatingPoint({x: _simplify(sol[x]) for x in xs}, u_sym, True, name)
     # numeric
-    pv = parameter_values(model, values)
+    pv = parameter_values(model, params)
     u_num = {}
     for u in model.inputs:
         v = given.get(u, model.input_values.get(u.name))
@@ -286,7 +293,7 @@ def _solve_symbolic(model, rhs, xs, values, guess, method):
             if method == "symbolic":
                 raise AnalysisError(
                     f"operating point of {name!r}: {len(sols)} symbolic equilibria; give "
-                    "parameter values= and a guess= to choose one") from None
+                    "parameter values (params=) and a guess= to choose one") from None
             return None
         if np.max(np.abs(v.imag), initial=0) > 1e-9 * (1 + np.max(np.abs(v))):
             continue
@@ -313,15 +320,15 @@ def _delta_zero(e, sub):
     return e.replace(lambda z: isinstance(z, sp.DiracDelta), rep)
 
 
-def linearize(model, point=None, *, states=None, inputs=None, values=None, tol=1e-8,
-              check=True, **kwargs):
+def linearize(model, point=None, *, states=None, inputs=None, params=None, tol=1e-8,
+              check=True, values=None, **kwargs):
     """Linearize ``model`` about an operating point, symbolically.
 
     Parameters
     ----------
     model : StateModel
     point : OperatingPoint, optional
-        Default: ``operating_point(model, inputs, values=values)``, unless
+        Default: ``operating_point(model, inputs, params=params)``, unless
         ``states`` is given.
     states : dict, optional
         A user-supplied operating point: state name to value (number or
@@ -329,12 +336,14 @@ def linearize(model, point=None, *, states=None, inputs=None, values=None, tol=1
         ``input_values``).
     inputs : dict, optional
         Input name to constant value.
-    values : dict, optional
+    params : dict, optional
         Parameter values used to check a numeric point.
     tol : float
         Relative tolerance of the equilibrium check.
     check : bool
         Verify that the point is an equilibrium (``f(x0, u0) = 0``).
+    values : dict, optional
+        Deprecated alias of ``params``.
 
     Returns
     -------
@@ -358,17 +367,18 @@ def linearize(model, point=None, *, states=None, inputs=None, values=None, tol=1
     >>> lin.A, lin.B
     (Matrix([[-4*c/m]]), Matrix([[1/m]]))
     >>> linearize(s.state_model(), states={"U_m": 1}, inputs={"F": 3},
-    ...           values={"c": 1, "m": 1})
+    ...           params={"c": 1, "m": 1})
     Traceback (most recent call last):
     ...
     lineargraph.exceptions.AnalysisError: ...is not an equilibrium: dU_m/dt = 2 there, not 0
     """
-    _check_kwargs("linearize", kwargs)
+    params = params_alias("linearize", params, values)
+    check_kwargs(linearize, kwargs)
     name = _model_name(model)
     user_point = point is None and states is not None
     if point is None:
         if states is None:
-            point = operating_point(model, inputs, values=values)
+            point = operating_point(model, inputs, params=params)
         else:
             snames = {x.name: x for x in model.states}
             bad = sorted(str(k) for k in states if str(k) not in snames)
@@ -397,7 +407,7 @@ def linearize(model, point=None, *, states=None, inputs=None, values=None, tol=1
     sub.update({u: sp.sympify(point.inputs.get(u, u)) for u in us})
     f0 = [sp.sympify(f).xreplace(sub) for f in model.rhs]
     if check and (user_point or not point.symbolic):
-        _check_equilibrium(model, f0, values, tol, point)
+        _check_equilibrium(model, f0, params, tol, point)
     dx = [x - sub[x] for x in xs]
     du = [u - sub[u] for u in us]
 
@@ -405,7 +415,7 @@ def linearize(model, point=None, *, states=None, inputs=None, values=None, tol=1
     # Heaviside have derivatives (DiracDelta, sign)
     real = {v: sp.Dummy(v.name, real=True) for v in xs + us}
     back_sub = {real[v]: sub[v] for v in xs + us}
-    nsub = _numeric_sub(model, values, sub)
+    nsub = _numeric_sub(model, params, sub)
 
     def lin(e, const=None):
         e = sp.sympify(e)
@@ -422,13 +432,13 @@ def linearize(model, point=None, *, states=None, inputs=None, values=None, tol=1
     rhs = tuple(lin(f, sp.S.Zero if check else None) for f in model.rhs)
     outs = tuple(lin(g) for g in model.output_exprs)
     observed = {k: lin(v) for k, v in model.observed.items()}
-    params = set()
+    psyms = set()
     for e in rhs + outs + tuple(observed.values()):
-        params |= e.free_symbols
-    params -= set(xs) | set(us) | {_t}
+        psyms |= e.free_symbols
+    psyms -= set(xs) | set(us) | {_t}
     return replace(model, name=f"{name} (linearized)", rhs=rhs, output_exprs=outs,
                    observed=MappingProxyType(observed),
-                   parameters=tuple(sorted(params, key=lambda p: p.name)))
+                   parameters=tuple(sorted(psyms, key=lambda p: p.name)))
 
 
 def _numeric_sub(model, values, sub):
@@ -451,7 +461,7 @@ def _check_equilibrium(model, f0, values, tol, point):
                 continue
             raise AnalysisError(
                 f"operating point of {name!r}: cannot decide whether d{x}/dt = {e} is zero; "
-                f"give values= for {', '.join(sorted(map(str, v.free_symbols)))}") from None
+                f"give params= for {', '.join(sorted(map(str, v.free_symbols)))}") from None
         # scale: the size of the terms of f at the point
         scale = 0.0
         for a in sp.Add.make_args(sp.expand(e)):
@@ -467,7 +477,7 @@ def _check_equilibrium(model, f0, values, tol, point):
 
 
 # ------------------------------------------------------------ numeric LTI
-def lti(model, values=None, **kwargs):
+def lti(model, params=None, *, values=None, **kwargs):
     """The numeric LTI form of a linear model: :meth:`LTI.from_model
     <lineargraph.numeric.lti.LTI.from_model>` for a StateModel, the LTI
     itself for an LTI (from here or from
@@ -477,8 +487,10 @@ def lti(model, values=None, **kwargs):
     ----------
     model : StateModel or LTI
         A linear model (use :func:`linearize` on a nonlinear one).
-    values : dict, optional
+    params : dict, optional
         Parameter values overriding the model's (StateModel only).
+    values : dict, optional
+        Deprecated alias of ``params``.
 
     Returns
     -------
@@ -487,7 +499,7 @@ def lti(model, values=None, **kwargs):
     Raises
     ------
     AnalysisError
-        For a nonlinear model, a parameter without a value, ``values=``
+        For a nonlinear model, a parameter without a value, ``params=``
         with an LTI (its numbers are fixed), or something else.
 
     Examples
@@ -498,10 +510,11 @@ def lti(model, values=None, **kwargs):
     >>> lti(s.state_model()).A
     array([[-1.]])
     """
-    _check_kwargs("lti", kwargs)
+    params = params_alias("lti", params, values)
+    check_kwargs(lti, kwargs)
     if isinstance(model, LTI):
-        if values:
-            raise AnalysisError(f"values= cannot be applied to the numeric LTI {model.name!r} "
+        if params:
+            raise AnalysisError(f"params= cannot be applied to the numeric LTI {model.name!r} "
                                 f"(its parameter values are fixed: {dict(model.values)})")
         return model
     if not isinstance(model, StateModel):
@@ -509,7 +522,7 @@ def lti(model, values=None, **kwargs):
                 if isinstance(model, System) else "")
         raise AnalysisError(f"expected a linear StateModel or an LTI, got "
                             f"{type(model).__name__}{hint}")
-    return LTI.from_model(model, values)
+    return LTI.from_model(model, params)
 
 
 def _sys(model, values, input=None, output=None):
@@ -566,25 +579,40 @@ class Modes:
         return "\n".join(rows)
 
 
-def eigenvalues(model, values=None):
+def eigenvalues(model, params=None, *, values=None):
     """Eigenvalues of the state matrix, sorted by increasing ``|Re|``.
 
+    Parameters
+    ----------
+    model : StateModel (linear) or LTI
+        The model.
+    params : dict, optional
+        Parameter values overriding the model's.
+    values : dict, optional
+        Deprecated alias of ``params``.
+
+    Examples
+    --------
     >>> import lineargraph as lg
     >>> s = lg.System(); s.voltage_source("Vs", "a"); s.resistor("R", "a", "b", 2.0)
     >>> s.capacitor("C", "b", value=0.5)
     >>> eigenvalues(s.state_model())
     array([-1.+0.j])
     """
-    return modes(model, values).eigenvalues
+    params = params_alias("eigenvalues", params, values)
+    return modes(model, params).eigenvalues
 
 
-def modes(model, values=None):
+def modes(model, params=None, *, values=None):
     """Eigenvalues, natural frequencies, damping ratios and time constants.
 
     Parameters
     ----------
     model : StateModel (linear) or LTI
+    params : dict, optional
+        Parameter values overriding the model's.
     values : dict, optional
+        Deprecated alias of ``params``.
 
     Returns
     -------
@@ -601,14 +629,26 @@ def modes(model, values=None):
     >>> print(md.table().splitlines()[1])
              -0.2      -1.98997j            2   0.1000            5
     """
-    lam = _metrics.eigenvalues(_one(_sys(model, values))[0])
+    params = params_alias("modes", params, values)
+    lam = _metrics.eigenvalues(_one(_sys(model, params))[0])
     return Modes(lam[0], _metrics.natural_frequencies(lam)[0], _metrics.damping_ratios(lam)[0],
                  _metrics.time_constants(lam)[0])
 
 
-def stiffness_ratio(model, values=None):
+def stiffness_ratio(model, params=None, *, values=None):
     """``max |Re lambda| / min |Re lambda|`` of the state matrix.
 
+    Parameters
+    ----------
+    model : StateModel (linear) or LTI
+        The model.
+    params : dict, optional
+        Parameter values overriding the model's.
+    values : dict, optional
+        Deprecated alias of ``params``.
+
+    Examples
+    --------
     >>> import lineargraph as lg
     >>> s = lg.System(); s.voltage_source("Vs", "a"); s.resistor("R", "a", "b", 1.0)
     >>> s.capacitor("C1", "b", value=1.0); s.resistor("R2", "b", "c", 1e3)
@@ -616,11 +656,12 @@ def stiffness_ratio(model, values=None):
     >>> round(stiffness_ratio(s.state_model()))
     1002
     """
-    return modes(model, values).stiffness_ratio
+    params = params_alias("stiffness_ratio", params, values)
+    return modes(model, params).stiffness_ratio
 
 
 # --------------------------------------------------------- transfer functions
-def transfer_matrix(model, *, values=None, inputs=None, outputs=None):
+def transfer_matrix(model, *, params=None, inputs=None, outputs=None, values=None):
     """The symbolic transfer matrix ``C (sI - A)^-1 B + D`` in :data:`s`,
     each entry cancelled.
 
@@ -628,11 +669,13 @@ def transfer_matrix(model, *, values=None, inputs=None, outputs=None):
     ----------
     model : StateModel (linear) or LTI
         An LTI gives rational functions with float coefficients.
-    values : dict, optional
+    params : dict, optional
         Parameter values to substitute first (numeric coefficients;
         StateModel only).
     inputs, outputs : list, optional
         Names (default all).
+    values : dict, optional
+        Deprecated alias of ``params``.
 
     Returns
     -------
@@ -647,8 +690,9 @@ def transfer_matrix(model, *, values=None, inputs=None, outputs=None):
     >>> transfer_matrix(m), transfer_matrix(lti(m))
     (Matrix([[1/(C*R*s + 1)]]), Matrix([[1/(s + 1)]]))
     """
+    params = params_alias("transfer_matrix", params, values)
     if isinstance(model, LTI):
-        sys = lti(model, values).dense()
+        sys = lti(model, params).dense()
         A, B, C, D = (sp.Matrix(*M.shape, [_sympy_number(v) for v in np.ravel(M)])
                       for M in (sys.A, sys.B, sys.C, sys.D))
         outs, ins, numeric = sys.outputs, sys.inputs, True
@@ -657,9 +701,9 @@ def transfer_matrix(model, *, values=None, inputs=None, outputs=None):
             lti(model)  # the error for anything else
         A, B, C, D, outs = symbolic_matrices(model)
         ins = [str(u) for u in model.inputs]
-        numeric = values is not None
+        numeric = params is not None
         if numeric:
-            pv = parameter_values(model, values, allow_missing=True)
+            pv = parameter_values(model, params, allow_missing=True)
             A, B, C, D = (M.xreplace(pv) for M in (A, B, C, D))
     where = repr(_model_name(model))
     ii = list(range(len(ins))) if inputs is None else \
@@ -675,7 +719,7 @@ def transfer_matrix(model, *, values=None, inputs=None, outputs=None):
                        else sp.factor(sp.cancel(sp.together(e)), s))
 
 
-def transfer_function(model, input, output, *, values=None):
+def transfer_function(model, input, output, *, params=None, values=None):
     """The symbolic transfer function from ``input`` to ``output``.
 
     Parameters
@@ -684,8 +728,10 @@ def transfer_function(model, input, output, *, values=None):
     input, output : str or int
         An input name, an output name (a state name when the model has no
         outputs).
-    values : dict, optional
+    params : dict, optional
         Substitute parameter values first.
+    values : dict, optional
+        Deprecated alias of ``params``.
 
     Returns
     -------
@@ -700,7 +746,8 @@ def transfer_function(model, input, output, *, values=None):
     >>> transfer_function(sy.state_model(outputs=["V_C"]), "Vs", "V_C")
     1/(C*L*s**2 + C*R*s + 1)
     """
-    return transfer_matrix(model, values=values, inputs=[input], outputs=[output])[0, 0]
+    params = params_alias("transfer_function", params, values)
+    return transfer_matrix(model, params=params, inputs=[input], outputs=[output])[0, 0]
 
 
 # --------------------------------------------------------------- responses
@@ -733,7 +780,8 @@ def _response(model, sys, values, kind, t, amplitude):
                             method="expm")
 
 
-def step_response(model, input=0, output=None, t=None, *, values=None, amplitude=1.0, **kwargs):
+def step_response(model, input=0, output=None, t=None, *, params=None, amplitude=1.0,
+                  values=None, **kwargs):
     """Response of the outputs to a step of one input, from rest.
 
     Computed exactly (:func:`lineargraph.numeric.metrics.step_response`),
@@ -747,8 +795,12 @@ def step_response(model, input=0, output=None, t=None, *, values=None, amplitude
         Default all outputs.
     t : array, optional
         Default: 1000 points over 7 slowest time constants.
-    values : dict, optional
+    params : dict, optional
+        Parameter values overriding the model's.
     amplitude : float
+        Height of the step.
+    values : dict, optional
+        Deprecated alias of ``params``.
 
     Returns
     -------
@@ -766,16 +818,30 @@ def step_response(model, input=0, output=None, t=None, *, values=None, amplitude
     >>> r.y[:, 0].round(4)
     array([0.    , 0.6321, 0.8647])
     """
-    _check_kwargs("step_response", kwargs)
-    sys = _sys(model, values, input, output)
-    return _response(model, sys, values, "step", t, float(amplitude))
+    params = params_alias("step_response", params, values)
+    check_kwargs(step_response, kwargs)
+    sys = _sys(model, params, input, output)
+    return _response(model, sys, params, "step", t, float(amplitude))
 
 
-def impulse_response(model, input=0, output=None, t=None, *, values=None, **kwargs):
+def impulse_response(model, input=0, output=None, t=None, *, params=None, values=None, **kwargs):
     """Response to a unit impulse of one input: ``y = C e^(At) B`` (the
     ``D delta(t)`` term left out, as python-control does).
 
-    Parameters are those of :func:`step_response` (no ``amplitude``).
+    Parameters
+    ----------
+    model : StateModel (linear) or LTI
+        The model.
+    input : int or str
+        The input.
+    output : int or str, optional
+        Default all outputs.
+    t : array, optional
+        Default: 1000 points over 7 slowest time constants.
+    params : dict, optional
+        Parameter values overriding the model's.
+    values : dict, optional
+        Deprecated alias of ``params``.
 
     Returns
     -------
@@ -791,9 +857,10 @@ def impulse_response(model, input=0, output=None, t=None, *, values=None, **kwar
     >>> impulse_response(s.state_model(), "Vs", t=[0, 1]).y[:, 0].round(4)
     array([1.    , 0.3679])
     """
-    _check_kwargs("impulse_response", kwargs)
-    sys = _sys(model, values, input, output)
-    return _response(model, sys, values, "impulse", t, 1.0)
+    params = params_alias("impulse_response", params, values)
+    check_kwargs(impulse_response, kwargs)
+    sys = _sys(model, params, input, output)
+    return _response(model, sys, params, "impulse", t, 1.0)
 
 
 @dataclass(frozen=True)
@@ -814,13 +881,33 @@ class FrequencyResponse:
     outputs: tuple
 
     def magnitude(self, output=0, input=0):
+        """``|H(j omega)|`` of one entry.
+
+        Parameters
+        ----------
+        output, input : int or str
+            The output and input of the entry.
+        """
         return np.abs(self._h(output, input))
 
     def magnitude_db(self, output=0, input=0):
+        """``20 log10 |H(j omega)|`` of one entry.
+
+        Parameters
+        ----------
+        output, input : int or str
+            The output and input of the entry.
+        """
         return 20 * np.log10(self.magnitude(output, input))
 
     def phase_deg(self, output=0, input=0):
-        """Unwrapped phase in degrees."""
+        """Unwrapped phase in degrees.
+
+        Parameters
+        ----------
+        output, input : int or str
+            The output and input of the entry.
+        """
         return np.degrees(np.unwrap(np.angle(self._h(output, input))))
 
     def _h(self, output, input):
@@ -828,7 +915,15 @@ class FrequencyResponse:
                       _name_index(self.inputs, input, "input", "response")]
 
     def plot(self, output=0, input=0, axes=None):
-        """Bode plot (magnitude in dB and phase in degrees); returns the figure."""
+        """Bode plot (magnitude in dB and phase in degrees); returns the figure.
+
+        Parameters
+        ----------
+        output, input : int or str
+            The output and input of the entry.
+        axes : (Axes, Axes), optional
+            Magnitude and phase axes to draw on (default: a new figure).
+        """
         import matplotlib.pyplot as plt
 
         if axes is None:
@@ -848,8 +943,22 @@ class FrequencyResponse:
         return fig
 
 
-def frequency_response(model, omega=None, *, input=None, output=None, values=None, **kwargs):
+def frequency_response(model, omega=None, *, input=None, output=None, params=None, values=None,
+                       **kwargs):
     """``H(j omega) = C (j omega I - A)^-1 B + D`` on a grid (vectorised).
+
+    Parameters
+    ----------
+    model : StateModel (linear) or LTI
+        The model.
+    omega : array, optional
+        Angular frequencies in rad/s (default: around the model's modes).
+    input, output : int or str, optional
+        One input and one output (default all).
+    params : dict, optional
+        Parameter values overriding the model's.
+    values : dict, optional
+        Deprecated alias of ``params``.
 
     Examples
     --------
@@ -860,8 +969,9 @@ def frequency_response(model, omega=None, *, input=None, output=None, values=Non
     >>> round(float(fr.magnitude_db()[0]), 3), round(float(fr.phase_deg()[0]), 1)
     (-3.01, -45.0)
     """
-    _check_kwargs("frequency_response", kwargs)
-    sys = _sys(model, values, input, output)
+    params = params_alias("frequency_response", params, values)
+    check_kwargs(frequency_response, kwargs)
+    sys = _sys(model, params, input, output)
     A, B, C, D = _one(sys)
     omega = (_metrics.frequency_grid(_metrics.eigenvalues(A)[0]) if omega is None
              else np.asarray(omega, float))
@@ -869,9 +979,26 @@ def frequency_response(model, omega=None, *, input=None, output=None, values=Non
                              sys.inputs, sys.outputs)
 
 
-def bode_plot(model, input=0, output=0, omega=None, *, values=None, axes=None):
+def bode_plot(model, input=0, output=0, omega=None, *, params=None, axes=None, values=None):
     """Bode plot of one input-output pair; returns the matplotlib figure.
 
+    Parameters
+    ----------
+    model : StateModel (linear) or LTI
+        The model.
+    input, output : int or str
+        The input and output of the pair.
+    omega : array, optional
+        Angular frequencies in rad/s (default: around the model's modes).
+    params : dict, optional
+        Parameter values overriding the model's.
+    axes : (Axes, Axes), optional
+        Magnitude and phase axes to draw on.
+    values : dict, optional
+        Deprecated alias of ``params``.
+
+    Examples
+    --------
     >>> import matplotlib; matplotlib.use("Agg")
     >>> import lineargraph as lg
     >>> s = lg.System(); s.voltage_source("Vs", "a"); s.resistor("R", "a", "b", 2.0)
@@ -880,13 +1007,25 @@ def bode_plot(model, input=0, output=0, omega=None, *, values=None, axes=None):
     >>> len(fig.axes)
     2
     """
-    fr = frequency_response(model, omega, input=input, output=output, values=values)
+    params = params_alias("bode_plot", params, values)
+    fr = frequency_response(model, omega, input=input, output=output, params=params)
     return fr.plot(axes=axes)
 
 
 # --------------------------------------------------- gains, controllability
-def steady_state_gain(model, *, inputs=None, outputs=None, values=None):
+def steady_state_gain(model, *, inputs=None, outputs=None, params=None, values=None):
     """DC gain ``G(0) = D - C A^-1 B`` (outputs x inputs).
+
+    Parameters
+    ----------
+    model : StateModel (linear) or LTI
+        The model.
+    inputs, outputs : list of str or int, optional
+        Names or indices (default all).
+    params : dict, optional
+        Parameter values overriding the model's.
+    values : dict, optional
+        Deprecated alias of ``params``.
 
     Raises
     ------
@@ -902,7 +1041,8 @@ def steady_state_gain(model, *, inputs=None, outputs=None, values=None):
     >>> steady_state_gain(s.state_model())
     array([[1.]])
     """
-    sys = _sys(model, values, inputs, outputs)
+    params = params_alias("steady_state_gain", params, values)
+    sys = _sys(model, params, inputs, outputs)
     return _metrics.dc_gain(*_one(sys), states=sys.states, name=sys.name)[0]
 
 
@@ -933,8 +1073,21 @@ class Controllability:
     margins: np.ndarray
 
 
-def controllability(model, inputs=None, *, values=None, tol=1e-9):
+def controllability(model, inputs=None, *, params=None, tol=1e-9, values=None):
     """Which modes ``inputs`` can move (PBH test, robust to stiffness).
+
+    Parameters
+    ----------
+    model : StateModel (linear) or LTI
+        The model.
+    inputs : list of str or int, optional
+        The inputs (default all).
+    params : dict, optional
+        Parameter values overriding the model's.
+    tol : float
+        Relative tolerance of the rank test.
+    values : dict, optional
+        Deprecated alias of ``params``.
 
     Examples
     --------
@@ -944,7 +1097,8 @@ def controllability(model, inputs=None, *, values=None, tol=1e-9):
     >>> controllability(s.state_model()).controllable
     True
     """
-    sys = _sys(model, values, inputs, None)
+    params = params_alias("controllability", params, values)
+    sys = _sys(model, params, inputs, None)
     n = sys.order
     lam = _metrics.eigenvalues(sys.A[None])[0]
     # balance the scales: columns of A and rows by the state's magnitude
@@ -967,16 +1121,7 @@ def controllability(model, inputs=None, *, values=None, tol=1e-9):
 
 
 # ------------------------------------------------------------------ export
-def _import_control():
-    try:
-        import control
-    except ImportError:
-        raise ImportError("python-control is needed: pip install 'lineargraph[control]'") \
-            from None
-    return control
-
-
-def to_control(model, *, values=None, kind="ss", inputs=None, outputs=None, **kwargs):
+def to_control(model, *, params=None, kind="ss", inputs=None, outputs=None, values=None, **kwargs):
     """Export to python-control (the ``control`` extra).
 
     Parameters
@@ -986,6 +1131,10 @@ def to_control(model, *, values=None, kind="ss", inputs=None, outputs=None, **kw
         ``control.StateSpace`` or ``control.TransferFunction``.
     inputs, outputs : list, optional
         Sub-system (default all).
+    values : dict, optional
+        Deprecated alias of ``params``.
+    params : dict, optional
+        Parameter values overriding the model's.
 
     Examples
     --------
@@ -997,11 +1146,12 @@ def to_control(model, *, values=None, kind="ss", inputs=None, outputs=None, **kw
     >>> sys.input_labels, sys.output_labels
     (['Vs'], ['V_C'])
     """
-    _check_kwargs("to_control", kwargs)
+    params = params_alias("to_control", params, values)
+    check_kwargs(to_control, kwargs)
     if kind not in ("ss", "tf"):
         raise AnalysisError(f"to_control: kind must be 'ss' or 'tf', not {kind!r}")
-    control = _import_control()
-    sys = _sys(model, values, inputs, outputs)
+    control = require_extra("control", "to_control()")
+    sys = _sys(model, params, inputs, outputs)
     ss = control.ss(sys.A, sys.B, sys.C, sys.D, inputs=list(sys.inputs),
                     outputs=list(sys.outputs), states=list(sys.states), name=_clean(sys.name))
     if kind == "ss":
@@ -1013,8 +1163,19 @@ def _clean(name):
     return "".join(c if c.isalnum() else "_" for c in str(name))
 
 
-def to_scipy(model, *, values=None, inputs=None, outputs=None, **kwargs):
+def to_scipy(model, *, params=None, inputs=None, outputs=None, values=None, **kwargs):
     """Export to ``scipy.signal.StateSpace`` (an ``lti`` subclass).
+
+    Parameters
+    ----------
+    model : StateModel (linear) or LTI
+        The model.
+    params : dict, optional
+        Parameter values overriding the model's.
+    inputs, outputs : list of str or int, optional
+        Sub-system (default all).
+    values : dict, optional
+        Deprecated alias of ``params``.
 
     Examples
     --------
@@ -1024,8 +1185,9 @@ def to_scipy(model, *, values=None, inputs=None, outputs=None, **kwargs):
     >>> to_scipy(s.state_model()).A
     array([[-1.]])
     """
-    _check_kwargs("to_scipy", kwargs)
+    params = params_alias("to_scipy", params, values)
+    check_kwargs(to_scipy, kwargs)
     from scipy import signal
 
-    sys = _sys(model, values, inputs, outputs)
+    sys = _sys(model, params, inputs, outputs)
     return signal.StateSpace(sys.A, sys.B, sys.C, sys.D)

@@ -39,14 +39,16 @@ Examples
 """
 
 from dataclasses import dataclass
-import warnings
+import inspect
 
 import numpy as np
 import sympy as sp
 
-from .lti import (_check_kwargs, _name_index, parameter_values, symbolic_matrices)
+from .lti import (_name_index, parameter_values, symbolic_matrices)
+from .._api import check_kwargs, params_alias, require_extra
+from ..core.parameters import resolve_parameters
 from ..numeric import metrics as _metrics
-from ..exceptions import AnalysisError
+from ..exceptions import AnalysisError, MissingExtraError
 from ..sim.sensitivity import sensitivities
 
 __all__ = ["StudyResult", "evaluate", "sweep", "monte_carlo", "sensitivities", "METRICS"]
@@ -174,8 +176,7 @@ class StudyResult:
     def to_dataframe(self):
         """A pandas DataFrame of the parameters and the scalar metrics
         (per output for (N, ny) metrics)."""
-        import pandas as pd
-
+        pd = require_extra("pandas", "to_dataframe()")
         cols = {k: v for k, v in self.parameters.items()}
         for k, v in self.results.items():
             if v.ndim == 1:
@@ -187,7 +188,21 @@ class StudyResult:
 
     def plot(self, x, metric, ax=None, index=None, **kwargs):
         """Scatter of ``metric`` (a scalar metric, or ``index`` into it)
-        against parameter ``x``; returns the axes."""
+        against parameter ``x``; returns the axes.
+
+        Parameters
+        ----------
+        x : str
+            The parameter on the horizontal axis.
+        metric : str
+            A scalar metric (or one indexed by ``index``).
+        ax : matplotlib Axes, optional
+            Axes to draw on (default: new ones).
+        index : int or tuple, optional
+            Index into a non-scalar metric.
+        **kwargs
+            Line properties passed to ``Axes.plot``.
+        """
         import matplotlib.pyplot as plt
 
         if ax is None:
@@ -209,20 +224,17 @@ def _progress_bar(total, progress, n_sets):
     if progress is False or (progress is None and (total < 2 or n_sets < 20_000)):
         return None
     try:
-        from tqdm.auto import tqdm
-    except ImportError:
+        tqdm = require_extra("tqdm.auto", "progress=True").tqdm
+    except MissingExtraError:
         if progress:
-            warnings.warn("progress=True needs tqdm: pip install 'lineargraph[progress]'",
-                          stacklevel=3)
-        return None
+            raise
+        return None  # a bar not asked for: shown only when tqdm is there
     return tqdm(total=total, unit="chunk", desc="lineargraph study")
 
 
 def _dask_client(dask, dask_options):
-    try:
-        from distributed import Client, LocalCluster
-    except ImportError:
-        raise ImportError("dask.distributed is needed: pip install 'lineargraph[dask]'") from None
+    distributed = require_extra("distributed", "dask=")
+    Client, LocalCluster = distributed.Client, distributed.LocalCluster
     if dask is True:
         cluster = LocalCluster(**(dask_options or {}))
         return Client(cluster), cluster
@@ -234,8 +246,9 @@ def _dask_client(dask, dask_options):
                         f"not {type(dask).__name__}")
 
 
-def evaluate(model, samples, metrics=("eigenvalues",), *, values=None, input=None, t=None,
-             omega=None, chunk_size=2000, progress=None, dask=None, dask_options=None, **kwargs):
+def evaluate(model, samples, metrics=("eigenvalues",), *, params=None, input=None, t=None,
+             omega=None, chunk_size=2000, progress=None, dask=None, dask_options=None, values=None,
+             **kwargs):
     """Evaluate ``metrics`` of a linear model on arrays of parameter values.
 
     Parameters
@@ -244,11 +257,11 @@ def evaluate(model, samples, metrics=("eigenvalues",), *, values=None, input=Non
         Linear (:func:`lineargraph.analysis.linearize` a nonlinear one).
     samples : dict
         Parameter name to an array of N values (all the same length);
-        parameters not named keep their value (``values``, then the
+        parameters not named keep their value (``params``, then the
         model's).
     metrics : sequence
         Names from :data:`METRICS`, or callables ``f(A, B, C, D)``.
-    values : dict, optional
+    params : dict, optional
         Fixed parameter values overriding the model's.
     input : str, optional
         The stepped input for the step metrics (default the first).
@@ -268,6 +281,8 @@ def evaluate(model, samples, metrics=("eigenvalues",), *, values=None, input=Non
         (``dask_options`` are its arguments) and closes it afterwards; a
         string is a scheduler address.
     dask_options : dict, optional
+    values : dict, optional
+        Deprecated alias of ``params``.
 
     Returns
     -------
@@ -279,9 +294,10 @@ def evaluate(model, samples, metrics=("eigenvalues",), *, values=None, input=Non
         For unknown parameters or metrics, samples of unequal length, or a
         nonlinear model.
     """
-    _check_kwargs("evaluate", kwargs)
+    params = params_alias("evaluate", params, values)
+    check_kwargs(evaluate, kwargs)
     ev = _BatchEvaluator(model)
-    base = parameter_values(model, values, allow_missing=True)
+    base = parameter_values(model, params, allow_missing=True)
     samples = {str(k): np.atleast_1d(np.asarray(v, float)) for k, v in samples.items()}
     unknown = sorted(set(samples) - set(ev.names))
     if unknown:
@@ -294,7 +310,7 @@ def evaluate(model, samples, metrics=("eigenvalues",), *, values=None, input=Non
     missing = [n for n in ev.names if n not in samples and sp.Symbol(n) not in base]
     if missing:
         raise AnalysisError(f"parameter(s) {', '.join(missing)} of model {model.name!r} have no "
-                            "value; give them in values= or samples")
+                            "value; give them in params= or samples")
     metrics = list(metrics)
     for m in metrics:
         if not callable(m) and m not in METRICS:
@@ -351,6 +367,14 @@ def evaluate(model, samples, metrics=("eigenvalues",), *, values=None, input=Non
                        ev.outputs, model.name)
 
 
+def _evaluate_options(func, kwargs):
+    """Reject the keywords of ``func`` (which forwards to :func:`evaluate`)
+    that :func:`evaluate` does not take, naming ``func``."""
+    opts = [n for n, p in inspect.signature(evaluate).parameters.items()
+            if p.kind is p.KEYWORD_ONLY]
+    check_kwargs(func, {k: v for k, v in kwargs.items() if k not in opts}, known=opts)
+
+
 def sweep(model, grid, metrics=("eigenvalues",), *, product=True, **kwargs):
     """Evaluate ``metrics`` over a parameter grid (see :func:`evaluate` for
     the keyword arguments, including ``dask=``).
@@ -361,6 +385,14 @@ def sweep(model, grid, metrics=("eigenvalues",), *, product=True, **kwargs):
         Parameter name to a 1-D array of values.  ``product=True``: every
         combination (the first name varies slowest); ``product=False``:
         the arrays are zipped (equal lengths).
+    model : StateModel (linear)
+        The model.
+    metrics : sequence
+        Metric names or callables, as for :func:`evaluate`.
+    product : bool
+        Every combination of the grid (True) or the arrays zipped (False).
+    **kwargs
+        Options of :func:`evaluate` (``params``, ``dask``, ``progress`` ...).
 
     Examples
     --------
@@ -371,6 +403,7 @@ def sweep(model, grid, metrics=("eigenvalues",), *, product=True, **kwargs):
     ...       product=False)["spectral_abscissa"]
     array([-1.  , -0.5 , -0.25])
     """
+    _evaluate_options(sweep, kwargs)
     grid = {str(k): np.atleast_1d(np.asarray(v, float)) for k, v in grid.items()}
     if product and grid:
         mesh = np.meshgrid(*grid.values(), indexing="ij")
@@ -417,6 +450,12 @@ def monte_carlo(model, distributions, n, metrics=("eigenvalues",), *, seed=None,
     seed : int, optional
         Seed of the ``numpy.random.default_rng`` the samples are drawn
         from (in the calling process, so a Dask run sees the same ones).
+    model : StateModel (linear)
+        The model.
+    metrics : sequence
+        Metric names or callables, as for :func:`evaluate`.
+    **kwargs
+        Options of :func:`evaluate` (``params``, ``dask``, ``progress`` ...).
 
     Examples
     --------
@@ -428,6 +467,7 @@ def monte_carlo(model, distributions, n, metrics=("eigenvalues",), *, seed=None,
     >>> bool(((-1 <= r["spectral_abscissa"]) & (r["spectral_abscissa"] <= -0.5)).all())
     True
     """
+    _evaluate_options(monte_carlo, kwargs)
     rng = np.random.default_rng(seed)
     samples = {str(k): _draw(k, d, int(n), rng) for k, d in distributions.items()}
     return evaluate(model, samples, metrics, **kwargs)

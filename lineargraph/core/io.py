@@ -28,6 +28,7 @@ import os
 import networkx as nx
 
 from .elements import KINDS
+from .._api import suggest
 from ..exceptions import ElementError, LineargraphError, ParseError
 from .parsing import parse_expr
 
@@ -107,12 +108,8 @@ def from_dict(data):
         e = edges[0]
         kind = _field(e, "kind", where, str)
         if kind not in KINDS:
-            import difflib
-
-            close = difflib.get_close_matches(kind, list(KINDS), n=1)
-            hint = f"; did you mean {close[0]!r}?" if close else ""
             raise ElementError(f"saved system, {where}: field 'kind' names an unknown element "
-                               f"kind {kind!r}{hint}")
+                               f"kind {kind!r}{suggest(kind, KINDS)}")
         src, dst = _field(e, "source", where), _field(e, "target", where)
         dom = _field(e, "domain", where, str, required=False)
         param = _field(e, "param", where, str, required=False)
@@ -190,13 +187,27 @@ def from_json(text):
 
 
 def save(system, path):
-    """Write ``system`` to ``path`` as JSON."""
+    """Write ``system`` to ``path`` as JSON.
+
+    Parameters
+    ----------
+    system : System
+        The system.
+    path : str or path-like
+        The JSON file to write.
+    """
     with open(path, "w", encoding="utf-8") as fh:
         fh.write(to_json(system))
 
 
 def load(path):
-    """Read a System from a JSON file written by :func:`save`."""
+    """Read a System from a JSON file written by :func:`save`.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The JSON file.
+    """
     try:
         with open(path, encoding="utf-8") as fh:
             text = fh.read()

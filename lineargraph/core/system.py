@@ -34,7 +34,6 @@ Examples
 (-V_C/(C*R) + Vs/(C*R),)
 """
 
-import difflib
 import math
 import numbers
 
@@ -43,6 +42,7 @@ import sympy as sp
 
 from .domains import DOMAINS, domain_of_ground, get_domain
 from .elements import KINDS, Element, EnergyType
+from .._api import check_kwargs, suggest
 from ..exceptions import ElementError, ParameterError, TopologyError
 from .parsing import IDENTIFIER, to_expr
 
@@ -124,7 +124,13 @@ class System:
         return [b for e in self._elements.values() for b in e.branches]
 
     def branch(self, key):
-        """The edge ``(n1, n2, attrs)`` of branch ``key``."""
+        """The edge ``(n1, n2, attrs)`` of branch ``key``.
+
+        Parameters
+        ----------
+        key : str
+            Branch name.
+        """
         # O(1) through an index of the edges, checked against the live graph on
         # every use (so direct graph edits can never return a stale edge).
         index = self.__dict__.get("_branch_index")
@@ -256,12 +262,6 @@ class System:
         self._names_n = len(self._elements) + 1  # count after the pending registration
         return used
 
-    def _check_kwargs(self, method, kwargs):
-        if kwargs:
-            raise ElementError(
-                f"{method}() got unknown keyword argument(s): {', '.join(sorted(kwargs))}"
-            )
-
     # ------------------------------------------------------------ one-ports
     def add(self, kind, name, n1, n2=None, value=None, *, symbol=None, domain=None, **kwargs):
         """Add a linear one-port of kind ``kind`` (a key of
@@ -290,11 +290,10 @@ class System:
         >>> s.values
         {'R1': 10.0}
         """
-        self._check_kwargs("add", kwargs)
+        check_kwargs(self.add, kwargs, stage=ElementError)
         if kind not in KINDS:
-            close = difflib.get_close_matches(str(kind), list(KINDS), n=1)
-            hint = f"; did you mean {close[0]!r}?" if close else ""
-            raise ElementError(f"element {name!r}: unknown element kind {kind!r}{hint}")
+            raise ElementError(f"element {name!r}: unknown element kind {kind!r}"
+                               f"{suggest(kind, KINDS)}")
         k = KINDS[kind]
         if k.domain is None or k.etype not in (EnergyType.A, EnergyType.T, EnergyType.D):
             raise ElementError(
@@ -333,6 +332,15 @@ class System:
         """Declare ``node`` a reference node of ``domain`` (besides the
         default ``gnd_*`` names).
 
+        Parameters
+        ----------
+        node : str
+            The node.
+        domain : str
+            Its domain.
+
+        Examples
+        --------
         >>> import lineargraph as lg
         >>> s = lg.System(); s.ground("earth", "electrical")
         >>> s.capacitor("C", "a", "earth")
@@ -347,7 +355,7 @@ class System:
         k = KINDS[kind]
 
         def method(self, name, n1, n2=None, value=None, *, symbol=None, **kwargs):
-            self._check_kwargs(kind, kwargs)
+            check_kwargs(method, kwargs, stage=ElementError)
             self.add(kind, name, n1, n2, value, symbol=symbol)
 
         method.__name__ = kind
@@ -401,6 +409,20 @@ class System:
         variable, written with the symbol ``f``).  Other symbols in the law
         are parameters; ``values`` maps their names to numbers.
 
+        Parameters
+        ----------
+        name : str
+            Element name and branch key.
+        n1, n2 : str
+            Nodes; ``n2`` defaults to the domain's reference node.
+        domain : str, optional
+            The domain (default: inferred from the nodes).
+        through, across : str or sympy expression
+            The law: the through variable as a function of the across variable ``a``, or the
+            across variable as a function of the through variable ``f``; give one.
+        values : dict, optional
+            Values of the law's parameters by name (this element's declaration).
+
         Examples
         --------
         >>> import lineargraph as lg
@@ -410,7 +432,7 @@ class System:
         >>> s.state_model().rhs
         ((F - U_m**3*c)/m,)
         """
-        self._check_kwargs("nonlinear", kwargs)
+        check_kwargs(self.nonlinear, kwargs, stage=ElementError)
         _check_name(name)
         if (through is None) == (across is None):
             raise ElementError(f"element {name!r}: give exactly one of through= or across=")
@@ -465,6 +487,17 @@ class System:
         Its input symbol is ``name``.  ``value`` (optional) is its default
         signal: a number, a symbol or a sympy expression of ``t``.
 
+        Parameters
+        ----------
+        name : str
+            Element name, branch key and input symbol.
+        n1, n2 : str
+            Nodes; ``n2`` defaults to the domain's reference node.
+        value : float, str or callable, optional
+            The source's default value (a number or an expression of ``t``).
+        domain : str, optional
+            The domain (default: inferred from the nodes).
+
         Examples
         --------
         >>> import lineargraph as lg
@@ -473,7 +506,7 @@ class System:
         >>> s.elements["Vs"].value
         12.0000000000000
         """
-        self._check_kwargs("across_source", kwargs)
+        check_kwargs(self.across_source, kwargs, stage=ElementError)
         self._source("across_source", name, n1, n2, value, domain, into=False)
 
     def through_source(self, name, n1, n2=None, value=None, *, domain=None, **kwargs):
@@ -484,6 +517,18 @@ class System:
         from the reference node into ``n1`` (a force pushing a mass, a
         current into a node).  Through sources are always links.
 
+        Parameters
+        ----------
+        name : str
+            Element name, branch key and input symbol.
+        n1, n2 : str
+            Nodes; the value flows through the source into ``n2`` (with one node: from the
+            reference node into ``n1``).
+        value : float, str or callable, optional
+            The source's default value (a number or an expression of ``t``).
+        domain : str, optional
+            The domain (default: inferred from the nodes).
+
         Examples
         --------
         >>> import lineargraph as lg
@@ -492,20 +537,34 @@ class System:
         >>> s.branch("F")[:2]
         ('gnd_t', 'v')
         """
-        self._check_kwargs("through_source", kwargs)
+        check_kwargs(self.through_source, kwargs, stage=ElementError)
         self._source("through_source", name, n1, n2, value, domain, into=True)
 
     def _typed_source(kind, domain):
         def method(self, name, n1, n2=None, value=None, **kwargs):
-            self._check_kwargs(method.__name__, kwargs)
+            check_kwargs(method, kwargs, stage=ElementError)
             self._source(kind, name, n1, n2, value, domain, into=kind == "through_source")
 
         d = DOMAINS[domain]
         var = d.across if kind == "across_source" else d.through
-        method.__doc__ = (f"Add an ideal {var} source ({domain}); see "
-                          f":meth:`{kind}`.\n\n        >>> import lineargraph as lg\n"
-                          f"        >>> s = lg.System(); s.{{}}('u', 'n')\n"
-                          f"        >>> s.branch('u')[2]['domain']\n        '{domain}'\n")
+        method.__doc__ = f"""Add an ideal {var} source ({domain}); see :meth:`{kind}`.
+
+        Parameters
+        ----------
+        name : str
+            Element name, branch key and input symbol.
+        n1, n2 : str
+            Nodes; ``n2`` defaults to ``{d.ground}``.
+        value : float, str or callable, optional
+            The source's default value (a number, an expression of ``t``).
+
+        Examples
+        --------
+        >>> import lineargraph as lg
+        >>> s = lg.System(); s.{{}}('u', 'n')
+        >>> s.branch('u')[2]['domain']
+        '{domain}'
+        """
         return method
 
     voltage_source = _typed_source("across_source", "electrical")
@@ -601,14 +660,25 @@ class System:
         >>> s.elements["motor"].branches
         ('motor_1', 'motor_2')
         """
-        self._check_kwargs("transformer", kwargs)
+        check_kwargs(self.transformer, kwargs, stage=ElementError)
         self._two_port("transformer", name, port1, port2, ratio, value, domains)
 
     def gyrator(self, name, port1, port2, modulus=None, *, value=None, domains=None, **kwargs):
         """Add an ideal gyrator: ``a1 = G*f2`` and ``a2 = -G*f1``.
 
-        Parameters are as for :meth:`transformer`, with ``modulus`` the
-        gyrator modulus ``G``.
+        Parameters
+        ----------
+        name : str
+            Element name.
+        port1, port2 : (str, str)
+            The node pairs of the two ports.
+        modulus : str, optional
+            Name of the symbol of the gyrator modulus ``G`` (as ``ratio`` of
+            :meth:`transformer`).
+        value : float or str, optional
+            The modulus' value.
+        domains : (str, str), optional
+            The ports' domains (default: inferred from the nodes).
 
         Examples
         --------
@@ -618,7 +688,7 @@ class System:
         >>> s.graph.edges["b", "gnd_e", "gy_2"]["etype"]
         'GY'
         """
-        self._check_kwargs("gyrator", kwargs)
+        check_kwargs(self.gyrator, kwargs, stage=ElementError)
         self._two_port("gyrator", name, port1, port2, modulus, value, domains)
 
     def piston(self, name, mech_port, fluid_port, area=None, *, value=None, **kwargs):
@@ -645,7 +715,7 @@ class System:
         >>> s.elements["pst"].param
         1/A
         """
-        self._check_kwargs("piston", kwargs)
+        check_kwargs(self.piston, kwargs, stage=ElementError)
         sym = area if area is not None else name
         if not isinstance(sym, str):
             raise ElementError(f"element {name!r}: area= must be a symbol name")
@@ -663,6 +733,13 @@ class System:
     def remove(self, name):
         """Remove element ``name`` (both branches of a two-port).
 
+        Parameters
+        ----------
+        name : str
+            Element name.
+
+        Examples
+        --------
         >>> import lineargraph as lg
         >>> s = lg.System(); s.resistor("R", "a", "b"); s.remove("R")
         >>> len(s.elements)
@@ -686,6 +763,15 @@ class System:
     def set_values(self, values=None, **kwargs):
         """Set numeric values of parameters and of source inputs by symbol name.
 
+        Parameters
+        ----------
+        values : dict, optional
+            Name to value (a number, or a string with a unit).
+        **kwargs
+            More name-value pairs.
+
+        Examples
+        --------
         >>> import lineargraph as lg
         >>> s = lg.System(); s.resistor("R", "a", "b"); s.set_values(R=2.0)
         >>> s.values["R"]
@@ -695,9 +781,7 @@ class System:
         known = self.parameter_names() | self.input_names()
         for k, v in vals.items():
             if k not in known:
-                close = difflib.get_close_matches(k, sorted(known), n=1)
-                hint = f"; did you mean {close[0]!r}?" if close else ""
-                raise ParameterError(f"unknown parameter {k!r}{hint}")
+                raise ParameterError(f"unknown parameter {k!r}{suggest(k, known)}")
             owner = self._owner_of(k)
             el = self._elements.get(owner)
             positive = el is not None and el.kind.etype in (EnergyType.A, EnergyType.T, EnergyType.D) \
@@ -767,7 +851,13 @@ class System:
         return self._cache[key]
 
     def normal_tree(self, keep_in_tree=None, keep_in_links=None):
-        """The normal tree (see :func:`lineargraph.core.tree.normal_tree`)."""
+        """The normal tree (see :func:`lineargraph.core.tree.normal_tree`).
+
+        Parameters
+        ----------
+        keep_in_tree, keep_in_links : sequence of str, optional
+            Branches to keep in the tree and in the links.
+        """
         from .tree import normal_tree
 
         kt = tuple(self.keep_in_tree if keep_in_tree is None else keep_in_tree)
@@ -775,21 +865,41 @@ class System:
         return self._cached(("tree", kt, kl), lambda: normal_tree(self, kt, kl))
 
     def variables(self, keep_in_tree=None, keep_in_links=None):
-        """Primary, secondary and state variables (see :mod:`lineargraph.core.classification`)."""
+        """Primary, secondary and state variables (see :mod:`lineargraph.core.classification`).
+
+        Parameters
+        ----------
+        keep_in_tree, keep_in_links : sequence of str, optional
+            Tree requests (default: the system's own).
+        """
         from .classification import variables
 
         return variables(self, self.normal_tree(keep_in_tree, keep_in_links))
 
     def equations(self, keep_in_tree=None, keep_in_links=None):
         """Elemental, continuity and compatibility equations
-        (see :func:`lineargraph.core.formulation.equations`)."""
+        (see :func:`lineargraph.core.formulation.equations`).
+
+        Parameters
+        ----------
+        keep_in_tree, keep_in_links : sequence of str, optional
+            Tree requests (default: the system's own).
+        """
         from .formulation import equations
 
         tree = self.normal_tree(keep_in_tree, keep_in_links)
         return self._cached(("eqs", tree.tree, tree.links), lambda: equations(self, tree))
 
     def state_model(self, outputs=None, keep_in_tree=None, keep_in_links=None):
-        """The symbolic state model (see :func:`lineargraph.core.reduction.state_model`)."""
+        """The symbolic state model (see :func:`lineargraph.core.reduction.state_model`).
+
+        Parameters
+        ----------
+        outputs : sequence of str, optional
+            Output variables (names of branch variables, states or inputs).
+        keep_in_tree, keep_in_links : sequence of str, optional
+            Tree requests (default: the system's own).
+        """
         from .reduction import state_model
 
         tree = self.normal_tree(keep_in_tree, keep_in_links)
@@ -801,27 +911,53 @@ class System:
 
     def draw(self, view="all", **kwargs):
         """Draw the linear graph, normal tree and links (see :func:`lineargraph.teaching.drawing.draw`);
-        returns a matplotlib Figure."""
+        returns a matplotlib Figure.
+
+        Parameters
+        ----------
+        view : str
+            ``"all"``, ``"graph"``, ``"tree"`` ... (see :func:`lineargraph.teaching.draw`).
+        **kwargs
+            Options of :func:`lineargraph.teaching.draw`.
+        """
         from ..teaching.drawing import draw
 
         return draw(self, view, **kwargs)
 
     # ------------------------------------------------------------------ I/O
     def to_json(self, **kwargs):
-        """The system as a JSON string (networkx node-link data)."""
+        """The system as a JSON string (networkx node-link data).
+
+        Parameters
+        ----------
+        **kwargs
+            Options of :func:`lineargraph.core.io.to_json`.
+        """
         from .io import to_json
 
         return to_json(self, **kwargs)
 
     @classmethod
     def from_json(cls, text):
-        """Read a system from a JSON string written by :meth:`to_json`."""
+        """Read a system from a JSON string written by :meth:`to_json`.
+
+        Parameters
+        ----------
+        text : str
+            JSON written by :meth:`to_json`.
+        """
         from .io import from_json
 
         return from_json(text)
 
     def save(self, path):
-        """Write the system to a JSON file."""
+        """Write the system to a JSON file.
+
+        Parameters
+        ----------
+        path : str or path-like
+            The JSON file to write.
+        """
         from .io import save
 
         save(self, path)

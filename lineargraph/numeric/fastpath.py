@@ -42,6 +42,8 @@ from ..core.domains import DOMAINS
 from ..core.elements import EnergyType
 from ..core.formulation import elemental_relations
 from ..core.reduction import source_values
+from .._api import params_alias
+from ..core.parameters import resolve_parameters
 from ..exceptions import ModelError, ParameterError
 from ..core.tree import gc_paused
 from .lti import LTI
@@ -78,13 +80,13 @@ def _param_value(p, vals, element):
             return float(vals[p.name])
         except KeyError:
             raise ParameterError(
-                f"element {element!r}: parameter {p.name} has no value; pass values= or "
+                f"element {element!r}: parameter {p.name} has no value; pass params= or "
                 "System.set_values, or use the symbolic state_model"
             ) from None
     missing = sorted(s.name for s in p.free_symbols if s.name not in vals)
     if missing:
         raise ParameterError(
-            f"element {element!r}: parameter {missing[0]} has no value; pass values= or "
+            f"element {element!r}: parameter {missing[0]} has no value; pass params= or "
             "System.set_values, or use the symbolic state_model"
         )
     import sympy as sp
@@ -97,8 +99,8 @@ def _combine(out, row, c):
         out[k] = out.get(k, 0.0) + c * v
 
 
-def numeric_state_space(system, outputs=None, values=None, *, keep_in_tree=None,
-                        keep_in_links=None, sparse=None):
+def numeric_state_space(system, outputs=None, params=None, *, keep_in_tree=None,
+                        keep_in_links=None, sparse=None, values=None):
     """The numeric state-space matrices of a linear ``system``.
 
     Parameters
@@ -107,7 +109,7 @@ def numeric_state_space(system, outputs=None, values=None, *, keep_in_tree=None,
     outputs : sequence of str, optional
         Names of branch variables (``"V_R1"``, ``"i_L2"``), states or
         inputs; default none (``C`` and ``D`` have no rows).
-    values : dict, optional
+    params : dict, optional
         Parameter values by name, overriding ``system.values``.
     keep_in_tree, keep_in_links : sequence of str, optional
         Tree requests as for :meth:`lineargraph.System.state_model`
@@ -115,6 +117,8 @@ def numeric_state_space(system, outputs=None, values=None, *, keep_in_tree=None,
     sparse : bool, optional
         scipy.sparse CSR matrices (True), dense numpy arrays (False) or
         by size (None: sparse above :data:`DENSE_LIMIT` states).
+    values : dict, optional
+        Deprecated alias of ``params``.
 
     Returns
     -------
@@ -127,7 +131,7 @@ def numeric_state_space(system, outputs=None, values=None, *, keep_in_tree=None,
         higher-index dependent storage or a model that needs the
         derivative of an input.
     ParameterError
-        For a parameter without a value or an unknown name in ``values``.
+        For a parameter without a value or an unknown name in ``params``.
 
     Examples
     --------
@@ -143,18 +147,15 @@ def numeric_state_space(system, outputs=None, values=None, *, keep_in_tree=None,
     >>> ss.states, ss.A, ss.B
     (('Omega_J2',), array([[-0.1]]), array([[0.4]]))
     """
+    params = params_alias("numeric_state_space", params, values)
     with gc_paused():
-        return _numeric_state_space(system, outputs, values, keep_in_tree, keep_in_links, sparse)
+        return _numeric_state_space(system, outputs, params, keep_in_tree, keep_in_links, sparse)
 
 
-def _numeric_state_space(system, outputs, values, keep_in_tree, keep_in_links, sparse):
-    vals = dict(system.values)
-    if values is not None:
-        known = system.parameter_names() | system.input_names()
-        for k in values:
-            if k not in known:
-                raise ParameterError(f"unknown parameter {k!r} in values=")
-        vals.update({k: float(v) for k, v in values.items()})
+def _numeric_state_space(system, outputs, params, keep_in_tree, keep_in_links, sparse):
+    vals = resolve_parameters(sorted(system.parameter_names()), system.values, params,
+                              where=f"system {system.name!r}", also=system.input_names(),
+                              allow_missing=True)
     if sparse not in (None, True, False):
         raise ParameterError(f"sparse must be None, True or False, got {sparse!r}")
     tree = system.normal_tree(keep_in_tree, keep_in_links)
@@ -418,10 +419,11 @@ def _numeric_state_space(system, outputs, values, keep_in_tree, keep_in_links, s
     if not use_sparse:
         mats = [M.toarray() for M in mats]
     inputs = tuple(system.graph.edges[(*ends[b], b)]["element"] for b in src)
-    params = {k: v for k, v in vals.items() if k not in set(inputs)}
+    used = {k: v for k, v in vals.items() if k not in set(inputs)}
     return LTI(*mats, tuple(_name(system, b, et) for b in states), inputs, out_names,
-               state_branches=states, values=params,
-               input_values=source_values(system, inputs, vals), name=system.name)
+               state_branches=states, values=used,
+               input_values=source_values(system, inputs, {**system.values, **dict(params or {})}),
+               name=system.name)
 
 
 def _solve_push_through(HD, Gx, Hx, Hu, HDGu, dep, owner):

@@ -27,6 +27,8 @@ import numpy as np
 import scipy.sparse as sps
 import sympy as sp
 
+from .._api import params_alias
+from ..core.parameters import resolve_parameters
 from ..exceptions import AnalysisError, ModelError
 
 __all__ = ["LTI", "parameter_values", "symbolic_matrices"]
@@ -55,20 +57,31 @@ def _aslist(x):
     return list(x) if isinstance(x, (list, tuple)) else [x]
 
 
-def parameter_values(model, values=None, *, allow_missing=False):
+def parameter_values(model, params=None, *, allow_missing=False, values=None):
     """The numeric value of every parameter of ``model``: its own
-    ``values`` updated with ``values``.
+    ``values`` updated with ``params``.
+
+    Parameters
+    ----------
+    model : StateModel
+    params : dict, optional
+        Values by name (or symbol) overriding the model's own.
+    allow_missing : bool
+        Leave out the parameters without a value instead of raising.
+    values : dict, optional
+        Deprecated alias of ``params``.
 
     Returns
     -------
     dict
-        Parameter symbol to float.
+        Parameter symbol to float, in the order of ``model.parameters``.
 
     Raises
     ------
-    AnalysisError
-        When ``values`` names something that is not a parameter of the
-        model, or a parameter has no value (unless ``allow_missing``).
+    ParameterError
+        (also an :class:`AnalysisError`) when ``params`` names something
+        that is not a parameter of the model, a parameter has no value
+        (unless ``allow_missing``) or a value is not a finite number.
 
     Examples
     --------
@@ -78,30 +91,11 @@ def parameter_values(model, values=None, *, allow_missing=False):
     >>> parameter_values(s.state_model(), {"R": 5})
     {C: 0.001, R: 5.0}
     """
-    params = {p.name: p for p in model.parameters}
-    values = dict(values or {})
-    unknown = sorted(k for k in values if str(k) not in params)
-    if unknown:
-        raise AnalysisError(
-            f"model {_model_name(model)!r} has no parameter(s) {', '.join(map(str, unknown))}; "
-            f"its parameters are {', '.join(params) or '(none)'}")
-    given = {str(k): v for k, v in values.items()}
-    out = {}
-    for name, p in params.items():
-        if name in given:
-            v = given[name]
-        elif name in model.values:
-            v = model.values[name]
-        elif allow_missing:
-            continue
-        else:
-            raise AnalysisError(
-                f"parameter {name!r} of model {_model_name(model)!r} has no value; give it in values=")
-        try:
-            out[p] = float(v)
-        except (TypeError, ValueError):
-            raise AnalysisError(f"parameter {name!r}: value {v!r} is not a number") from None
-    return out
+    params = params_alias("parameter_values", params, values)
+    syms = {p.name: p for p in model.parameters}
+    vals = resolve_parameters(syms, model.values, params, where=f"model {_model_name(model)!r}",
+                              allow_missing=allow_missing, stage=AnalysisError)
+    return {syms[n]: v for n, v in vals.items()}
 
 
 def symbolic_matrices(model):
@@ -273,9 +267,9 @@ class LTI:
 
     # ------------------------------------------------------- conversions
     @classmethod
-    def from_model(cls, model, values=None):
+    def from_model(cls, model, params=None, *, values=None):
         """The numbers of a linear StateModel: ``A, B, C, D`` at the model's
-        parameter values, ``values`` overriding them.
+        parameter values, ``params`` overriding them.
 
         A model without outputs gets its states as outputs (``C = I``).
 
@@ -284,14 +278,18 @@ class LTI:
         model : StateModel
             Linear (use :func:`lineargraph.analysis.linearize` on a
             nonlinear one).
-        values : dict, optional
+        params : dict, optional
             Parameter name to value.
+        values : dict, optional
+            Deprecated alias of ``params``.
 
         Raises
         ------
+        ParameterError
+            (also an AnalysisError) for an unknown parameter name or a
+            parameter without a value (named).
         AnalysisError
-            For a nonlinear model, an unknown parameter name or a parameter
-            without a value (named).
+            For a nonlinear model.
 
         Examples
         --------
@@ -303,10 +301,11 @@ class LTI:
         >>> LTI.from_model(s.state_model())
         Traceback (most recent call last):
         ...
-        lineargraph.exceptions.AnalysisError: parameter 'C' of model 'system' has no value; give it in values=
+        lineargraph.exceptions.ParameterError: model 'system': no value for parameter(s) C; set them on the system or pass params={...}
         """
+        params = params_alias("LTI.from_model", params, values)
         A, B, C, D, outs = symbolic_matrices(model)
-        pv = parameter_values(model, values)
+        pv = parameter_values(model, params)
         name = _model_name(model)
 
         def num(M, what):

@@ -42,7 +42,9 @@ from scipy import integrate, optimize
 
 from ..numeric.codegen import generate
 from ..numeric.lti import LTI
-from ..exceptions import ModelError, ParameterError, SimulationError
+from .._api import check_kwargs, require_extra
+from ..core.parameters import resolve_parameters
+from ..exceptions import ArgumentError, ModelError, ParameterError, SimulationError
 from ..core.parsing import to_expr
 from ..core.reduction import StateModel
 from ..core.classification import t as T_SYMBOL
@@ -58,6 +60,15 @@ def choose_method(jac, t_end):
     """``(method, info)`` from the eigenvalues of the Jacobian ``jac``
     (an array) at the initial state.
 
+    Parameters
+    ----------
+    jac : array
+        The Jacobian at ``x0``.
+    t_end : float
+        The simulated time span.
+
+    Examples
+    --------
     >>> import numpy as np
     >>> choose_method(np.array([[-1e4, 0], [0, -1.0]]), 10.0)[0]
     'Radau'
@@ -158,6 +169,9 @@ class _Engine:
         self._maps = {}
 
     def _split(self, params, inputs):
+        if params is not None and not hasattr(params, "items"):
+            raise ArgumentError(f"simulate(): params must be a dict of name to value, got "
+                                f"{type(params).__name__}")
         params = dict(params or {})
         inputs = dict(inputs or {})
         for k in inputs:
@@ -165,19 +179,10 @@ class _Engine:
                 raise SimulationError(
                     f"unknown input {k!r} of model {self.base.name!r}; its inputs are "
                     + (", ".join(self.input_names) or "none"))
-        p = {}
-        for k, v in params.items():
-            if k in self.input_names:
-                inputs[k] = v
-                continue
-            if k not in self.param_names:
-                raise ParameterError(
-                    f"unknown parameter {k!r} of model {self.base.name!r}; its parameters are "
-                    + ", ".join(sorted(self.param_names)) + " (inputs: "
-                    + (", ".join(self.input_names) or "none") + ")")
-            if isinstance(v, bool) or not isinstance(v, numbers.Real) or not math.isfinite(v):
-                raise ParameterError(f"parameter {k!r}: value {v!r} is not a finite number")
-            p[k] = float(v)
+        for k in [k for k in params if k in self.input_names]:
+            inputs[k] = params.pop(k)  # a constant input given with the parameters
+        p = resolve_parameters(sorted(self.param_names), None, params,
+                               where=f"model {self.base.name!r}", allow_missing=True)
         vals = {}
         for name in self.input_names:
             v = inputs.get(name, self.base.input_values.get(name))
@@ -577,9 +582,7 @@ def simulate(model, t_end, x0=None, inputs=None, params=None, *, outputs=None, m
     ...
     lineargraph.exceptions.SimulationError: t_end must be a positive finite number, got 0.0
     """
-    if kwargs:
-        raise SimulationError(f"simulate() got unknown keyword argument(s): "
-                              f"{', '.join(sorted(kwargs))}")
+    check_kwargs(simulate, kwargs, stage=SimulationError)
     t_end = _positive("t_end", t_end)
     opts = _options(method, rtol, atol, max_step, first_step, max_steps, max_wall_time)
     if t_eval is not None:

@@ -27,6 +27,7 @@ import warnings
 
 import numpy as np
 
+from .._api import require_extra
 from ..exceptions import AnalysisError, SimulationError
 from ..numeric import metrics as _metrics
 from ..core.domains import DOMAINS
@@ -309,7 +310,7 @@ class SimulationResult:
 
         Raises
         ------
-        SimulationError
+        MissingExtraError
             When pandas is not installed (naming the extra).
 
         Examples
@@ -322,11 +323,7 @@ class SimulationResult:
         0.0    0.0
         1.0    1.0
         """
-        try:
-            import pandas as pd
-        except ImportError:
-            raise SimulationError("to_dataframe() needs pandas, the optional extra 'dataframe': "
-                                  "pip install 'lineargraph[dataframe]'") from None
+        pd = require_extra("pandas", "to_dataframe()")
         cols = {c: self[c] for c in self._columns(variables)}
         return pd.DataFrame(cols, index=pd.Index(self.t, name="t"))
 

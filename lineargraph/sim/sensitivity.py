@@ -23,6 +23,8 @@ Examples
 import numpy as np
 import sympy as sp
 
+from .._api import check_kwargs, params_alias
+from ..core.parameters import resolve_parameters
 from ..exceptions import AnalysisError
 from ..core.classification import t as _t
 from ..numeric.codegen import jacobian, lambdify
@@ -77,26 +79,18 @@ class _SensitivitySystem:
                         raise AnalysisError(
                             f"model {name!r} has no output {o!r}: {exc}") from None
         self.outputs = tuple(outs)
-        # values: parameters not varied, inputs
-        vals = dict(values or {})
-        fixed_names = [p for p in params if p not in pnames]
-        unknown = sorted(str(k) for k in vals if str(k) not in params and str(k) not in in_syms)
-        if unknown:
-            raise AnalysisError(f"model {name!r} has no parameter or input {', '.join(unknown)}")
-        sub = {}
-        for p in fixed_names:
-            v = vals.get(p, model.values.get(p))
-            if v is None:
-                raise AnalysisError(f"parameter {p!r} of model {name!r} has no value")
-            sub[params[p]] = sp.Float(float(v))
-        self.nominal = {}
-        for p, sym in zip(pnames, self.psyms):
-            v = vals.get(p, model.values.get(p) if p in params else model.input_values.get(p))
-            if v is not None:
-                try:
-                    self.nominal[p] = float(v)
-                except (TypeError, ValueError):
-                    raise AnalysisError(f"{p!r}: value {v!r} is not a constant number") from None
+        # values: the parameters not varied (folded in), the nominal varied ones
+        vals = {str(k): v for k, v in (values or {}).items()}
+        self._where = where = f"model {name!r}"
+        fixed = resolve_parameters([p for p in params if p not in pnames], model.values,
+                                   {k: v for k, v in vals.items() if k not in pnames},
+                                   where=where, also=list(in_syms) + pnames,
+                                   stage=AnalysisError)
+        sub = {params[p]: sp.Float(v) for p, v in fixed.items()}
+        own = {p: model.values.get(p) if p in params else model.input_values.get(p)
+               for p in pnames}
+        self.nominal = resolve_parameters(pnames, own, {k: vals[k] for k in pnames if k in vals},
+                                          where=where, allow_missing=True, stage=AnalysisError)
         inputs = dict(inputs or {})
         bad = sorted(str(k) for k in inputs if str(k) not in in_syms)
         if bad:
@@ -143,10 +137,9 @@ class _SensitivitySystem:
 
     def pvector(self):
         """The nominal values of the varied parameters, in their order."""
-        missing = [k for k in self.parameters if k not in self.nominal]
-        if missing:
-            raise AnalysisError(f"no value for {', '.join(missing)}; give values=")
-        return np.array([self.nominal[k] for k in self.parameters])
+        d = resolve_parameters(self.parameters, self.nominal, None, where=self._where,
+                               stage=AnalysisError)
+        return np.array([d[k] for k in self.parameters])
 
     def solve(self, t, p, x0=None, *, t0=0.0, method="LSODA", rtol=1e-8, atol=None,
               max_steps=200_000, max_wall_time=120.0):
@@ -205,9 +198,9 @@ class _SensitivitySystem:
         return np.array([f(tt, x, p)[0] for tt, x in zip(t, X)])
 
 
-def sensitivities(model, parameters, t, *, outputs=None, inputs=None, x0=None, values=None,
+def sensitivities(model, parameters, t, *, outputs=None, inputs=None, x0=None, params=None,
                   method="LSODA", rtol=1e-8, atol=None, max_steps=200_000,
-                  max_wall_time=120.0):
+                  max_wall_time=120.0, values=None, **kwargs):
     """Local sensitivities of outputs to parameters by the forward
     sensitivity equations, derived from the symbolic model.
 
@@ -228,7 +221,7 @@ def sensitivities(model, parameters, t, *, outputs=None, inputs=None, x0=None, v
         model's ``input_values``.
     x0 : array, optional
         Initial state (default zeros).
-    values : dict, optional
+    params : dict, optional
         Parameter values overriding the model's.
     method : str
         A method of :func:`lineargraph.simulate` (default ``"LSODA"``,
@@ -237,6 +230,8 @@ def sensitivities(model, parameters, t, *, outputs=None, inputs=None, x0=None, v
         Tolerances (``atol`` default ``1e-12``).
     max_steps, max_wall_time
         The budgets of :func:`lineargraph.simulate`.
+    values : dict, optional
+        Deprecated alias of ``params``.
 
     Returns
     -------
@@ -265,7 +260,9 @@ def sensitivities(model, parameters, t, *, outputs=None, inputs=None, x0=None, v
     >>> round(float(sens["V_C", "R"][1]), 5)  # d/dR (1 - exp(-t/R)) = -t/R^2 exp(-t/R)
     -0.36788
     """
-    sysm = _SensitivitySystem(model, parameters, outputs=outputs, inputs=inputs, values=values)
+    params = params_alias("sensitivities", params, values)
+    check_kwargs(sensitivities, kwargs)
+    sysm = _SensitivitySystem(model, parameters, outputs=outputs, inputs=inputs, values=params)
     p = sysm.pvector()
     t = np.asarray(t, float)
     if t.ndim != 1 or t.size == 0 or np.any(np.diff(t) <= 0) or t[0] < 0:

@@ -65,6 +65,7 @@ from dataclasses import dataclass
 import sympy as sp
 
 from ..core.domains import DOMAINS
+from .._api import suggest
 from ..exceptions import LineargraphError, ParameterError, UnitError
 
 __all__ = ["declare", "declared_units", "Finding", "unit_table",
@@ -105,11 +106,8 @@ def declare(system, units=None, **kwargs):
     out = dict(system.graph.graph.get("units") or {})
     for name, unit in table.items():
         if name not in known:
-            import difflib
-
-            close = difflib.get_close_matches(str(name), sorted(known), n=1)
-            hint = f"; did you mean {close[0]!r}?" if close else ""
-            raise ParameterError(f"cannot declare the unit of {name!r}: no such parameter or input{hint}")
+            raise ParameterError(f"cannot declare the unit of {name!r}: no such parameter or "
+                                 f"input{suggest(name, known)}")
         if not isinstance(unit, str):
             raise UnitError(f"parameter {name!r}: a declared unit must be a string, got {unit!r}")
         try:
@@ -121,7 +119,13 @@ def declare(system, units=None, **kwargs):
 
 
 def declared_units(system):
-    """The declared units of ``system`` (name to unit string)."""
+    """The declared units of ``system`` (name to unit string).
+
+    Parameters
+    ----------
+    system : System
+        The system.
+    """
     return dict(system.graph.graph.get("units") or {})
 
 
@@ -165,6 +169,11 @@ def _two_port_hint(system, el, doms):
 def unit_table(system):
     """Units of every parameter, by symbol name, and the findings met
     while building the table.
+
+    Parameters
+    ----------
+    system : System
+        The system.
 
     Returns
     -------
