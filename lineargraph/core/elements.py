@@ -11,7 +11,8 @@ Sign convention (one for every branch): a branch from node ``n1`` to node
 ``f`` flowing from ``n1`` to ``n2`` inside the element, so ``a*f`` is the
 power the element takes in.
 
-Laws, with ``p`` the element's parameter:
+Laws (each written once, in :mod:`lineargraph.core.laws`; :attr:`ElementKind.law`),
+with ``p`` the element's parameter:
 
 =========  =============================  ===============================
 form       law                            kinds
@@ -42,12 +43,15 @@ Examples
 >>> from lineargraph.core.elements import KINDS, EnergyType
 >>> KINDS["spring"].etype is EnergyType.T, KINDS["spring"].param_unit
 (True, 'N/m')
+>>> KINDS["spring"].law, KINDS["nonlinear"].law, KINDS["across_source"].law
+(<law stiffness>, <law nonlinear>, None)
 """
 
 from dataclasses import dataclass, field
 from enum import Enum
 
 from .domains import DOMAINS
+from . import laws
 
 __all__ = ["EnergyType", "ElementKind", "KINDS", "Element", "PRIORITY"]
 
@@ -107,6 +111,9 @@ class ElementKind:
     param_unit : str or None
         SI unit of the parameter, in pint syntax.
     description : str
+    law : lineargraph.core.laws.Law or None
+        The kind's elemental law (None for a source); the only place its
+        equations are written (see :mod:`lineargraph.core.laws`).
     """
 
     name: str
@@ -115,10 +122,24 @@ class ElementKind:
     inverse: bool = False
     param_unit: str | None = None
     description: str = ""
+    law: object = None
 
 
-def _k(name, domain, etype, inverse, unit, desc):
-    return ElementKind(name, domain, etype, inverse, unit, desc)
+#: The law of a kind by its energy type and ``inverse`` flag (sources have none).
+LAW_OF = {
+    (EnergyType.A, False): laws.CAPACITIVE,
+    (EnergyType.T, False): laws.INDUCTIVE,
+    (EnergyType.T, True): laws.STIFFNESS,
+    (EnergyType.D, False): laws.RESISTIVE,
+    (EnergyType.D, True): laws.CONDUCTIVE,
+    (EnergyType.TRANSFORMER, False): laws.TRANSFORMER,
+    (EnergyType.GYRATOR, False): laws.GYRATOR,
+}
+
+
+def _k(name, domain, etype, inverse, unit, desc, law=None):
+    law = law if law is not None else LAW_OF.get((etype, inverse))
+    return ElementKind(name, domain, etype, inverse, unit, desc, law)
 
 
 A, T, D = EnergyType.A, EnergyType.T, EnergyType.D
@@ -139,7 +160,8 @@ KINDS = {
         _k("rot_damper", "rotational", D, True, "N*m*s/rad", "rotational damping B: T = B Omega"),
         _k("fluid_resistance", "fluid", D, False, "Pa*s/m^3", "fluid resistance Rf: P = Rf Q"),
         _k("thermal_resistance", "thermal", D, False, "K/W", "thermal resistance Rt: Theta = Rt q"),
-        _k("nonlinear", None, D, False, None, "nonlinear dissipator: f = g(a) or a = h(f)"),
+        _k("nonlinear", None, D, False, None, "nonlinear dissipator: f = g(a) or a = h(f)",
+           laws.NONLINEAR),
         _k("across_source", None, EnergyType.ACROSS_SOURCE, False, None, "ideal across source: a = u(t)"),
         _k("through_source", None, EnergyType.THROUGH_SOURCE, False, None, "ideal through source: f = u(t)"),
         _k("transformer", None, EnergyType.TRANSFORMER, False, None, "a1 = N a2, f2 = -N f1"),

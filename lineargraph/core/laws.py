@@ -1,0 +1,330 @@
+"""Elemental laws: one object per law form, the only place a law is written.
+
+Every element kind (:data:`lineargraph.core.elements.KINDS`) points to one
+law object (:attr:`ElementKind.law`).  A law object gives
+
+* :meth:`~Law.elemental`: its elemental equation(s) as written for display
+  (``dV_C/dt = i_C/C``), which :func:`lineargraph.core.formulation.equations`
+  lists in :attr:`EquationSet.elemental`;
+* :meth:`~Law.causal`: its causal (oriented) form for a tree placement of
+  its branch(es), as :class:`CausalEquation` objects: which variable each
+  equation determines and from what.  These are the equations the
+  symbolic elimination (:func:`lineargraph.core.reduction.state_model`), the
+  numeric fast path (:func:`lineargraph.numeric.fastpath.numeric_state_space`)
+  and the derivation traces (:mod:`lineargraph.teaching.trace`) read.
+
+A variable is named by a :class:`Var`: ``Var("a", b)`` / ``Var("f", b)``
+the across / through variable of branch ``b``, ``Var("da", b)`` /
+``Var("df", b)`` their time derivatives.  A linear causal equation is a sum
+of terms ``(coefficient, Var)``, the coefficient computed from the
+element's parameter ``p`` by plain arithmetic, so it is a sympy expression
+when ``p`` is the parameter symbol and a float when ``p`` is its value.  A
+nonlinear one is a sympy expression of branch symbols.
+
+Laws, with ``p`` the element's parameter (primary variables: the across
+variable of a tree branch, the through variable of a link):
+
+=================  ===================  =====================================
+law                form                 causal forms (tree / link)
+=================  ===================  =====================================
+:data:`CAPACITIVE`  ``f = p da/dt``     state ``da/dt = f/p`` /
+                                        dependent storage ``f = p da/dt``
+:data:`INDUCTIVE`   ``a = p df/dt``     dependent storage ``a = p df/dt`` /
+                                        state ``df/dt = a/p``
+:data:`STIFFNESS`   ``df/dt = p a``     dependent storage ``a = (df/dt)/p`` /
+                                        state ``df/dt = p a``
+:data:`RESISTIVE`   ``a = p f``         ``a = p f`` / ``f = a/p``
+:data:`CONDUCTIVE`  ``f = p a``         ``a = f/p`` / ``f = p a``
+nonlinear, through  ``f = g(a)``        ``0 = f - g(a)`` for ``a`` /
+                                        ``f = g(a)``
+nonlinear, across   ``a = h(f)``        ``a = h(f)`` /
+                                        ``0 = a - h(f)`` for ``f``
+:data:`TRANSFORMER` ``a1 = N a2``,      port 1 in the tree: ``a1 = N a2``,
+                    ``f2 = -N f1``      ``f2 = -N f1``; port 2 in the tree:
+                                        ``a2 = a1/N``, ``f1 = -f2/N``
+:data:`GYRATOR`     ``a1 = G f2``,      both ports in the tree: ``a1 = G f2``,
+                    ``a2 = -G f1``      ``a2 = -G f1``; both links:
+                                        ``f2 = a1/G``, ``f1 = -a2/G``
+=================  ===================  =====================================
+
+Adding a law is one class (or one instance of :class:`LinearOnePort`) here
+and a kind pointing to it.
+
+Examples
+--------
+>>> import sympy as sp
+>>> N = sp.Symbol("N")
+>>> [str(c) for c in TRANSFORMER.causal(("n_1", "n_2"), (False, True), N)]
+['a(n_2) = a(n_1)/N', 'f(n_1) = -f(n_2)/N']
+>>> [str(c) for c in CAPACITIVE.causal(("C",), (True,), sp.Symbol("C"))]
+['da(C) = f(C)/C']
+"""
+
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import sympy as sp
+
+__all__ = ["Var", "CausalEquation", "Law", "LinearOnePort", "NonlinearDissipator",
+           "Transformer", "Gyrator", "CAPACITIVE", "INDUCTIVE", "STIFFNESS", "RESISTIVE",
+           "CONDUCTIVE", "NONLINEAR", "TRANSFORMER", "GYRATOR"]
+
+
+class Var(NamedTuple):
+    """A branch variable: ``which`` is ``"a"``, ``"f"`` (across, through) or
+    ``"da"``, ``"df"`` (their time derivatives); ``branch`` the branch key.
+
+    >>> Var("da", "C").derivative_of
+    Var(which='a', branch='C')
+    """
+
+    which: str
+    branch: str
+
+    @property
+    def is_derivative(self):
+        return self.which in ("da", "df")
+
+    @property
+    def derivative_of(self):
+        """The variable whose derivative this is (None for a plain variable)."""
+        return Var(self.which[1], self.branch) if self.is_derivative else None
+
+    def __str__(self):
+        return f"{self.which}({self.branch})"
+
+
+@dataclass(frozen=True)
+class CausalEquation:
+    """One oriented elemental equation: ``target`` is determined by it.
+
+    Attributes
+    ----------
+    target : Var
+        The variable the equation determines: a primary variable of the
+        element, or the derivative of a state (``role == "state"``).
+    terms : tuple of (coefficient, Var) or None
+        Linear form: ``target = sum(coefficient * var)``.
+    expr : sympy.Expr or None
+        Nonlinear form, in the branch symbols listed in ``symbols``:
+        ``target = expr``, or ``0 = expr`` when ``implicit``.
+    symbols : tuple of (sympy.Symbol, Var)
+        The branch symbols ``expr`` is written in.
+    implicit : bool
+    role : str
+        ``"state"`` (a state's derivative from its elemental law),
+        ``"dependent"`` (a dependent storage element's primary variable, from
+        the derivative of its energy variable) or ``"algebraic"``.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> c = RESISTIVE.causal(("R",), (False,), sp.Symbol("R"))[0]
+    >>> c.target, c.terms, c.rhs(lambda v: sp.Symbol(str(v)))
+    (Var(which='f', branch='R'), ((1/R, Var(which='a', branch='R')),), a(R)/R)
+    """
+
+    target: Var
+    terms: tuple = None
+    expr: object = None
+    symbols: tuple = ()
+    implicit: bool = False
+    role: str = "algebraic"
+
+    @property
+    def linear(self):
+        return self.terms is not None
+
+    def rhs(self, value):
+        """The right-hand side with every variable replaced by ``value(var)``
+        (a symbol, or an expression of the primary variables)."""
+        if self.terms is not None:
+            return sp.Add(*[c * value(v) for c, v in self.terms])
+        return self.expr.xreplace({s: value(v) for s, v in self.symbols})
+
+    def __str__(self):
+        lhs = "0" if self.implicit else str(self.target)
+        return f"{lhs} = {sp.sstr(self.rhs(lambda v: sp.Symbol(str(v))))}"
+
+
+class Law:
+    """The interface of a law object (one per law form).
+
+    Attributes
+    ----------
+    name : str
+    linear : bool
+        True when the causal forms are linear (terms with coefficients).
+    """
+
+    name = ""
+    linear = True
+
+    def causal(self, branches, in_tree, p, element=None, across=None, through=None):
+        """The causal equations for the placement ``in_tree`` (one bool per
+        branch), with ``p`` the parameter (a sympy expression or a number).
+        ``element``, ``across`` and ``through`` (branch key to symbol) are
+        read by nonlinear laws only."""
+        raise NotImplementedError
+
+    def elemental(self, branches, p, element, value):
+        """The elemental equation(s) as written for display, as
+        ``sympy.Eq``; ``value(var)`` gives the symbol of a variable."""
+        raise NotImplementedError
+
+    def __repr__(self):
+        return f"<law {self.name}>"
+
+
+def _eq(c, value):
+    return sp.Eq(value(c.target), c.rhs(value), evaluate=False)
+
+
+class LinearOnePort(Law):
+    """A linear one-port law ``lhs = p * rhs``, each side one of ``"a"``,
+    ``"f"``, ``"da"``, ``"df"``.
+
+    Its causal form for one placement is written once for every such law:
+    the element determines its primary variable (across in the tree,
+    through as a link); when the law does not contain that variable but
+    its derivative, the law gives the derivative (a state equation).
+
+    >>> import sympy as sp
+    >>> [str(c) for c in STIFFNESS.causal(("k",), (True,), sp.Symbol("k"))]
+    ['a(k) = df(k)/k']
+    """
+
+    def __init__(self, name, lhs, rhs, storage):
+        self.name, self.lhs, self.rhs, self.storage = name, lhs, rhs, storage
+
+    def causal(self, branches, in_tree, p, element=None, across=None, through=None):
+        (b,), (tb,) = branches, in_tree
+        primary = "a" if tb else "f"
+        target = primary if primary in (self.lhs, self.rhs) else "d" + primary
+        if target == self.lhs:
+            coef, other = p, self.rhs
+        else:
+            coef, other = 1 / p, self.lhs
+        role = ("state" if target.startswith("d") else
+                "dependent" if other.startswith("d") else "algebraic")
+        return (CausalEquation(Var(target, b), ((coef, Var(other, b)),), role=role),)
+
+    def elemental(self, branches, p, element, value):
+        (b,) = branches
+        if self.storage:  # the state form: the derivative of the energy variable
+            state = "a" if self.storage == "A" else "f"
+            (c,) = self.causal(branches, (state == "a",), p)
+            return (_eq(c, value),)
+        return (sp.Eq(value(Var(self.lhs, b)), p * value(Var(self.rhs, b)), evaluate=False),)
+
+
+#: ``f = p da/dt``: capacitor, mass, inertia, fluid and thermal capacitance.
+CAPACITIVE = LinearOnePort("capacitive", "f", "da", "A")
+#: ``a = p df/dt``: inductor, fluid inertance.
+INDUCTIVE = LinearOnePort("inductive", "a", "df", "T")
+#: ``df/dt = p a``: spring, torsional spring (``p`` a stiffness).
+STIFFNESS = LinearOnePort("stiffness", "df", "a", "T")
+#: ``a = p f``: resistor, fluid and thermal resistance.
+RESISTIVE = LinearOnePort("resistive", "a", "f", None)
+#: ``f = p a``: damper, rotational damper (``p`` a conductance).
+CONDUCTIVE = LinearOnePort("conductive", "f", "a", None)
+
+
+class NonlinearDissipator(Law):
+    """A nonlinear dissipator, its law given per element
+    (:attr:`Element.law`): ``("through", g)`` for ``f = g(a)`` or
+    ``("across", h)`` for ``a = h(f)``, written with the symbols ``a`` and
+    ``f``.  The explicit form applies where the law's left side is the
+    primary variable; elsewhere the equation is implicit.
+
+    >>> import lineargraph as lg
+    >>> s = lg.System(); s.force_source("F", "v")
+    >>> s.nonlinear("d", "v", domain="translational", through="c*a**3")
+    >>> el, v = s.elements["d"], s.variables()
+    >>> str(NONLINEAR.causal(el.branches, (True,), None, el, v.across, v.through)[0])
+    '0 = -a(d)**3*c + f(d)'
+    """
+
+    name = "nonlinear"
+    linear = False
+
+    def causal(self, branches, in_tree, p, element=None, across=None, through=None):
+        (b,), (tb,) = branches, in_tree
+        which, law = element.law
+        a, f = across[b], through[b]
+        syms = ((a, Var("a", b)), (f, Var("f", b)))
+        if which == "through":
+            lhs, expr = "f", law.xreplace({sp.Symbol("a"): a})
+        else:
+            lhs, expr = "a", law.xreplace({sp.Symbol("f"): f})
+        primary = "a" if tb else "f"
+        if primary == lhs:
+            return (CausalEquation(Var(lhs, b), expr=expr, symbols=syms),)
+        own = a if lhs == "a" else f
+        return (CausalEquation(Var(primary, b), expr=own - expr, symbols=syms, implicit=True),)
+
+    def elemental(self, branches, p, element, value):
+        (b,) = branches
+        tb = element.law[0] == "across"  # the placement where the law is explicit
+        (c,) = self.causal(branches, (tb,), p, element, {b: value(Var("a", b))},
+                           {b: value(Var("f", b))})
+        return (_eq(c, value),)
+
+
+#: Nonlinear dissipator (kind ``nonlinear``).
+NONLINEAR = NonlinearDissipator()
+
+
+class Transformer(Law):
+    """Ideal transformer, ratio ``N``: ``a1 = N a2`` and ``f2 = -N f1``.
+
+    The placement is decided by port 1 (a normal tree holds exactly one of
+    the two ports).
+
+    >>> import sympy as sp
+    >>> [str(c) for c in TRANSFORMER.causal(("t_1", "t_2"), (True, False), sp.Symbol("N"))]
+    ['a(t_1) = N*a(t_2)', 'f(t_2) = -N*f(t_1)']
+    """
+
+    name = "transformer"
+
+    def causal(self, branches, in_tree, p, element=None, across=None, through=None):
+        b1, b2 = branches
+        if in_tree[0]:
+            return (CausalEquation(Var("a", b1), ((p, Var("a", b2)),)),
+                    CausalEquation(Var("f", b2), ((-p, Var("f", b1)),)))
+        return (CausalEquation(Var("a", b2), ((1 / p, Var("a", b1)),)),
+                CausalEquation(Var("f", b1), ((-1 / p, Var("f", b2)),)))
+
+    def elemental(self, branches, p, element, value):
+        return tuple(_eq(c, value) for c in self.causal(branches, (True, False), p))
+
+
+class Gyrator(Law):
+    """Ideal gyrator, modulus ``G``: ``a1 = G f2`` and ``a2 = -G f1``.
+
+    The placement is both ports in the tree, or (otherwise) both links.
+
+    >>> import sympy as sp
+    >>> [str(c) for c in GYRATOR.causal(("g_1", "g_2"), (False, False), sp.Symbol("G"))]
+    ['f(g_2) = a(g_1)/G', 'f(g_1) = -a(g_2)/G']
+    """
+
+    name = "gyrator"
+
+    def causal(self, branches, in_tree, p, element=None, across=None, through=None):
+        b1, b2 = branches
+        if in_tree[0] and in_tree[1]:
+            return (CausalEquation(Var("a", b1), ((p, Var("f", b2)),)),
+                    CausalEquation(Var("a", b2), ((-p, Var("f", b1)),)))
+        return (CausalEquation(Var("f", b2), ((1 / p, Var("a", b1)),)),
+                CausalEquation(Var("f", b1), ((-1 / p, Var("a", b2)),)))
+
+    def elemental(self, branches, p, element, value):
+        return tuple(_eq(c, value) for c in self.causal(branches, (True, True), p))
+
+
+#: Ideal transformer (kind ``transformer``).
+TRANSFORMER = Transformer()
+#: Ideal gyrator (kinds ``gyrator``, and a piston of modulus ``1/A``).
+GYRATOR = Gyrator()
