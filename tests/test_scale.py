@@ -13,6 +13,7 @@ import sympy as sp
 import lineargraph as lg
 import importlib
 smod = importlib.import_module("lineargraph.core.reduction")  # the module, not lg.state_model
+mmod = importlib.import_module("lineargraph.core.model")  # StateModel and its views
 from lineargraph.core.generators import msd_chain, rlc_ladder
 from lineargraph.numeric.fastpath import numeric_state_space
 
@@ -65,10 +66,11 @@ def reference_routes(monkeypatch):
     differentiation, sympy.cancel everywhere, observed tidied up front."""
     def build():
         monkeypatch.setattr(smod, "_collect_affine", lambda e, xs: None)
-        monkeypatch.setattr(smod, "_affine_terms", lambda e, xset: None)
-        monkeypatch.setattr(smod, "_cancel", sp.cancel)
+        for mod in (smod, mmod):
+            monkeypatch.setattr(mod, "_affine_terms", lambda e, xset: None)
+            monkeypatch.setattr(mod, "_cancel", sp.cancel)
         monkeypatch.setattr(smod, "_TidyOnRead",
-                            lambda raw: _EagerObserved({k: smod._tidy(e) for k, e in raw.items()}))
+                            lambda raw: _EagerObserved({k: mmod._tidy(e) for k, e in raw.items()}))
     return build
 
 
@@ -79,7 +81,7 @@ def test_fast_symbolic_routes_match_reference(reference_routes):
         m = smod.state_model(s, s.normal_tree())
         outs = [str(k) for k in list(m.observed)[:3]]
         fast[name] = (_snapshot(m), _snapshot(m.with_outputs(outs + [f"{outs[0]}*{outs[1]}"])))
-    smod._CANCELLED.clear()
+    mmod._CANCELLED.clear()
     reference_routes()
     for name, s in systems.items():
         m = smod.state_model(s, s.normal_tree())

@@ -22,7 +22,8 @@ from .elements import KINDS, Element, ElementKind, EnergyType
 from .classification import Counts, Variables, t, variables
 from .formulation import Equation, EquationSet, equations
 from .io import load, load_model, save
-from .reduction import StateModel, state_model
+from .model import StateModel
+from .reduction import state_model
 from .system import System
 from .tree import NormalTree, normal_tree
 from .validation import validate

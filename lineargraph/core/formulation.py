@@ -16,16 +16,24 @@ Examples
 ['Eq(V_R, R*i_R)', 'Eq(dV_C/dt, i_C/C)']
 >>> [str(e.eq) for e in eqs.continuity], [str(e.eq) for e in eqs.compatibility]
 (['Eq(i_C, i_R)'], ['Eq(V_R, -V_C + V_Vs)'])
+
+The causal (oriented) equations say which variable each elemental law
+determines under this tree (:mod:`lineargraph.core.laws`); the elimination
+(:func:`lineargraph.core.reduction.state_model`) solves them:
+
+>>> [(name, str(c)) for name, c in eqs.causal]
+[('R', 'f(R) = a(R)/R'), ('C', 'da(C) = f(C)/C')]
 """
 
 from dataclasses import dataclass
+from types import MappingProxyType
 
 import sympy as sp
 
 from .elements import EnergyType
 from .classification import derivative_symbol, variables
 
-__all__ = ["Equation", "EquationSet", "equations", "elemental_relations"]
+__all__ = ["Equation", "EquationSet", "equations", "causal_equations"]
 
 
 @dataclass(frozen=True)
@@ -52,13 +60,29 @@ class Equation:
 
 @dataclass(frozen=True)
 class EquationSet:
-    """All equations of a system under one normal tree."""
+    """All equations of a system under one normal tree.
+
+    Attributes
+    ----------
+    elemental, continuity, compatibility, sources : tuple of Equation
+    variables : Variables
+    causal : tuple of (str, CausalEquation)
+        Every elemental law in its causal form for this tree, with the
+        element it belongs to, in declaration order.
+    tree : NormalTree
+    secondary : mapping
+        The secondary variable of every branch (sources included) as an
+        expression of the primary variables (its cut-set or loop).
+    """
 
     elemental: tuple
     continuity: tuple
     compatibility: tuple
     sources: tuple
     variables: object
+    causal: tuple = ()
+    tree: object = None
+    secondary: MappingProxyType = None
 
     @property
     def all(self):
@@ -70,39 +94,61 @@ class EquationSet:
     def __iter__(self):
         return iter(self.all)
 
+    def symbol(self, var):
+        """The symbol of a :class:`~lineargraph.core.laws.Var`.
 
-def elemental_relations(system, across, through):
-    """Elemental laws of every non-source element as tuples
-    ``(element, branch, kind, data)``; shared by :func:`equations` and
-    :mod:`lineargraph.core.reduction` so the law is written in one place.
+        >>> import lineargraph as lg
+        >>> from lineargraph.core.laws import Var
+        >>> s = lg.System(); s.voltage_source("Vs", "a"); s.capacitor("C", "a")
+        >>> s.equations().symbol(Var("da", "C"))
+        dV_C/dt
+        """
+        return _symbol(self.variables, var)
 
-    ``kind`` is ``"A"`` (``d a/dt = f / p``), ``"T"`` (``d f/dt = a / p``
-    or ``= p a`` when stiff), ``"R"`` (``a = p f``), ``"G"`` (``f = p a``),
-    ``"NLf"`` (``f = g(a)``), ``"NLa"`` (``a = h(f)``), ``"TF"`` or ``"GY"``.
+
+def _symbol(v, var):
+    sym = (v.across if var.which in ("a", "da") else v.through)[var.branch]
+    return derivative_symbol(sym) if var.is_derivative else sym
+
+
+def causal_equations(system, tree, across=None, through=None, param=None):
+    """The causal form of every elemental law of ``system`` under ``tree``.
+
+    Parameters
+    ----------
+    system : lineargraph.System
+    tree : NormalTree
+    across, through : mapping, optional
+        Branch key to symbol; read only by nonlinear laws.
+    param : callable, optional
+        ``param(element)`` gives the parameter the laws' coefficients are
+        computed from (default: the element's parameter symbol or
+        expression; the numeric fast path passes its number).
+
+    Returns
+    -------
+    tuple of (str, CausalEquation)
+        One entry per determined variable, with its element, in
+        declaration order.
+
+    Examples
+    --------
+    >>> import lineargraph as lg
+    >>> s = lg.System(); s.current_source("Is", "a"); s.resistor("R", "a", value=2.0)
+    >>> tree = s.normal_tree()
+    >>> [(n, c.target, c.terms) for n, c in causal_equations(s, tree, param=lambda el: 2.0)]
+    [('R', Var(which='a', branch='R'), ((2.0, Var(which='f', branch='R')),))]
     """
+    in_tree = set(tree.tree)
     out = []
     for name, el in system.elements.items():
-        et = el.etype
-        if et.is_source:
+        law = el.kind.law
+        if law is None:  # a source: its variable is an input
             continue
-        if et.is_two_port:
-            b1, b2 = el.branches
-            out.append((name, (b1, b2), et.value, el.param))
-            continue
-        b = el.branches[0]
-        if el.law is not None:
-            which, expr = el.law
-            if which == "through":
-                out.append((name, b, "NLf", expr.xreplace({sp.Symbol("a"): across[b]})))
-            else:
-                out.append((name, b, "NLa", expr.xreplace({sp.Symbol("f"): through[b]})))
-        elif et is EnergyType.A:
-            out.append((name, b, "A", el.param))
-        elif et is EnergyType.T:
-            out.append((name, b, "Tk" if el.kind.inverse else "T", el.param))
-        else:
-            out.append((name, b, "G" if el.kind.inverse else "R", el.param))
-    return out
+        p = el.param if param is None else param(el)
+        placement = tuple(b in in_tree for b in el.branches)
+        out.extend((name, c) for c in law.causal(el.branches, placement, p, el, across, through))
+    return tuple(out)
 
 
 def equations(system, tree=None):
@@ -113,51 +159,33 @@ def equations(system, tree=None):
     EquationSet
         ``elemental`` (``B - S`` equations), ``continuity`` (one per tree
         branch that is not an across source), ``compatibility`` (one per
-        link that is not a through source) and ``sources`` (the source
-        functions).
+        link that is not a through source), ``sources`` (the source
+        functions) and ``causal`` (the elemental laws oriented by the tree).
     """
     tree = tree if tree is not None else system.normal_tree()
     v = variables(system, tree)
     a, f = v.across, v.through
+    secondary = {}
+    for b in tree.tree:
+        secondary[f[b]] = sp.Add(*[c * f[l] for l, c in tree.cutsets[b]])
+    for l in tree.links:
+        secondary[a[l]] = sp.Add(*[c * a[br] for br, c in tree.loops[l]])
+    def symbol(var):
+        return _symbol(v, var)
+
     elemental = []
-    for name, b, kind, p in elemental_relations(system, a, f):
-        if kind == "A":
-            elemental.append(Equation(sp.Eq(derivative_symbol(a[b]), f[b] / p), "elemental", name))
-        elif kind == "T":
-            elemental.append(Equation(sp.Eq(derivative_symbol(f[b]), a[b] / p), "elemental", name))
-        elif kind == "Tk":
-            elemental.append(Equation(sp.Eq(derivative_symbol(f[b]), p * a[b]), "elemental", name))
-        elif kind == "R":
-            elemental.append(Equation(sp.Eq(a[b], p * f[b]), "elemental", name))
-        elif kind == "G":
-            elemental.append(Equation(sp.Eq(f[b], p * a[b]), "elemental", name))
-        elif kind == "NLf":
-            elemental.append(Equation(sp.Eq(f[b], p), "elemental", name))
-        elif kind == "NLa":
-            elemental.append(Equation(sp.Eq(a[b], p), "elemental", name))
-        elif kind == "TF":
-            b1, b2 = b
-            elemental.append(Equation(sp.Eq(a[b1], p * a[b2]), "elemental", name))
-            elemental.append(Equation(sp.Eq(f[b2], -p * f[b1]), "elemental", name))
-        elif kind == "GY":
-            b1, b2 = b
-            elemental.append(Equation(sp.Eq(a[b1], p * f[b2]), "elemental", name))
-            elemental.append(Equation(sp.Eq(a[b2], -p * f[b1]), "elemental", name))
+    for name, el in system.elements.items():
+        if el.kind.law is not None:
+            elemental.extend(Equation(e, "elemental", name)
+                             for e in el.kind.law.elemental(el.branches, el.param, el, symbol))
     sources = []
     for b in v.input_branches:
         el = system.graph.edges[(*tree.ends[b], b)]["element"]
         var = a[b] if tree.etypes[b] is EnergyType.ACROSS_SOURCE else f[b]
-        sources.append(Equation(sp.Eq(var, sp.Symbol(el)), "source", el))
-    continuity = []
-    for b in tree.tree:
-        if tree.etypes[b] is EnergyType.ACROSS_SOURCE:
-            continue
-        rhs = sp.Add(*[c * f[l] for l, c in tree.cutsets[b]])
-        continuity.append(Equation(sp.Eq(f[b], rhs), "continuity", b))
-    compatibility = []
-    for l in tree.links:
-        if tree.etypes[l] is EnergyType.THROUGH_SOURCE:
-            continue
-        rhs = sp.Add(*[c * a[br] for br, c in tree.loops[l]])
-        compatibility.append(Equation(sp.Eq(a[l], rhs), "compatibility", l))
-    return EquationSet(tuple(elemental), tuple(continuity), tuple(compatibility), tuple(sources), v)
+        sources.append(Equation(sp.Eq(var, sp.Symbol(el), evaluate=False), "source", el))
+    continuity = tuple(Equation(sp.Eq(f[b], secondary[f[b]], evaluate=False), "continuity", b)
+                       for b in tree.tree if tree.etypes[b] is not EnergyType.ACROSS_SOURCE)
+    compatibility = tuple(Equation(sp.Eq(a[l], secondary[a[l]], evaluate=False), "compatibility", l)
+                          for l in tree.links if tree.etypes[l] is not EnergyType.THROUGH_SOURCE)
+    return EquationSet(tuple(elemental), continuity, compatibility, tuple(sources), v,
+                       causal_equations(system, tree, a, f), tree, MappingProxyType(secondary))

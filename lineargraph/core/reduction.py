@@ -1,9 +1,12 @@
 """Elimination: from the equations to explicit state equations.
 
-The primary variables are the unknowns; the continuity and compatibility
-equations express every secondary variable in them, so each non-source,
-non-state element contributes one equation that determines its own primary
-variable.  Those equations are ordered by their dependencies (strongly
+:func:`state_model` reads the result of the equations stage
+(:func:`lineargraph.core.formulation.equations`): the primary variables are
+the unknowns; the continuity and compatibility equations express every
+secondary variable in them, and the causal elemental equations
+(:attr:`EquationSet.causal`, written once per law in
+:mod:`lineargraph.core.laws`) give each non-source, non-state element's
+own primary variable.  Those equations are ordered by their dependencies (strongly
 connected components of a directed graph); a variable that depends only on
 solved ones is substituted directly, and only the coupled blocks (algebraic
 loops among D-type elements and two-ports) are solved, linearly where they
@@ -38,11 +41,8 @@ Matrix([
 (Matrix([[R, 0]]), Matrix([[0]]))
 """
 
-from dataclasses import dataclass, field
-from functools import cached_property
-from collections.abc import Mapping
-from types import MappingProxyType
 import random
+from types import MappingProxyType
 
 import networkx as nx
 import sympy as sp
@@ -51,322 +51,93 @@ from sympy.polys.matrices.exceptions import DMNonInvertibleMatrixError
 from sympy.polys.polyerrors import CoercionFailed
 
 from .elements import EnergyType
-from .formulation import elemental_relations
+from .formulation import equations
 from ..exceptions import ModelError
 from .tree import gc_paused
-from .parsing import to_expr
-from .classification import derivative_symbol, t, variables
+from .classification import derivative_symbol, t
+from .model import StateModel, _TidyOnRead, _affine_terms, _cancel, _tidy, CANCEL_LIMIT
 
-__all__ = ["StateModel", "state_model"]
+__all__ = ["state_model", "dependency_blocks"]
 
 
-@dataclass(frozen=True)
-class StateModel:
-    """An explicit symbolic state model ``x' = f(x, u)``, ``y = g(x, u)``.
+# ------------------------------------------------- shared with the numeric path
+def dependency_blocks(needs, key=None):
+    """The unknowns in solving order: blocks of mutually dependent ones.
 
-    Attributes
+    One implementation for the symbolic elimination and the numeric fast
+    path (:mod:`lineargraph.numeric.fastpath`).
+
+    Parameters
     ----------
-    name : str
-    states : tuple of sympy.Symbol
-    state_branches : tuple of str
-        The element branch each state belongs to.
-    inputs : tuple of sympy.Symbol
-        One per source, named after the source.
-    parameters : tuple of sympy.Symbol
-        Every parameter symbol in the model, sorted by name.
-    rhs : tuple of sympy.Expr
-        ``f(x, u)``, one per state.
-    outputs : tuple of sympy.Symbol
-        Output names.
-    output_exprs : tuple of sympy.Expr
-        ``g(x, u)``, one per output.
-    observed : mapping
-        Every branch across and through variable (and the derivative of
-        each dependent-storage variable) as an expression of states and
-        inputs.
-    values : mapping
-        Numeric parameter values known to the system (name to float).
-    input_values : mapping
-        Default input signals (name to number or expression of ``t``).
-    tree : NormalTree
-    variables : Variables
+    needs : mapping
+        Each unknown to the unknowns its equation contains (itself
+        included when it occurs on both sides).
+    key : callable, optional
+        Sort key of the members of a block (default: their order in ``needs``).
+
+    Returns
+    -------
+    list of (list, bool)
+        The strongly connected components in topological order (each after
+        every block it needs), each with ``True`` when it must be solved as
+        a system (more than one member, or one that needs itself).
+
+    Examples
+    --------
+    >>> dependency_blocks({"x": [], "y": ["x", "z"], "z": ["y"]})
+    [(['x'], False), (['y', 'z'], True)]
     """
-
-    name: str
-    states: tuple
-    state_branches: tuple
-    inputs: tuple
-    parameters: tuple
-    rhs: tuple
-    outputs: tuple
-    output_exprs: tuple
-    observed: MappingProxyType
-    values: MappingProxyType
-    input_values: MappingProxyType
-    tree: object = field(repr=False)
-    variables: object = field(repr=False)
-
-    # ------------------------------------------------------------- views
-    @property
-    def order(self):
-        """Number of states."""
-        return len(self.states)
-
-    @cached_property
-    def equations(self):
-        """The state equations as ``Eq(dx/dt, f)``."""
-        return tuple(sp.Eq(derivative_symbol(x), f, evaluate=False) for x, f in zip(self.states, self.rhs))
-
-    @cached_property
-    def output_equations(self):
-        """The output equations as ``Eq(y, g)``."""
-        return tuple(sp.Eq(y, g, evaluate=False) for y, g in zip(self.outputs, self.output_exprs))
-
-    @cached_property
-    def is_linear(self):
-        """True when ``f`` and ``g`` are affine in the states and inputs with
-        constant coefficients."""
-        xu = set(self.states) | set(self.inputs)
-        xut = xu | {t}
-        for e in self.rhs + self.output_exprs:
-            fs = e.free_symbols
-            if t in fs:
-                return False
-            if _affine_terms(e, xu) is not None:
-                continue  # affine by structure: every coefficient is free of xu (and of t)
-            # d e / d v is zero for every v that does not occur in e
-            for v in fs & xu:
-                if sp.diff(e, v).free_symbols & xut:
-                    return False
-        return True
-
-    def _linear(self, exprs, wrt):
-        if not self.is_linear:
-            raise ModelError(
-                f"model {self.name!r} is nonlinear; linearize it about an operating point first"
-            )
-        if not exprs:
-            return sp.zeros(0, len(wrt))
-        if not wrt:
-            return sp.zeros(len(exprs), 0)
-        # the Jacobian, cancelled entry by entry, differentiating each
-        # expression only by the variables it contains (the rest are zero)
-        col = {v: j for j, v in enumerate(wrt)}
-        M = sp.zeros(len(exprs), len(wrt))
-        for i, e in enumerate(exprs):
-            fs = e.free_symbols
-            present = [v for v in wrt if v in fs]
-            coeffs = _affine_terms(e, set(present)) if present else None
-            for v in present:
-                if coeffs is not None:
-                    d = sp.Add(*coeffs[v]) if v in coeffs else sp.S.Zero
-                else:
-                    d = sp.diff(e, v)
-                M[i, col[v]] = _cancel(d)
-        return M
-
-    @cached_property
-    def A(self):
-        """State matrix ``df/dx`` (linear models)."""
-        return self._linear(list(self.rhs), list(self.states))
-
-    @cached_property
-    def B(self):
-        """Input matrix ``df/du`` (linear models)."""
-        return self._linear(list(self.rhs), list(self.inputs))
-
-    @cached_property
-    def C(self):
-        """Output matrix ``dg/dx`` (linear models)."""
-        return self._linear(list(self.output_exprs), list(self.states))
-
-    @cached_property
-    def D(self):
-        """Feedthrough matrix ``dg/du`` (linear models)."""
-        return self._linear(list(self.output_exprs), list(self.inputs))
-
-    # ------------------------------------------------------------ queries
-    def symbols(self):
-        """Every name an output expression may use, mapped to its symbol."""
-        table = {s.name: s for s in self.observed}
-        table.update({s.name: s for s in self.states + self.inputs + self.parameters})
-        return table
-
-    def express(self, expr):
-        """``expr`` (a string or sympy expression of branch variables,
-        states, inputs and parameters) as an expression of states and inputs.
-
-        >>> import lineargraph as lg
-        >>> s = lg.System(); s.voltage_source("Vs", "a"); s.resistor("R", "a", "b")
-        >>> s.capacitor("C", "b")
-        >>> s.state_model().express("V_R*i_R")
-        (V_C**2 - 2*V_C*Vs + Vs**2)/R
-        """
-        table = self.symbols()
-        e = to_expr(expr, "output", symbols=table) if isinstance(expr, str) else sp.sympify(expr)
-        known = set(table.values()) | {t}
-        unknown = sorted((s.name for s in e.free_symbols if s not in known))
-        if unknown:
-            raise ModelError(
-                f"output {expr!s}: unknown name(s) {', '.join(unknown)}; outputs may use branch "
-                "variables (e.g. " + ", ".join(sorted(s.name for s in self.observed)[:4]) + " ...), "
-                "states, inputs and parameters"
-            )
-        obs = self.observed
-        return _tidy(e.xreplace({s: obs[s] for s in e.free_symbols if s in obs}))
-
-    def with_outputs(self, outputs):
-        """A copy of the model with ``outputs`` (names or expressions).
-
-        >>> import lineargraph as lg
-        >>> s = lg.System(); s.voltage_source("Vs", "a"); s.resistor("R", "a", "b")
-        >>> s.capacitor("C", "b")
-        >>> s.state_model().with_outputs(["i_C"]).output_exprs
-        ((-V_C + Vs)/R,)
-        """
-        names, exprs = [], []
-        for o in outputs:
-            exprs.append(self.express(o))
-            names.append(o if isinstance(o, sp.Symbol) else sp.Symbol(str(o)))
-        d = dict(self.__dict__)
-        for k in ("equations", "output_equations", "is_linear", "A", "B", "C", "D"):
-            d.pop(k, None)
-        d.update(outputs=tuple(names), output_exprs=tuple(exprs))
-        return StateModel(**d)
-
-    def numeric_values(self, values=None):
-        """Every parameter's numeric value (name to float), ``values``
-        overriding the model's own; raises ParameterError naming those missing.
-
-        >>> import lineargraph as lg
-        >>> s = lg.System(); s.voltage_source("Vs", "a"); s.resistor("R", "a", "b", 2.0)
-        >>> s.capacitor("C", "b")
-        >>> s.state_model().numeric_values({"C": 1e-3})
-        {'C': 0.001, 'R': 2.0}
-        """
-        return _numeric_values(self, values)
-
-    def __str__(self):
-        from .printing import model_text
-
-        return model_text(self)
-
-    def _repr_latex_(self):
-        from .printing import model_latex
-
-        return "$\\displaystyle " + model_latex(self) + "$"
+    g = nx.DiGraph()
+    g.add_nodes_from(needs)
+    for z, deps in needs.items():
+        g.add_edges_from((s, z) for s in deps)  # z needs s
+    if key is None:
+        rank = {z: i for i, z in enumerate(needs)}
+        key = rank.__getitem__
+    cond = nx.condensation(g)
+    out = []
+    for c in nx.topological_sort(cond):
+        block = sorted(cond.nodes[c]["members"], key=key)
+        out.append((block, len(block) > 1 or g.has_edge(block[0], block[0])))
+    return out
 
 
-class _TidyOnRead(Mapping):
-    """The observed expressions, each passed through :func:`_tidy` the first
-    time it is read (cancelling every branch variable of a large network up
-    front costs more than the rest of the derivation)."""
-
-    __slots__ = ("_raw", "_done")
-
-    def __init__(self, raw):
-        self._raw = raw
-        self._done = {}
-
-    def __getitem__(self, key):
-        try:
-            return self._done[key]
-        except KeyError:
-            pass
-        e = _tidy(self._raw[key])  # KeyError for an unknown key, as a dict
-        self._done[key] = e
-        return e
-
-    def __iter__(self):
-        return iter(self._raw)
-
-    def __len__(self):
-        return len(self._raw)
-
-    def __contains__(self, key):
-        return key in self._raw
-
-    def __repr__(self):
-        return repr(dict(self))
-
-    def add_free_symbols(self, known, skip):
-        """``known`` plus the free symbols of every tidied expression.
-
-        Cancelling can only remove symbols, so an expression is tidied here
-        only when its raw form has a symbol not yet in ``known | skip``."""
-        known = set(known)
-        for k, e in self._raw.items():
-            if e.free_symbols - known - skip:
-                known |= self[k].free_symbols
-        return known
+def loop_label(elements):
+    """How an error names a coupled block: ``algebraic loop among R1, R2``."""
+    return "algebraic loop among " + ", ".join(sorted(set(elements)))
 
 
-def _is_monomial(e):
-    """A rational number times symbols to integer powers (which
-    :func:`sympy.cancel` returns unchanged)."""
-    if e.is_Symbol or e.is_Rational:
-        return True
-    if e.is_Pow:
-        return e.base.is_Symbol and e.exp.is_Integer
-    if e.is_Mul:
-        return all(a.is_Symbol or a.is_Rational or (a.is_Pow and a.base.is_Symbol and a.exp.is_Integer)
-                   for a in e.args)
-    return False
+def storage_label(elements):
+    """How an error names the dependent storage: ``dependent storage J1, m1``."""
+    return "dependent storage " + ", ".join(elements)
 
 
-def _cancel(e):
-    """:func:`sympy.cancel`, skipped for a monomial (already canonical) and
-    memoised (sympy expressions are immutable and hash by structure; a
-    cancelled coefficient of a state equation is met again in ``A``)."""
-    if _is_monomial(e):
-        return e
-    c = _CANCELLED.get(e)
-    if c is None:
-        # cancelling is for display; on a large multivariate expression sympy's
-        # GCD can take minutes, so a large coefficient is kept as it is
-        c = sp.cancel(e) if sp.count_ops(e) <= CANCEL_LIMIT else e
-        if len(_CANCELLED) > 100_000:
-            _CANCELLED.clear()
-        _CANCELLED[e] = c
-        _CANCELLED.setdefault(c, c)  # cancel is idempotent
-    return c
+def singular_error(what, detail=True):
+    """The error for a singular block (``what`` from :func:`loop_label` or
+    :func:`storage_label`)."""
+    more = (" (the elements over- or under-determine each other's variables)"
+            if detail else "")
+    return ModelError(f"{what}: the equations are singular{more}")
 
 
-_CANCELLED = {}
+def higher_index_error(element):
+    """The error for dependent storage whose energy variable depends on
+    another storage element's derivative."""
+    return ModelError(
+        f"dependent storage element {element!r}: its energy variable depends on "
+        "another storage element's derivative (higher-index model); add a small "
+        "dissipative element to decouple them"
+    )
 
-#: Largest expression (in sympy operations) that the derivation cancels into
-#: one fraction; larger ones are kept unsimplified (still exact).
-CANCEL_LIMIT = 400
 
-
-def _affine_terms(e, xset):
-    """``{x: [terms of its coefficient]}`` with key ``1`` for the terms free
-    of ``xset``, when ``e`` is affine in ``xset`` by its structure (sums and
-    products, no expansion); None otherwise."""
-    fs = e.free_symbols
-    if not fs & xset:
-        return {1: [e]}
-    if e in xset:
-        return {e: [sp.S.One]}
-    if e.is_Add:
-        out = {}
-        for a in e.args:
-            d = _affine_terms(a, xset)
-            if d is None:
-                return None
-            for k, v in d.items():
-                out.setdefault(k, []).extend(v)
-        return out
-    if e.is_Mul:
-        dep = [i for i, a in enumerate(e.args) if a.free_symbols & xset]
-        if len(dep) != 1:
-            return None
-        d = _affine_terms(e.args[dep[0]], xset)
-        if d is None:
-            return None
-        rest = sp.Mul(*[a for i, a in enumerate(e.args) if i != dep[0]])
-        return {k: [rest * c for c in v] for k, v in d.items()}
-    return None
+def input_derivative_error(state, source, elements):
+    """The error for a state equation that needs the derivative of input
+    ``source``, dependent storage ``elements`` being driven by it."""
+    return ModelError(
+        f"the state equation of {state} needs the derivative of input {source}: a dependent "
+        f"storage element ({', '.join(elements)}) is driven directly by source {source}; add "
+        "a series resistance or make it an independent storage"
+    )
 
 
 def _affine_coeffs(e, xs):
@@ -384,14 +155,6 @@ def _affine_coeffs(e, xs):
             if c != 0:
                 out[x] = c
     return out
-
-
-def _tidy(e):
-    """Light simplification: one fraction per coefficient."""
-    try:
-        return sp.cancel(e) if e.count_ops() <= CANCEL_LIMIT else e
-    except (sp.PolynomialError, TypeError, ValueError):
-        return e
 
 
 def _collect(e, xs):
@@ -453,7 +216,7 @@ def _collect_affine(e, xs):
     return sp.Add(*[c * x for x, c in coeffs.items()])
 
 
-def state_model(system, tree=None, outputs=None):
+def state_model(system, tree=None, outputs=None, *, equation_set=None):
     """Derive the state model of ``system``.
 
     Parameters
@@ -464,6 +227,9 @@ def state_model(system, tree=None, outputs=None):
     outputs : sequence, optional
         Output names or expressions (strings or sympy) of branch
         variables, e.g. ``["U_m", "V_R*i_R"]``.
+    equation_set : EquationSet, optional
+        The equations stage's result to eliminate (default:
+        ``equations(system, tree)``).
 
     Returns
     -------
@@ -474,23 +240,36 @@ def state_model(system, tree=None, outputs=None):
     ModelError
         When an algebraic loop is singular or has no unique solution, or
         dependent storage is of higher index.
+
+    Examples
+    --------
+    >>> import lineargraph as lg
+    >>> s = lg.System(); s.current_source("Is", "a"); s.resistor("R", "a"); s.capacitor("C", "a")
+    >>> state_model(s, equation_set=s.equations()).rhs
+    (Is/C - V_C/(C*R),)
     """
     with gc_paused():
-        return _state_model(system, tree, outputs)
+        if equation_set is None:
+            equation_set = equations(system, tree if tree is not None else system.normal_tree())
+        return _derive(system, equation_set, outputs)
 
 
-def _state_model(system, tree, outputs):
-    tree = tree if tree is not None else system.normal_tree()
-    v = variables(system, tree)
+def _derive(system, eqs, outputs):
+    tree, v = eqs.tree, eqs.variables
     a, f = v.across, v.through
     in_tree = set(tree.tree)
     et = tree.etypes
+    sec = eqs.secondary
 
     # every across / through variable in terms of primaries
-    A_expr, F_expr = {}, {}
-    for b in et:
-        A_expr[b] = a[b] if b in in_tree else sp.Add(*[c * a[br] for br, c in tree.loops[b]])
-        F_expr[b] = f[b] if b not in in_tree else sp.Add(*[c * f[l] for l, c in tree.cutsets[b]])
+    A_expr = {b: a[b] if b in in_tree else sec[a[b]] for b in et}
+    F_expr = {b: f[b] if b not in in_tree else sec[f[b]] for b in et}
+
+    def value(var):
+        """A variable in primaries; a derivative stays a symbol (held unknown)."""
+        w = var.which
+        return A_expr[var.branch] if w == "a" else F_expr[var.branch] if w == "f" \
+            else eqs.symbol(var)
 
     # known primaries: sources and states
     known = {}
@@ -502,62 +281,21 @@ def _state_model(system, tree, outputs):
             known[a[b]] = sp.Symbol(elem_of[b])
         elif et[b] is EnergyType.THROUGH_SOURCE:
             known[f[b]] = sp.Symbol(elem_of[b])
-    states = set(v.states)
 
     # one equation per unknown primary: ("x", rhs) explicit, ("i", expr) implicit (= 0)
-    eqs = {}
-    dsym = {}
+    unknown = {}
+    dsym = {}  # dependent storage branch -> (D, its energy variable, element)
     state_rhs = {}
-    for name, b, kind, p in elemental_relations(system, a, f):
-        if kind in ("TF", "GY"):
-            b1, b2 = b
-            if kind == "TF":
-                if b1 in in_tree:
-                    eqs[a[b1]] = ("x", p * A_expr[b2], name)
-                    eqs[f[b2]] = ("x", -p * F_expr[b1], name)
-                else:
-                    eqs[a[b2]] = ("x", A_expr[b1] / p, name)
-                    eqs[f[b1]] = ("x", -F_expr[b2] / p, name)
-            else:
-                if b1 in in_tree and b2 in in_tree:
-                    eqs[a[b1]] = ("x", p * F_expr[b2], name)
-                    eqs[a[b2]] = ("x", -p * F_expr[b1], name)
-                else:
-                    eqs[f[b2]] = ("x", A_expr[b1] / p, name)
-                    eqs[f[b1]] = ("x", -A_expr[b2] / p, name)
+    for name, c in eqs.causal:
+        if c.role == "state":
+            state_rhs[eqs.symbol(c.target.derivative_of)] = c.rhs(value)
             continue
-        tb = b in in_tree
-        if kind == "A":
-            if tb:
-                state_rhs[a[b]] = F_expr[b] / p
-            else:
-                D = derivative_symbol(a[b])
-                dsym[b] = D
-                eqs[f[b]] = ("x", p * D, name)
-        elif kind in ("T", "Tk"):
-            law = (lambda e: e / p) if kind == "T" else (lambda e: p * e)
-            if not tb:
-                state_rhs[f[b]] = law(A_expr[b])
-            else:
-                D = derivative_symbol(f[b])
-                dsym[b] = D
-                eqs[a[b]] = ("x", p * D if kind == "T" else D / p, name)
-        elif kind == "R":
-            eqs[a[b] if tb else f[b]] = ("x", p * F_expr[b], name) if tb else ("x", A_expr[b] / p, name)
-        elif kind == "G":
-            eqs[a[b] if tb else f[b]] = ("x", F_expr[b] / p, name) if tb else ("x", p * A_expr[b], name)
-        elif kind == "NLf":  # f = g(a)
-            if tb:
-                eqs[a[b]] = ("i", F_expr[b] - p, name)
-            else:
-                eqs[f[b]] = ("x", p.xreplace({a[b]: A_expr[b]}), name)
-        elif kind == "NLa":  # a = h(f)
-            if tb:
-                eqs[a[b]] = ("x", p.xreplace({f[b]: F_expr[b]}), name)
-            else:
-                eqs[f[b]] = ("i", A_expr[b] - p, name)
+        if c.role == "dependent":
+            ((_, d),) = c.terms
+            dsym[c.target.branch] = (eqs.symbol(d), d.derivative_of, name)
+        unknown[eqs.symbol(c.target)] = ("i" if c.implicit else "x", c.rhs(value), name)
 
-    sol = _solve_algebraic(eqs, known, system)
+    sol = _solve_algebraic(unknown, known, system)
 
     def sub(e):
         return e.xreplace(sol).xreplace(known)
@@ -568,32 +306,24 @@ def _state_model(system, tree, outputs):
 
     # dependent storage
     if dsym:
-        Ds = list(dsym.values())
+        Ds = [D for D, _, _ in dsym.values()]
+        owners = [name for _, _, name in dsym.values()]
         udots = {u: derivative_symbol(u) for u in us}
         cons = []
-        for b, D in dsym.items():
-            g = sub(A_expr[b] if et[b] is EnergyType.A else F_expr[b])
+        for D, energy, name in dsym.values():
+            g = sub(value(energy))
             if g.free_symbols & set(Ds):
-                raise ModelError(
-                    f"dependent storage element {elem_of[b]!r}: its energy variable depends on "
-                    "another storage element's derivative (higher-index model); add a small "
-                    "dissipative element to decouple them"
-                )
+                raise higher_index_error(name)
             dg = sp.Add(*[sp.diff(g, x) * h[x] for x in xs]) + sp.Add(
                 *[sp.diff(g, u) * udots[u] for u in us])
             cons.append(D - dg)
-        Dsol = _solve_block(cons, Ds, "dependent storage " + ", ".join(elem_of[b] for b in dsym),
-                            system)
+        Dsol = _solve_block(cons, Ds, storage_label(owners), system)
         h = {x: e.xreplace(Dsol) for x, e in h.items()}
         for x, e in h.items():
             bad = e.free_symbols & set(udots.values())
             if bad:
                 u = next(u for u, d in udots.items() if d in bad)
-                raise ModelError(
-                    f"the state equation of {x} needs the derivative of input {u}: a dependent "
-                    f"storage element ({', '.join(elem_of[b] for b in dsym)}) is driven directly by "
-                    f"source {u}; add a series resistance or make it an independent storage"
-                )
+                raise input_derivative_error(x, u, owners)
         sol = {k: e.xreplace(Dsol) for k, e in sol.items()}
         sol.update(Dsol)
     rhs = tuple(_collect(h[x], xs + us) for x in xs)
@@ -602,7 +332,7 @@ def _state_model(system, tree, outputs):
     for b in et:
         observed[a[b]] = sub(A_expr[b]) if not dsym else sub(A_expr[b]).xreplace(sol)
         observed[f[b]] = sub(F_expr[b]) if not dsym else sub(F_expr[b]).xreplace(sol)
-    for D in dsym.values():
+    for D, _, _ in dsym.values():
         observed[D] = sol[D]
     observed = _TidyOnRead(observed)
 
@@ -634,30 +364,21 @@ def _state_model(system, tree, outputs):
 def _solve_algebraic(eqs, known, system):
     """Solve the per-element equations for the unknown primaries."""
     unknowns = set(eqs)
-    g = nx.DiGraph()
-    g.add_nodes_from(eqs)
-    for z, (form, e, _) in eqs.items():
-        for s in e.free_symbols:
-            if s in unknowns:
-                g.add_edge(s, z)  # z needs s
+    needs = {z: [s for s in e.free_symbols if s in unknowns] for z, (_, e, _) in eqs.items()}
     sol = {}
-    cond = nx.condensation(g)
-    for c in nx.topological_sort(cond):
-        block = list(cond.nodes[c]["members"])
-        if len(block) == 1:
+    for block, coupled in dependency_blocks(needs, key=lambda s: s.name):
+        if not coupled:
             z = block[0]
             form, e, name = eqs[z]
-            if form == "x" and z not in e.free_symbols:
+            if form == "x":
                 sol[z] = e.xreplace(sol).xreplace(known)
                 continue
-        block.sort(key=lambda s: s.name)
         exprs = []
         for z in block:
             form, e, name = eqs[z]
             e = e.xreplace(sol).xreplace(known)
             exprs.append(z - e if form == "x" else e)
-        names = sorted({eqs[z][2] for z in block})
-        sol.update(_solve_block(exprs, block, "algebraic loop among " + ", ".join(names), system))
+        sol.update(_solve_block(exprs, block, loop_label(eqs[z][2] for z in block), system))
     return sol
 
 
@@ -676,7 +397,7 @@ def _solve_block(exprs, unknowns, what, system):
     if linear:
         if len(unknowns) == 1:
             if M[0, 0] == 0:
-                raise ModelError(f"{what}: the equations are singular")
+                raise singular_error(what, detail=False)
             return {unknowns[0]: sp.cancel(rhs[0] / M[0, 0])}
         try:
             Md = DomainMatrix.from_Matrix(M)
@@ -685,10 +406,7 @@ def _solve_block(exprs, unknowns, what, system):
             Md, bd = Md.to_field(), bd.to_field()
             x = Md.lu_solve(bd).to_Matrix()
         except DMNonInvertibleMatrixError:
-            raise ModelError(
-                f"{what}: the equations are singular (the elements over- or under-determine "
-                "each other's variables)"
-            ) from None
+            raise singular_error(what) from None
         except (CoercionFailed, NotImplementedError, ValueError):
             _check_regular(M, what, system)
             x = M.LUsolve(rhs)
@@ -718,21 +436,4 @@ def _check_regular(M, what, system):
     except (TypeError, ValueError):
         return
     if Mn.size and np.linalg.matrix_rank(Mn) < Mn.shape[0]:
-        raise ModelError(
-            f"{what}: the equations are singular (the elements over- or under-determine "
-            "each other's variables)"
-        )
-
-
-def _numeric_values(model, values=None):
-    """All parameter values of ``model`` as floats, ``values`` overriding."""
-    from ..exceptions import ParameterError
-
-    vals = dict(model.values)
-    for k, v in (values or {}).items():
-        vals[str(k)] = v
-    missing = [p.name for p in model.parameters if p.name not in vals]
-    if missing:
-        raise ParameterError(
-            f"model {model.name!r}: no numeric value for parameter(s) {', '.join(missing)}")
-    return {p.name: float(vals[p.name]) for p in model.parameters}
+        raise singular_error(what)

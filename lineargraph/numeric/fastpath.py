@@ -6,8 +6,11 @@ system follow from the normal tree by sparse linear algebra alone:
 * every secondary variable is a signed sum of primaries (the fundamental
   cut-sets and loops, kept as sparse rows);
 * every non-state, non-source primary (D-type elements, two-port ports,
-  dependent storage) has one elemental equation; those are ordered by their
-  dependencies (strongly connected components, scipy.sparse.csgraph) and
+  dependent storage) has one elemental equation, the causal form of its law
+  (:func:`lineargraph.core.formulation.causal_equations`, the laws of
+  :mod:`lineargraph.core.laws` with numbers for the coefficients); those are
+  ordered by their dependencies (strongly connected components,
+  :func:`lineargraph.core.reduction.dependency_blocks`) and
   substituted in order, so only the coupled blocks (algebraic loops among
   D-type elements and two-ports) are solved, as small linear systems;
 * dependent storage is handled as in :mod:`lineargraph.core.reduction`: the
@@ -41,7 +44,9 @@ import scipy.sparse as sps
 
 from ..core.domains import DOMAINS
 from ..core.elements import EnergyType
-from ..core.formulation import elemental_relations
+from ..core.formulation import causal_equations
+from ..core.reduction import (dependency_blocks, higher_index_error, input_derivative_error,
+                              loop_label, singular_error, storage_label)
 from ..exceptions import ModelError, ParameterError
 from ..core.tree import gc_paused
 
@@ -107,22 +112,6 @@ class NumericStateSpace:
         kind = "sparse" if self.is_sparse else "dense"
         return (f"<NumericStateSpace order {self.order}, {len(self.inputs)} inputs, "
                 f"{len(self.outputs)} outputs ({kind})>")
-
-
-class _Symbols(dict):
-    """Branch key -> sympy symbol, made on demand (only nonlinear laws need one)."""
-
-    def __init__(self, system, which):
-        super().__init__()
-        self._system, self._which = system, which
-
-    def __missing__(self, b):
-        import sympy as sp
-
-        dom = DOMAINS[self._system.branch(b)[2]["domain"]]
-        name = dom.across_name(b) if self._which == "a" else dom.through_name(b)
-        self[b] = sp.Symbol(name)
-        return self[b]
 
 
 def _param_value(p, vals, element):
@@ -235,103 +224,42 @@ def _numeric_state_space(system, outputs, values, keep_in_tree, keep_in_links, s
     def through(b):
         return ((b, 1.0),) if b not in in_tree else tree.cutsets[b]
 
+    def expand(var):
+        """A variable as ``[(primary or (branch, "D"), coef)]``."""
+        if var.is_derivative:
+            return (((var.branch, "D"), 1.0),)
+        return across(var.branch) if var.which == "a" else through(var.branch)
+
+    def number(el):
+        if not el.kind.law.linear:
+            raise ModelError(
+                f"element {el.name!r} is nonlinear; the numeric fast path handles linear systems "
+                "only (use System.state_model and linearize it)"
+            )
+        return _param_value(el.param, vals, el.name)
+
     # one equation per unknown primary: z_b = sum(c * primary) + sum(c * D)
     eqs = {}
     owner = {}
     state_eq = {}
     dep = []  # dependent storage branches, in declaration order of their elements
-    dep_coef = {}
-    for name, b, kind, p in elemental_relations(system, _Symbols(system, "a"), _Symbols(system, "f")):
-        if kind in ("NLf", "NLa"):
-            raise ModelError(
-                f"element {name!r} is nonlinear; the numeric fast path handles linear systems "
-                "only (use System.state_model and linearize it)"
-            )
-        k = _param_value(p, vals, name)
-        if kind in ("TF", "GY"):
-            b1, b2 = b
-            if kind == "TF":
-                if b1 in in_tree:
-                    eqs[b1] = [(x, k * c) for x, c in across(b2)]
-                    eqs[b2] = [(x, -k * c) for x, c in through(b1)]
-                else:
-                    eqs[b2] = [(x, c / k) for x, c in across(b1)]
-                    eqs[b1] = [(x, -c / k) for x, c in through(b2)]
-            else:
-                if b1 in in_tree and b2 in in_tree:
-                    eqs[b1] = [(x, k * c) for x, c in through(b2)]
-                    eqs[b2] = [(x, -k * c) for x, c in through(b1)]
-                else:
-                    eqs[b2] = [(x, c / k) for x, c in across(b1)]
-                    eqs[b1] = [(x, -c / k) for x, c in across(b2)]
-            owner[b1] = owner[b2] = name
-            continue
-        tb = b in in_tree
+    energy = {}  # dependent storage branch -> its energy variable
+    for name, c in causal_equations(system, tree, param=number):
+        b = c.target.branch
         owner[b] = name
-        if kind == "A":
-            if tb:
-                state_eq[b] = [(x, c / k) for x, c in secondary(b)]
-            else:
-                dep.append(b)
-                dep_coef[b] = k  # f = C * dV/dt
-                eqs[b] = []
-        elif kind in ("T", "Tk"):
-            s = 1.0 / k if kind == "T" else k
-            if not tb:
-                state_eq[b] = [(x, s * c) for x, c in secondary(b)]
-            else:
-                dep.append(b)
-                dep_coef[b] = k if kind == "T" else 1.0 / k  # a = L * di/dt
-                eqs[b] = []
-        elif kind == "R":
-            eqs[b] = [(x, (k if tb else 1.0 / k) * c) for x, c in secondary(b)]
-        elif kind == "G":
-            eqs[b] = [(x, (1.0 / k if tb else k) * c) for x, c in secondary(b)]
+        terms = [(x, k * cc) for k, var in c.terms for x, cc in expand(var)]
+        if c.role == "state":
+            state_eq[b] = terms
+            continue
+        if c.role == "dependent":
+            dep.append(b)
+            energy[b] = c.terms[0][1].derivative_of
+        eqs[b] = terms
     nD = len(dep)
     dcol = {b: nx + nu + j for j, b in enumerate(dep)}
-    for b in dep:
-        eqs[b] = [((b, "D"), dep_coef[b])]
 
     # dependency order of the unknowns (strongly connected components)
-    unknown = list(eqs)
-    zidx = {b: i for i, b in enumerate(unknown)}
-    rows, cols = [], []
-    for b, terms in eqs.items():
-        j = zidx[b]
-        for x, c in terms:
-            i = zidx.get(x)
-            if i is not None:
-                rows.append(i)  # z_j needs z_i
-                cols.append(j)
-    nz = len(unknown)
-    from scipy.sparse.csgraph import connected_components
-
-    G = sps.csr_matrix((np.ones(len(rows)), (rows, cols)), shape=(nz, nz))
-    ncomp, label = connected_components(G, directed=True, connection="strong") if nz else (0, [])
-    members = [[] for _ in range(ncomp)]
-    for i, c in enumerate(label):
-        members[c].append(i)
-    # topological order of the components (Kahn)
-    indeg = [0] * ncomp
-    succ = [[] for _ in range(ncomp)]
-    self_loop = set()
-    for i, j in zip(rows, cols):
-        ci, cj = label[i], label[j]
-        if ci != cj:
-            succ[ci].append(cj)
-            indeg[cj] += 1
-        elif i == j:
-            self_loop.add(ci)
-    ready = [c for c in range(ncomp) if indeg[c] == 0]
-    ready.reverse()
-    topo = []
-    while ready:
-        c = ready.pop()
-        topo.append(c)
-        for d in succ[c]:
-            indeg[d] -= 1
-            if indeg[d] == 0:
-                ready.append(d)
+    blocks = dependency_blocks({b: [x for x, c in terms if x in eqs] for b, terms in eqs.items()})
 
     R = {}  # unknown branch -> {column: value}
 
@@ -348,13 +276,11 @@ def _numeric_state_space(system, outputs, values, keep_in_tree, keep_in_links, s
                 _combine(out, R[x], c)
         return out
 
-    for comp in topo:
-        mem = members[comp]
-        if len(mem) == 1 and comp not in self_loop:
-            b = unknown[mem[0]]
+    for block, coupled in blocks:
+        if not coupled:
+            b = block[0]
             R[b] = resolve(eqs[b])
             continue
-        block = [unknown[i] for i in mem]
         bset = set(block)
         pos = {b: i for i, b in enumerate(block)}
         m = len(block)
@@ -371,13 +297,8 @@ def _numeric_state_space(system, outputs, values, keep_in_tree, keep_in_links, s
         for i, r in enumerate(rhs_rows):
             for k, v in r.items():
                 Rhs[i, cidx[k]] = v
-        names = sorted({owner[b] for b in block})
-        what = "algebraic loop among " + ", ".join(names)
         if not np.all(np.isfinite(M)) or np.linalg.matrix_rank(M) < m:
-            raise ModelError(
-                f"{what}: the equations are singular (the elements over- or under-determine "
-                "each other's variables)"
-            )
+            raise singular_error(loop_label(owner[b] for b in block))
         Xs = np.linalg.solve(M, Rhs) if used else np.zeros((m, 0))
         scale = np.abs(Xs).max() if Xs.size else 0.0
         for i, b in enumerate(block):
@@ -402,14 +323,10 @@ def _numeric_state_space(system, outputs, values, keep_in_tree, keep_in_links, s
         # energy variables of the dependent storage as functions of x and u
         Grows = []
         for b in dep:
-            g = resolve(across(b) if et[b] is EnergyType.A else through(b))
+            g = resolve(expand(energy[b]))
             scale = max((abs(v) for v in g.values()), default=0.0)
             if any(k >= nx + nu and abs(v) > _TOL * max(scale, 1.0) for k, v in g.items()):
-                raise ModelError(
-                    f"dependent storage element {owner[b]!r}: its energy variable depends on "
-                    "another storage element's derivative (higher-index model); add a small "
-                    "dissipative element to decouple them"
-                )
+                raise higher_index_error(owner[b])
             Grows.append(g)
         Gx, Gu = to_matrix(Grows, nx), to_matrix(Grows, nu, nx)
         # D = Gx x' + Gu u' and x' = Hx x + Hu u + HD D, so
@@ -421,12 +338,7 @@ def _numeric_state_space(system, outputs, values, keep_in_tree, keep_in_links, s
         if np.any(big):
             i, j = np.argwhere(big)[0]
             u = system.graph.edges[(*ends[src[j]], src[j])]["element"]
-            raise ModelError(
-                f"the state equation of {_name(system, states[i], et)} needs the derivative of "
-                f"input {u}: a dependent storage element ({', '.join(owner[b] for b in dep)}) is "
-                f"driven directly by source {u}; add a series resistance or make it an "
-                "independent storage"
-            )
+            raise input_derivative_error(_name(system, states[i], et), u, [owner[b] for b in dep])
         Dx = (Gx @ A).tocsr()
         Du = (Gx @ B).tocsr()
         Dud = Gx @ Bud + Gu.toarray()
@@ -491,8 +403,7 @@ def _solve_push_through(HD, Gx, Hx, Hu, HDGu, dep, owner):
     Y = sps.hstack([Hx, Hu, HDGu]).tocsr()
     Mrr = M[r][:, r].toarray()
     if np.linalg.matrix_rank(Mrr) < len(r):
-        raise ModelError("dependent storage " + ", ".join(owner[b] for b in dep)
-                         + ": the equations are singular")
+        raise singular_error(storage_label([owner[b] for b in dep]), detail=False)
     Yr = (Y[r] - M[r][:, o] @ Y[o]).toarray()
     Xr = np.linalg.solve(Mrr, Yr)
     X = Y.tolil()

@@ -37,7 +37,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from ..core.formulation import elemental_relations
+from ..core.formulation import equations
 from ..exceptions import ModelError, ParseError
 from ..core.classification import derivative_symbol
 
@@ -115,57 +115,21 @@ def _state_index(model, state):
                      + ", ".join(map(str, model.states)))
 
 
-def _substitutions(model, system):
+def _substitutions(eqs):
     """Symbol -> (expression, reason) for every non-state branch variable."""
-    tree, v = model.tree, model.variables
-    a, f = v.across, v.through
-    in_tree = set(tree.tree)
     sub = {}
-    from ..core.formulation import equations as _equations
-
-    eqs = _equations(system, tree)
     for e in eqs.continuity:
         sub[e.eq.lhs] = (e.eq.rhs, f"continuity (cut-set of {e.source}): {_s(e.eq)}")
     for e in eqs.compatibility:
         sub[e.eq.lhs] = (e.eq.rhs, f"compatibility (loop of {e.source}): {_s(e.eq)}")
     for e in eqs.sources:
         sub[e.eq.lhs] = (e.eq.rhs, f"source {e.source}: {_s(e.eq)}")
-    for name, b, kind, p in elemental_relations(system, a, f):
-        why = f"elemental equation of {name}"
-        if kind in ("TF", "GY"):
-            b1, b2 = b
-            if kind == "TF":
-                if b1 in in_tree:
-                    pairs = [(a[b1], p * a[b2]), (f[b2], -p * f[b1])]
-                else:
-                    pairs = [(a[b2], a[b1] / p), (f[b1], -f[b2] / p)]
-            else:
-                if b1 in in_tree and b2 in in_tree:
-                    pairs = [(a[b1], p * f[b2]), (a[b2], -p * f[b1])]
-                else:
-                    pairs = [(f[b2], a[b1] / p), (f[b1], -a[b2] / p)]
-            for z, e in pairs:
-                sub[z] = (e, f"{why}: {_s(sp.Eq(z, e, evaluate=False))}")
+    for name, c in eqs.causal:
+        if c.role == "state" or c.implicit:
             continue
-        tb = b in in_tree
-        z = e = None
-        if kind == "A" and not tb:
-            z, e = f[b], p * derivative_symbol(a[b])
-        elif kind == "T" and tb:
-            z, e = a[b], p * derivative_symbol(f[b])
-        elif kind == "Tk" and tb:
-            z, e = a[b], derivative_symbol(f[b]) / p
-        elif kind == "R":
-            z, e = (a[b], p * f[b]) if tb else (f[b], a[b] / p)
-        elif kind == "G":
-            z, e = (a[b], f[b] / p) if tb else (f[b], p * a[b])
-        elif kind == "NLf" and not tb:
-            z, e = f[b], p
-        elif kind == "NLa" and tb:
-            z, e = a[b], p
-        if z is not None:
-            tag = " (dependent storage)" if kind in ("A", "T", "Tk") else ""
-            sub[z] = (e, f"{why}{tag}: {_s(sp.Eq(z, e, evaluate=False))}")
+        z, e = eqs.symbol(c.target), c.rhs(eqs.symbol)
+        tag = " (dependent storage)" if c.role == "dependent" else ""
+        sub[z] = (e, f"elemental equation of {name}{tag}: {_s(sp.Eq(z, e, evaluate=False))}")
     return sub
 
 
@@ -173,21 +137,13 @@ def _s(eq):
     return f"{sp.sstr(eq.lhs)} = {sp.sstr(eq.rhs)}"
 
 
-def _elemental_step(model, system, i):
-    tree, v = model.tree, model.variables
+def _elemental_step(model, eqs, i):
     b = model.state_branches[i]
     x = model.states[i]
-    el = system.graph.edges[(*tree.ends[b], b)]["element"]
-    for name, br, kind, p in elemental_relations(system, v.across, v.through):
-        if br == b:
-            if kind == "A":
-                rhs = v.through[b] / p
-            elif kind == "T":
-                rhs = v.across[b] / p
-            else:
-                rhs = p * v.across[b]
-            return Step(sp.Eq(derivative_symbol(x), rhs, evaluate=False),
-                        f"elemental equation of {el}")
+    for name, c in eqs.causal:
+        if c.role == "state" and c.target.branch == b:
+            return Step(sp.Eq(derivative_symbol(x), c.rhs(eqs.symbol), evaluate=False),
+                        f"elemental equation of {name}")
     raise ModelError(f"state {x} of model {model.name!r}: no elemental equation for branch {b!r}")
 
 
@@ -230,12 +186,13 @@ def derivation(source, state, system=None, keep_in_tree=None, keep_in_links=None
     i = _state_index(model, state)
     x = model.states[i]
     dx = derivative_symbol(x)
-    sub = _substitutions(model, system)
+    eqs = equations(system, model.tree)
+    sub = _substitutions(eqs)
     deriv_base = {derivative_symbol(z): z for z in list(sub) + list(model.states)}
     states = set(model.states)
     inputs = set(model.inputs)
     rhs_of = dict(zip(model.states, model.rhs))
-    steps = [_elemental_step(model, system, i)]
+    steps = [_elemental_step(model, eqs, i)]
     rhs = steps[0].eq.rhs
     kinds = ("continuity", "compatibility", "elemental", "source")
     guard = 0
@@ -314,7 +271,7 @@ def derivations(source, system=None, keep_in_tree=None, keep_in_links=None):
 
 
 def _model_and_system(source, system, keep_in_tree, keep_in_links):
-    from ..core.reduction import StateModel
+    from ..core.model import StateModel
     from ..core.system import System
 
     if isinstance(source, System):

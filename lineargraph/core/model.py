@@ -1,0 +1,358 @@
+"""The symbolic state model: :class:`StateModel`, immutable.
+
+:func:`lineargraph.core.reduction.state_model` derives it; this module
+holds the model and its views (``A``, ``B``, ``C``, ``D`` of a linear
+model, outputs, numeric parameter values) and the light algebra those
+views and the elimination share (one cancelled fraction per coefficient).
+
+Examples
+--------
+>>> import lineargraph as lg
+>>> s = lg.System("RC"); s.voltage_source("Vs", "a"); s.resistor("R", "a", "b")
+>>> s.capacitor("C", "b")
+>>> m = s.state_model()
+>>> type(m) is StateModel, m.states, m.A
+(True, (V_C,), Matrix([[-1/(C*R)]]))
+"""
+
+from dataclasses import dataclass, field
+from functools import cached_property
+from collections.abc import Mapping
+from types import MappingProxyType
+
+import sympy as sp
+
+from ..exceptions import ModelError, ParameterError
+from .parsing import to_expr
+from .classification import derivative_symbol, t
+
+__all__ = ["StateModel"]
+
+
+@dataclass(frozen=True)
+class StateModel:
+    """An explicit symbolic state model ``x' = f(x, u)``, ``y = g(x, u)``.
+
+    Attributes
+    ----------
+    name : str
+    states : tuple of sympy.Symbol
+    state_branches : tuple of str
+        The element branch each state belongs to.
+    inputs : tuple of sympy.Symbol
+        One per source, named after the source.
+    parameters : tuple of sympy.Symbol
+        Every parameter symbol in the model, sorted by name.
+    rhs : tuple of sympy.Expr
+        ``f(x, u)``, one per state.
+    outputs : tuple of sympy.Symbol
+        Output names.
+    output_exprs : tuple of sympy.Expr
+        ``g(x, u)``, one per output.
+    observed : mapping
+        Every branch across and through variable (and the derivative of
+        each dependent-storage variable) as an expression of states and
+        inputs.
+    values : mapping
+        Numeric parameter values known to the system (name to float).
+    input_values : mapping
+        Default input signals (name to number or expression of ``t``).
+    tree : NormalTree
+    variables : Variables
+    """
+
+    name: str
+    states: tuple
+    state_branches: tuple
+    inputs: tuple
+    parameters: tuple
+    rhs: tuple
+    outputs: tuple
+    output_exprs: tuple
+    observed: MappingProxyType
+    values: MappingProxyType
+    input_values: MappingProxyType
+    tree: object = field(repr=False)
+    variables: object = field(repr=False)
+
+    # ------------------------------------------------------------- views
+    @property
+    def order(self):
+        """Number of states."""
+        return len(self.states)
+
+    @cached_property
+    def equations(self):
+        """The state equations as ``Eq(dx/dt, f)``."""
+        return tuple(sp.Eq(derivative_symbol(x), f, evaluate=False) for x, f in zip(self.states, self.rhs))
+
+    @cached_property
+    def output_equations(self):
+        """The output equations as ``Eq(y, g)``."""
+        return tuple(sp.Eq(y, g, evaluate=False) for y, g in zip(self.outputs, self.output_exprs))
+
+    @cached_property
+    def is_linear(self):
+        """True when ``f`` and ``g`` are affine in the states and inputs with
+        constant coefficients."""
+        xu = set(self.states) | set(self.inputs)
+        xut = xu | {t}
+        for e in self.rhs + self.output_exprs:
+            fs = e.free_symbols
+            if t in fs:
+                return False
+            if _affine_terms(e, xu) is not None:
+                continue  # affine by structure: every coefficient is free of xu (and of t)
+            # d e / d v is zero for every v that does not occur in e
+            for v in fs & xu:
+                if sp.diff(e, v).free_symbols & xut:
+                    return False
+        return True
+
+    def _linear(self, exprs, wrt):
+        if not self.is_linear:
+            raise ModelError(
+                f"model {self.name!r} is nonlinear; linearize it about an operating point first"
+            )
+        if not exprs:
+            return sp.zeros(0, len(wrt))
+        if not wrt:
+            return sp.zeros(len(exprs), 0)
+        # the Jacobian, cancelled entry by entry, differentiating each
+        # expression only by the variables it contains (the rest are zero)
+        col = {v: j for j, v in enumerate(wrt)}
+        M = sp.zeros(len(exprs), len(wrt))
+        for i, e in enumerate(exprs):
+            fs = e.free_symbols
+            present = [v for v in wrt if v in fs]
+            coeffs = _affine_terms(e, set(present)) if present else None
+            for v in present:
+                if coeffs is not None:
+                    d = sp.Add(*coeffs[v]) if v in coeffs else sp.S.Zero
+                else:
+                    d = sp.diff(e, v)
+                M[i, col[v]] = _cancel(d)
+        return M
+
+    @cached_property
+    def A(self):
+        """State matrix ``df/dx`` (linear models)."""
+        return self._linear(list(self.rhs), list(self.states))
+
+    @cached_property
+    def B(self):
+        """Input matrix ``df/du`` (linear models)."""
+        return self._linear(list(self.rhs), list(self.inputs))
+
+    @cached_property
+    def C(self):
+        """Output matrix ``dg/dx`` (linear models)."""
+        return self._linear(list(self.output_exprs), list(self.states))
+
+    @cached_property
+    def D(self):
+        """Feedthrough matrix ``dg/du`` (linear models)."""
+        return self._linear(list(self.output_exprs), list(self.inputs))
+
+    # ------------------------------------------------------------ queries
+    def symbols(self):
+        """Every name an output expression may use, mapped to its symbol."""
+        table = {s.name: s for s in self.observed}
+        table.update({s.name: s for s in self.states + self.inputs + self.parameters})
+        return table
+
+    def express(self, expr):
+        """``expr`` (a string or sympy expression of branch variables,
+        states, inputs and parameters) as an expression of states and inputs.
+
+        >>> import lineargraph as lg
+        >>> s = lg.System(); s.voltage_source("Vs", "a"); s.resistor("R", "a", "b")
+        >>> s.capacitor("C", "b")
+        >>> s.state_model().express("V_R*i_R")
+        (V_C**2 - 2*V_C*Vs + Vs**2)/R
+        """
+        table = self.symbols()
+        e = to_expr(expr, "output", symbols=table) if isinstance(expr, str) else sp.sympify(expr)
+        known = set(table.values()) | {t}
+        unknown = sorted((s.name for s in e.free_symbols if s not in known))
+        if unknown:
+            raise ModelError(
+                f"output {expr!s}: unknown name(s) {', '.join(unknown)}; outputs may use branch "
+                "variables (e.g. " + ", ".join(sorted(s.name for s in self.observed)[:4]) + " ...), "
+                "states, inputs and parameters"
+            )
+        obs = self.observed
+        return _tidy(e.xreplace({s: obs[s] for s in e.free_symbols if s in obs}))
+
+    def with_outputs(self, outputs):
+        """A copy of the model with ``outputs`` (names or expressions).
+
+        >>> import lineargraph as lg
+        >>> s = lg.System(); s.voltage_source("Vs", "a"); s.resistor("R", "a", "b")
+        >>> s.capacitor("C", "b")
+        >>> s.state_model().with_outputs(["i_C"]).output_exprs
+        ((-V_C + Vs)/R,)
+        """
+        names, exprs = [], []
+        for o in outputs:
+            exprs.append(self.express(o))
+            names.append(o if isinstance(o, sp.Symbol) else sp.Symbol(str(o)))
+        d = dict(self.__dict__)
+        for k in ("equations", "output_equations", "is_linear", "A", "B", "C", "D"):
+            d.pop(k, None)
+        d.update(outputs=tuple(names), output_exprs=tuple(exprs))
+        return StateModel(**d)
+
+    def numeric_values(self, values=None):
+        """Every parameter's numeric value (name to float), ``values``
+        overriding the model's own; raises ParameterError naming those missing.
+
+        >>> import lineargraph as lg
+        >>> s = lg.System(); s.voltage_source("Vs", "a"); s.resistor("R", "a", "b", 2.0)
+        >>> s.capacitor("C", "b")
+        >>> s.state_model().numeric_values({"C": 1e-3})
+        {'C': 0.001, 'R': 2.0}
+        """
+        return _numeric_values(self, values)
+
+    def __str__(self):
+        from .printing import model_text
+
+        return model_text(self)
+
+    def _repr_latex_(self):
+        from .printing import model_latex
+
+        return "$\\displaystyle " + model_latex(self) + "$"
+
+
+class _TidyOnRead(Mapping):
+    """The observed expressions, each passed through :func:`_tidy` the first
+    time it is read (cancelling every branch variable of a large network up
+    front costs more than the rest of the derivation)."""
+
+    __slots__ = ("_raw", "_done")
+
+    def __init__(self, raw):
+        self._raw = raw
+        self._done = {}
+
+    def __getitem__(self, key):
+        try:
+            return self._done[key]
+        except KeyError:
+            pass
+        e = _tidy(self._raw[key])  # KeyError for an unknown key, as a dict
+        self._done[key] = e
+        return e
+
+    def __iter__(self):
+        return iter(self._raw)
+
+    def __len__(self):
+        return len(self._raw)
+
+    def __contains__(self, key):
+        return key in self._raw
+
+    def __repr__(self):
+        return repr(dict(self))
+
+    def add_free_symbols(self, known, skip):
+        """``known`` plus the free symbols of every tidied expression.
+
+        Cancelling can only remove symbols, so an expression is tidied here
+        only when its raw form has a symbol not yet in ``known | skip``."""
+        known = set(known)
+        for k, e in self._raw.items():
+            if e.free_symbols - known - skip:
+                known |= self[k].free_symbols
+        return known
+
+
+def _is_monomial(e):
+    """A rational number times symbols to integer powers (which
+    :func:`sympy.cancel` returns unchanged)."""
+    if e.is_Symbol or e.is_Rational:
+        return True
+    if e.is_Pow:
+        return e.base.is_Symbol and e.exp.is_Integer
+    if e.is_Mul:
+        return all(a.is_Symbol or a.is_Rational or (a.is_Pow and a.base.is_Symbol and a.exp.is_Integer)
+                   for a in e.args)
+    return False
+
+
+def _cancel(e):
+    """:func:`sympy.cancel`, skipped for a monomial (already canonical) and
+    memoised (sympy expressions are immutable and hash by structure; a
+    cancelled coefficient of a state equation is met again in ``A``)."""
+    if _is_monomial(e):
+        return e
+    c = _CANCELLED.get(e)
+    if c is None:
+        # cancelling is for display; on a large multivariate expression sympy's
+        # GCD can take minutes, so a large coefficient is kept as it is
+        c = sp.cancel(e) if sp.count_ops(e) <= CANCEL_LIMIT else e
+        if len(_CANCELLED) > 100_000:
+            _CANCELLED.clear()
+        _CANCELLED[e] = c
+        _CANCELLED.setdefault(c, c)  # cancel is idempotent
+    return c
+
+
+_CANCELLED = {}
+
+#: Largest expression (in sympy operations) that the derivation cancels into
+#: one fraction; larger ones are kept unsimplified (still exact).
+CANCEL_LIMIT = 400
+
+
+def _affine_terms(e, xset):
+    """``{x: [terms of its coefficient]}`` with key ``1`` for the terms free
+    of ``xset``, when ``e`` is affine in ``xset`` by its structure (sums and
+    products, no expansion); None otherwise."""
+    fs = e.free_symbols
+    if not fs & xset:
+        return {1: [e]}
+    if e in xset:
+        return {e: [sp.S.One]}
+    if e.is_Add:
+        out = {}
+        for a in e.args:
+            d = _affine_terms(a, xset)
+            if d is None:
+                return None
+            for k, v in d.items():
+                out.setdefault(k, []).extend(v)
+        return out
+    if e.is_Mul:
+        dep = [i for i, a in enumerate(e.args) if a.free_symbols & xset]
+        if len(dep) != 1:
+            return None
+        d = _affine_terms(e.args[dep[0]], xset)
+        if d is None:
+            return None
+        rest = sp.Mul(*[a for i, a in enumerate(e.args) if i != dep[0]])
+        return {k: [rest * c for c in v] for k, v in d.items()}
+    return None
+
+
+def _tidy(e):
+    """Light simplification: one fraction per coefficient."""
+    try:
+        return sp.cancel(e) if e.count_ops() <= CANCEL_LIMIT else e
+    except (sp.PolynomialError, TypeError, ValueError):
+        return e
+
+
+def _numeric_values(model, values=None):
+    """All parameter values of ``model`` as floats, ``values`` overriding."""
+    vals = dict(model.values)
+    for k, v in (values or {}).items():
+        vals[str(k)] = v
+    missing = [p.name for p in model.parameters if p.name not in vals]
+    if missing:
+        raise ParameterError(
+            f"model {model.name!r}: no numeric value for parameter(s) {', '.join(missing)}")
+    return {p.name: float(vals[p.name]) for p in model.parameters}
