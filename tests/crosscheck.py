@@ -275,3 +275,42 @@ def classify(system, rng, n_freq=3):
         if growth[1] > 10 * growth[0] and growth[1] > 1e2:
             return "improper"
     return "regular"
+
+
+def compare_numeric(system, ss, values, rng, n_freq=3, rtol=1e-6):
+    """Compare a numeric state space ``ss`` (dense, from
+    ``numeric_state_space(system, outputs=..., values=values)``) with the
+    descriptor system of ``system`` at the same parameter ``values`` (name
+    to float): the transfer function from every input to every output of
+    ``ss`` and the characteristic polynomial, at ``n_freq`` random complex
+    frequencies; raise :class:`Mismatch` on a difference.
+
+    Returns the number of transfer-function entries compared.
+    """
+    E, A, B, xnames, inputs, params = descriptor(system)
+    vals = {p: sp.Float(float(values[p.name])) for p in params}
+    En, An, Bn = _num(E, vals), _num(A, vals), _num(B, vals)
+    if sorted(ss.inputs) != sorted(inputs):
+        raise Mismatch(f"inputs differ: engine {list(ss.inputs)}, cross-check {inputs}")
+    perm = [inputs.index(u) for u in ss.inputs]
+    Bn = Bn[:, perm] if Bn.size else Bn
+    rows = [xnames.index(o) for o in ss.outputs]
+    Am, Bm, Cm, Dm = (np.asarray(M, dtype=complex) for M in (ss.A, ss.B, ss.C, ss.D))
+    n = Am.shape[0]
+    ratios, count = [], 0
+    for _ in range(n_freq):
+        s = complex(rng.uniform(-1.5, 1.5), rng.uniform(0.3, 2.5))
+        M = s * En - An
+        ratios.append(np.linalg.det(M) / (np.linalg.det(s * np.eye(n) - Am) if n else 1.0))
+        X = np.linalg.solve(M, Bn)[rows]
+        H = Cm @ np.linalg.solve(s * np.eye(n) - Am, Bm) + Dm if n else Dm
+        scale = max(1.0, float(np.abs(X).max()) if X.size else 1.0)
+        for i, name in enumerate(ss.outputs):
+            count += X.shape[1]
+            if not np.allclose(X[i], H[i], rtol=rtol, atol=rtol * scale):
+                raise Mismatch(f"transfer function to {name} differs at s={s:.4g}: cross-check "
+                               f"{X[i]}, numeric engine {H[i]}")
+    for r in ratios[1:]:
+        if abs(r - ratios[0]) > 1e-6 * max(abs(ratios[0]), abs(r)):
+            raise Mismatch(f"characteristic polynomials differ: {ratios} is not constant")
+    return count

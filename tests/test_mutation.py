@@ -5,19 +5,20 @@ Two mutants, each installed by a fixture with ``monkeypatch``:
 * ``flipped_cutset``: the normal tree's first non-trivial fundamental
   cut-set gets one coefficient negated (a continuity equation with a
   wrong sign), as :mod:`lineargraph.core.reduction` reads it;
-* ``flipped_transformer``: the engine's source is recompiled with the
-  transformer's through relation ``f2 = -N f1`` turned into ``f2 = +N f1``
-  (one character of :mod:`lineargraph.core.reduction`).
+* ``flipped_transformer``: the transformer's law object in the law table
+  (:data:`lineargraph.core.elements.KINDS`, :mod:`lineargraph.core.laws`)
+  gives its through relation as ``f2 = +N f1`` instead of ``f2 = -N f1``
+  (in both tree placements).  The symbolic state model and the numeric
+  fast path both read that one law.
 
-For each mutant the engine still derives models, and
-:func:`crosscheck.compare` must reject them; without the mutant the same
-systems pass.
+For each mutant the engine still derives models, and the cross-check
+(:func:`crosscheck.compare` for the symbolic model,
+:func:`crosscheck.compare_numeric` for the numeric one) must reject them;
+without the mutant the same systems pass.  The transformer mutant records
+every relation it flipped, and the tests fail when there is none.
 """
 
 import dataclasses
-import inspect
-import sys
-import types
 from types import MappingProxyType
 
 import numpy as np
@@ -25,6 +26,7 @@ import pytest
 
 import crosscheck as cc
 import lineargraph as lg
+from lineargraph.core.elements import KINDS
 from lineargraph.core.system import System
 
 
@@ -88,20 +90,33 @@ def flipped_cutset(monkeypatch):
 
 @pytest.fixture
 def flipped_transformer(monkeypatch):
-    sm_module = sys.modules["lineargraph.core.reduction"]  # lg.state_model is the function
-    src = inspect.getsource(sm_module)
-    old = 'eqs[f[b2]] = ("x", -p * F_expr[b1], name)'
-    if src.count(old) != 1:
-        pytest.skip("state_model.py changed: the transformer relation to mutate is not found "
-                    "exactly once; update this mutation")
-    mutated = types.ModuleType("lineargraph.core.reduction")
-    mutated.__package__ = "lineargraph.core"
-    mutated.__file__ = sm_module.__file__
-    exec(compile(src.replace(old, 'eqs[f[b2]] = ("x", +p * F_expr[b1], name)'),
-                 sm_module.__file__, "exec"), mutated.__dict__)
-    monkeypatch.setitem(sys.modules, "lineargraph.core.reduction", mutated)
-    monkeypatch.setattr(lg, "state_model", mutated.state_model, raising=False)
-    return mutated
+    """The transformer law with ``f2 = +N f1``; yields the list of the
+    causal equations it flipped."""
+    law_class = type(KINDS["transformer"].law)
+    original = law_class.causal
+    flipped = []
+
+    def mutant(self, branches, in_tree, p, *args, **kwargs):
+        out = []
+        for c in original(self, branches, in_tree, p, *args, **kwargs):
+            if c.target.which == "f":  # f2 = -N f1 (port 1 in the tree) or f1 = -f2/N
+                c = dataclasses.replace(c, terms=tuple((-k, v) for k, v in c.terms))
+                flipped.append(c)
+            out.append(c)
+        return tuple(out)
+
+    monkeypatch.setattr(law_class, "causal", mutant)
+    return flipped
+
+
+def numeric_check(s, rng):
+    """The numeric fast path of ``s`` at random positive values, with every
+    branch variable as an output, against the cross-check."""
+    values = {k: float(np.exp(rng.uniform(np.log(0.3), np.log(3.0))))
+              for k in sorted(s.parameter_names())}
+    names = [x for x in cc.descriptor(s)[3] if not x.startswith("e[")]
+    ss = lg.numeric_state_space(s, outputs=names, values=values, sparse=False)
+    return cc.compare_numeric(s, ss, values, rng)
 
 
 @pytest.mark.parametrize("build", SYSTEMS, ids=lambda f: f.__name__)
@@ -118,10 +133,24 @@ def test_flipped_cutset_sign_is_caught(flipped_cutset, build):
         cc.compare(s, model, np.random.default_rng(1))
 
 
+@pytest.mark.parametrize("build", SYSTEMS, ids=lambda f: f.__name__)
+def test_unmutated_numeric_path_passes(build):
+    assert numeric_check(build(), np.random.default_rng(1)) > 0
+
+
 @pytest.mark.parametrize("build", [gear_chain, dc_motor], ids=lambda f: f.__name__)
 def test_flipped_transformer_sign_is_caught(flipped_transformer, build):
     s = build()
     model = s.state_model()
-    assert type(model).__module__ == "lineargraph.core.reduction"
+    assert flipped_transformer, "the transformer law gave no through relation to mutate"
+    assert type(model).__module__ == "lineargraph.core.model"
     with pytest.raises(cc.Mismatch):
         cc.compare(s, model, np.random.default_rng(1))
+
+
+@pytest.mark.parametrize("build", [gear_chain, dc_motor], ids=lambda f: f.__name__)
+def test_flipped_transformer_sign_is_caught_in_the_numeric_path(flipped_transformer, build):
+    s = build()
+    with pytest.raises(cc.Mismatch):
+        numeric_check(s, np.random.default_rng(1))
+    assert flipped_transformer, "the transformer law gave no through relation to mutate"
