@@ -55,7 +55,7 @@ from .formulation import equations
 from ..exceptions import ModelError
 from .tree import gc_paused
 from .classification import derivative_symbol, t
-from .model import StateModel, _TidyOnRead, _affine_terms, _cancel, _tidy, CANCEL_LIMIT
+from .model import StateModel, _TidyOnRead, _affine_terms, _cancel, CANCEL_LIMIT
 
 __all__ = ["state_model", "dependency_blocks"]
 
@@ -369,13 +369,13 @@ def _solve_algebraic(eqs, known, system):
     for block, coupled in dependency_blocks(needs, key=lambda s: s.name):
         if not coupled:
             z = block[0]
-            form, e, name = eqs[z]
+            form, e, _ = eqs[z]
             if form == "x":
                 sol[z] = e.xreplace(sol).xreplace(known)
                 continue
         exprs = []
         for z in block:
-            form, e, name = eqs[z]
+            form, e, _ = eqs[z]
             e = e.xreplace(sol).xreplace(known)
             exprs.append(z - e if form == "x" else e)
         sol.update(_solve_block(exprs, block, loop_label(eqs[z][2] for z in block), system))

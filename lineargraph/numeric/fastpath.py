@@ -13,7 +13,8 @@ system follow from the normal tree by sparse linear algebra alone:
   :func:`lineargraph.core.reduction.dependency_blocks`) and
   substituted in order, so only the coupled blocks (algebraic loops among
   D-type elements and two-ports) are solved, as small linear systems;
-* dependent storage is handled as in :mod:`lineargraph.core.reduction`: the
+* dependent storage is handled as in :mod:`lineargraph.core.reduction` (with
+  the same checks and error messages): the
   derivative ``D`` of each dependent energy variable ``g(x, u)`` satisfies
   ``D = dg/dx x' + dg/du u'`` with ``x' = h(x, u, D)``, one small linear
   system for all the ``D``.
@@ -213,10 +214,6 @@ def _numeric_state_space(system, outputs, values, keep_in_tree, keep_in_links, s
     ucol = {b: nx + j for j, b in enumerate(src)}
     known_col = dict(xcol)
     known_col.update(ucol)
-
-    def secondary(b):
-        """The secondary variable of ``b`` as ``[(branch, coef)]`` over primaries."""
-        return tree.cutsets[b] if b in in_tree else tree.loops[b]
 
     def across(b):
         return ((b, 1.0),) if b in in_tree else tree.loops[b]
