@@ -49,7 +49,7 @@ import numpy as np
 import sympy as sp
 
 from .._api import check_kwargs, params_alias, require_extra
-from ..exceptions import AnalysisError, ModelError
+from ..exceptions import AnalysisError
 from ..core.classification import t as _t
 from ..core.reduction import StateModel
 from ..core.system import System

@@ -46,7 +46,6 @@ import sympy as sp
 
 from .lti import (_name_index, parameter_values, symbolic_matrices)
 from .._api import check_kwargs, params_alias, require_extra
-from ..core.parameters import resolve_parameters
 from ..numeric import metrics as _metrics
 from ..exceptions import AnalysisError, MissingExtraError
 from ..sim.sensitivity import sensitivities

@@ -42,7 +42,7 @@ from scipy import integrate, optimize
 
 from ..numeric.codegen import generate
 from ..numeric.lti import LTI
-from .._api import check_kwargs, require_extra
+from .._api import check_kwargs
 from ..core.parameters import resolve_parameters
 from ..exceptions import ArgumentError, ModelError, ParameterError, SimulationError
 from ..core.parsing import to_expr
