@@ -1,13 +1,27 @@
-"""The ``lineargraph`` command.
+"""The ``lineargraph`` command: every subcommand is defined here.
 
 Subcommands
 -----------
 ``lineargraph equations MODEL [--format text|latex|json] [--parameter-set NAME]``
-    Derive and print the state equations.  MODEL is a model's Python file
-    (code: it is run) or a saved JSON system (data: never run).
+    Derive and print the state equations.
+``lineargraph simulate MODEL [--t-end T] [--param NAME=VALUE ...] [--plot FILE.png] [--csv FILE] [--parameter-set NAME] [--max-steps N] [--max-wall-time S]``
+    Simulate a model (:func:`lineargraph.simulate`), print the final states
+    and the events, and write a CSV and/or a plot.
+``lineargraph draw MODEL --out FILE.png [--parameter-set NAME] [--view graph|tree|links|all] [--dpi N]``
+    Draw the linear graph, its normal tree and its links
+    (:func:`lineargraph.teaching.draw`).
+``lineargraph check MODEL [--parameter-set NAME] [--unit NAME=UNIT ...] [--output EXPR ...]``
+    Check units and dimensions (:func:`lineargraph.units.check`); exit
+    status 1 when there is an error, 0 otherwise.
 
-Every error of the package is printed as one line ``error: ...`` with
-exit status 2.
+MODEL is a model's Python file (code: it is run) or a saved JSON system
+(data: never run).  Every error of the package is printed as one line
+``error: ...`` with exit status 2.
+
+The library modules only provide functions; this module turns command
+lines into calls of them.  Building the parser imports neither scipy nor
+matplotlib: the simulation driver (scipy) is imported when ``simulate``
+runs, and matplotlib when a figure is drawn.
 """
 
 import argparse
@@ -16,10 +30,17 @@ import sys
 
 import sympy as sp
 
-from .exceptions import LineargraphError
 from .core.io import load_model
+from .core.printing import equations_text, model_latex
+from .exceptions import LineargraphError, ParameterError, UnitError
+from .teaching.drawing import VIEWS, draw
+from .units.dimensions import Finding
+from .units.report import CheckReport, check
 
-__all__ = ["main", "model_json"]
+__all__ = ["main", "build_parser", "model_json"]
+
+_MODEL_HELP = "model .py file or saved .json system"
+_PARAMETER_SET_HELP = "named parameter set of a model file"
 
 
 def model_json(model):
@@ -60,50 +81,184 @@ def model_json(model):
     }
 
 
+# ---------------------------------------------------------------- equations
 def _equations(args):
     system = load_model(args.model, args.parameter_set)
     model = system.state_model()
     if args.format == "json":
         print(json.dumps(model_json(model), indent=1))
     elif args.format == "latex":
-        from .core.printing import model_latex
-
         print(model_latex(model))
     else:
-        from .core.printing import equations_text
-
         print(equations_text(system.equations()))
         print()
         print(model)
     return 0
 
 
+# ----------------------------------------------------------------- simulate
+def _parse_assignments(items):
+    """``["R=2", ...]`` of ``--param`` to ``{"R": 2.0, ...}``."""
+    out = {}
+    for it in items or ():
+        if "=" not in it:
+            raise ParameterError(f"--param {it!r}: expected NAME=VALUE")
+        k, v = it.split("=", 1)
+        k = k.strip()
+        try:
+            out[k] = float(v)
+        except ValueError:
+            raise ParameterError(f"--param {k}: value {v!r} is not a number") from None
+    return out
+
+
+def _simulate(args):
+    # the driver imports scipy: loaded when a simulation runs, not to build the parser
+    from .sim.driver import simulate, unit_of
+
+    system = load_model(args.model, args.parameter_set)
+    r = simulate(system, args.t_end, params=_parse_assignments(args.param),
+                 max_steps=args.max_steps, max_wall_time=args.max_wall_time)
+    print(r.message)
+    print(f"method: {r.method} ({r.method_info})")
+    for n in r.state_names:
+        print(f"  {n}(t_end) = {r[n][-1]:.6g} {unit_of(n)}")
+    for tt, lab in r.events[:20]:
+        print(f"  event t={tt:.6g} s: {lab}")
+    if len(r.events) > 20:
+        print(f"  ... {len(r.events) - 20} more events")
+    if args.csv:
+        r.to_csv(args.csv)
+        print(f"wrote {args.csv}")
+    if args.plot:
+        import matplotlib  # heavy, loaded only for a plot
+
+        matplotlib.use("Agg")
+        r.plot(path=args.plot)
+        print(f"wrote {args.plot}")
+    return 0
+
+
+# --------------------------------------------------------------------- draw
+def _draw(args):
+    system = load_model(args.model, args.parameter_set)
+    fig = draw(system, view=args.view)
+    try:
+        fig.savefig(args.out, dpi=args.dpi)
+    except (OSError, ValueError) as exc:
+        raise LineargraphError(f"cannot write drawing to {args.out!r}: {exc}") from None
+    print(f"wrote {args.out}")
+    return 0
+
+
+# -------------------------------------------------------------------- check
+def _parse_unit_args(items):
+    """``["J1=g*m^2", ...]`` of ``--unit`` to ``{"J1": "g*m^2", ...}``."""
+    out = {}
+    for it in items or []:
+        name, sep, unit = it.partition("=")
+        if not sep or not name.strip() or not unit.strip():
+            raise UnitError(f"--unit {it!r}: expected NAME=UNIT, e.g. J1=g*m^2")
+        out[name.strip()] = unit.strip()
+    return out
+
+
+def _check(args):
+    try:
+        system = load_model(args.model, args.parameter_set)
+    except LineargraphError as exc:
+        # a model that cannot be built is a finding of the check (exit 1), not a usage error
+        print(CheckReport(str(args.model), (Finding("error", None, str(exc)),)))
+        return 1
+    report = check(system, outputs=args.output or None, units=_parse_unit_args(args.unit))
+    print(report)
+    return 0 if report.ok else 1
+
+
+# ------------------------------------------------------------------- parser
 def build_parser():
-    """The argument parser (subcommands register here)."""
+    """The argument parser of the ``lineargraph`` command, with every subcommand.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        Parsed arguments carry ``func``, the function that runs the
+        subcommand and returns the exit status.
+
+    Examples
+    --------
+    >>> p = build_parser()
+    >>> a = p.parse_args(["simulate", "m.py", "--t-end", "2"])
+    >>> a.command, a.t_end, a.max_steps
+    ('simulate', 2.0, 200000)
+    >>> p.parse_args(["draw", "m.py", "--out", "g.png"]).view
+    'all'
+    >>> p.parse_args(["check", "m.py", "--unit", "J1=g*m^2"]).unit
+    ['J1=g*m^2']
+    """
     p = argparse.ArgumentParser(prog="lineargraph",
                                 description="Linear graphs to state equations and simulators.")
     sub = p.add_subparsers(dest="command", required=True)
+
     e = sub.add_parser("equations", help="derive and print the state equations")
-    e.add_argument("model", help="model .py file or saved .json system")
+    e.add_argument("model", help=_MODEL_HELP)
     e.add_argument("--format", choices=("text", "latex", "json"), default="text")
-    e.add_argument("--parameter-set", default=None, help="named parameter set of a model file")
+    e.add_argument("--parameter-set", default=None, help=_PARAMETER_SET_HELP)
     e.set_defaults(func=_equations)
-    for register in _extensions():
-        register(sub)
+
+    s = sub.add_parser("simulate", help="simulate a model and write its plot / CSV")
+    s.add_argument("model", help=_MODEL_HELP)
+    s.add_argument("--t-end", type=float, default=5.0, help="end time in s (default 5)")
+    s.add_argument("--param", action="append", metavar="NAME=VALUE",
+                   help="override a parameter or constant input (repeatable)")
+    s.add_argument("--plot", default=None, metavar="FILE.png", help="write a plot")
+    s.add_argument("--csv", default=None, metavar="FILE",
+                   help="write t, the states (as `equations --format json` lists them) and outputs")
+    s.add_argument("--parameter-set", default=None, help=_PARAMETER_SET_HELP)
+    s.add_argument("--max-steps", type=int, default=200_000, help="step bound")
+    s.add_argument("--max-wall-time", type=float, default=120.0, help="wall-time bound, s")
+    s.set_defaults(func=_simulate)
+
+    d = sub.add_parser("draw", help="draw the linear graph, normal tree and links")
+    d.add_argument("model", help=_MODEL_HELP)
+    d.add_argument("--out", required=True, help="output image file (.png, .svg, .pdf)")
+    d.add_argument("--parameter-set", default=None, help=_PARAMETER_SET_HELP)
+    d.add_argument("--view", choices=VIEWS, default="all")
+    d.add_argument("--dpi", type=int, default=120)
+    d.set_defaults(func=_draw)
+
+    c = sub.add_parser(
+        "check", help="check units and dimensions of a model (exit 1 on an error)")
+    c.add_argument("model", help="model .py file (run) or saved .json system (read)")
+    c.add_argument("--parameter-set", default=None, help=_PARAMETER_SET_HELP)
+    c.add_argument("--unit", action="append", default=[], metavar="NAME=UNIT",
+                   help="declare the unit a parameter's number is written in (repeatable)")
+    c.add_argument("--output", action="append", default=[], metavar="EXPR",
+                   help="an output expression to check as well (repeatable)")
+    c.set_defaults(func=_check)
     return p
 
 
-def _extensions():
-    """Subcommand registrars of other modules (simulate, draw, check ...)."""
-    from .sim import driver
-    from .teaching import drawing
-    from .units import report
-
-    return [driver.register_cli, drawing.register_cli, report.register_cli]
-
-
 def main(argv=None):
-    """Entry point of the ``lineargraph`` command."""
+    """Entry point of the ``lineargraph`` command.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The arguments (default: ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        The exit status: 0 on success, 1 when ``check`` finds an error,
+        2 on an error of the package (printed as one line ``error: ...``
+        on stderr).
+
+    Examples
+    --------
+    >>> main(["equations", "no_such_model.py"])
+    2
+    """
     parser = build_parser()
     args = parser.parse_args(argv)
     try:

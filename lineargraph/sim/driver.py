@@ -47,7 +47,7 @@ from ..core.parsing import to_expr
 from ..core.reduction import StateModel
 from ..core.classification import t as T_SYMBOL
 
-__all__ = ["simulate", "SimulationResult", "choose_method", "unit_of", "register_cli"]
+__all__ = ["simulate", "SimulationResult", "choose_method", "unit_of"]
 
 _METHODS = {"RK45": integrate.RK45, "RK23": integrate.RK23, "DOP853": integrate.DOP853,
             "Radau": integrate.Radau, "BDF": integrate.BDF, "LSODA": integrate.LSODA}
@@ -744,67 +744,3 @@ def simulate(model, t_end, x0=None, inputs=None, params=None, *, outputs=None, m
     wall = time.perf_counter() - budget.start
     return SimulationResult(eng, T, X, M, method, info, nfev, njev, budget.steps, events, wall)
 
-
-# --------------------------------------------------------------------- CLI
-def _parse_assignments(items):
-    out = {}
-    for it in items or ():
-        if "=" not in it:
-            raise ParameterError(f"--param {it!r}: expected NAME=VALUE")
-        k, v = it.split("=", 1)
-        k = k.strip()
-        try:
-            out[k] = float(v)
-        except ValueError:
-            raise ParameterError(f"--param {k}: value {v!r} is not a number") from None
-    return out
-
-
-def _cli(args):
-    from ..core.io import load_model
-
-    system = load_model(args.model, args.parameter_set)
-    r = simulate(system, args.t_end, params=_parse_assignments(args.param),
-                 max_steps=args.max_steps, max_wall_time=args.max_wall_time)
-    print(r.message)
-    print(f"method: {r.method} ({r.method_info})")
-    for n in r.state_names:
-        print(f"  {n}(t_end) = {r[n][-1]:.6g} {unit_of(n)}")
-    for tt, lab in r.events[:20]:
-        print(f"  event t={tt:.6g} s: {lab}")
-    if len(r.events) > 20:
-        print(f"  ... {len(r.events) - 20} more events")
-    if args.csv:
-        r.to_csv(args.csv)
-        print(f"wrote {args.csv}")
-    if args.plot:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        r.plot(path=args.plot)
-        print(f"wrote {args.plot}")
-    return 0
-
-
-def register_cli(subparsers):
-    """Add ``lineargraph simulate MODEL [--t-end T] [--param NAME=VALUE ...]
-    [--plot FILE.png] [--csv FILE] [--parameter-set NAME]``.
-
-    >>> import argparse
-    >>> p = argparse.ArgumentParser(); sub = p.add_subparsers()
-    >>> register_cli(sub)
-    >>> p.parse_args(["simulate", "m.py", "--t-end", "2"]).t_end
-    2.0
-    """
-    p = subparsers.add_parser("simulate", help="simulate a model and write its plot / CSV")
-    p.add_argument("model", help="model .py file or saved .json system")
-    p.add_argument("--t-end", type=float, default=5.0, help="end time in s (default 5)")
-    p.add_argument("--param", action="append", metavar="NAME=VALUE",
-                   help="override a parameter or constant input (repeatable)")
-    p.add_argument("--plot", default=None, metavar="FILE.png", help="write a plot")
-    p.add_argument("--csv", default=None, metavar="FILE",
-                   help="write t, the states (as `equations --format json` lists them) and outputs")
-    p.add_argument("--parameter-set", default=None, help="named parameter set of a model file")
-    p.add_argument("--max-steps", type=int, default=200_000, help="step bound")
-    p.add_argument("--max-wall-time", type=float, default=120.0, help="wall-time bound, s")
-    p.set_defaults(func=_cli)

@@ -30,12 +30,14 @@ Examples
 
 from collections import defaultdict, deque
 
+import networkx as nx
+
 from ..core.domains import DOMAINS
 from ..core.elements import EnergyType
 from ..exceptions import LineargraphError
 
 __all__ = ["draw", "layout", "branch_artists", "TYPE_COLORS", "TREE_STYLE", "LINK_STYLE",
-           "register_cli"]
+           "VIEWS"]
 
 #: Colour of each energy type.
 TYPE_COLORS = {
@@ -62,7 +64,8 @@ _TYPE_LEGEND = {
 TREE_STYLE = {"linestyle": "-", "linewidth": 3.0}
 LINK_STYLE = {"linestyle": "--", "linewidth": 1.4}
 
-_VIEWS = ("graph", "tree", "links", "all")
+#: The views of :func:`draw`: the graph, the normal tree, the links, or all three side by side.
+VIEWS = ("graph", "tree", "links", "all")
 
 
 def _grounds(system):
@@ -112,7 +115,6 @@ def layout(system, dx=1.0, dy=2.2, gap=1.2, fan=1.2):
     >>> pos["gnd_e"][1] < pos["a"][1], len(boxes)
     (True, 1)
     """
-    import networkx as nx
 
     g = nx.Graph()
     for u, v in system.graph.edges():
@@ -404,8 +406,8 @@ def draw(system, view="all", *, keep_in_tree=None, keep_in_links=None, figsize=N
     """
     if kwargs:
         raise TypeError(f"draw() got unknown keyword argument(s): {', '.join(sorted(kwargs))}")
-    if view not in _VIEWS:
-        raise LineargraphError(f"unknown view {view!r}; choose one of {', '.join(_VIEWS)}")
+    if view not in VIEWS:
+        raise LineargraphError(f"unknown view {view!r}; choose one of {', '.join(VIEWS)}")
     from matplotlib.figure import Figure
 
     tree = system.normal_tree(keep_in_tree, keep_in_links)
@@ -439,33 +441,3 @@ def draw(system, view="all", *, keep_in_tree=None, keep_in_links=None, figsize=N
                         hspace=0.25, left=0.02, right=0.98)
     return fig
 
-
-def register_cli(subparsers):
-    """Add ``lineargraph draw MODEL --out FILE.png [--parameter-set NAME] [--view ...]``.
-
-    >>> import argparse
-    >>> p = argparse.ArgumentParser(); sub = p.add_subparsers()
-    >>> register_cli(sub)
-    >>> p.parse_args(["draw", "m.py", "--out", "g.png"]).view
-    'all'
-    """
-    d = subparsers.add_parser("draw", help="draw the linear graph, normal tree and links")
-    d.add_argument("model", help="model .py file or saved .json system")
-    d.add_argument("--out", required=True, help="output image file (.png, .svg, .pdf)")
-    d.add_argument("--parameter-set", default=None, help="named parameter set of a model file")
-    d.add_argument("--view", choices=_VIEWS, default="all")
-    d.add_argument("--dpi", type=int, default=120)
-    d.set_defaults(func=_cli_draw)
-
-
-def _cli_draw(args):
-    from ..core.io import load_model
-
-    system = load_model(args.model, args.parameter_set)
-    fig = draw(system, view=args.view)
-    try:
-        fig.savefig(args.out, dpi=args.dpi)
-    except (OSError, ValueError) as exc:
-        raise LineargraphError(f"cannot write drawing to {args.out!r}: {exc}") from None
-    print(f"wrote {args.out}")
-    return 0

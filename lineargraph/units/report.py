@@ -1,11 +1,11 @@
-"""``lineargraph check``: units and dimensions of a model, reported.
+"""Units and dimensions of a model, reported (the ``lineargraph check`` command).
 
 :func:`check` runs every unit and dimension check of
 :func:`lineargraph.units.check_dimensions` on a system (declared units,
 parameter expressions against their kinds and their ports' domains,
 nonlinear laws, source and output expressions, every derived state
 equation) and returns a :class:`CheckReport` of errors and warnings, each
-naming the element.  The command::
+naming the element.  The command (defined in :mod:`lineargraph.cli`)::
 
     lineargraph check MODEL [--parameter-set NAME] [--unit NAME=UNIT ...] [--output EXPR ...]
 
@@ -30,9 +30,10 @@ check 'RC': no unit or dimension problems (3 elements, 1 state equation checked)
 
 from dataclasses import dataclass
 
-from ..exceptions import ElementError, LineargraphError, UnitError
+from ..exceptions import ElementError, LineargraphError
+from .dimensions import Finding, check_dimensions, declare, unit_table
 
-__all__ = ["CheckReport", "check", "register_cli"]
+__all__ = ["CheckReport", "check"]
 
 
 @dataclass(frozen=True)
@@ -114,71 +115,19 @@ def check(system, *, outputs=None, units=None, **kwargs):
     """
     if kwargs:
         raise ElementError(f"check() got unknown keyword argument(s): {', '.join(sorted(kwargs))}")
-    from . import dimensions as _units
-
     if units:
-        _units.declare(system, units)
+        declare(system, units)
     model = None
     findings = []
     try:
         model = system.state_model()
     except LineargraphError as exc:
-        findings.append(_units.Finding("error", None, f"the state model cannot be derived: {exc}"))
+        findings.append(Finding("error", None, f"the state model cannot be derived: {exc}"))
     if model is not None:
-        findings = _units.check_dimensions(system, model=model, outputs=outputs)
+        findings = check_dimensions(system, model=model, outputs=outputs)
     else:
-        table, origin, more = _units.unit_table(system)
+        table, origin, more = unit_table(system)
         findings = more + findings
     return CheckReport(system.name, tuple(findings), len(system.elements),
                        0 if model is None else model.order)
 
-
-def _parse_unit_args(items):
-    out = {}
-    for it in items or []:
-        name, sep, unit = it.partition("=")
-        if not sep or not name.strip() or not unit.strip():
-            raise UnitError(f"--unit {it!r}: expected NAME=UNIT, e.g. J1=g*m^2")
-        out[name.strip()] = unit.strip()
-    return out
-
-
-def _run(args):
-    import sys
-
-    from ..core.io import load_model
-    from .dimensions import Finding
-
-    try:
-        system = load_model(args.model, args.parameter_set)
-    except LineargraphError as exc:
-        report = CheckReport(str(args.model), (Finding("error", None, str(exc)),))
-        print(report)
-        return 1
-    try:
-        report = check(system, outputs=args.output or None, units=_parse_unit_args(args.unit))
-    except LineargraphError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
-    print(report)
-    return 0 if report.ok else 1
-
-
-def register_cli(subparsers):
-    """Add the ``check`` subcommand to the ``lineargraph`` parser.
-
-    >>> import argparse
-    >>> p = argparse.ArgumentParser(); sub = p.add_subparsers(dest="command")
-    >>> register_cli(sub)
-    >>> p.parse_args(["check", "m.py", "--unit", "J1=g*m^2"]).unit
-    ['J1=g*m^2']
-    """
-    c = subparsers.add_parser(
-        "check", help="check units and dimensions of a model (exit 1 on an error)")
-    c.add_argument("model", help="model .py file (run) or saved .json system (read)")
-    c.add_argument("--parameter-set", default=None, help="named parameter set of a model file")
-    c.add_argument("--unit", action="append", default=[], metavar="NAME=UNIT",
-                   help="declare the unit a parameter's number is written in (repeatable)")
-    c.add_argument("--output", action="append", default=[], metavar="EXPR",
-                   help="an output expression to check as well (repeatable)")
-    c.set_defaults(func=_run)
