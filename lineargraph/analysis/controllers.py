@@ -45,7 +45,9 @@ import numbers
 import sympy as sp
 
 from ..exceptions import ModelError, ParameterError
+from ..core.parsing import to_expr
 from ..core.reduction import StateModel
+from ..core.system import System
 from ..core.classification import t as T_SYMBOL
 
 __all__ = ["Controller", "ControlledSystem", "p", "pi", "pid", "close_loop"]
@@ -154,8 +156,6 @@ class Controller:
         input_values = {k: v for k, v in model.input_values.items() if k != n}
         sp_ = self.setpoint
         if isinstance(sp_, str):
-            from ..core.parsing import to_expr
-
             sp_ = to_expr(sp_, "setpoint")
         if isinstance(sp_, sp.Basic):
             if sp_.free_symbols - {T_SYMBOL}:
@@ -208,8 +208,6 @@ class ControlledSystem:
 def close_loop(model, controller):
     """Close ``controller`` around ``model`` (StateModel -> StateModel;
     System -> ControlledSystem).  The output is checked at once."""
-    from ..core.system import System
-
     if isinstance(model, System):
         controller.close(model.state_model())  # checks output and source names
         return ControlledSystem(model, controller)

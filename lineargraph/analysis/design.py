@@ -26,11 +26,13 @@ Examples
 array([-1., -2., -4.])
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
+from types import MappingProxyType
 
 import numpy as np
 import sympy as sp
 
+from . import controllers as control
 from . import lti as an
 from . import studies
 from ..exceptions import AnalysisError
@@ -40,8 +42,6 @@ __all__ = ["RootLocus", "root_locus", "PIDesign", "design_pi", "InputAuthority",
 
 
 def _closed(model, output, source, kind, values):
-    from . import controllers as control
-
     if str(source) not in {u.name for u in model.inputs}:
         raise AnalysisError(f"model {model.name!r} has no input {str(source)!r} to control; its "
                             f"inputs are {', '.join(u.name for u in model.inputs)}")
@@ -255,9 +255,6 @@ def with_values(model, values):
     >>> with_values(s.state_model(), {"R": 3.0}).values["R"]
     3.0
     """
-    from dataclasses import replace
-    from types import MappingProxyType
-
     an.parameter_values(model, values)
     d = dict(model.values)
     d.update({str(k): float(v) for k, v in values.items()})
@@ -339,7 +336,7 @@ def steady_state_inputs(model, targets, inputs, *, values=None, fixed=None, repo
     free = [str(u) for u in inputs]
     names = [u.name for u in m.inputs]
     for u in free:
-        an._name_index(names, u, "input", repr(model.name))
+        an.name_index(names, u, "input", repr(model.name))
     others = [u for u in names if u not in free]
     fixed = dict(fixed or {})
     bad = sorted(set(fixed) - set(others))

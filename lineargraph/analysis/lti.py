@@ -114,8 +114,39 @@ def parameter_values(model, values=None, *, allow_missing=False):
     return out
 
 
-def _name_index(names, which, what, model):
-    """Index of ``which`` (name, symbol or int) in ``names``."""
+def name_index(names, which, what, model):
+    """Index of ``which`` (a name, a symbol or an int) in ``names``.
+
+    Parameters
+    ----------
+    names : sequence of str or sympy.Symbol
+        The names (states, inputs, outputs, parameters ...).
+    which : str, sympy.Symbol or int
+        A name or a position.
+    what : str
+        What a name is (``"input"``, ``"output"`` ...), for the message.
+    model : str
+        Whose names they are, for the message.
+
+    Returns
+    -------
+    int
+
+    Raises
+    ------
+    AnalysisError
+        Naming ``which`` and listing ``names`` when ``which`` is not one of
+        them, or when an index is out of range.
+
+    Examples
+    --------
+    >>> name_index(["V_C", "i_L"], "i_L", "state", "'RLC'")
+    1
+    >>> name_index(["V_C", "i_L"], "q", "state", "'RLC'")
+    Traceback (most recent call last):
+    ...
+    lineargraph.exceptions.AnalysisError: 'RLC' has no state 'q'; its states are V_C, i_L
+    """
     names = [str(n) for n in names]
     if isinstance(which, numbers.Integral) and not isinstance(which, bool):
         if not 0 <= which < len(names):
@@ -548,9 +579,9 @@ class LTI:
     def select(self, inputs=None, outputs=None):
         """The sub-system from ``inputs`` to ``outputs`` (names or indices)."""
         ii = (range(len(self.inputs)) if inputs is None else
-              [_name_index(self.inputs, i, "input", repr(self.name)) for i in _aslist(inputs)])
+              [name_index(self.inputs, i, "input", repr(self.name)) for i in _aslist(inputs)])
         oo = (range(len(self.outputs)) if outputs is None else
-              [_name_index(self.outputs, o, "output", repr(self.name)) for o in _aslist(outputs)])
+              [name_index(self.outputs, o, "output", repr(self.name)) for o in _aslist(outputs)])
         ii, oo = list(ii), list(oo)
         return LTI(self.A, self.B[:, ii], self.C[oo, :], self.D[np.ix_(oo, ii)], self.states,
                    tuple(self.inputs[i] for i in ii), tuple(self.outputs[o] for o in oo),
@@ -749,9 +780,9 @@ def transfer_matrix(model, *, values=None, inputs=None, outputs=None):
     A, B, C, D, outs = symbolic_matrices(model)
     ins = [str(u) for u in model.inputs]
     ii = list(range(len(ins))) if inputs is None else \
-        [_name_index(ins, i, "input", repr(_model_name(model))) for i in _aslist(inputs)]
+        [name_index(ins, i, "input", repr(_model_name(model))) for i in _aslist(inputs)]
     oo = list(range(len(outs))) if outputs is None else \
-        [_name_index(outs, o, "output", repr(_model_name(model))) for o in _aslist(outputs)]
+        [name_index(outs, o, "output", repr(_model_name(model))) for o in _aslist(outputs)]
     if values is not None:
         pv = parameter_values(model, values, allow_missing=True)
         A, B, C, D = (M.xreplace(pv) for M in (A, B, C, D))
@@ -814,7 +845,7 @@ class Response:
     kind: str
 
     def __getitem__(self, output):
-        return self.y[:, _name_index(self.outputs, output, "output", "response")]
+        return self.y[:, name_index(self.outputs, output, "output", "response")]
 
     def info(self, output=0, settling=0.02):
         """Step characteristics of one output: see :func:`step_info`."""
@@ -861,7 +892,27 @@ def step_info(t, y, *, settling=0.02):
                 settling_time=float(ts - t[0]), peak=float(y0 + span * rel.max()))
 
 
-def _default_time(A, n=1000):
+def default_time(A, n=1000):
+    """``n`` times from 0 to seven time constants of the slowest stable mode of ``A``.
+
+    Parameters
+    ----------
+    A : numpy.ndarray
+        The state matrix.
+    n : int
+        The number of times.
+
+    Returns
+    -------
+    numpy.ndarray
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> t = default_time(np.array([[-2.0]]), 5)
+    >>> float(t[-1]), len(t)
+    (3.5, 5)
+    """
     lam = np.linalg.eigvals(A) if A.size else np.array([-1.0])
     re = np.abs(lam.real[lam.real < 0])
     slow = re.min() if re.size else max(np.abs(lam).max(), 1.0) / 10
@@ -927,7 +978,7 @@ def step_response(model, input=0, output=None, t=None, *, values=None, amplitude
     """
     _check_kwargs("step_response", kwargs)
     sys = _sys(model, values, input, output)
-    t = _default_time(sys.A) if t is None else np.asarray(t, float)
+    t = default_time(sys.A) if t is None else np.asarray(t, float)
     u = np.array([float(amplitude)])
     y = _propagate(sys.A, sys.B, sys.C, sys.D, t, np.zeros(sys.order), u)
     return Response(t, y, sys.outputs, sys.inputs[0], "step")
@@ -947,7 +998,7 @@ def impulse_response(model, input=0, output=None, t=None, *, values=None, **kwar
     """
     _check_kwargs("impulse_response", kwargs)
     sys = _sys(model, values, input, output)
-    t = _default_time(sys.A) if t is None else np.asarray(t, float)
+    t = default_time(sys.A) if t is None else np.asarray(t, float)
     y = _propagate(sys.A, np.zeros((sys.order, 1)), sys.C, np.zeros((len(sys.outputs), 1)),
                    t, sys.B[:, 0], np.zeros(1))
     return Response(t, y, sys.outputs, sys.inputs[0], "impulse")
@@ -981,8 +1032,8 @@ class FrequencyResponse:
         return np.degrees(np.unwrap(np.angle(self._h(output, input))))
 
     def _h(self, output, input):
-        return self.H[:, _name_index(self.outputs, output, "output", "response"),
-                      _name_index(self.inputs, input, "input", "response")]
+        return self.H[:, name_index(self.outputs, output, "output", "response"),
+                      name_index(self.inputs, input, "input", "response")]
 
     def plot(self, output=0, input=0, axes=None):
         """Bode plot (magnitude in dB and phase in degrees); returns the figure."""
@@ -997,8 +1048,8 @@ class FrequencyResponse:
         axes[0].set_ylabel("|H| [dB]")
         axes[1].set_ylabel("phase [deg]")
         axes[1].set_xlabel("omega [rad/s]")
-        o = self.outputs[_name_index(self.outputs, output, "output", "response")]
-        i = self.inputs[_name_index(self.inputs, input, "input", "response")]
+        o = self.outputs[name_index(self.outputs, output, "output", "response")]
+        i = self.inputs[name_index(self.inputs, input, "input", "response")]
         axes[0].set_title(f"Bode: {i} -> {o}")
         for a in axes:
             a.grid(True, which="both")

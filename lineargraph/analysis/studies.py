@@ -42,7 +42,7 @@ import warnings
 import numpy as np
 import sympy as sp
 
-from .lti import (_check_kwargs, _name_index, parameter_values, symbolic_matrices)
+from .lti import _check_kwargs, default_time, lti, name_index, parameter_values, symbolic_matrices
 from ..exceptions import AnalysisError
 from ..core.classification import t as _t
 
@@ -385,12 +385,10 @@ def evaluate(model, samples, metrics=("eigenvalues",), *, values=None, input=Non
             raise AnalysisError("metric 'frequency_response' needs omega=")
         opts["omega"] = np.asarray(omega, float)
     if _STEP_METRICS & {m for m in metrics if isinstance(m, str)}:
-        opts["input_index"] = 0 if input is None else _name_index(ev.inputs, input, "input",
+        opts["input_index"] = 0 if input is None else name_index(ev.inputs, input, "input",
                                                                   repr(model.name))
         if t is None:
-            from .lti import _default_time, lti
-
-            t = _default_time(lti(model, {k.name: v for k, v in base.items()}).A, 400)
+            t = default_time(lti(model, {k.name: v for k, v in base.items()}).A, 400)
         opts["t"] = np.asarray(t, float)
     full = {}
     for n in ev.names:
@@ -721,8 +719,8 @@ class Sensitivity:
     def __getitem__(self, key):
         """``sens[output, parameter]`` -> the (nt,) array ``dy/dp``."""
         o, p = key
-        return self.S[:, _name_index(self.outputs, o, "output", "sensitivity"),
-                      _name_index(self.parameters, p, "parameter", "sensitivity")]
+        return self.S[:, name_index(self.outputs, o, "output", "sensitivity"),
+                      name_index(self.parameters, p, "parameter", "sensitivity")]
 
     def plot(self, output=0, *, scaled=True, ax=None):
         """Plot the sensitivities of one output to every parameter (scaled
@@ -731,7 +729,7 @@ class Sensitivity:
 
         if ax is None:
             _, ax = plt.subplots()
-        j = _name_index(self.outputs, output, "output", "sensitivity")
+        j = name_index(self.outputs, output, "output", "sensitivity")
         data = self.scaled() if scaled else self.S
         for k, p in enumerate(self.parameters):
             ax.plot(self.t, data[:, j, k], label=(f"{p} d/d{p}" if scaled else f"d/d{p}"))

@@ -129,8 +129,6 @@ def numba_array(xs, exprs, what="function", shape=None):
     >>> f(0.0, np.array([1.0, 2.0]))                        # doctest: +SKIP
     array([2.84147098, 4.        ])
     """
-    from ..exceptions import SimulationError
-
     try:
         import numba
     except ImportError:
@@ -296,8 +294,6 @@ class BoundModel:
     """
 
     def __init__(self, gen, params=None, inputs=None, backend="numpy"):
-        from ..exceptions import SimulationError
-
         if backend not in BACKENDS:
             raise SimulationError(f"unknown backend {backend!r}; backends: {', '.join(BACKENDS)}")
         self.backend = backend

@@ -70,10 +70,12 @@ from dataclasses import dataclass, field
 from types import MappingProxyType
 
 import networkx as nx
+import numpy as np
 
 from ..core.domains import DOMAINS
 from ..core.elements import EnergyType
 from ..exceptions import LineargraphError, ModelError
+from .tables import ENERGY_TYPE_NAMES, Table
 
 __all__ = ["ROLE", "BGElement", "BondGraph", "Causality", "bond_graph", "assign_causality",
            "causality", "analogy_table", "draw_bond_graph"]
@@ -652,8 +654,6 @@ def analogy_table(system, **kwargs):
     if kwargs:
         raise TypeError(f"analogy_table() got unknown keyword argument(s): "
                         f"{', '.join(sorted(kwargs))}")
-    from .tables import ENERGY_TYPE_NAMES, Table
-
     bg = bond_graph(system)
     c = assign_causality(bg)
     kind_of = {e.source: e.kind for e in bg.elements.values() if e.source is not None}
@@ -703,7 +703,6 @@ def draw_bond_graph(bg, causality=None, ax=None, **kwargs):
     if kwargs:
         raise TypeError(f"draw_bond_graph() got unknown keyword argument(s): "
                         f"{', '.join(sorted(kwargs))}")
-    import numpy as np
     from matplotlib.figure import Figure
 
     c = causality if causality is not None else assign_causality(bg)

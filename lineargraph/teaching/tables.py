@@ -25,7 +25,11 @@ from dataclasses import dataclass
 
 import sympy as sp
 
+from ..core.classification import variables
+from ..core.domains import DOMAINS
 from ..core.elements import EnergyType
+from ..core.quantities import parameter_unit
+from ..core.reduction import StateModel
 from ..exceptions import LineargraphError
 
 __all__ = ["Table", "variables_table", "counts_table", "element_table", "ENERGY_TYPE_NAMES"]
@@ -153,16 +157,12 @@ class Table:
 
 
 def _tree_and_vars(system, keep_in_tree, keep_in_links):
-    from ..core.reduction import StateModel
-
     if isinstance(system, StateModel):
         if keep_in_tree is not None or keep_in_links is not None:
             raise LineargraphError("keep_in_tree/keep_in_links apply to a System, "
                                    "not to an already derived StateModel")
         return system.tree, system.variables
     tree = system.normal_tree(keep_in_tree, keep_in_links)
-    from ..core.classification import variables
-
     return tree, variables(system, tree)
 
 
@@ -221,16 +221,12 @@ def variables_table(system, keep_in_tree=None, keep_in_links=None, **kwargs):
 
 
 def _declaration_order(system, tree):
-    from ..core.reduction import StateModel
-
     if isinstance(system, StateModel):
         return {b: i for i, b in enumerate(list(tree.etypes))}
     return {b: i for i, b in enumerate(system.branches)}
 
 
 def _element_of(system, tree, b):
-    from ..core.reduction import StateModel
-
     if isinstance(system, StateModel):
         return b
     return system.graph.edges[(*tree.ends[b], b)]["element"]
@@ -311,9 +307,6 @@ def element_table(system, **kwargs):
     ('R', 'resistor', 'D', 'electrical', 'a -> gnd_e', 'R', '0.0788', 'ohm')
     """
     _check_kwargs("element_table", kwargs)
-    from ..core.reduction import StateModel
-    from ..core.quantities import parameter_unit
-
     if isinstance(system, StateModel):
         raise LineargraphError("element_table needs the System (a StateModel has no elements)")
     rows = []
@@ -361,8 +354,6 @@ def element_table(system, **kwargs):
 
 
 def _source_unit(system, el):
-    from ..core.domains import DOMAINS
-
     d = system.branch(el.branches[0])[2]["domain"]
     if d is None:
         return ""

@@ -65,6 +65,7 @@ from dataclasses import dataclass
 import sympy as sp
 
 from ..core.domains import DOMAINS
+from ..core.parsing import to_expr
 from ..exceptions import LineargraphError, ParameterError, UnitError
 
 __all__ = ["declare", "declared_units", "Finding", "unit_table",
@@ -437,6 +438,4 @@ def check_dimensions(system, model=None, outputs=None):
 
 
 def _parse_out(o, model):
-    from ..core.parsing import to_expr
-
     return to_expr(o, f"output {o!s}", symbols=model.symbols()) if isinstance(o, str) else o
