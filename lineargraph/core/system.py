@@ -756,8 +756,15 @@ class System:
         ...
         lineargraph.exceptions.TopologyError: node 'b' is touched only by branch 'R'; did you mean 'a'?
         """
-        from .validation import validate
+        from .validation import branch_domains, validate
 
+        if self.graph.number_of_edges():
+            # the check is pure; the system records the domains it tells (unknown ones resolved)
+            branches, nodes = branch_domains(self)
+            for u, v, k, d in self.graph.edges(keys=True, data=True):
+                d["domain"] = branches[k]
+            for n, dom in nodes.items():
+                self.graph.nodes[n]["domain"] = dom
         validate(self)
         return self
 

@@ -12,16 +12,96 @@ import difflib
 from .domains import DOMAINS
 from ..exceptions import TopologyError
 
-__all__ = ["validate"]
+__all__ = ["validate", "branch_domains"]
+
+
+def branch_domains(system):
+    """The domain of every branch and node of ``system``, those not declared
+    (a source or two-port declared before any element that fixes the domain
+    of its nodes) told from their neighbours.  A pure function: the system
+    is not changed.
+
+    Parameters
+    ----------
+    system : lineargraph.System
+
+    Returns
+    -------
+    branches, nodes : dict
+        Branch name to domain name, node to domain name.
+
+    Raises
+    ------
+    TopologyError
+        Naming the element: a branch joining nodes of two domains, a branch
+        whose domain cannot be told, an unknown domain.
+
+    Examples
+    --------
+    >>> import lineargraph as lg
+    >>> s = lg.System(); s.across_source("Es", "a", "b"); s.resistor("R", "a", "b")
+    >>> s.branch("Es")[2]["domain"] is None
+    True
+    >>> branches, nodes = branch_domains(s)
+    >>> branches["Es"], nodes["b"], s.branch("Es")[2]["domain"] is None
+    ('electrical', 'electrical', True)
+    """
+    g = system.graph
+    node_dom = {n: g.nodes[n].get("domain") for n in g.nodes}
+    edge_dom = {k: d.get("domain") for u, v, k, d in g.edges(keys=True, data=True)}
+    changed = True
+    while changed:
+        changed = False
+        for u, v, k, d in g.edges(keys=True, data=True):
+            nd = {node_dom[u], node_dom[v]} - {None}
+            if len(nd) > 1:
+                raise TopologyError(
+                    f"element {d['element']!r} joins node {u!r} ({node_dom[u]}) "
+                    f"to node {v!r} ({node_dom[v]})"
+                )
+            if edge_dom[k] is None and nd:
+                edge_dom[k] = nd.pop()
+                changed = True
+            if edge_dom[k] is not None:
+                for n in (u, v):
+                    have = node_dom[n]
+                    if have is None:
+                        node_dom[n] = edge_dom[k]
+                        changed = True
+                    elif have != edge_dom[k]:
+                        raise TopologyError(
+                            f"element {d['element']!r} ({edge_dom[k]}) is joined to node {n!r}, "
+                            f"which belongs to the {have} domain"
+                        )
+    for u, v, k, d in g.edges(keys=True, data=True):
+        if edge_dom[k] is None:
+            raise TopologyError(
+                f"element {d['element']!r}: cannot tell its domain from nodes {u!r} and {v!r}; "
+                "pass domain= (or domains= for a two-port)"
+            )
+        if edge_dom[k] not in DOMAINS:
+            raise TopologyError(f"element {d['element']!r}: unknown domain {edge_dom[k]!r}")
+    return edge_dom, node_dom
 
 
 def validate(system):
     """Raise :class:`~lineargraph.exceptions.TopologyError` on an ill-formed
-    graph; return None.
+    graph; return None.  A pure check: the system is not changed.
 
-    Branches of unknown domain (sources and two-ports declared before any
-    element that fixes the domain of their nodes) take the domain of their
-    nodes here.
+    A branch of unknown domain (a source or two-port declared before any
+    element that fixes the domain of its nodes) is accepted when the
+    domain follows from its nodes.
+
+    Parameters
+    ----------
+    system : lineargraph.System
+
+    Raises
+    ------
+    TopologyError
+        Naming the element or node at fault: no elements, a branch joining
+        nodes of two domains, a branch whose domain cannot be told, an
+        unknown domain, a node touched by one branch only.
 
     Examples
     --------
@@ -33,39 +113,7 @@ def validate(system):
     g = system.graph
     if g.number_of_edges() == 0:
         raise TopologyError(f"system {system.name!r} has no elements")
-    # resolve unknown domains from the nodes
-    changed = True
-    while changed:
-        changed = False
-        for u, v, k, d in g.edges(keys=True, data=True):
-            nd = {g.nodes[u].get("domain"), g.nodes[v].get("domain")} - {None}
-            if len(nd) > 1:
-                raise TopologyError(
-                    f"element {d['element']!r} joins node {u!r} ({g.nodes[u].get('domain')}) "
-                    f"to node {v!r} ({g.nodes[v].get('domain')})"
-                )
-            if d.get("domain") is None and nd:
-                d["domain"] = nd.pop()
-                changed = True
-            if d.get("domain") is not None:
-                for n in (u, v):
-                    have = g.nodes[n].get("domain")
-                    if have is None:
-                        g.nodes[n]["domain"] = d["domain"]
-                        changed = True
-                    elif have != d["domain"]:
-                        raise TopologyError(
-                            f"element {d['element']!r} ({d['domain']}) is joined to node {n!r}, "
-                            f"which belongs to the {have} domain"
-                        )
-    for u, v, k, d in g.edges(keys=True, data=True):
-        if d.get("domain") is None:
-            raise TopologyError(
-                f"element {d['element']!r}: cannot tell its domain from nodes {u!r} and {v!r}; "
-                "pass domain= (or domains= for a two-port)"
-            )
-        if d["domain"] not in DOMAINS:
-            raise TopologyError(f"element {d['element']!r}: unknown domain {d['domain']!r}")
+    branch_domains(system)
     names = sorted(g.nodes, key=str)
     for n in names:
         deg = g.degree(n)
