@@ -70,7 +70,6 @@ from dataclasses import dataclass, field
 from types import MappingProxyType
 
 import networkx as nx
-import numpy as np
 
 from ..core.domains import DOMAINS
 from ..core.elements import EnergyType
@@ -703,6 +702,7 @@ def draw_bond_graph(bg, causality=None, ax=None, **kwargs):
     if kwargs:
         raise TypeError(f"draw_bond_graph() got unknown keyword argument(s): "
                         f"{', '.join(sorted(kwargs))}")
+    import numpy as np  # with matplotlib, only to draw
     from matplotlib.figure import Figure
 
     c = causality if causality is not None else assign_causality(bg)
