@@ -52,16 +52,8 @@ def build(parameter_set="thesis"):
     """The chapter-3 system with the named parameter set (or a dict)."""
     values = PARAMETER_SETS[parameter_set] if isinstance(parameter_set, str) else parameter_set
     s = lg.System("DC motor, gear, rack and pinion")
-    s.voltage_source("Vs", "a", "gnd_e")
-    s.resistor("R", "a", "b")
-    s.inductor("L", "b", "c")
-    s.transformer("motor", ("c", "gnd_e"), ("w1", "gnd_r"), "Kt")  # V = Kt*Omega, T = Kt*i
-    s.inertia("J1", "w1")
-    s.rot_damper("B1", "w1")
-    s.transformer("gear", ("w1", "gnd_r"), ("w2", "gnd_r"), "n")  # Omega_1 = n*Omega_2
-    s.inertia("J2", "w2")
-    s.rot_damper("B2", "w2")
-    s.transformer("rack", ("v", "gnd_t"), ("w2", "gnd_r"), "rho")  # U = rho*Omega
+    # Vs, R, L, motor, J1, B1, gear, J2, B2, rack (see lineargraph.core.generators)
+    lg.generators.dc_motor_drive(s, rack="v")
     s.mass("m", "v")
     s.damper("B", "v")
     s.set_values(values)

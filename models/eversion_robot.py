@@ -70,16 +70,8 @@ def build(parameter_set="thesis"):
     """The chapter-4 system with the named parameter set (or a dict)."""
     values = PARAMETER_SETS[parameter_set] if isinstance(parameter_set, str) else parameter_set
     s = lg.System("Eversion robot (complete system)")
-    s.voltage_source("Vs", "a", "gnd_e")
-    s.resistor("R", "a", "b")
-    s.inductor("L", "b", "c")
-    s.transformer("motor", ("c", "gnd_e"), ("w1", "gnd_r"), "Kt")
-    s.rot_damper("B1", "w1")
-    s.inertia("J1", "w1")
-    s.transformer("gear", ("w1", "gnd_r"), ("w2", "gnd_r"), "n")
-    s.inertia("J2", "w2")
-    s.rot_damper("B2", "w2")
-    s.transformer("rack", ("v_ac", "gnd_t"), ("w2", "gnd_r"), "rho")
+    # Vs, R, L, motor, B1, J1, gear, J2, B2, rack (see lineargraph.core.generators)
+    lg.generators.dc_motor_drive(s, rack="v_ac", damper_first=True)
     s.mass("m_ac", "v_ac")
     s.spring("K", "v_ac", "v_ge")
     s.damper("B3", "v_ge")

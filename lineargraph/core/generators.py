@@ -1,7 +1,11 @@
-"""Parametric test systems of any size: RLC ladders and mass-spring-damper chains.
+"""Parametric systems: RLC ladders and mass-spring-damper chains of any
+size, and the DC-motor drive train the thesis models share.
 
-Used by the scale tests and the derivation benchmarks, and handy to try the
-numeric fast path (:mod:`lineargraph.numeric.fastpath`) on large networks.
+The ladders and chains are used by the scale tests and the derivation
+benchmarks, and are handy to try the numeric fast path
+(:mod:`lineargraph.numeric.fastpath`) on large networks;
+:func:`dc_motor_drive` is the motor, gear and rack-and-pinion part of the
+models in ``models/``.
 
 Examples
 --------
@@ -18,7 +22,7 @@ import random
 from ..exceptions import ParameterError
 from .system import System
 
-__all__ = ["rlc_ladder", "msd_chain"]
+__all__ = ["rlc_ladder", "msd_chain", "dc_motor_drive"]
 
 
 def _check(n, values, seed):
@@ -90,3 +94,75 @@ def msd_chain(n, *, values="random", seed=0):
         s.spring(f"k{k}", f"v{k}", prev, vals[1])
         s.damper(f"b{k}", f"v{k}", prev, vals[2])
     return s
+
+
+def dc_motor_drive(system, rack="v", *, damper_first=False):
+    """Declare on ``system`` a DC motor driving a rack through a gear and a
+    rack and pinion (thesis chapter 3, the drive of chapters 4 and 6).
+
+    Elements, in this order (parameter symbols are the element names
+    unless given):
+
+    ========  ==============================  ==========================  ========
+    element   kind                            nodes                       symbol
+    ========  ==============================  ==========================  ========
+    ``Vs``    voltage source                  ``a`` -> ``gnd_e``          ``Vs``
+    ``R``     resistor (terminal resistance)  ``a`` -> ``b``              ``R``
+    ``L``     inductor (terminal inductance)  ``b`` -> ``c``              ``L``
+    ``motor`` transformer, ``V = Kt*Omega``,  ``(c, gnd_e)``,             ``Kt``
+              ``T = Kt*i``                    ``(w1, gnd_r)``
+    ``J1``    inertia (rotor)                 ``w1``                      ``J1``
+    ``B1``    rotational damper (rotor)       ``w1``                      ``B1``
+    ``gear``  transformer, ``Omega_1 =        ``(w1, gnd_r)``,            ``n``
+              n*Omega_2``                     ``(w2, gnd_r)``
+    ``J2``    inertia (pinion)                ``w2``                      ``J2``
+    ``B2``    rotational damper (pinion)      ``w2``                      ``B2``
+    ``rack``  transformer, ``U = rho*Omega``  ``(rack, gnd_t)``,          ``rho``
+                                              ``(w2, gnd_r)``
+    ========  ==============================  ==========================  ========
+
+    The caller adds the load on the rack's node (a mass, a spring ...) and
+    the values.  ``B1`` is declared before ``J1`` with ``damper_first``:
+    the order of declaration orders the branches, and so the listing of
+    the normal tree and of the links (thesis chapter 4 declares ``B1``
+    first).
+
+    Parameters
+    ----------
+    system : System
+        The system to declare the drive on (changed in place).
+    rack : str
+        The translational node of the rack.
+    damper_first : bool
+        Declare the rotor damper ``B1`` before the rotor inertia ``J1``.
+
+    Returns
+    -------
+    System
+        ``system``.
+
+    Examples
+    --------
+    The drive with a rack mass ``m`` (thesis chapter 3): the gear and the
+    rack and pinion tie the three storage elements to one state.
+
+    >>> from lineargraph import System
+    >>> s = dc_motor_drive(System("drive"), rack="v")
+    >>> s.mass("m", "v")
+    >>> list(s.elements), s.state_model().states
+    (['Vs', 'R', 'L', 'motor', 'J1', 'B1', 'gear', 'J2', 'B2', 'rack', 'm'], (i_L, Omega_J2))
+    """
+    system.voltage_source("Vs", "a", "gnd_e")
+    system.resistor("R", "a", "b")
+    system.inductor("L", "b", "c")
+    system.transformer("motor", ("c", "gnd_e"), ("w1", "gnd_r"), "Kt")  # V = Kt*Omega, T = Kt*i
+    if not isinstance(damper_first, bool):
+        raise ParameterError(f"dc_motor_drive: damper_first must be True or False, got {damper_first!r}")
+    rotor = [lambda: system.inertia("J1", "w1"), lambda: system.rot_damper("B1", "w1")]
+    for declare in reversed(rotor) if damper_first else rotor:
+        declare()
+    system.transformer("gear", ("w1", "gnd_r"), ("w2", "gnd_r"), "n")  # Omega_1 = n*Omega_2
+    system.inertia("J2", "w2")
+    system.rot_damper("B2", "w2")
+    system.transformer("rack", (rack, "gnd_t"), ("w2", "gnd_r"), "rho")  # U = rho*Omega
+    return system
