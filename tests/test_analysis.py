@@ -4,6 +4,7 @@ python-control."""
 
 import os
 
+import control
 import numpy as np
 import pytest
 import sympy as sp
@@ -222,7 +223,6 @@ def test_msd_step_final_value_and_bode_plot():
 
 
 def test_against_python_control(motor, robot):
-    control = pytest.importorskip("control")
     for model, inp, out in ((motor, "Vs", "Omega_J2"), (robot.with_outputs(["U_m_ge", "i_L"]),
                                                           "Ps", "U_m_ge")):
         sys = an.to_control(model, inputs=[inp], outputs=[out])

@@ -4,6 +4,7 @@ import os
 import warnings
 
 import numpy as np
+import pandas as pd
 import pytest
 
 import lineargraph as lg
@@ -109,7 +110,6 @@ def test_bad_input_names_the_problem(motor, tmp_path):
 
 
 def test_branch_variable_column_and_dataframe(motor):
-    pd = pytest.importorskip("pandas")
     t = np.linspace(0.005, 0.2, 60)
     m = motor.with_outputs(["V_R"])
     y = studies.sensitivities(m, ["R"], t).y[:, 0]

@@ -176,10 +176,52 @@ def test_unit_strings_cannot_hang_pint():
     assert time.perf_counter() - t0 < 5.0
 
 
-def test_model_files_are_code_and_documented_so():
-    from lineargraph.core import io
+MODEL_FILE = """
+import pathlib
+import lineargraph as lg
 
-    assert "code" in io.__doc__ and "never" in io.__doc__
+pathlib.Path({marker!r}).write_text("ran")
+
+
+def build():
+    s = lg.System("from code")
+    s.voltage_source("Vs", "a", value=1.0)
+    s.resistor("R", "a", "b", 2.0)
+    s.capacitor("C", "b", value=0.5)
+    return s
+"""
+
+
+def test_a_model_file_is_code_run_on_load(tmp_path):
+    marker = tmp_path / "ran"
+    path = tmp_path / "model.py"
+    path.write_text(MODEL_FILE.format(marker=str(marker)))
+    s = lg.load_model(str(path))
+    assert marker.read_text() == "ran"
+    assert s.name == "from code" and list(s.elements) == ["Vs", "R", "C"]
+
+
+def test_a_saved_system_is_parsed_never_run(tmp_path, marker):
+    # the same system saved as JSON, with code where only data may be
+    code = f"__import__('os').system('touch {marker}')"
+    s = lg.System(code)
+    s.voltage_source("Vs", "a", value=1.0)
+    s.resistor("R", "a", "b", 2.0)
+    s.capacitor("C", "b", value=0.5)
+    path = tmp_path / "saved.json"
+    lg.save(s, str(path))
+    loaded = lg.load_model(str(path))
+    assert loaded.name == code  # a name is a string, kept as it is
+    assert loaded.state_model().rhs == s.state_model().rhs
+    d = json.loads(path.read_text())
+    link(d, "Vs")["value"] = code
+    path.write_text(json.dumps(d))
+    with pytest.raises(ParseError, match="Vs"):
+        lg.load_model(str(path))
+    # a model file's code saved under a .json name is not run either
+    path.write_text(MODEL_FILE.format(marker=str(marker)))
+    with pytest.raises(ParseError, match="not valid JSON"):
+        lg.load_model(str(path))
 
 
 # ---------------------------------------------------------------- fuzzing

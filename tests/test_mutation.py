@@ -91,9 +91,8 @@ def flipped_transformer(monkeypatch):
     sm_module = sys.modules["lineargraph.core.reduction"]  # lg.state_model is the function
     src = inspect.getsource(sm_module)
     old = 'eqs[f[b2]] = ("x", -p * F_expr[b1], name)'
-    if src.count(old) != 1:
-        pytest.skip("state_model.py changed: the transformer relation to mutate is not found "
-                    "exactly once; update this mutation")
+    assert src.count(old) == 1, ("core/reduction.py changed: the transformer relation to mutate "
+                                 "is not found exactly once; update this mutation")
     mutated = types.ModuleType("lineargraph.core.reduction")
     mutated.__package__ = "lineargraph.core"
     mutated.__file__ = sm_module.__file__

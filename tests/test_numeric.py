@@ -50,9 +50,6 @@ def _outputs(system, k=4):
 def test_every_model(path):
     system = lg.load_model(path)  # the file's build(): the plain system (friction only marked)
     if not system.state_model().is_linear:
-        if os.path.basename(path) == "eversion_robot.py":
-            pytest.skip("eversion_robot build() has a nonlinear (friction) element: the numeric "
-                        "fast path is for linear systems only")
         with pytest.raises(lg.ModelError):
             numeric_state_space(system)
         return

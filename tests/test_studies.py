@@ -70,7 +70,6 @@ def test_bad_study_input_is_named(motor):
 
 
 def test_progress_bar_runs(motor, capsys):
-    pytest.importorskip("tqdm")
     r = studies.sweep(motor, {"R": np.linspace(0.05, 0.1, 50)}, ["dc_gain"], chunk_size=5,
                       progress=True)
     assert r["dc_gain"].shape == (50, 2, 1)
@@ -78,7 +77,6 @@ def test_progress_bar_runs(motor, capsys):
 
 
 def test_dask_run_gives_the_same_numbers(motor):
-    pytest.importorskip("distributed")
     rng = np.random.default_rng(0)
     samples = {"R": 0.0788 * rng.uniform(0.8, 1.2, 300), "B": rng.uniform(0.1, 0.3, 300)}
     metrics = ["eigenvalues", "dc_gain", "settling_time"]

@@ -20,8 +20,6 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 DATA = os.path.join(HERE, "data")
 MODELS = os.path.join(os.path.dirname(HERE), "models")
 
-pytest.importorskip("pint")
-
 
 # --------------------------------------------------------------- dimensions
 def test_every_domain_variable_has_an_si_unit():
@@ -249,10 +247,7 @@ def test_output_expressions_are_checked():
 
 def test_every_derived_state_equation_is_dimensionally_consistent():
     for path in ["dc_motor_rack_pinion.py", "eversion_robot.py"]:
-        try:
-            s = lg.load_model(os.path.join(MODELS, path))
-        except Exception as exc:  # noqa: BLE001 - models are edited by others
-            pytest.skip(f"model {path} does not load: {exc}")
+        s = lg.load_model(os.path.join(MODELS, path))  # a model that does not load fails
         r = check(s)
         assert r.ok and not r.warnings, str(r)
         assert r.n_equations == s.state_model().order
@@ -336,10 +331,6 @@ def test_thesis_inertia_in_g_m2_used_as_kg_m2_is_reported(capsys):
 
 def test_thesis_model_with_its_comment_units_declared_on_the_command_line(capsys):
     path = os.path.join(MODELS, "eversion_robot.py")
-    try:
-        lg.load_model(path)
-    except Exception as exc:  # noqa: BLE001
-        pytest.skip(f"model does not load: {exc}")
     assert main(["check", path]) == 0
     capsys.readouterr()
     assert main(["check", path, "--unit", "J1=g*m^2", "--unit", "J2=g*m^2"]) == 1

@@ -1214,7 +1214,6 @@ def to_control(model, *, values=None, kind="ss", inputs=None, outputs=None, **kw
     Examples
     --------
     >>> import lineargraph as lg
-    >>> control = __import__("pytest").importorskip("control")
     >>> s = lg.System(); s.voltage_source("Vs", "a"); s.resistor("R", "a", "b", 2.0)
     >>> s.capacitor("C", "b", value=0.5)
     >>> sys = to_control(s.state_model())
