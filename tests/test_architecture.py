@@ -138,16 +138,13 @@ def test_no_function_level_imports_but_lazy_extras():
     assert _function_imports() == {"lineargraph/cli.py": {".sim.driver"}, **KNOWN_DODGES}
 
 
-#: Private names still imported across modules, from files restructured on
-#: other branches: ``_check_kwargs`` (one argument checker for the package),
-#: ``_SensitivitySystem`` (sensitivities move to lineargraph.sim) and the
-#: dimension engine of core.quantities read by units.dimensions.
+#: Private names still imported across modules, replaced on other branches:
+#: ``_check_kwargs`` (one argument checker for the whole package) and
+#: ``_SensitivitySystem`` (sensitivities move to lineargraph.sim).
 KNOWN_PRIVATE = {
     "lineargraph/analysis/design.py": {"an._check_kwargs"},
     "lineargraph/analysis/estimation.py": {"_check_kwargs", "_SensitivitySystem"},
     "lineargraph/analysis/studies.py": {"_check_kwargs"},
-    "lineargraph/units/dimensions.py": {"_Chain", "_dim", "_infer", "_lookup", "_named",
-                                        "_port_domains", "_time", "_Unknown"},
 }
 
 

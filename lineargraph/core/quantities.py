@@ -102,7 +102,7 @@ class Dimension:
 
     def __str__(self):
         si = self.si()
-        name = _named().get(self)
+        name = unit_names().get(self)
         if name is None or name.replace(" ", "") == si:
             return si
         return f"{name} ({si})"
@@ -147,15 +147,38 @@ _ONE = Dimension((Fraction(0),) * len(_BASE))
 _TIME = None
 
 
-def _time():
+def time_dimension():
+    """The dimension of time (``s``), made once.
+
+    Returns
+    -------
+    Dimension
+
+    Examples
+    --------
+    >>> time_dimension() == dimension("ms")
+    True
+    """
     global _TIME
     if _TIME is None:
         _TIME = dimension("s")
     return _TIME
 
 
-def _named():
-    """Familiar unit names by dimension (first name wins)."""
+def unit_names():
+    """Familiar unit names by dimension (first name wins): the units of the
+    domains' variables and of the element kinds' parameters, and a few more.
+
+    Returns
+    -------
+    dict
+        :class:`Dimension` to unit name.
+
+    Examples
+    --------
+    >>> unit_names()[dimension("kg*m^2/(s^3*A)")]
+    'V'
+    """
     global _NAMED
     if _NAMED is None:
         from .elements import KINDS
@@ -189,7 +212,26 @@ def variable_unit(domain, which):
     raise UnitError(f"which must be 'across' or 'through', got {which!r}")
 
 
-def _port_domains(system, el):
+def port_domains(system, el):
+    """The domain of each port of element ``el`` of ``system`` (told from the
+    nodes where the branch has none yet).
+
+    Parameters
+    ----------
+    system : lineargraph.System
+    el : lineargraph.core.elements.Element
+
+    Returns
+    -------
+    list of str or None
+
+    Examples
+    --------
+    >>> import lineargraph as lg
+    >>> s = lg.System(); s.transformer("motor", ("c", "gnd_e"), ("w", "gnd_r"), "Kt")
+    >>> port_domains(s, s.elements["motor"])
+    ['electrical', 'rotational']
+    """
     doms = []
     for b in el.branches:
         u, v, d = system.branch(b)
@@ -201,7 +243,7 @@ def _port_domains(system, el):
 
 
 def _two_port_unit(system, el):
-    doms = _port_domains(system, el)
+    doms = port_domains(system, el)
     if None in doms or any(d not in DOMAINS for d in doms):
         return None
     d1, d2 = DOMAINS[doms[0]], DOMAINS[doms[1]]
@@ -263,7 +305,7 @@ def parameter_unit(system, element):
             return None
         found = {}
         try:
-            _infer(el.param, dimension(unit), {}, found)
+            infer_dimensions(el.param, dimension(unit), {}, found)
         except UnitError:
             return None
         d = found.get(syms[0])
@@ -364,18 +406,55 @@ _DIMLESS_FUNCS = (sp.sin, sp.cos, sp.tan, sp.exp, sp.log, sp.tanh, sp.sinh, sp.c
                   sp.atan, sp.asin, sp.acos)
 
 
-class _Unknown(Exception):
+class UnknownDimension(Exception):
+    """Raised by :func:`expression_dimension` for a symbol with no dimension
+    in the table; ``symbol`` is that symbol.  Callers turn it into a
+    :class:`~lineargraph.exceptions.UnitError` or a finding naming the element.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> try:
+    ...     lookup_dimension(sp.Symbol("q"), {})
+    ... except UnknownDimension as u:
+    ...     print(u.symbol)
+    q
+    """
+
     def __init__(self, symbol):
         super().__init__(str(symbol))
         self.symbol = symbol
 
 
-def _lookup(sym, table):
+def lookup_dimension(sym, table):
+    """The dimension of symbol ``sym`` in ``table`` (keys: symbols or names).
+
+    Parameters
+    ----------
+    sym : sympy.Symbol
+    table : mapping
+        Symbol or name to a unit string or :class:`Dimension`.
+
+    Returns
+    -------
+    Dimension
+
+    Raises
+    ------
+    UnknownDimension
+        When ``sym`` is not in ``table``.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> str(lookup_dimension(sp.Symbol("R"), {"R": "ohm"}))
+    'ohm (kg*m^2/(s^3*A^2))'
+    """
     d = table.get(sym)
     if d is None:
         d = table.get(sym.name)
     if d is None:
-        raise _Unknown(sym)
+        raise UnknownDimension(sym)
     return dimension(d)
 
 
@@ -394,18 +473,48 @@ def _mismatch(parts, where):
     )
 
 
-def _dim(expr, table, where, notes):
+def expression_dimension(expr, table, where, notes):
     """Dimension of ``expr`` (None for a pure number, which takes any
-    dimension it is added to); raises UnitError on inconsistency and
-    _Unknown on a symbol with no dimension."""
+    dimension it is added to).
+
+    Parameters
+    ----------
+    expr : sympy.Expr
+    table : mapping
+        Symbol or name to a unit string or :class:`Dimension`.
+    where : str
+        Named in error messages.
+    notes : list
+        Receives the messages of doubtful but accepted terms (a plain
+        number in the argument of a function).
+
+    Returns
+    -------
+    Dimension or None
+
+    Raises
+    ------
+    UnitError
+        On terms of different dimensions added, a dimensioned exponent or
+        function argument.
+    UnknownDimension
+        On a symbol with no dimension in ``table``.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> R, i = sp.symbols("R i")
+    >>> str(expression_dimension(R * i, {"R": "ohm", "i": "A"}, "law", []))
+    'V (kg*m^2/(s^3*A))'
+    """
     if expr.is_Number or expr in (sp.pi, sp.E):
         return None
     if expr.is_Symbol:
-        return _lookup(expr, table)
+        return lookup_dimension(expr, table)
     if expr.is_Add:
         parts = []
         for a in expr.args:
-            d = _dim(a, table, where, notes)
+            d = expression_dimension(a, table, where, notes)
             if d is not None:
                 parts.append((a, d))
         dims = {d for _, d in parts}
@@ -415,7 +524,7 @@ def _dim(expr, table, where, notes):
     if expr.is_Mul:
         out, wild = _ONE, False
         for a in expr.args:
-            d = _dim(a, table, where, notes)
+            d = expression_dimension(a, table, where, notes)
             if d is not None:
                 out = out * d
             else:
@@ -425,10 +534,10 @@ def _dim(expr, table, where, notes):
         return None if wild and out.dimensionless else out
     if expr.is_Pow:
         base, e = expr.args
-        db = _dim(base, table, where, notes)
+        db = expression_dimension(base, table, where, notes)
         k = _exponent(e, where)
         if k is None:
-            de = _dim(e, table, where, notes)
+            de = expression_dimension(e, table, where, notes)
             if de is not None and not de.dimensionless:
                 raise UnitError(f"{where}: the exponent of {sp.sstr(expr)} has dimension {de}")
             if db is not None and not db.dimensionless:
@@ -439,7 +548,7 @@ def _dim(expr, table, where, notes):
         return None if db is None else db ** k
     if isinstance(expr, _DIMLESS_FUNCS):
         (arg,) = expr.args
-        d = _dim(arg, table, where, notes)
+        d = expression_dimension(arg, table, where, notes)
         if d is not None and not d.dimensionless:
             msg = (f"{where}: the argument of {type(expr).__name__}() in {sp.sstr(expr)} has "
                    f"dimension {d}; it must be dimensionless")
@@ -449,19 +558,19 @@ def _dim(expr, table, where, notes):
                 raise UnitError(msg)
         return None if d is None else _ONE
     if isinstance(expr, sp.Abs):
-        return _dim(expr.args[0], table, where, notes)
+        return expression_dimension(expr.args[0], table, where, notes)
     if isinstance(expr, (sp.sign, sp.Heaviside)):
-        _dim(expr.args[0], table, where, notes)
+        expression_dimension(expr.args[0], table, where, notes)
         return _ONE
     if isinstance(expr, (sp.Min, sp.Max)):
-        parts = [(a, _dim(a, table, where, notes)) for a in expr.args]
+        parts = [(a, expression_dimension(a, table, where, notes)) for a in expr.args]
         parts = [(a, d) for a, d in parts if d is not None]
         dims = {d for _, d in parts}
         if len(dims) > 1:
             _mismatch(parts, where)
         return dims.pop() if dims else None
     if isinstance(expr, sp.atan2):
-        parts = [(a, _dim(a, table, where, notes)) for a in expr.args]
+        parts = [(a, expression_dimension(a, table, where, notes)) for a in expr.args]
         parts = [(a, d) for a, d in parts if d is not None]
         if len({d for _, d in parts}) > 1:
             _mismatch(parts, where)
@@ -469,15 +578,39 @@ def _dim(expr, table, where, notes):
     raise UnitError(f"{where}: cannot tell the dimension of {sp.sstr(expr)}")
 
 
-def _infer(expr, target, table, found):
+def infer_dimensions(expr, target, table, found):
     """Give unknown symbols of ``expr`` the dimensions that make ``expr``
-    have dimension ``target``; new ones go into ``found``."""
-    both = _Chain(table, found)
+    have dimension ``target``.
+
+    Parameters
+    ----------
+    expr : sympy.Expr
+    target : str or Dimension
+        The dimension ``expr`` must have.
+    table : mapping
+        The known dimensions (symbol or name to unit or :class:`Dimension`).
+    found : dict
+        Receives symbol to :class:`Dimension` for the symbols inferred.
+
+    Returns
+    -------
+    dict
+        ``found``.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> c, w = sp.symbols("c w")
+    >>> found = infer_dimensions(c * sp.tanh(w), "N*m", {"w": "rad/s"}, {})
+    >>> str(found[c])
+    'N*m (kg*m^2/s^2)'
+    """
+    both = ChainedTable(table, found)
 
     def known_dim(e):
         try:
-            return True, _dim(e, both, "", [])
-        except _Unknown:
+            return True, expression_dimension(e, both, "", [])
+        except UnknownDimension:
             return False, None
         except UnitError:
             return True, None
@@ -534,8 +667,14 @@ def _infer(expr, target, table, found):
     return found
 
 
-class _Chain:
-    """Look-up in ``found`` first, then ``table`` (Symbol or name keys)."""
+class ChainedTable:
+    """Look-up in ``found`` first, then ``table`` (Symbol or name keys).
+
+    Examples
+    --------
+    >>> ChainedTable({"R": "ohm"}, {"R": "kohm", "C": "F"}).get("R")
+    'kohm'
+    """
 
     def __init__(self, table, found):
         self.table, self.found = table, found
@@ -587,7 +726,7 @@ def dimension_of(expr, units, where="expression"):
     table = {"t": "s"}
     table.update({(k if isinstance(k, str) else k.name): v for k, v in units.items()})
     try:
-        d = _dim(e, table, where, [])
-    except _Unknown as u:
+        d = expression_dimension(e, table, where, [])
+    except UnknownDimension as u:
         raise UnitError(f"{where}: the unit of {u.symbol} is not known") from None
     return _ONE if d is None else d

@@ -71,9 +71,9 @@ from ..exceptions import LineargraphError, ParameterError, UnitError
 __all__ = ["declare", "declared_units", "Finding", "unit_table",
            "check_dimensions"]
 
-from ..core.quantities import (_Chain, _dim, _infer, _lookup, _named,
-                               _port_domains, _time, _Unknown, dimension,
-                               parameter_dimension, ureg)
+from ..core.quantities import (ChainedTable, UnknownDimension, dimension, expression_dimension,
+                               infer_dimensions, lookup_dimension, parameter_dimension,
+                               port_domains, time_dimension, unit_names, ureg)
 
 # ------------------------------------------------------------ declarations
 def declare(system, units=None, **kwargs):
@@ -196,11 +196,11 @@ def unit_table(system):
     for el in system.elements.values():
         label = _elem_label(el)
         try:
-            doms = _port_domains(system, el)
+            doms = port_domains(system, el)
         except LineargraphError:
             doms = [None] * len(el.branches)
         dom = DOMAINS.get(doms[0]) if doms and doms[0] else None
-        local = {"t": _time()}
+        local = {"t": time_dimension()}
         if el.law is not None:
             which, expr = el.law
             if dom is None:
@@ -235,16 +235,16 @@ def unit_table(system):
                 f"{'ratio' if el.kind.name == 'transformer' else 'modulus'} cannot have one "
                 "dimension; couple thermal ports with a resistance or a source instead"))
             continue
-        both = _Chain(table, local)
+        both = ChainedTable(table, local)
         found = {}
-        _infer(expr, target, both, found)
+        infer_dimensions(expr, target, both, found)
         for s, d in found.items():
             table[s.name] = d
             origin[s.name] = f"element {el.name!r}"
         notes = []
         try:
-            d = _dim(expr, _Chain(table, local), f"{label}, {what}", notes)
-        except _Unknown as u:
+            d = expression_dimension(expr, ChainedTable(table, local), f"{label}, {what}", notes)
+        except UnknownDimension as u:
             findings.append(Finding(
                 "warning", el.name,
                 f"{label}: the unit of {u.symbol} in {what} cannot be told; declare it "
@@ -287,7 +287,7 @@ def unit_table(system):
             el = system.elements.get(owner) if owner else None
             label = _elem_label(el) if el is not None else f"parameter {name!r}"
             v = values[name]
-            si_u = _named().get(table[name], table[name].si())
+            si_u = unit_names().get(table[name], table[name].si())
             findings.append(Finding(
                 "error", owner or name,
                 f"{label}: {name} = {v:g} is a plain number, which lineargraph uses as SI "
@@ -363,7 +363,7 @@ def check_dimensions(system, model=None, outputs=None):
         return findings
     full = dict(table)
     full.update(_branch_units(system))
-    full["t"] = _time()
+    full["t"] = time_dimension()
     if model is None:
         try:
             model = system.state_model()
@@ -379,15 +379,15 @@ def check_dimensions(system, model=None, outputs=None):
             break
         el = elem_of.get(b, b)
         try:
-            dx = _lookup(x, full) / _time()
-        except _Unknown:
+            dx = lookup_dimension(x, full) / time_dimension()
+        except UnknownDimension:
             continue
         where = f"element {el!r}: state equation d{x}/dt = {sp.sstr(f)}"
         for term in sp.Add.make_args(sp.expand(f) if sp.count_ops(f) < 2000 else f):
             notes = []
             try:
-                d = _dim(term, full, where, notes)
-            except _Unknown:
+                d = expression_dimension(term, full, where, notes)
+            except UnknownDimension:
                 continue  # reported with the element that uses the symbol
             except UnitError as exc:
                 findings.append(Finding("error", el, str(exc)))
@@ -402,8 +402,8 @@ def check_dimensions(system, model=None, outputs=None):
     for o in outs:
         where = f"output {o!s}"
         try:
-            dy = _dim(_parse_out(o, model), full, where, [])
-        except _Unknown as u:
+            dy = expression_dimension(_parse_out(o, model), full, where, [])
+        except UnknownDimension as u:
             findings.append(Finding("warning", f"output {o}",
                                     f"{where}: the unit of {u.symbol} cannot be told"))
             continue
@@ -417,8 +417,8 @@ def check_dimensions(system, model=None, outputs=None):
             continue
         for term in sp.Add.make_args(sp.expand(y)):
             try:
-                d = _dim(term, full, where, [])
-            except (_Unknown, UnitError):
+                d = expression_dimension(term, full, where, [])
+            except (UnknownDimension, UnitError):
                 continue
             if dy is not None and d is not None and d != dy:
                 findings.append(Finding(
@@ -429,8 +429,8 @@ def check_dimensions(system, model=None, outputs=None):
             continue
         where = f"output {y}"
         try:
-            _dim(e, full, where, [])
-        except _Unknown:
+            expression_dimension(e, full, where, [])
+        except UnknownDimension:
             pass
         except UnitError as exc:
             findings.append(Finding("error", f"output {y}", str(exc)))
