@@ -99,8 +99,6 @@ LAZY_OK = {"pint", "control", "pandas", "dask", "distributed", "tqdm", "numba",
 #: restructured on other branches (each entry goes when its import does).
 KNOWN_DODGES = {
     "lineargraph/core/io.py": {"..sim.friction", "..units.dimensions", ".system"},
-    "lineargraph/core/printing.py": {".formulation", ".reduction"},
-    "lineargraph/core/quantities.py": {".elements", "..core.parsing"},
     "lineargraph/core/reduction.py": {".printing", "..exceptions"},
     "lineargraph/core/system.py": {".io", ".quantities", ".validation", ".tree",
                                    ".classification", ".formulation", ".reduction",

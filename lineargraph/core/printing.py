@@ -14,6 +14,9 @@ State model of 'RC': order 1, states V_C, inputs Vs
 
 import sympy as sp
 
+from .formulation import EquationSet
+from .reduction import StateModel
+
 __all__ = ["latex", "model_text", "model_latex", "equations_text", "equations_latex"]
 
 
@@ -34,9 +37,6 @@ def latex(obj):
     >>> latex(sp.Symbol("Omega_J1"))
     '\\\\Omega_{J1}'
     """
-    from .formulation import EquationSet
-    from .reduction import StateModel
-
     if isinstance(obj, StateModel):
         return model_latex(obj)
     if isinstance(obj, EquationSet):

@@ -24,6 +24,8 @@ from fractions import Fraction
 import sympy as sp
 
 from .domains import DOMAINS
+from .elements import KINDS
+from .parsing import to_expr
 from ..exceptions import UnitError
 
 __all__ = ["ureg", "Dimension", "dimension", "variable_unit", "parameter_unit",
@@ -181,8 +183,6 @@ def unit_names():
     """
     global _NAMED
     if _NAMED is None:
-        from .elements import KINDS
-
         names = [d.across_unit for d in DOMAINS.values()] + [d.through_unit for d in DOMAINS.values()]
         names += [k.param_unit for k in KINDS.values() if k.param_unit]
         names += ["W", "J", "kg", "m", "m^2", "1/m^2", "s", "m^3", "N*m/A"]
@@ -720,8 +720,6 @@ def dimension_of(expr, units, where="expression"):
     ...
     lineargraph.exceptions.UnitError: expression: terms of different dimensions are added: Q [m^3/s]; U/A [1/(m*s)]
     """
-    from ..core.parsing import to_expr
-
     e = to_expr(expr, where)
     table = {"t": "s"}
     table.update({(k if isinstance(k, str) else k.name): v for k, v in units.items()})
