@@ -46,7 +46,9 @@ import sympy as sp
 
 from .._api import check_kwargs
 from ..exceptions import ModelError, ParameterError
+from ..core.parsing import to_expr
 from ..core.reduction import StateModel
+from ..core.system import System
 from ..core.classification import t as T_SYMBOL
 
 __all__ = ["Controller", "ControlledSystem", "p", "pi", "pid", "close_loop"]
@@ -155,8 +157,6 @@ class Controller:
         input_values = {k: v for k, v in model.input_values.items() if k != n}
         sp_ = self.setpoint
         if isinstance(sp_, str):
-            from ..core.parsing import to_expr
-
             sp_ = to_expr(sp_, "setpoint")
         if isinstance(sp_, sp.Basic):
             if sp_.free_symbols - {T_SYMBOL}:
@@ -217,8 +217,6 @@ def close_loop(model, controller):
     controller : Controller
         The controller (output, source, setpoint, gains, limits).
     """
-    from ..core.system import System
-
     if isinstance(model, System):
         controller.close(model.state_model())  # checks output and source names
         return ControlledSystem(model, controller)

@@ -54,7 +54,7 @@ from ..core.classification import t as _t
 from ..core.reduction import StateModel
 from ..core.system import System
 from ..numeric import metrics as _metrics
-from ..numeric.lti import (LTI, _aslist, _model_name, _name_index, _sympy_number,
+from ..numeric.lti import (LTI, _aslist, _model_name, name_index, _sympy_number,
                            parameter_values, symbolic_matrices)
 from ..sim.result import SimulationResult, step_info
 
@@ -707,9 +707,9 @@ def transfer_matrix(model, *, params=None, inputs=None, outputs=None, values=Non
             A, B, C, D = (M.xreplace(pv) for M in (A, B, C, D))
     where = repr(_model_name(model))
     ii = list(range(len(ins))) if inputs is None else \
-        [_name_index(ins, i, "input", where) for i in _aslist(inputs)]
+        [name_index(ins, i, "input", where) for i in _aslist(inputs)]
     oo = list(range(len(outs))) if outputs is None else \
-        [_name_index(outs, o, "output", where) for o in _aslist(outputs)]
+        [name_index(outs, o, "output", where) for o in _aslist(outputs)]
     n = A.shape[0]
     M = s * sp.eye(n) - A
     Bs = B[:, ii]
@@ -911,8 +911,8 @@ class FrequencyResponse:
         return np.degrees(np.unwrap(np.angle(self._h(output, input))))
 
     def _h(self, output, input):
-        return self.H[:, _name_index(self.outputs, output, "output", "response"),
-                      _name_index(self.inputs, input, "input", "response")]
+        return self.H[:, name_index(self.outputs, output, "output", "response"),
+                      name_index(self.inputs, input, "input", "response")]
 
     def plot(self, output=0, input=0, axes=None):
         """Bode plot (magnitude in dB and phase in degrees); returns the figure.
@@ -935,8 +935,8 @@ class FrequencyResponse:
         axes[0].set_ylabel("|H| [dB]")
         axes[1].set_ylabel("phase [deg]")
         axes[1].set_xlabel("omega [rad/s]")
-        o = self.outputs[_name_index(self.outputs, output, "output", "response")]
-        i = self.inputs[_name_index(self.inputs, input, "input", "response")]
+        o = self.outputs[name_index(self.outputs, output, "output", "response")]
+        i = self.inputs[name_index(self.inputs, input, "input", "response")]
         axes[0].set_title(f"Bode: {i} -> {o}")
         for a in axes:
             a.grid(True, which="both")
@@ -1139,7 +1139,6 @@ def to_control(model, *, params=None, kind="ss", inputs=None, outputs=None, valu
     Examples
     --------
     >>> import lineargraph as lg
-    >>> control = __import__("pytest").importorskip("control")
     >>> s = lg.System(); s.voltage_source("Vs", "a"); s.resistor("R", "a", "b", 2.0)
     >>> s.capacitor("C", "b", value=0.5)
     >>> sys = to_control(s.state_model())

@@ -44,7 +44,7 @@ import inspect
 import numpy as np
 import sympy as sp
 
-from .lti import (_name_index, parameter_values, symbolic_matrices)
+from .lti import eigenvalues, name_index, parameter_values, symbolic_matrices
 from .._api import check_kwargs, params_alias, require_extra
 from ..numeric import metrics as _metrics
 from ..exceptions import AnalysisError, MissingExtraError
@@ -321,11 +321,9 @@ def evaluate(model, samples, metrics=("eigenvalues",), *, params=None, input=Non
             raise AnalysisError("metric 'frequency_response' needs omega=")
         opts["omega"] = np.asarray(omega, float)
     if _STEP_METRICS & {m for m in metrics if isinstance(m, str)}:
-        opts["input_index"] = 0 if input is None else _name_index(ev.inputs, input, "input",
+        opts["input_index"] = 0 if input is None else name_index(ev.inputs, input, "input",
                                                                   repr(model.name))
         if t is None:
-            from .lti import eigenvalues
-
             t = _metrics.time_grid(eigenvalues(model, {k.name: v for k, v in base.items()}), 400)
         opts["t"] = np.asarray(t, float)
     full = {}

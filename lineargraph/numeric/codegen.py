@@ -154,8 +154,6 @@ def numba_array(xs, exprs, what="function", shape=None):
     >>> f(0.0, np.array([1.0, 2.0]))                        # doctest: +SKIP
     array([2.84147098, 4.        ])
     """
-    from ..exceptions import SimulationError
-
     numba = require_extra("numba", "backend='numba'")
     xv = [sp.Symbol(f"_x{i}") for i in range(len(xs))]
     exprs = [_no_heaviside(sp.sympify(e)).xreplace(dict(zip(xs, xv))) for e in exprs]
@@ -348,8 +346,6 @@ class BoundModel:
     """
 
     def __init__(self, gen, params=None, inputs=None, backend="numpy"):
-        from ..exceptions import SimulationError
-
         if backend not in BACKENDS:
             raise SimulationError(f"unknown backend {backend!r}; backends: {', '.join(BACKENDS)}")
         self.backend = backend

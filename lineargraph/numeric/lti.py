@@ -31,16 +31,46 @@ from .._api import params_alias
 from ..core.parameters import resolve_parameters
 from ..exceptions import AnalysisError, ModelError
 
-__all__ = ["LTI", "parameter_values", "symbolic_matrices"]
+__all__ = ["LTI", "parameter_values", "symbolic_matrices", "name_index"]
 
 
 def _model_name(model):
     return getattr(model, "name", "model")
 
 
-def _name_index(names, which, what, where):
-    """Index of ``which`` (name, symbol or int) in ``names``; ``where``
-    names the owner in the error."""
+def name_index(names, which, what, where):
+    """Index of ``which`` (a name, a symbol or an int) in ``names``.
+
+    Parameters
+    ----------
+    names : sequence of str or sympy.Symbol
+        The names (states, inputs, outputs, parameters ...).
+    which : str, sympy.Symbol or int
+        A name or a position.
+    what : str
+        What a name is (``"input"``, ``"output"`` ...), for the message.
+    where : str
+        Whose names they are, for the message.
+
+    Returns
+    -------
+    int
+
+    Raises
+    ------
+    AnalysisError
+        Naming ``which`` and listing ``names`` when ``which`` is not one of
+        them, or when an index is out of range.
+
+    Examples
+    --------
+    >>> name_index(["V_C", "i_L"], "i_L", "state", "'RLC'")
+    1
+    >>> name_index(["V_C", "i_L"], "q", "state", "'RLC'")
+    Traceback (most recent call last):
+    ...
+    lineargraph.exceptions.AnalysisError: 'RLC' has no state 'q'; its states are V_C, i_L
+    """
     names = [str(n) for n in names]
     if isinstance(which, numbers.Integral) and not isinstance(which, bool):
         if not 0 <= which < len(names):
@@ -250,9 +280,9 @@ class LTI:
         """
         where = f"LTI {self.name!r}"
         ii = (list(range(len(self.inputs))) if inputs is None else
-              [_name_index(self.inputs, i, "input", where) for i in _aslist(inputs)])
+              [name_index(self.inputs, i, "input", where) for i in _aslist(inputs)])
         oo = (list(range(len(self.outputs))) if outputs is None else
-              [_name_index(self.outputs, o, "output", where) for o in _aslist(outputs)])
+              [name_index(self.outputs, o, "output", where) for o in _aslist(outputs)])
         D = self.D[oo][:, ii] if self.is_sparse else self.D[np.ix_(oo, ii)]
         return replace(self, B=self.B[:, ii], C=self.C[oo, :], D=D,
                        inputs=tuple(self.inputs[i] for i in ii),

@@ -75,6 +75,7 @@ from ..core.domains import DOMAINS
 from ..core.elements import EnergyType
 from .._api import check_kwargs
 from ..exceptions import ArgumentError, ElementError, ModelError
+from .tables import ENERGY_TYPE_NAMES, Table
 
 __all__ = ["ROLE", "BGElement", "BondGraph", "Causality", "bond_graph", "assign_causality",
            "causality", "analogy_table", "draw_bond_graph"]
@@ -656,8 +657,6 @@ def analogy_table(system, **kwargs):
     [('across source', 'Se'), ('D', 'R'), ('transformer', 'GY'), ('A', 'I')]
     """
     check_kwargs(analogy_table, kwargs)
-    from .tables import ENERGY_TYPE_NAMES, Table
-
     bg = bond_graph(system)
     c = assign_causality(bg)
     kind_of = {e.source: e.kind for e in bg.elements.values() if e.source is not None}
@@ -705,7 +704,7 @@ def draw_bond_graph(bg, causality=None, ax=None, **kwargs):
     ['1', 'C:C', 'R:R', 'Se:Vs']
     """
     check_kwargs(draw_bond_graph, kwargs)
-    import numpy as np
+    import numpy as np  # with matplotlib, only to draw
     from matplotlib.figure import Figure
 
     c = causality if causality is not None else assign_causality(bg)
