@@ -166,7 +166,7 @@ KWARGS_CALLS = {
         lambda kw: lg.studies.sweep(_model(), {"R": [1.0, 2.0]}, **kw),
     "lineargraph.analysis.studies.monte_carlo":
         lambda kw: lg.studies.monte_carlo(_model(), {"R": ("uniform", 1.0, 2.0)}, 4, **kw),
-    "lineargraph.analysis.studies.sensitivities":
+    "lineargraph.sim.sensitivity.sensitivities":  # also lg.studies.sensitivities
         lambda kw: lg.studies.sensitivities(_model(), ["R"], [0.0, 1.0], **kw),
     "lineargraph.units.report.check": lambda kw: lg.units.check(_rc(), **kw),
     "lineargraph.teaching.bondgraph.bond_graph": lambda kw: lg.teaching.bond_graph(_rc(), **kw),
@@ -203,7 +203,7 @@ KWARGS_NOT_OPTIONS = {
     "lineargraph.units.dimensions.declare": "parameter names (unknown: ParameterError)",
     "lineargraph.core.system.System.draw": "forwarded to lineargraph.teaching.draw",
     "lineargraph.core.system.System.to_json": "forwarded to lineargraph.core.io.to_json",
-    "lineargraph.analysis.lti.Response.plot": "matplotlib line properties",
+    "lineargraph.sim.result.SimulationResult.plot": "matplotlib line properties",
     "lineargraph.analysis.studies.StudyResult.plot": "matplotlib line properties",
 }
 

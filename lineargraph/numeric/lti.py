@@ -102,6 +102,18 @@ def symbolic_matrices(model):
     """``(A, B, C, D)`` of a linear StateModel as sympy matrices (``C = I``,
     ``D = 0`` when it has no outputs) and the output names.
 
+    Parameters
+    ----------
+    model : StateModel
+        A linear state model (its parameters stay symbols).
+
+    Returns
+    -------
+    A, B, C, D : sympy.Matrix
+        The state-space matrices.
+    outputs : tuple of str
+        The output names (the state names when the model has no outputs).
+
     Raises
     ------
     AnalysisError
@@ -242,6 +254,26 @@ class LTI:
         """The sub-system from ``inputs`` to ``outputs`` (names or indices;
         default all).
 
+        Parameters
+        ----------
+        inputs : str, int or sequence of str or int, optional
+            The inputs to keep, in the order given (default all).
+        outputs : str, int or sequence of str or int, optional
+            The outputs to keep, in the order given (default all).
+
+        Returns
+        -------
+        LTI
+            A new model with the selected columns of ``B`` and ``D``, rows
+            of ``C`` and ``D``, and the default signals of the kept inputs.
+
+        Raises
+        ------
+        AnalysisError
+            For an unknown name or an index out of range.
+
+        Examples
+        --------
         >>> import numpy as np
         >>> sys = LTI(-np.eye(2), np.eye(2), np.eye(2), np.zeros((2, 2)), ("a", "b"),
         ...           ("u1", "u2"), ("y1", "y2"))

@@ -67,10 +67,12 @@ def eigenvalues(A):
     Parameters
     ----------
     A : array (k, n, n)
+        State matrices of ``k`` systems of ``n`` states, 1/s.
 
     Returns
     -------
     ndarray (k, n) complex
+        Eigenvalues, 1/s, one row per system.
 
     Examples
     --------
@@ -89,6 +91,18 @@ def eigenvalues(A):
 def natural_frequencies(lam):
     """``|lambda|``, rad/s, of eigenvalues ``lam`` (any shape).
 
+    Parameters
+    ----------
+    lam : array_like of complex
+        Eigenvalues (poles), 1/s; any shape.
+
+    Returns
+    -------
+    ndarray of float
+        Natural frequencies, rad/s, of the shape of ``lam``.
+
+    Examples
+    --------
     >>> natural_frequencies([[-3 + 4j]])
     array([[5.]])
     """
@@ -98,6 +112,18 @@ def natural_frequencies(lam):
 def damping_ratios(lam):
     """``-Re(lambda) / |lambda|`` (1 for a pole at zero).
 
+    Parameters
+    ----------
+    lam : array_like of complex
+        Eigenvalues (poles), 1/s; any shape.
+
+    Returns
+    -------
+    ndarray of float
+        Damping ratios (dimensionless), of the shape of ``lam``.
+
+    Examples
+    --------
     >>> damping_ratios([[-3 + 4j, 0j]])
     array([[0.6, 1. ]])
     """
@@ -110,6 +136,18 @@ def time_constants(lam):
     """``-1 / Re(lambda)``: ``inf`` for a pole on the imaginary axis,
     negative for an unstable one.
 
+    Parameters
+    ----------
+    lam : array_like of complex
+        Eigenvalues (poles), 1/s; any shape.
+
+    Returns
+    -------
+    ndarray of float
+        Time constants, s, of the shape of ``lam``.
+
+    Examples
+    --------
     >>> time_constants([[-2 + 1j, 1j]])
     array([[0.5, inf]])
     """
@@ -121,6 +159,18 @@ def spectral_abscissa(lam):
     """The largest real part of each row of eigenvalues (``-inf`` for no
     states).
 
+    Parameters
+    ----------
+    lam : array_like of complex
+        Eigenvalues (poles), 1/s; shape (k, n) for k systems of n states (any leading shape).
+
+    Returns
+    -------
+    ndarray of float
+        The largest real part, 1/s, of each row: shape ``lam.shape[:-1]``.
+
+    Examples
+    --------
     >>> spectral_abscissa([[-1 + 2j, -0.5 + 0j]])
     array([-0.5])
     """
@@ -131,6 +181,18 @@ def min_damping(lam):
     """The smallest damping ratio of each row of eigenvalues (1 for no
     states).
 
+    Parameters
+    ----------
+    lam : array_like of complex
+        Eigenvalues (poles), 1/s; shape (k, n) for k systems of n states (any leading shape).
+
+    Returns
+    -------
+    ndarray of float
+        The smallest damping ratio of each row: shape ``lam.shape[:-1]``.
+
+    Examples
+    --------
     >>> min_damping([[-3 + 4j, -1 + 0j]])
     array([0.6])
     """
@@ -141,6 +203,19 @@ def stiffness_ratio(lam):
     """``max |Re lambda| / min |Re lambda|`` over the eigenvalues of each row
     with nonzero real part (1 when there are none).
 
+    Parameters
+    ----------
+    lam : array_like of complex
+        Eigenvalues (poles), 1/s; shape (k, n) for k systems of n states (any leading shape).
+
+    Returns
+    -------
+    ndarray of float
+        The stiffness ratio (dimensionless) of each row: shape
+        ``lam.shape[:-1]``.
+
+    Examples
+    --------
     >>> stiffness_ratio([[-1.0 + 0j, -1000.0 + 0j, 0j]])
     array([1000.])
     """
@@ -155,9 +230,24 @@ def stiffness_ratio(lam):
 def frequency_response(A, B, C, D, omega):
     """``H(j omega) = C (j omega I - A)^-1 B + D`` on the grid ``omega``.
 
+    Parameters
+    ----------
+    A : array (k, n, n)
+        State matrices of ``k`` systems.
+    B : array (k, n, m)
+        Input matrices.
+    C : array (k, p, n)
+        Output matrices.
+    D : array (k, p, m)
+        Feedthrough matrices.
+    omega : array_like of float
+        Angular frequencies, rad/s (flattened to ``nw`` values).
+
     Returns
     -------
     ndarray (k, nw, p, m) complex
+        ``H[i, w, j, l]``: from input ``l`` to output ``j`` of system ``i``
+        at ``omega[w]``.
 
     Raises
     ------
@@ -202,6 +292,8 @@ def dc_gain(A, B, C, D, *, states=None, name="model"):
     Parameters
     ----------
     A, B, C, D : arrays (k, ...)
+        State-space matrices of ``k`` systems, shaped as in
+        :func:`frequency_response`.
     states : sequence of str, optional
         State names, to name the free integrator in the error.
     name : str
@@ -314,6 +406,20 @@ def step_response(A, B, C, D, t):
     """Responses from rest to a unit step of each input, exact at the
     samples ``t`` (any increasing grid, even uneven).
 
+    Parameters
+    ----------
+    A : array (k, n, n)
+        State matrices of ``k`` systems.
+    B : array (k, n, m)
+        Input matrices.
+    C : array (k, p, n)
+        Output matrices.
+    D : array (k, p, m)
+        Feedthrough matrices (the response's jump at ``t = 0``).
+    t : array_like (nt,)
+        Sample times, s: 1-D, finite, strictly increasing; the step is
+        applied at ``t = 0``.
+
     Returns
     -------
     ndarray (k, nt, p, m)
@@ -337,9 +443,23 @@ def impulse_response(A, B, C, t):
     """Responses ``C e^(At) B`` to a unit impulse of each input (the
     ``D delta(t)`` term left out).
 
+    Parameters
+    ----------
+    A : array (k, n, n)
+        State matrices of ``k`` systems.
+    B : array (k, n, m)
+        Input matrices.
+    C : array (k, p, n)
+        Output matrices.
+    t : array_like (nt,)
+        Sample times, s: 1-D, finite, strictly increasing; the impulse is
+        applied at ``t = 0``.
+
     Returns
     -------
     ndarray (k, nt, p, m)
+        ``y[i, :, j, l]``: output ``j`` of system ``i`` for a unit impulse
+        of input ``l``.
 
     Examples
     --------
@@ -363,7 +483,12 @@ def step_info(t, y, *, settling=0.02):
     Parameters
     ----------
     t : array (nt,)
+        Sample times, s (increasing).
     y : array (..., nt)
+        Step responses, sampled at ``t`` along the last axis.
+    settling : float
+        Half-width of the settling band, as a fraction of the step
+        ``y[..., -1] - y[..., 0]`` (default 0.02: 2 %).
 
     Returns
     -------
@@ -408,6 +533,22 @@ def time_grid(lam, n=1000):
     """A time grid over seven of the slowest stable time constants of the
     eigenvalues ``lam`` (one system, shape (n_states,)).
 
+    Parameters
+    ----------
+    lam : array_like of complex
+        Eigenvalues of one system, 1/s (flattened); none gives the grid of
+        a pole at -1.
+    n : int
+        Number of samples.
+
+    Returns
+    -------
+    ndarray (n,)
+        Evenly spaced times, s, from 0 to ``7 / min |Re lambda|`` over the
+        stable eigenvalues (``70 / max(|lambda|, 1)`` when none is stable).
+
+    Examples
+    --------
     >>> time_grid([-1.0, -10.0], 8)[-1]
     np.float64(7.0)
     """
@@ -423,6 +564,21 @@ def frequency_grid(lam, n=500):
     """A log grid from a hundredth of the slowest to a hundred times the
     fastest natural frequency of the eigenvalues ``lam`` (one system).
 
+    Parameters
+    ----------
+    lam : array_like of complex
+        Eigenvalues of one system, 1/s (flattened); poles at zero are
+        ignored (all at zero, or none: a grid around 1 rad/s).
+    n : int
+        Number of frequencies.
+
+    Returns
+    -------
+    ndarray (n,)
+        Logarithmically spaced angular frequencies, rad/s.
+
+    Examples
+    --------
     >>> g = frequency_grid([-1.0, -100.0], 5); float(g[0]), float(g[-1])
     (0.01, 10000.0)
     """

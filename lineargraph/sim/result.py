@@ -45,6 +45,18 @@ def unit_of(name):
     or ``""`` when the name is not a branch variable (an expression such as
     ``V_R*i_R`` included).
 
+    Parameters
+    ----------
+    name : str or sympy.Symbol
+        A variable name: a domain letter, ``_`` and the element
+        (``i_L``, ``F_K``, ``Omega_J1``).
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
     >>> unit_of("i_L"), unit_of("F_K"), unit_of("Omega_J1"), unit_of("V_R*i_R")
     ('A', 'N', 'rad/s', '')
     """
@@ -59,6 +71,30 @@ def step_info(t, y, *, settling=0.02):
     """Final value, overshoot (percent), rise time (10-90 %) and settling
     time (last exit from the ``settling`` band) of a step response.
 
+    Parameters
+    ----------
+    t : array_like (nt,)
+        Sample times, s (increasing).
+    y : array_like (nt,)
+        One step response sampled at ``t``.
+    settling : float
+        Half-width of the settling band, as a fraction of the step
+        ``y[-1] - y[0]`` (default 0.02: 2 %).
+
+    Returns
+    -------
+    dict of float
+        ``final_value``, ``overshoot`` (percent), ``rise_time`` (s),
+        ``settling_time`` (s, from ``t[0]``) and ``peak``: see
+        :func:`lineargraph.numeric.metrics.step_info`.
+
+    Raises
+    ------
+    AnalysisError
+        When ``y`` is not 1-D or its length is not that of ``t``.
+
+    Examples
+    --------
     >>> import numpy as np
     >>> tt = np.linspace(0, 10, 2001)
     >>> info = step_info(tt, 1 - np.exp(-tt))
@@ -235,7 +271,28 @@ class SimulationResult:
         return names.index(str(which))
 
     def sensitivity(self, output, parameter):
-        """``dy/dp`` of one output (name or index) to one parameter, (nt,)."""
+        """``dy/dp`` of one output (name or index) to one parameter, (nt,).
+
+        Parameters
+        ----------
+        output : str or int
+            An output of the sensitivity run (name or index into
+            ``outputs``).
+        parameter : str or int
+            One of its ``parameters`` (name or index).
+
+        Returns
+        -------
+        ndarray (nt,)
+            ``d output / d parameter`` at every time, in the output's unit
+            per unit of the parameter.
+
+        Raises
+        ------
+        SimulationError
+            When the result has no sensitivities, or for an unknown output
+            or parameter.
+        """
         if self.S is None:
             raise SimulationError(f"the {self.kind} result of {self.name!r} has no sensitivities; "
                                   "use lineargraph.sim.sensitivity.sensitivities()")
@@ -261,6 +318,16 @@ class SimulationResult:
         """Any branch variable (or expression of branch variables, states,
         inputs and parameters) at every time of the result, recomputed from
         the model's observed expressions.
+
+        Parameters
+        ----------
+        name : str
+            A state, an output, a branch variable of the model (``"i_R"``)
+            or an expression of them (``"V_R*i_R"``).
+
+        Returns
+        -------
+        ndarray (nt,)
 
         Raises
         ------
@@ -294,7 +361,22 @@ class SimulationResult:
 
     def info(self, output=0, settling=0.02):
         """Step characteristics of one output (name or index): see
-        :func:`step_info`."""
+        :func:`step_info`.
+
+        Parameters
+        ----------
+        output : str or int
+            The output (name or index into ``outputs``; default the first).
+        settling : float
+            Half-width of the settling band, as a fraction of the step
+            (default 0.02: 2 %).
+
+        Returns
+        -------
+        dict of float
+            ``final_value``, ``overshoot`` (percent), ``rise_time`` (s),
+            ``settling_time`` (s) and ``peak``.
+        """
         j = self._index(self.outputs, output, "output")
         return step_info(self.t, self.y[:, j], settling=settling)
 
@@ -307,6 +389,16 @@ class SimulationResult:
         """A pandas DataFrame indexed by ``t``: the states, the outputs, the
         sensitivities and the extra ``variables`` (names of branch
         variables).  Needs the ``dataframe`` extra (pandas).
+
+        Parameters
+        ----------
+        variables : sequence of str, optional
+            Extra columns: branch variables or expressions (anything
+            ``r[name]`` gives), after the states, outputs and sensitivities.
+
+        Returns
+        -------
+        pandas.DataFrame
 
         Raises
         ------
@@ -329,7 +421,17 @@ class SimulationResult:
 
     def to_csv(self, path, variables=None):
         """Write ``t``, the states, the outputs, the sensitivities (and
-        ``variables``) as CSV."""
+        ``variables``) as CSV.
+
+        Parameters
+        ----------
+        path : str, path or file
+            Where to write (as :func:`numpy.savetxt`); a header row names
+            the columns.
+        variables : sequence of str, optional
+            Extra columns: branch variables or expressions (anything
+            ``r[name]`` gives).
+        """
         cols = self._columns(variables)
         data = np.column_stack([self.t] + [self[c] for c in cols])
         np.savetxt(path, data, delimiter=",", header=",".join(["t"] + cols), comments="",
@@ -342,6 +444,18 @@ class SimulationResult:
         ``unit(y)/unit(p)`` of a sensitivity; ``""`` when unknown (an
         expression).
 
+        Parameters
+        ----------
+        name : str
+            A signal name (state, output, input, branch variable or
+            sensitivity ``"dy/dp"``).
+
+        Returns
+        -------
+        str
+
+        Examples
+        --------
         >>> r = SimulationResult([0.0], [[0.0]], states=("U_m",))
         >>> r.unit("U_m"), r.label("U_m"), r.unit("U_m**2")
         ('m/s', 'U_m [m/s]', '')
@@ -363,7 +477,17 @@ class SimulationResult:
         return ""
 
     def label(self, name):
-        """``"name [unit]"`` (or the name when its unit is unknown)."""
+        """``"name [unit]"`` (or the name when its unit is unknown).
+
+        Parameters
+        ----------
+        name : str
+            A signal name, as for :meth:`unit`.
+
+        Returns
+        -------
+        str
+        """
         u = self.unit(name)
         return f"{name} [{u}]" if u else str(name)
 
