@@ -167,6 +167,13 @@ class StateModel:
         """``expr`` (a string or sympy expression of branch variables,
         states, inputs and parameters) as an expression of states and inputs.
 
+        Parameters
+        ----------
+        expr : str or sympy expression
+            Branch variables, states, inputs and parameters.
+
+        Examples
+        --------
         >>> import lineargraph as lg
         >>> s = lg.System(); s.voltage_source("Vs", "a"); s.resistor("R", "a", "b")
         >>> s.capacitor("C", "b")
@@ -189,6 +196,13 @@ class StateModel:
     def with_outputs(self, outputs):
         """A copy of the model with ``outputs`` (names or expressions).
 
+        Parameters
+        ----------
+        outputs : sequence of str or sympy expression
+            Names of branch variables, states or inputs, or expressions of them.
+
+        Examples
+        --------
         >>> import lineargraph as lg
         >>> s = lg.System(); s.voltage_source("Vs", "a"); s.resistor("R", "a", "b")
         >>> s.capacitor("C", "b")

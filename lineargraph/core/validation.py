@@ -95,6 +95,7 @@ def validate(system):
     Parameters
     ----------
     system : lineargraph.System
+        The system to check.
 
     Raises
     ------
@@ -102,11 +103,6 @@ def validate(system):
         Naming the element or node at fault: no elements, a branch joining
         nodes of two domains, a branch whose domain cannot be told, an
         unknown domain, a node touched by one branch only.
-
-    Parameters
-    ----------
-    system : System
-        The system.
 
     Examples
     --------
