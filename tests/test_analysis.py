@@ -279,7 +279,7 @@ def test_analysis_takes_the_fast_path_lti_of_the_motor(motor):
                        rtol=1e-12)
     assert an.controllability(ss).controllable
     G = an.transfer_function(ss, "Vs", "Omega_J2")
-    G_ref = an.transfer_function(m, "Vs", "Omega_J2", values={})
+    G_ref = an.transfer_function(m, "Vs", "Omega_J2", params={})
     for sv in (3j, 300j, -5.0 + 2j):
         assert complex(G.subs(an.s, sv)) == pytest.approx(complex(G_ref.subs(an.s, sv)),
                                                           rel=1e-10)

@@ -149,7 +149,7 @@ KNOWN_PRIVATE = {
 def test_no_private_names_imported_across_modules():
     found = {}
     for name, tree in _modules():
-        # modules imported under a name: ``from . import lti as an``
+        # modules imported under a name: ``from . import lti_analysis as an``
         modules = {a.asname or a.name for node in ast.walk(tree)
                    if isinstance(node, ast.ImportFrom) and node.level and node.module is None
                    for a in node.names}

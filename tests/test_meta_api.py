@@ -132,18 +132,18 @@ KWARGS_CALLS = {
     "lineargraph.sim.friction.attach":
         lambda kw: lg.friction.attach(_mass(), "Ffr", "v", Fc=1.0, **kw),
     "lineargraph.sim.friction.mark": lambda kw: lg.friction.mark(_mass(), "F", **kw),
-    "lineargraph.analysis.lti.operating_point":
+    "lineargraph.analysis.linearization.operating_point":
         lambda kw: lg.analysis.operating_point(_model(), **kw),
-    "lineargraph.analysis.lti.linearize": lambda kw: lg.analysis.linearize(_model(), **kw),
-    "lineargraph.analysis.lti.lti": lambda kw: lg.analysis.lti(_model(), **kw),
-    "lineargraph.analysis.lti.step_response":
+    "lineargraph.analysis.linearization.linearize": lambda kw: lg.analysis.linearize(_model(), **kw),
+    "lineargraph.analysis.lti_analysis.lti": lambda kw: lg.analysis.lti(_model(), **kw),
+    "lineargraph.analysis.lti_analysis.step_response":
         lambda kw: lg.analysis.step_response(_model(), **kw),
-    "lineargraph.analysis.lti.impulse_response":
+    "lineargraph.analysis.lti_analysis.impulse_response":
         lambda kw: lg.analysis.impulse_response(_model(), **kw),
-    "lineargraph.analysis.lti.frequency_response":
+    "lineargraph.analysis.lti_analysis.frequency_response":
         lambda kw: lg.analysis.frequency_response(_model(), **kw),
-    "lineargraph.analysis.lti.to_control": lambda kw: lg.analysis.to_control(_model(), **kw),
-    "lineargraph.analysis.lti.to_scipy": lambda kw: lg.analysis.to_scipy(_model(), **kw),
+    "lineargraph.analysis.interop.to_control": lambda kw: lg.analysis.to_control(_model(), **kw),
+    "lineargraph.analysis.interop.to_scipy": lambda kw: lg.analysis.to_scipy(_model(), **kw),
     "lineargraph.analysis.controllers.p":
         lambda kw: lg.controllers.p(_mass().state_model(), output="U_m", source="F",
                                     setpoint=1.0, Kp=1.0, **kw),
@@ -273,7 +273,7 @@ VALUES_NOT_OVERRIDES = {
     "lineargraph.core.generators.rlc_ladder": "how to choose the stored values",
     "lineargraph.core.generators.msd_chain": "how to choose the stored values",
     "lineargraph.analysis.design.with_values": "the copy's stored values",
-    "lineargraph.analysis.lti.OperatingPoint.evalf": "a substitution of parameters and inputs",
+    "lineargraph.analysis.linearization.OperatingPoint.evalf": "a substitution of parameters and inputs",
 }
 
 

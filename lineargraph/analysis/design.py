@@ -33,7 +33,7 @@ import numpy as np
 import sympy as sp
 
 from . import controllers as control
-from . import lti as an
+from . import lti_analysis as an
 from . import studies
 from .._api import check_kwargs, params_alias
 from ..exceptions import AnalysisError

@@ -44,7 +44,7 @@ import inspect
 import numpy as np
 import sympy as sp
 
-from .lti import eigenvalues, name_index, parameter_values, symbolic_matrices
+from .lti_analysis import eigenvalues, name_index, parameter_values, symbolic_matrices
 from .._api import check_kwargs, params_alias, require_extra
 from ..numeric import metrics as _metrics
 from ..exceptions import AnalysisError, MissingExtraError

@@ -34,7 +34,7 @@ from ..exceptions import AnalysisError, ModelError
 __all__ = ["LTI", "parameter_values", "symbolic_matrices", "name_index"]
 
 
-def _model_name(model):
+def model_name(model):
     return getattr(model, "name", "model")
 
 
@@ -83,7 +83,7 @@ def name_index(names, which, what, where):
     return names.index(str(which))
 
 
-def _aslist(x):
+def aslist(x):
     return list(x) if isinstance(x, (list, tuple)) else [x]
 
 
@@ -123,7 +123,7 @@ def parameter_values(model, params=None, *, allow_missing=False, values=None):
     """
     params = params_alias("parameter_values", params, values)
     syms = {p.name: p for p in model.parameters}
-    vals = resolve_parameters(syms, model.values, params, where=f"model {_model_name(model)!r}",
+    vals = resolve_parameters(syms, model.values, params, where=f"model {model_name(model)!r}",
                               allow_missing=allow_missing, stage=AnalysisError)
     return {syms[n]: v for n, v in vals.items()}
 
@@ -312,9 +312,9 @@ class LTI:
         """
         where = f"LTI {self.name!r}"
         ii = (list(range(len(self.inputs))) if inputs is None else
-              [name_index(self.inputs, i, "input", where) for i in _aslist(inputs)])
+              [name_index(self.inputs, i, "input", where) for i in aslist(inputs)])
         oo = (list(range(len(self.outputs))) if outputs is None else
-              [name_index(self.outputs, o, "output", where) for o in _aslist(outputs)])
+              [name_index(self.outputs, o, "output", where) for o in aslist(outputs)])
         D = self.D[oo][:, ii] if self.is_sparse else self.D[np.ix_(oo, ii)]
         return replace(self, B=self.B[:, ii], C=self.C[oo, :], D=D,
                        inputs=tuple(self.inputs[i] for i in ii),
@@ -368,7 +368,7 @@ class LTI:
         params = params_alias("LTI.from_model", params, values)
         A, B, C, D, outs = symbolic_matrices(model)
         pv = parameter_values(model, params)
-        name = _model_name(model)
+        name = model_name(model)
 
         def num(M, what):
             Mn = M.xreplace(pv)
@@ -410,7 +410,7 @@ class LTI:
                 terms = []
                 for M, syms in ((X, xs), (U, us)):
                     lo, hi = M.indptr[i], M.indptr[i + 1]
-                    terms += [_sympy_number(v) * syms[j]
+                    terms += [sympy_number(v) * syms[j]
                               for j, v in zip(M.indices[lo:hi], M.data[lo:hi])]
                 out.append(sp.Add(*terms))
             return tuple(out)
@@ -425,6 +425,6 @@ class LTI:
             input_values=MappingProxyType(dict(self.input_values)), tree=None, variables=None)
 
 
-def _sympy_number(v):
+def sympy_number(v):
     v = float(v)
     return sp.Integer(int(v)) if v.is_integer() and abs(v) < 2**53 else sp.Float(v)

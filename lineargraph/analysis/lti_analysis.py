@@ -1,27 +1,18 @@
-"""Operating points, linearization and LTI analysis of state models.
+"""LTI analysis of linear state models (a linearized one included).
 
-* :func:`operating_point` solves ``f(x, u) = 0`` for the states, with sympy
-  where it can (parameters and unspecified inputs kept symbolic) and with
-  :func:`scipy.optimize.root` otherwise.
-* :func:`linearize` gives a new, *linear* :class:`~lineargraph.StateModel`
-  about an operating point: ``x' = A (x - x0) + B (u - u0)``, outputs and
-  every observed branch variable linearized the same way.  Its states,
-  inputs and outputs keep their names and absolute meaning, so its
-  ``A, B, C, D`` are the Jacobians at the point and it can be simulated
-  like any model.
 * :class:`LTI` (:mod:`lineargraph.numeric.lti`, the one numeric type, also
   what :func:`lineargraph.numeric_state_space` returns) is the numeric form
   ``(A, B, C, D)`` of a linear model with parameter values substituted
   (:func:`lti`); every numeric function below takes a linear StateModel
-  (with ``values=``) or an LTI, and computes its numbers with the batched
+  (with ``params=``) or an LTI, and computes its numbers with the batched
   :mod:`lineargraph.numeric.metrics` (one parameter set).
 * :func:`modes` (eigenvalues, natural frequencies, damping ratios, time
   constants, stiffness ratio), :func:`transfer_function` (symbolic
   ``C (sI - A)^-1 B + D``), :func:`step_response`, :func:`impulse_response`,
   :func:`frequency_response` and :func:`bode_plot`,
   :func:`steady_state_gain`, :func:`controllability`.
-* :func:`to_control` (python-control ``StateSpace`` / ``TransferFunction``,
-  the ``control`` extra) and :func:`to_scipy` (``scipy.signal.StateSpace``).
+* the exports :func:`~lineargraph.analysis.interop.to_control` and
+  :func:`~lineargraph.analysis.interop.to_scipy` are in :mod:`.interop`.
 
 A model without outputs is analysed with its states as outputs.  Responses
 are of deviations from the operating point for a linearized model.
@@ -35,445 +26,33 @@ Examples
 >>> m = s.state_model(outputs=["V_C"])
 >>> an.transfer_function(m, "Vs", "V_C")
 1/(C*R*s + 1)
->>> op = an.operating_point(m, {"Vs": 2})
->>> op.states
-{V_C: 2}
 >>> an.modes(m, params={"R": 1e3, "C": 1e-6}).time_constants
 array([0.001])
 """
 
-from dataclasses import dataclass, replace
-from types import MappingProxyType
+from dataclasses import dataclass
 
 import numpy as np
 import sympy as sp
 
-from .._api import check_kwargs, params_alias, require_extra
+from .._api import check_kwargs, params_alias
 from ..exceptions import AnalysisError
-from ..core.classification import t as _t
-from ..core.reduction import StateModel
+from ..core.model import StateModel
 from ..core.system import System
 from ..numeric import metrics as _metrics
-from ..numeric.lti import (LTI, _aslist, _model_name, name_index, _sympy_number,
-                           parameter_values, symbolic_matrices)
+from ..numeric.lti import (LTI, aslist, model_name, name_index, parameter_values,
+                           symbolic_matrices, sympy_number)
 from ..sim.result import SimulationResult, step_info
 
 __all__ = [
-    "s", "OperatingPoint", "operating_point", "linearize", "LTI", "lti", "Modes", "modes",
-    "eigenvalues", "stiffness_ratio", "transfer_function", "transfer_matrix",
-    "step_response", "impulse_response", "FrequencyResponse", "frequency_response",
-    "bode_plot", "steady_state_gain", "Controllability", "controllability", "to_control",
-    "to_scipy", "parameter_values", "step_info", "symbolic_matrices",
+    "s", "LTI", "lti", "Modes", "modes", "eigenvalues", "stiffness_ratio", "transfer_function",
+    "transfer_matrix", "step_response", "impulse_response", "FrequencyResponse",
+    "frequency_response", "bode_plot", "steady_state_gain", "Controllability", "controllability",
+    "parameter_values", "step_info", "symbolic_matrices", "name_index",
 ]
 
 #: The Laplace variable of :func:`transfer_function`.
 s = sp.Symbol("s")
-
-
-# ------------------------------------------------------------------ helpers
-
-
-def _signal_value(u, value, where):
-    v = sp.sympify(value)
-    if v.free_symbols & {_t}:
-        raise AnalysisError(f"{where}: input {u} = {value} depends on time; an operating point "
-                            "needs constant inputs (give inputs={...})")
-    return v
-
-
-# --------------------------------------------------------- operating points
-@dataclass(frozen=True)
-class OperatingPoint:
-    """An equilibrium ``f(x0, u0) = 0`` of a state model.
-
-    Attributes
-    ----------
-    states : dict
-        State symbol to its value (a number or a sympy expression of the
-        parameters and of the inputs left symbolic).
-    inputs : dict
-        Input symbol to its value (number, expression or the symbol itself
-        when left symbolic).
-    symbolic : bool
-        Whether the point was solved symbolically.
-    """
-
-    states: dict
-    inputs: dict
-    symbolic: bool
-    model_name: str = ""
-
-    def evalf(self, values):
-        """The point as floats, ``values`` mapping parameter (and symbolic
-        input) symbols or names to numbers.
-
-        Parameters
-        ----------
-        values : dict
-            Parameter (and symbolic input) symbols or names to numbers.
-
-        Returns
-        -------
-        (dict, dict)
-            States and inputs, symbol to float.
-        """
-        sub = {sp.Symbol(str(k)): v for k, v in dict(values).items()}
-        out = []
-        for d in (self.states, self.inputs):
-            o = {}
-            for k, e in d.items():
-                v = sp.sympify(e).xreplace(sub)
-                try:
-                    o[k] = float(v)
-                except TypeError:
-                    raise AnalysisError(
-                        f"operating point of {self.model_name!r}: {k} = {e} has no numeric value; "
-                        f"missing value(s) for {', '.join(sorted(map(str, v.free_symbols)))}") \
-                        from None
-            out.append(o)
-        return tuple(out)
-
-
-def _polynomial(exprs, xs):
-    """Whether every expression is a polynomial in ``xs``."""
-    try:
-        for e in exprs:
-            sp.Poly(e, *xs)
-        return True
-    except (sp.PolynomialError, sp.GeneratorsNeeded):
-        return False
-
-
-def operating_point(model, inputs=None, *, params=None, method="auto", guess=None, values=None,
-                    **kwargs):
-    """An equilibrium of ``model`` for constant inputs.
-
-    Parameters
-    ----------
-    model : StateModel
-    inputs : dict, optional
-        Input name to a constant value (number, expression or string).
-        Symbolic solution (``"symbolic"``, and ``"auto"`` when sympy
-        succeeds): inputs not given stay symbolic.  Numeric: inputs not
-        given take the model's default ``input_values``.
-    params : dict, optional
-        Parameter values (numeric method, and to choose among several
-        symbolic solutions); default the model's own.
-    method : {"auto", "symbolic", "numeric"}
-        ``auto`` tries sympy for linear and polynomial models, then
-        :func:`scipy.optimize.root`.
-    guess : dict, optional
-        State name to initial guess for the numeric solver (default 0),
-        also used to pick among several symbolic solutions (the nearest).
-    values : dict, optional
-        Deprecated alias of ``params``.
-
-    Returns
-    -------
-    OperatingPoint
-
-    Raises
-    ------
-    AnalysisError
-        When no equilibrium is found, or it is not unique (linear models
-        with a singular ``A``).
-
-    Examples
-    --------
-    >>> import lineargraph as lg
-    >>> s = lg.System(); s.force_source("F", "v"); s.mass("m", "v")
-    >>> s.nonlinear("drag", "v", domain="translational", through="c*a**3")
-    >>> m = s.state_model()
-    >>> operating_point(m, {"F": 8}, params={"c": 1.0, "m": 1.0}).states
-    {U_m: 2*(1/c)**(1/3)}
-    """
-    params = params_alias("operating_point", params, values)
-    check_kwargs(operating_point, kwargs)
-    if method not in ("auto", "symbolic", "numeric"):
-        raise AnalysisError(f"operating_point: unknown method {method!r} "
-                            "(use 'auto', 'symbolic' or 'numeric')")
-    name = _model_name(model)
-    inputs = dict(inputs or {})
-    in_names = {u.name: u for u in model.inputs}
-    bad = sorted(k for k in inputs if str(k) not in in_names)
-    if bad:
-        raise AnalysisError(f"model {name!r} has no input(s) {', '.join(map(str, bad))}; "
-                            f"its inputs are {', '.join(in_names) or '(none)'}")
-    given = {in_names[str(k)]: _signal_value(k, v, f"model {name!r}") for k, v in inputs.items()}
-    guess = {str(k): float(v) for k, v in (guess or {}).items()}
-    bad = sorted(set(guess) - {x.name for x in model.states})
-    if bad:
-        raise AnalysisError(f"guess: model {name!r} has no state(s) {', '.join(bad)}")
-    xs = list(model.states)
-    if method in ("auto", "symbolic"):
-        u_sym = {u: given.get(u, u) for u in model.inputs}
-        rhs = [sp.sympify(f).xreplace(u_sym) for f in model.rhs]
-        sol = None
-        if not xs:
-            sol = {}
-        elif method == "symbolic" or _polynomial(rhs, xs):
-            sol = _solve_symbolic(model, rhs, xs, params, guess, method)
-        if sol is not None:
-            return OperatingPoint({x: _simplify(sol[x]) for x in xs}, u_sym, True, name)
-    # numeric
-    pv = parameter_values(model, params)
-    u_num = {}
-    for u in model.inputs:
-        v = given.get(u, model.input_values.get(u.name))
-        if v is None:
-            raise AnalysisError(f"operating point of {name!r}: input {u.name!r} has no value; "
-                                "give it in inputs=")
-        v = sp.sympify(v).xreplace(pv)
-        try:
-            u_num[u] = float(_signal_value(u, v, f"model {name!r}"))
-        except TypeError:
-            raise AnalysisError(f"operating point of {name!r}: input {u.name} = {v} is not a "
-                                "number (numeric solution)") from None
-    sub = dict(pv)
-    sub.update(u_num)
-    F = sp.Matrix([sp.sympify(f).xreplace(sub) for f in model.rhs])
-    fun = sp.lambdify([xs], list(F), "numpy")
-    jac = sp.lambdify([xs], F.jacobian(xs).tolist(), "numpy")
-    from scipy.optimize import root
-
-    x0 = np.array([guess.get(x.name, 0.0) for x in xs], dtype=float)
-    with np.errstate(all="ignore"):
-        r = root(lambda x: np.asarray(fun(x), dtype=float),
-                 x0, jac=lambda x: np.asarray(jac(x), dtype=float), method="hybr")
-    res = np.asarray(fun(r.x), dtype=float)
-    if not (r.success or np.all(np.abs(res) < 1e-9)) or not np.all(np.isfinite(r.x)):
-        raise AnalysisError(f"operating point of {name!r}: the numeric solver found no "
-                            f"equilibrium from guess {dict(zip(map(str, xs), x0))} ({r.message}); "
-                            "give a better guess=")
-    return OperatingPoint({x: float(v) for x, v in zip(xs, r.x)}, u_num, False, name)
-
-
-def _simplify(e):
-    e = sp.sympify(e)
-    try:
-        return sp.factor(sp.cancel(e)) if e.count_ops() < 300 else e
-    except (sp.PolynomialError, TypeError, ValueError):
-        return e
-
-
-def _solve_symbolic(model, rhs, xs, values, guess, method):
-    name = _model_name(model)
-    try:
-        M, b = sp.linear_eq_to_matrix(rhs, xs)
-        linear = True
-    except (sp.PolynomialError, ValueError, NotImplementedError):
-        linear = False
-    if linear:
-        if M.det() == 0 if M.shape[0] < 5 else M.rank() < len(xs):
-            raise AnalysisError(
-                f"operating point of {name!r}: the equilibrium is not unique (the state matrix "
-                "is singular: a free integrator, e.g. a position or an unloaded inductor)")
-        x = M.LUsolve(b)
-        return dict(zip(xs, x))
-    try:
-        sols = sp.solve(rhs, xs, dict=True)
-    except (NotImplementedError, ValueError, TypeError):
-        sols = []
-    sols = [sl for sl in sols if set(sl) >= set(xs)]
-    if not sols:
-        if method == "symbolic":
-            raise AnalysisError(f"operating point of {name!r}: sympy finds no symbolic "
-                                "equilibrium; use method='numeric'")
-        return None
-    if len(sols) == 1:
-        return sols[0]
-    # several: the real one nearest the guess, at the parameter values
-    pv = parameter_values(model, values, allow_missing=True)
-    g = np.array([guess.get(x.name, 0.0) for x in xs])
-    best, dist = None, np.inf
-    for sl in sols:
-        try:
-            v = np.array([complex(sp.sympify(sl[x]).xreplace(pv)) for x in xs])
-        except TypeError:
-            if method == "symbolic":
-                raise AnalysisError(
-                    f"operating point of {name!r}: {len(sols)} symbolic equilibria; give "
-                    "parameter values (params=) and a guess= to choose one") from None
-            return None
-        if np.max(np.abs(v.imag), initial=0) > 1e-9 * (1 + np.max(np.abs(v))):
-            continue
-        d = np.linalg.norm(v.real - g)
-        if d < dist:
-            best, dist = sl, d
-    if best is None:
-        return None if method == "auto" else sols[0]
-    return best
-
-
-# ------------------------------------------------------------ linearization
-def _delta_zero(e, sub):
-    """Replace DiracDelta(arg) by 0 where arg is nonzero at the point."""
-    def rep(d):
-        arg = d.args[0].xreplace(sub)
-        try:
-            if abs(complex(arg)) > 0:
-                return sp.S.Zero
-        except TypeError:
-            return d
-        raise AnalysisError(f"the model is not differentiable at the operating point: "
-                            f"{d.args[0]} = 0 there (e.g. friction at zero slip)")
-    return e.replace(lambda z: isinstance(z, sp.DiracDelta), rep)
-
-
-def linearize(model, point=None, *, states=None, inputs=None, params=None, tol=1e-8,
-              check=True, values=None, **kwargs):
-    """Linearize ``model`` about an operating point, symbolically.
-
-    Parameters
-    ----------
-    model : StateModel
-    point : OperatingPoint, optional
-        Default: ``operating_point(model, inputs, params=params)``, unless
-        ``states`` is given.
-    states : dict, optional
-        A user-supplied operating point: state name to value (number or
-        expression); ``inputs`` gives the inputs there (default the model's
-        ``input_values``).
-    inputs : dict, optional
-        Input name to constant value.
-    params : dict, optional
-        Parameter values used to check a numeric point.
-    tol : float
-        Relative tolerance of the equilibrium check.
-    check : bool
-        Verify that the point is an equilibrium (``f(x0, u0) = 0``).
-    values : dict, optional
-        Deprecated alias of ``params``.
-
-    Returns
-    -------
-    StateModel
-        Linear (affine) model ``x' = A (x - x0) + B (u - u0)``, outputs
-        ``y = y0 + C (x - x0) + D (u - u0)``; named ``"<name> (linearized)"``.
-
-    Raises
-    ------
-    AnalysisError
-        When the given point is no equilibrium (the message names the
-        state whose derivative is not zero), or the model cannot be
-        differentiated there.
-
-    Examples
-    --------
-    >>> import lineargraph as lg
-    >>> s = lg.System(); s.force_source("F", "v"); s.mass("m", "v")
-    >>> s.nonlinear("drag", "v", domain="translational", through="c*a**2")
-    >>> lin = linearize(s.state_model(), states={"U_m": 2}, inputs={"F": "4*c"})
-    >>> lin.A, lin.B
-    (Matrix([[-4*c/m]]), Matrix([[1/m]]))
-    >>> linearize(s.state_model(), states={"U_m": 1}, inputs={"F": 3},
-    ...           params={"c": 1, "m": 1})
-    Traceback (most recent call last):
-    ...
-    lineargraph.exceptions.AnalysisError: ...is not an equilibrium: dU_m/dt = 2 there, not 0
-    """
-    params = params_alias("linearize", params, values)
-    check_kwargs(linearize, kwargs)
-    name = _model_name(model)
-    user_point = point is None and states is not None
-    if point is None:
-        if states is None:
-            point = operating_point(model, inputs, params=params)
-        else:
-            snames = {x.name: x for x in model.states}
-            bad = sorted(str(k) for k in states if str(k) not in snames)
-            missing = sorted(set(snames) - {str(k) for k in states})
-            if bad or missing:
-                raise AnalysisError(
-                    f"operating point of {name!r}: " +
-                    (f"no state(s) {', '.join(bad)}; " if bad else "") +
-                    (f"missing state(s) {', '.join(missing)}; " if missing else "") +
-                    f"the states are {', '.join(snames)}")
-            in_names = {u.name: u for u in model.inputs}
-            bad = sorted(str(k) for k in (inputs or {}) if str(k) not in in_names)
-            if bad:
-                raise AnalysisError(f"model {name!r} has no input(s) {', '.join(bad)}")
-            u0 = {}
-            for u in model.inputs:
-                key = next((k for k in (inputs or {}) if str(k) == u.name), None)
-                v = inputs[key] if key is not None else model.input_values.get(u.name, u)
-                u0[u] = _signal_value(u, v, f"model {name!r}")
-            x0 = {snames[str(k)]: sp.sympify(v) for k, v in states.items()}
-            point = OperatingPoint(x0, u0, True, name)
-    elif not isinstance(point, OperatingPoint):
-        raise AnalysisError("point must be an OperatingPoint (or give states= and inputs=)")
-    xs, us = list(model.states), list(model.inputs)
-    sub = {x: sp.sympify(point.states[x]) for x in xs}
-    sub.update({u: sp.sympify(point.inputs.get(u, u)) for u in us})
-    f0 = [sp.sympify(f).xreplace(sub) for f in model.rhs]
-    if check and (user_point or not point.symbolic):
-        _check_equilibrium(model, f0, params, tol, point)
-    dx = [x - sub[x] for x in xs]
-    du = [u - sub[u] for u in us]
-
-    # differentiate with respect to real stand-ins, so that sign, Abs and
-    # Heaviside have derivatives (DiracDelta, sign)
-    real = {v: sp.Dummy(v.name, real=True) for v in xs + us}
-    back_sub = {real[v]: sub[v] for v in xs + us}
-    nsub = _numeric_sub(model, params, sub)
-
-    def lin(e, const=None):
-        e = sp.sympify(e)
-        c = e.xreplace(sub) if const is None else const
-        terms = [c]
-        er = e.xreplace(real)
-        for v, d in zip(xs + us, dx + du):
-            g = sp.diff(er, real[v])
-            if g != 0:
-                g = _delta_zero(g.xreplace(back_sub), nsub)
-                terms.append(sp.cancel(g) * d if g.count_ops() < 300 else g * d)
-        return sp.Add(*terms)
-
-    rhs = tuple(lin(f, sp.S.Zero if check else None) for f in model.rhs)
-    outs = tuple(lin(g) for g in model.output_exprs)
-    observed = {k: lin(v) for k, v in model.observed.items()}
-    psyms = set()
-    for e in rhs + outs + tuple(observed.values()):
-        psyms |= e.free_symbols
-    psyms -= set(xs) | set(us) | {_t}
-    return replace(model, name=f"{name} (linearized)", rhs=rhs, output_exprs=outs,
-                   observed=MappingProxyType(observed),
-                   parameters=tuple(sorted(psyms, key=lambda p: p.name)))
-
-
-def _numeric_sub(model, values, sub):
-    pv = parameter_values(model, values, allow_missing=True)
-    return {k: sp.sympify(v).xreplace(pv) for k, v in sub.items()} | dict(pv)
-
-
-def _check_equilibrium(model, f0, values, tol, point):
-    name = _model_name(model)
-    pv = parameter_values(model, values, allow_missing=True)
-    for x, f in zip(model.states, f0):
-        e = sp.sympify(f)
-        if e == 0:
-            continue
-        v = e.xreplace(pv)
-        try:
-            val = float(v)
-        except TypeError:
-            if sp.simplify(e) == 0:
-                continue
-            raise AnalysisError(
-                f"operating point of {name!r}: cannot decide whether d{x}/dt = {e} is zero; "
-                f"give params= for {', '.join(sorted(map(str, v.free_symbols)))}") from None
-        # scale: the size of the terms of f at the point
-        scale = 0.0
-        for a in sp.Add.make_args(sp.expand(e)):
-            try:
-                scale = max(scale, abs(float(a.xreplace(pv))))
-            except TypeError:
-                pass
-        if abs(val) > tol * max(scale, 1.0) and abs(val) > 1e-12:
-            pt = ", ".join(f"{k}={point.states[k]}" for k in model.states)
-            raise AnalysisError(
-                f"operating point of {name!r} ({pt}) is not an equilibrium: d{x}/dt = {val:.6g} "
-                "there, not 0")
 
 
 # ------------------------------------------------------------ numeric LTI
@@ -525,12 +104,12 @@ def lti(model, params=None, *, values=None, **kwargs):
     return LTI.from_model(model, params)
 
 
-def _sys(model, values, input=None, output=None):
+def selected(model, values, input=None, output=None):
     """The dense LTI of ``model`` from ``input`` to ``output`` (default all)."""
     return lti(model, values).select(input, output).dense()
 
 
-def _one(sys):
+def stacks(sys):
     """The stacks ``(1, ...)`` of one LTI's matrices, for :mod:`~lineargraph.numeric.metrics`."""
     return tuple(np.asarray(M)[None] for M in (sys.A, sys.B, sys.C, sys.D))
 
@@ -630,7 +209,7 @@ def modes(model, params=None, *, values=None):
              -0.2      -1.98997j            2   0.1000            5
     """
     params = params_alias("modes", params, values)
-    lam = _metrics.eigenvalues(_one(_sys(model, params))[0])
+    lam = _metrics.eigenvalues(stacks(selected(model, params))[0])
     return Modes(lam[0], _metrics.natural_frequencies(lam)[0], _metrics.damping_ratios(lam)[0],
                  _metrics.time_constants(lam)[0])
 
@@ -693,7 +272,7 @@ def transfer_matrix(model, *, params=None, inputs=None, outputs=None, values=Non
     params = params_alias("transfer_matrix", params, values)
     if isinstance(model, LTI):
         sys = lti(model, params).dense()
-        A, B, C, D = (sp.Matrix(*M.shape, [_sympy_number(v) for v in np.ravel(M)])
+        A, B, C, D = (sp.Matrix(*M.shape, [sympy_number(v) for v in np.ravel(M)])
                       for M in (sys.A, sys.B, sys.C, sys.D))
         outs, ins, numeric = sys.outputs, sys.inputs, True
     else:
@@ -705,11 +284,11 @@ def transfer_matrix(model, *, params=None, inputs=None, outputs=None, values=Non
         if numeric:
             pv = parameter_values(model, params, allow_missing=True)
             A, B, C, D = (M.xreplace(pv) for M in (A, B, C, D))
-    where = repr(_model_name(model))
+    where = repr(model_name(model))
     ii = list(range(len(ins))) if inputs is None else \
-        [name_index(ins, i, "input", where) for i in _aslist(inputs)]
+        [name_index(ins, i, "input", where) for i in aslist(inputs)]
     oo = list(range(len(outs))) if outputs is None else \
-        [name_index(outs, o, "output", where) for o in _aslist(outputs)]
+        [name_index(outs, o, "output", where) for o in aslist(outputs)]
     n = A.shape[0]
     M = s * sp.eye(n) - A
     Bs = B[:, ii]
@@ -756,7 +335,7 @@ def _response(model, sys, values, kind, t, amplitude):
     impulse response of the selected ``sys`` (one input) of ``model``: the
     states from :mod:`lineargraph.numeric.metrics` (exact at the samples),
     the outputs from them."""
-    A, B, C, D = _one(sys)
+    A, B, C, D = stacks(sys)
     t = _metrics.time_grid(_metrics.eigenvalues(A)[0]) if t is None else np.asarray(t, float)
     eye = np.eye(sys.order)[None]  # the states are the outputs of (A, B, I, 0)
     if kind == "step":
@@ -770,7 +349,7 @@ def _response(model, sys, values, kind, t, amplitude):
         U = np.zeros((t.size, 1))
 
     def branch(name):
-        one = _sys(model.with_outputs([name]), values, sys.inputs[0])
+        one = selected(model.with_outputs([name]), values, sys.inputs[0])
         return (X @ one.C.T + U @ one.D.T)[:, 0]
 
     known = isinstance(model, StateModel)
@@ -820,7 +399,7 @@ def step_response(model, input=0, output=None, t=None, *, params=None, amplitude
     """
     params = params_alias("step_response", params, values)
     check_kwargs(step_response, kwargs)
-    sys = _sys(model, params, input, output)
+    sys = selected(model, params, input, output)
     return _response(model, sys, params, "step", t, float(amplitude))
 
 
@@ -859,7 +438,7 @@ def impulse_response(model, input=0, output=None, t=None, *, params=None, values
     """
     params = params_alias("impulse_response", params, values)
     check_kwargs(impulse_response, kwargs)
-    sys = _sys(model, params, input, output)
+    sys = selected(model, params, input, output)
     return _response(model, sys, params, "impulse", t, 1.0)
 
 
@@ -971,8 +550,8 @@ def frequency_response(model, omega=None, *, input=None, output=None, params=Non
     """
     params = params_alias("frequency_response", params, values)
     check_kwargs(frequency_response, kwargs)
-    sys = _sys(model, params, input, output)
-    A, B, C, D = _one(sys)
+    sys = selected(model, params, input, output)
+    A, B, C, D = stacks(sys)
     omega = (_metrics.frequency_grid(_metrics.eigenvalues(A)[0]) if omega is None
              else np.asarray(omega, float))
     return FrequencyResponse(omega, _metrics.frequency_response(A, B, C, D, omega)[0],
@@ -1042,8 +621,8 @@ def steady_state_gain(model, *, inputs=None, outputs=None, params=None, values=N
     array([[1.]])
     """
     params = params_alias("steady_state_gain", params, values)
-    sys = _sys(model, params, inputs, outputs)
-    return _metrics.dc_gain(*_one(sys), states=sys.states, name=sys.name)[0]
+    sys = selected(model, params, inputs, outputs)
+    return _metrics.dc_gain(*stacks(sys), states=sys.states, name=sys.name)[0]
 
 
 @dataclass(frozen=True)
@@ -1098,7 +677,7 @@ def controllability(model, inputs=None, *, params=None, tol=1e-9, values=None):
     True
     """
     params = params_alias("controllability", params, values)
-    sys = _sys(model, params, inputs, None)
+    sys = selected(model, params, inputs, None)
     n = sys.order
     lam = _metrics.eigenvalues(sys.A[None])[0]
     # balance the scales: columns of A and rows by the state's magnitude
@@ -1118,75 +697,3 @@ def controllability(model, inputs=None, *, params=None, tol=1e-9, values=None):
         unc.extend([l] * deficiency)
     unc = np.array(unc, dtype=lam.dtype)
     return Controllability(bool(unc.size == 0), int(n - unc.size), unc, sys.inputs, lam, margins)
-
-
-# ------------------------------------------------------------------ export
-def to_control(model, *, params=None, kind="ss", inputs=None, outputs=None, values=None, **kwargs):
-    """Export to python-control (the ``control`` extra).
-
-    Parameters
-    ----------
-    model : StateModel (linear) or LTI
-    kind : {"ss", "tf"}
-        ``control.StateSpace`` or ``control.TransferFunction``.
-    inputs, outputs : list, optional
-        Sub-system (default all).
-    values : dict, optional
-        Deprecated alias of ``params``.
-    params : dict, optional
-        Parameter values overriding the model's.
-
-    Examples
-    --------
-    >>> import lineargraph as lg
-    >>> s = lg.System(); s.voltage_source("Vs", "a"); s.resistor("R", "a", "b", 2.0)
-    >>> s.capacitor("C", "b", value=0.5)
-    >>> sys = to_control(s.state_model())
-    >>> sys.input_labels, sys.output_labels
-    (['Vs'], ['V_C'])
-    """
-    params = params_alias("to_control", params, values)
-    check_kwargs(to_control, kwargs)
-    if kind not in ("ss", "tf"):
-        raise AnalysisError(f"to_control: kind must be 'ss' or 'tf', not {kind!r}")
-    control = require_extra("control", "to_control()")
-    sys = _sys(model, params, inputs, outputs)
-    ss = control.ss(sys.A, sys.B, sys.C, sys.D, inputs=list(sys.inputs),
-                    outputs=list(sys.outputs), states=list(sys.states), name=_clean(sys.name))
-    if kind == "ss":
-        return ss
-    return control.ss2tf(ss, inputs=list(sys.inputs), outputs=list(sys.outputs))
-
-
-def _clean(name):
-    return "".join(c if c.isalnum() else "_" for c in str(name))
-
-
-def to_scipy(model, *, params=None, inputs=None, outputs=None, values=None, **kwargs):
-    """Export to ``scipy.signal.StateSpace`` (an ``lti`` subclass).
-
-    Parameters
-    ----------
-    model : StateModel (linear) or LTI
-        The model.
-    params : dict, optional
-        Parameter values overriding the model's.
-    inputs, outputs : list of str or int, optional
-        Sub-system (default all).
-    values : dict, optional
-        Deprecated alias of ``params``.
-
-    Examples
-    --------
-    >>> import lineargraph as lg
-    >>> s = lg.System(); s.voltage_source("Vs", "a"); s.resistor("R", "a", "b", 2.0)
-    >>> s.capacitor("C", "b", value=0.5)
-    >>> to_scipy(s.state_model()).A
-    array([[-1.]])
-    """
-    params = params_alias("to_scipy", params, values)
-    check_kwargs(to_scipy, kwargs)
-    from scipy import signal
-
-    sys = _sys(model, params, inputs, outputs)
-    return signal.StateSpace(sys.A, sys.B, sys.C, sys.D)
