@@ -38,7 +38,7 @@ def test_two_port_round_trip():
     s.mass("m", "v"); s.fluid_resistance("Rf", "q")
     s2 = lg.System.from_json(s.to_json())
     assert s2.elements["rack"].param == 1 / sp.Symbol("rho")
-    assert s2.elements["p"].extra["piston_area"] == "A"
+    assert s2.elements["p"].kind.name == "piston" and s2.elements["p"].area == sp.Symbol("A")
     assert s2.state_model().rhs == s.state_model().rhs
 
 

@@ -141,8 +141,8 @@ def test_errors_name_the_culprit():
 
 
 def _missing_L2():
-    s = rlc_ladder(2, values="unit")
-    s.values.pop("L2")
+    s = rlc_ladder(2, values=None)
+    s.set_values({p: 1.0 for p in s.parameter_names() if p != "L2"}, Vs=1.0)
     return s
 
 

@@ -35,21 +35,32 @@ Two-ports (port 1 and port 2, each a branch; net power in is zero,
   first (``U = rho*Omega``).
 * gyrator, modulus ``G``: ``a1 = G*f2`` and ``a2 = -G*f1``.  A piston of
   area ``A`` with its mechanical port first has ``G = 1/A``
-  (``U = Q/A``, ``F = -A*P``): see :meth:`lineargraph.System.piston`.
+  (``U = Q/A``, ``F = -A*P``): the kind ``piston``, whose element keeps
+  its area symbol ``A`` (see :meth:`lineargraph.System.piston`).
+
+Friction (kind ``friction``) is a through source in the translational or
+rotational domain whose element carries its :class:`Friction` data (the
+Coulomb level is the source's own value); :mod:`lineargraph.sim.friction`
+simulates it as a hybrid stick/slip element.
 
 Examples
 --------
 >>> from lineargraph.core.elements import KINDS, EnergyType
 >>> KINDS["spring"].etype is EnergyType.T, KINDS["spring"].param_unit
 (True, 'N/m')
+>>> KINDS["piston"].etype is EnergyType.GYRATOR, KINDS["friction"].domains
+(True, ('translational', 'rotational'))
 """
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from enum import Enum
+import math
+import numbers
 
 from .domains import DOMAINS
+from ..exceptions import ParameterError
 
-__all__ = ["EnergyType", "ElementKind", "KINDS", "Element", "PRIORITY"]
+__all__ = ["EnergyType", "ElementKind", "KINDS", "Element", "Friction", "PRIORITY"]
 
 
 class EnergyType(Enum):
@@ -107,6 +118,10 @@ class ElementKind:
     param_unit : str or None
         SI unit of the parameter, in pint syntax.
     description : str
+    domains : tuple of str or None
+        For a kind valid in some domains only: for a two-port, the domain
+        of each port (a piston: translational, fluid); for a one-port, the
+        domains it may be in (friction: translational or rotational).
     """
 
     name: str
@@ -115,10 +130,11 @@ class ElementKind:
     inverse: bool = False
     param_unit: str | None = None
     description: str = ""
+    domains: tuple | None = None
 
 
-def _k(name, domain, etype, inverse, unit, desc):
-    return ElementKind(name, domain, etype, inverse, unit, desc)
+def _k(name, domain, etype, inverse, unit, desc, domains=None):
+    return ElementKind(name, domain, etype, inverse, unit, desc, domains)
 
 
 A, T, D = EnergyType.A, EnergyType.T, EnergyType.D
@@ -144,9 +160,87 @@ KINDS = {
         _k("through_source", None, EnergyType.THROUGH_SOURCE, False, None, "ideal through source: f = u(t)"),
         _k("transformer", None, EnergyType.TRANSFORMER, False, None, "a1 = N a2, f2 = -N f1"),
         _k("gyrator", None, EnergyType.GYRATOR, False, None, "a1 = G f2, a2 = -G f1"),
+        _k("piston", None, EnergyType.GYRATOR, False, None,
+           "piston of area A: a gyrator of modulus 1/A, U = Q/A, F = -A P",
+           ("translational", "fluid")),
+        _k("friction", None, EnergyType.THROUGH_SOURCE, False, None,
+           "Coulomb/static/viscous/Stribeck friction: a through source f = Fc "
+           "(stick/slip when simulated)", ("translational", "rotational")),
     )
 }
 assert all(k.domain is None or k.domain in DOMAINS for k in KINDS.values())
+assert all(d in DOMAINS for k in KINDS.values() for d in k.domains or ())
+
+
+def _friction_number(element, what, v, positive=False):
+    if isinstance(v, bool) or not isinstance(v, numbers.Real) or not math.isfinite(float(v)):
+        raise ParameterError(f"friction {element!r}: {what} must be a finite number, got {v!r}")
+    v = float(v)
+    if v < 0 or (positive and v == 0):
+        raise ParameterError(f"friction {element!r}: {what} must be "
+                             f"{'positive' if positive else 'non-negative'}, got {v}")
+    return v
+
+
+@dataclass(frozen=True)
+class Friction:
+    """Friction data of a friction element (values in SI units); its
+    Coulomb level ``Fc`` is the element's own source value.
+
+    Attributes
+    ----------
+    static : float or None
+        Static (breakaway) limit ``Fs >= Fc``; None: equal to ``Fc``.
+    viscous : float
+        Viscous coefficient ``Bv`` (0 for none).
+    stribeck_velocity : float or None
+        Stribeck velocity ``vs``; None for no Stribeck term.
+    smooth : float or None
+        Velocity scale of the tanh approximation; None for the exact
+        stick/slip simulation.
+
+    Examples
+    --------
+    >>> Friction.from_fields("Ffr", Fs=2.5, Bv=0.1).as_fields()
+    {'Fs': 2.5, 'Bv': 0.1, 'vs': None, 'smooth': None}
+    >>> Friction.from_fields("Ffr", Bv=-1)
+    Traceback (most recent call last):
+    ...
+    lineargraph.exceptions.ParameterError: friction 'Ffr': Bv must be non-negative, got -1.0
+    """
+
+    static: float | None = None
+    viscous: float = 0.0
+    stribeck_velocity: float | None = None
+    smooth: float | None = None
+
+    #: Field names in saved systems and in :func:`lineargraph.sim.friction.mark`.
+    FIELDS = ("Fs", "Bv", "vs", "smooth")
+
+    @classmethod
+    def from_fields(cls, element, Fs=None, Bv=0.0, vs=None, smooth=None):
+        """Checked friction data of ``element`` from the keyword fields
+        ``Fs``, ``Bv``, ``vs``, ``smooth``; raises :class:`ParameterError`
+        naming the element and the field."""
+        return cls(None if Fs is None else _friction_number(element, "Fs", Fs),
+                   _friction_number(element, "Bv", Bv),
+                   None if vs is None else _friction_number(element, "vs", vs, positive=True),
+                   None if smooth is None else _friction_number(element, "smooth", smooth,
+                                                                positive=True))
+
+    def as_fields(self):
+        """The data as the dict of fields :meth:`from_fields` takes."""
+        return {"Fs": self.static, "Bv": self.viscous, "vs": self.stribeck_velocity,
+                "smooth": self.smooth}
+
+    def static_limit(self, element, coulomb):
+        """The static limit given the Coulomb level ``coulomb``, checked
+        ``Fs >= Fc`` (:class:`ParameterError` naming the element)."""
+        fs = coulomb if self.static is None else self.static
+        if fs < coulomb:
+            raise ParameterError(f"friction {element!r}: static limit Fs={fs} is below the "
+                                 f"Coulomb level Fc={coulomb}")
+        return fs
 
 
 @dataclass(frozen=True)
@@ -170,6 +264,10 @@ class Element:
         ``f = expr(a)`` or ``("across", expr)`` meaning ``a = expr(f)``,
         with the element's own variable written as the symbol ``a`` or
         ``f`` respectively (see :meth:`lineargraph.System.nonlinear`).
+    area : sympy.Symbol or None
+        For a piston: its area symbol (``param`` is the modulus ``1/area``).
+    friction : Friction or None
+        For a friction element: its friction data.
     """
 
     name: str
@@ -178,7 +276,8 @@ class Element:
     param: object = None
     value: object = None
     law: tuple | None = None
-    extra: dict = field(default_factory=dict, compare=False)
+    area: object = None
+    friction: Friction | None = None
 
     @property
     def etype(self):

@@ -252,7 +252,7 @@ def parameter_unit(system, element):
         return None
     if el.kind.param_unit is not None:
         return el.kind.param_unit
-    if el.extra.get("piston_area"):
+    if el.area is not None:
         return "m^2"
     if el.etype.is_two_port:
         unit = _two_port_unit(system, el)

@@ -2,8 +2,13 @@
 
 Every element is added as one keyed edge of a :class:`networkx.MultiDiGraph`
 (a two-port as two edges, one per port, tagged with the same element
-name).  The edge attributes are plain data, so the graph is the model and
-round-trips through JSON (see :mod:`lineargraph.core.io`).
+name).  The graph is the one source of truth: the edge attributes are
+plain data (strings, numbers), and the :class:`~lineargraph.core.elements.Element`
+objects of :attr:`System.elements` are derived from them (cached, dropped on
+every change).  So the graph is the model, and it round-trips through JSON
+(:meth:`System.to_dict`, :mod:`lineargraph.core.io`) and :meth:`System.copy`
+unchanged.  Change a system through its methods only (the DSL,
+:meth:`System.set_values`, :meth:`System.set_friction`, :meth:`System.remove`).
 
 Edge attributes
 ---------------
@@ -12,14 +17,22 @@ Edge attributes
 ``domain``   domain name, a key of :data:`lineargraph.core.domains.DOMAINS`
 ``etype``    energy type code: ``A``, ``T``, ``D``, ``SA``, ``ST``, ``TF``, ``GY``
 ``port``     0 for a one-port, 1 or 2 for the ports of a two-port
+``order``    declaration index of the element (ties in the normal tree)
+
+Element data, on the element's first branch only (a one-port's branch, a
+two-port's port 1):
+
 ``param``    the parameter as an expression string (None for sources)
 ``value``    for a source, its value as an expression string (or None)
 ``law``      for a nonlinear dissipator, ``"through"`` or ``"across"``
 ``law_expr`` the nonlinear law as an expression string
-``order``    declaration index of the element (ties in the normal tree)
+``area``     for a piston, the name of its area symbol (``param`` is ``1/area``)
+``friction`` for a friction element, its data ``{"Fs", "Bv", "vs", "smooth"}``
 
-Node attribute ``domain`` holds each node's domain name.  Graph attributes
-hold the system's name, its parameter values and tree requests.
+Node attribute ``domain`` holds each node's domain name.  Graph attribute
+``name`` is the system's name, ``units`` its declared units
+(:func:`lineargraph.units.declare`); the parameter values, reference nodes
+and tree requests are attributes of the :class:`System`.
 
 Examples
 --------
@@ -34,19 +47,29 @@ Examples
 (-V_C/(C*R) + Vs/(C*R),)
 """
 
+from collections.abc import Mapping
 import difflib
+import functools
+import json
 import math
 import numbers
+from types import MappingProxyType
 
 import networkx as nx
 import sympy as sp
 
 from .domains import DOMAINS, domain_of_ground, get_domain
-from .elements import KINDS, Element, EnergyType
-from ..exceptions import ElementError, ParameterError, TopologyError
-from .parsing import IDENTIFIER, to_expr
+from .elements import KINDS, Element, EnergyType, Friction, _friction_number
+from ..exceptions import (ElementError, LineargraphError, ParameterError, ParseError,
+                          TopologyError, UnitError)
+from .parsing import IDENTIFIER, parse_expr, to_expr
+from .quantities import dimension, parameter_unit, to_si
 
-__all__ = ["System"]
+__all__ = ["System", "ParameterValues"]
+
+FORMAT = "lineargraph-system"
+#: Element data fields of an edge (on the element's first branch).
+_DATA_FIELDS = ("param", "value", "law", "law_expr", "area", "friction")
 
 _GROUNDED = {"mass", "inertia", "fluid_capacitance", "thermal_capacitance"}
 _RESERVED = {"t", "pi", "E", "I", "oo", "S", "N", "O", "Q"}
@@ -66,6 +89,95 @@ def _node(n, element):
     if isinstance(n, bool) or not isinstance(n, (str, int)):
         raise TopologyError(f"element {element!r}: node {n!r} must be a string or an integer")
     return str(n)
+
+
+@functools.lru_cache(maxsize=65536)
+def _parsed(text):
+    """The expression of a stored expression string (memoised: the element
+    view of a graph is rebuilt after every change)."""
+    if IDENTIFIER.match(text):
+        return sp.Symbol(text)
+    return parse_expr(text, "stored expression")
+
+
+def _stored(expr, element, what):
+    """The string that stores ``expr`` in the graph; refuses an expression
+    that its string would not give back (so a system holds nothing it
+    cannot save)."""
+    text = str(expr)
+    try:
+        back = _parsed(text)
+    except ParseError:
+        back = None
+    if back != expr:
+        raise ElementError(f"element {element!r}: {what} {text} cannot be stored (only numbers, "
+                           "symbols, + - * / ** and the functions of "
+                           "lineargraph.core.parsing.FUNCTIONS)")
+    return text
+
+
+def _finite(value, symbol, where):
+    """``value`` as a finite float, or :class:`ParameterError` naming
+    ``where`` (the element, parameter or input) and the symbol."""
+    if isinstance(value, sp.Basic):
+        if not value.is_number or not value.is_real:
+            raise ParameterError(f"{where}: value {value} is not a real number")
+        value = float(value)
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise ParameterError(f"{where}: value {value!r} is not a number")
+    value = float(value)
+    if not math.isfinite(value):
+        raise ParameterError(f"{where}: value of {symbol} is not finite ({value})")
+    return value
+
+
+class ParameterValues(Mapping):
+    """The read-only view of a system's numeric values (symbol name to
+    float): :attr:`System.values`.  Change values with
+    :meth:`System.set_values`, which checks them and drops the derived
+    models.
+
+    Examples
+    --------
+    >>> import lineargraph as lg
+    >>> s = lg.System(); s.resistor("R", "a", "b", 2.0)
+    >>> s.values
+    {'R': 2.0}
+    >>> s.values["R"] = -5
+    Traceback (most recent call last):
+    ...
+    lineargraph.exceptions.ParameterError: System.values is read-only: use set_values(R=...), which checks the value
+    """
+
+    __slots__ = ("_data",)
+
+    def __init__(self, data):
+        self._data = data
+
+    def __getitem__(self, key):
+        return self._data[key]
+
+    def __iter__(self):
+        return iter(self._data)
+
+    def __len__(self):
+        return len(self._data)
+
+    def __repr__(self):
+        return repr(self._data)
+
+    def _read_only(self, key=None, *args, **kwargs):
+        name = key if isinstance(key, str) else "name"
+        raise ParameterError(f"System.values is read-only: use set_values({name}=...), "
+                             "which checks the value")
+
+    __setitem__ = __delitem__ = pop = popitem = setdefault = _read_only
+
+    def update(self, *args, **kwargs):
+        self._read_only(next(iter(kwargs), None))
+
+    def clear(self):
+        self._read_only()
 
 
 class System:
@@ -101,8 +213,11 @@ class System:
         if not isinstance(name, str):
             raise ElementError(f"system name must be a string, got {name!r}")
         self.graph = nx.MultiDiGraph(name=name)
-        self._elements = {}
-        self.values = {}
+        # an index of the graph (kept by _register and remove): element name ->
+        # its branch keys in declaration order, and branch key -> its two nodes
+        self._branch_keys = {}
+        self._ends = {}
+        self._values = {}
         self.grounds = set()
         self.keep_in_tree = []
         self.keep_in_links = []
@@ -114,46 +229,90 @@ class System:
         return self.graph.graph.get("name", "system")
 
     @property
+    def values(self):
+        """The numeric values of parameters and inputs by symbol name: a
+        read-only :class:`ParameterValues` view (change them with
+        :meth:`set_values`)."""
+        return ParameterValues(self._values)
+
+    @values.setter
+    def values(self, new):
+        raise ParameterError("System.values is read-only: use set_values(...), which checks "
+                             "the values")
+
+    @property
     def elements(self):
-        """The declared elements, in declaration order (a dict by name)."""
-        return dict(self._elements)
+        """The declared elements, in declaration order: a read-only mapping
+        name -> :class:`~lineargraph.core.elements.Element`, derived from the
+        graph.
+
+        >>> import lineargraph as lg
+        >>> s = lg.System(); s.piston("pst", ("v", "gnd_t"), ("p", "gnd_f"), "A")
+        >>> el = s.elements["pst"]; el.kind.name, el.param, el.area
+        ('piston', 1/A, A)
+        """
+        return self._cached("elements", lambda: MappingProxyType(
+            {name: self._element(name, keys) for name, keys in self._branch_keys.items()}))
+
+    def _element(self, name, keys):
+        d = self.graph.edges[(*self._ends[keys[0]], keys[0])]
+        expr = (lambda f: None if d.get(f) is None else _parsed(d[f]))
+        law = (d["law"], expr("law_expr")) if d.get("law") is not None else None
+        fr = d.get("friction")
+        return Element(name, KINDS[d["kind"]], keys, param=expr("param"), value=expr("value"),
+                       law=law, area=expr("area"),
+                       friction=None if fr is None else Friction.from_fields(name, **fr))
 
     @property
     def branches(self):
         """Branch keys in declaration order."""
-        return [b for e in self._elements.values() for b in e.branches]
+        return [b for keys in self._branch_keys.values() for b in keys]
 
     def branch(self, key):
-        """The edge ``(n1, n2, attrs)`` of branch ``key``."""
-        # O(1) through an index of the edges, checked against the live graph on
-        # every use (so direct graph edits can never return a stale edge).
-        index = self.__dict__.get("_branch_index")
-        hit = index.get(key) if index is not None else None
-        if hit is not None:
-            u, v, d = hit
-            try:
-                if self.graph._adj[u][v][key] is d:
-                    return hit
-            except KeyError:
-                pass
-        index = {k: (u, v, d) for u, v, k, d in self.graph.edges(keys=True, data=True)}
-        self._branch_index = index
-        if key in index:
-            return index[key]
-        raise ElementError(f"no branch named {key!r}; branches: {', '.join(self.branches)}")
+        """The edge ``(n1, n2, attrs)`` of branch ``key``.
+
+        >>> import lineargraph as lg
+        >>> s = lg.System(); s.resistor("R", "a", "b")
+        >>> s.branch("R")[:2], s.branch("R")[2]["kind"]
+        (('a', 'b'), 'resistor')
+        """
+        ends = self._ends.get(key) if isinstance(key, str) else None
+        if ends is None:
+            raise ElementError(f"no branch named {key!r}; branches: {', '.join(self.branches)}")
+        return (*ends, self.graph.edges[(*ends, key)])
 
     def __repr__(self):
-        return (f"<System {self.name!r}: {len(self._elements)} elements, "
+        return (f"<System {self.name!r}: {len(self._branch_keys)} elements, "
                 f"{self.graph.number_of_edges()} branches, {self.graph.number_of_nodes()} nodes>")
 
     def _changed(self):
         self._cache.clear()
 
     def copy(self):
-        """An independent copy of the system."""
-        from .io import from_dict, to_dict
+        """An independent copy of the system (the same graph, values,
+        reference nodes, tree requests and declared units), made in time
+        linear in its size.
 
-        return from_dict(to_dict(self))
+        >>> import lineargraph as lg
+        >>> s = lg.System(); s.voltage_source("Vs", "a"); s.set_values(Vs="sin(t)")
+        >>> s.copy().elements["Vs"].value
+        sin(t)
+        """
+        new = System.__new__(System)
+        new.graph = self.graph.copy()  # copies every node, edge and graph attribute dict
+        for _, _, d in new.graph.edges(data=True):
+            if d.get("friction") is not None:
+                d["friction"] = dict(d["friction"])
+        if "units" in new.graph.graph:
+            new.graph.graph["units"] = dict(new.graph.graph["units"])
+        new._branch_keys = dict(self._branch_keys)
+        new._ends = dict(self._ends)
+        new._values = dict(self._values)
+        new.grounds = set(self.grounds)
+        new.keep_in_tree = list(self.keep_in_tree)
+        new.keep_in_links = list(self.keep_in_links)
+        new._cache = {}
+        return new
 
     # ----------------------------------------------------------- low level add
     def _ground(self, domain, element):
@@ -199,62 +358,45 @@ class System:
         return DOMAINS[found.pop()] if found else None
 
     def _set_value(self, symbol, value, element, positive=True):
-        if value is None:
-            return
+        if value is not None:
+            self._values[str(symbol)] = self._checked_value(symbol, value, element, positive)
+
+    def _checked_value(self, symbol, value, element, positive):
+        """``value`` of parameter ``symbol`` of ``element`` as a checked
+        float (a string with a unit converted to SI)."""
         if isinstance(value, str):
-            from .quantities import to_si  # optional: needs pint
-
-            kind = self._elements[element].kind if element in self._elements else None
-            value = to_si(value, element=element, expected=self._expected_unit(element, kind))
-        if isinstance(value, sp.Basic):
-            if not value.is_number:
-                raise ParameterError(f"element {element!r}: value {value} is not a number")
-            value = float(value)
-        if isinstance(value, bool) or not isinstance(value, numbers.Real):
-            raise ParameterError(f"element {element!r}: value {value!r} is not a number")
-        value = float(value)
-        if not math.isfinite(value):
-            raise ParameterError(f"element {element!r}: value of {symbol} is not finite ({value})")
+            expected = parameter_unit(self, element) if element in self._branch_keys else None
+            value = to_si(value, element=element, expected=expected)
+        value = _finite(value, symbol, f"element {element!r}" if element is not None
+                        else f"parameter {symbol!r}")
+        where = f"element {element!r}: parameter" if element is not None else "parameter"
         if positive and value <= 0:
-            raise ParameterError(
-                f"element {element!r}: parameter {symbol} must be positive, got {value}"
-            )
+            raise ParameterError(f"{where} {symbol} must be positive, got {value}")
         if not positive and value == 0:
-            raise ParameterError(f"element {element!r}: parameter {symbol} must not be zero")
-        self.values[str(symbol)] = value
+            raise ParameterError(f"{where} {symbol} must not be zero")
+        return value
 
-    def _expected_unit(self, element, kind):
-        if kind is None:
-            return None
-        from .quantities import parameter_unit
-
-        return parameter_unit(self, element)
-
-    def _register(self, element, edges):
-        if element.name in self._elements:
-            raise ElementError(f"duplicate element name {element.name!r}")
-        existing = self._used_names()
-        for b in element.branches:
-            if b in existing:
-                raise ElementError(f"element {element.name!r}: branch name {b!r} is already used")
-        order = len(self._elements)
-        self._elements[element.name] = element
-        existing.add(element.name)
-        existing.update(element.branches)
-        for (u, v, key, attrs) in edges:
-            self.graph.add_edge(u, v, key=key, order=order, element=element.name, **attrs)
+    def _register(self, name, kind, edges, data):
+        """Add element ``name`` of kind ``kind``: ``edges`` is a list of
+        ``(u, v, key, domain)``, one per branch in port order; ``data`` its
+        element data (stored on the first branch)."""
+        if name in self._branch_keys:
+            raise ElementError(f"duplicate element name {name!r}")
+        for _, _, b, _ in edges:
+            if b in self._ends or b in self._branch_keys:
+                raise ElementError(f"element {name!r}: branch name {b!r} is already used")
+        order = len(self._branch_keys)
+        etype = KINDS[kind].etype.value
+        two_port = len(edges) == 2
+        for i, (u, v, key, dom) in enumerate(edges):
+            attrs = dict(element=name, kind=kind, domain=dom, etype=etype,
+                         port=i + 1 if two_port else 0, order=order)
+            if i == 0:
+                attrs.update({f: x for f, x in data.items() if x is not None})
+            self.graph.add_edge(u, v, key=key, **attrs)
+            self._ends[key] = (u, v)
+        self._branch_keys[name] = tuple(e[2] for e in edges)
         self._changed()
-
-    def _used_names(self):
-        """The set of element and branch names in use (kept up to date by
-        :meth:`_register` and :meth:`remove`; rebuilt if the elements were
-        changed behind their back)."""
-        used = self.__dict__.get("_names")
-        if used is None or self.__dict__.get("_names_n") != len(self._elements):
-            used = set(self.branches) | set(self._elements)
-            self._names = used
-        self._names_n = len(self._elements) + 1  # count after the pending registration
-        return used
 
     def _check_kwargs(self, method, kwargs):
         if kwargs:
@@ -317,9 +459,7 @@ class System:
         _check_name(sym, "symbol")
         self._claim(n1, dom, name)
         self._claim(n2, dom, name)
-        el = Element(name, k, (name,), param=sp.Symbol(sym))
-        self._register(el, [(n1, n2, name, dict(kind=kind, domain=dom.name, etype=k.etype.value,
-                                               port=0, param=sym, value=None))])
+        self._register(name, kind, [(n1, n2, name, dom.name)], {"param": sym})
         try:
             self._set_value(sym, value, name)
         except Exception:
@@ -423,22 +563,28 @@ class System:
         expr = to_expr(text, f"element {name!r} law")
         if sp.Symbol("t") in expr.free_symbols:
             raise ElementError(f"element {name!r}: a dissipator law must not depend on time t")
+        text = _stored(expr, name, "law")
         if dom is not None:
             self._claim(n1, dom, name)
             self._claim(n2, dom, name)
-        el = Element(name, KINDS["nonlinear"], (name,), law=(which, expr))
-        self._register(el, [(n1, n2, name, dict(
-            kind="nonlinear", domain=dom.name if dom else None, etype="D", port=0, param=None,
-            value=None, law=which, law_expr=str(expr)))])
+        self._register(name, "nonlinear", [(n1, n2, name, dom.name if dom else None)],
+                       {"law": which, "law_expr": text})
         for k, v in (values or {}).items():
             self._set_value(k, v, name, positive=False)
 
     # -------------------------------------------------------------- sources
-    def _source(self, kind, name, n1, n2, value, domain, into):
+    def _source(self, kind, name, n1, n2, value, domain, into, data=None):
         _check_name(name)
         n1 = _node(n1, name)
         nodes = [n1] if n2 is None else [n1, _node(n2, name)]
         dom = self._infer_domain(nodes, domain, name)
+        allowed = KINDS[kind].domains
+        if allowed is not None and (dom is None or dom.name not in allowed):
+            raise ElementError(
+                f"element {name!r}: a {kind} element must be in the {' or '.join(allowed)} "
+                + (f"domain, not {dom.name}" if dom else
+                   f"domain; node {n1!r} is of unknown domain (declare a mass or inertia on it "
+                   "first, or pass domain=)"))
         if n2 is None:
             g = self._ground(dom, name)
             u, v = (g, n1) if into else (n1, g)
@@ -447,17 +593,11 @@ class System:
         if u == v:
             raise TopologyError(f"element {name!r} joins node {u!r} to itself")
         expr = to_expr(value, f"source {name!r} value")  # parameters in it stay symbolic
-        if dom is not None:
-            self._claim(u, dom, name)
-            self._claim(v, dom, name)
-        else:
-            self._claim(u, None, name)
-            self._claim(v, None, name)
-        k = KINDS[kind]
-        el = Element(name, k, (name,), value=expr)
-        self._register(el, [(u, v, name, dict(kind=kind, domain=dom.name if dom else None,
-                                              etype=k.etype.value, port=0, param=None,
-                                              value=None if expr is None else str(expr)))])
+        text = None if expr is None else _stored(expr, name, "value")
+        self._claim(u, dom, name)
+        self._claim(v, dom, name)
+        self._register(name, kind, [(u, v, name, dom.name if dom else None)],
+                       dict(data or {}, value=text))
 
     def across_source(self, name, n1, n2=None, value=None, *, domain=None, **kwargs):
         """Add an ideal across source: ``x(n1) - x(n2) = value``.
@@ -495,6 +635,100 @@ class System:
         self._check_kwargs("through_source", kwargs)
         self._source("through_source", name, n1, n2, value, domain, into=True)
 
+    def friction(self, name, n1, n2=None, value=None, *, Fs=None, Bv=0.0, vs=None, smooth=None,
+                 domain=None, **kwargs):
+        """Add a friction element: a through source taking the friction force
+        from ``n1`` (translational or rotational), with Coulomb level ``value``
+        and the :class:`~lineargraph.core.elements.Friction` data ``Fs``,
+        ``Bv``, ``vs``, ``smooth``.  The state model treats it as a through
+        source (its input ``name`` is the Coulomb force);
+        :func:`lineargraph.sim.driver.simulate` simulates the stick/slip (see
+        :mod:`lineargraph.sim.friction`, whose ``attach`` calls this).
+
+        Parameters
+        ----------
+        name : str
+        n1, n2 : str
+            The moving node and the surface it rubs on (default: the
+            domain's reference node); the branch runs ``n1 -> n2``.
+        value : float or str, optional
+            Coulomb level ``Fc`` (N, or N*m), a number >= 0 or a symbol.
+        Fs, Bv, vs, smooth : float, optional
+            Static limit (``Fs >= Fc``, default ``Fc``), viscous
+            coefficient, Stribeck velocity, tanh smoothing scale.
+        domain : str, optional
+
+        Examples
+        --------
+        >>> import lineargraph as lg
+        >>> s = lg.System(); s.mass("m", "v", value=1.0)
+        >>> s.friction("Ffr", "v", value=2.0, Fs=3.0)
+        >>> s.branch("Ffr")[:2], s.elements["Ffr"].friction.static
+        (('v', 'gnd_t'), 3.0)
+        """
+        self._check_kwargs("friction", kwargs)
+        if isinstance(value, numbers.Real):
+            value = _friction_number(name, "Fc", value)
+        data = Friction.from_fields(name, Fs=Fs, Bv=Bv, vs=vs, smooth=smooth)
+        self._source("friction", name, n1, n2, value, domain, into=False,
+                     data={"friction": data.as_fields()})
+        try:
+            self._check_static_limit(name)
+        except Exception:
+            self.remove(name)
+            raise
+
+    def set_friction(self, name, *, Fs=None, Bv=0.0, vs=None, smooth=None, **kwargs):
+        """Make the through source ``name`` (translational or rotational) a
+        friction element whose Coulomb level is its value, or give a
+        friction element new data (see :meth:`friction`).
+
+        >>> import lineargraph as lg
+        >>> s = lg.System(); s.mass("m", "v", value=1.0); s.through_source("Fc", "v", "gnd_t", 2.0)
+        >>> s.set_friction("Fc", Fs=2.5); s.elements["Fc"].kind.name
+        'friction'
+        """
+        self._check_kwargs("set_friction", kwargs)
+        el = self.elements.get(name)
+        if el is None or el.etype is not EnergyType.THROUGH_SOURCE:
+            raise ElementError(f"friction: {name!r} is not a through source of the system")
+        d = self.branch(name)[2]
+        allowed = KINDS["friction"].domains
+        if d["domain"] not in allowed:
+            raise ElementError(f"friction {name!r}: the branch must be mechanical "
+                               f"({' or '.join(allowed)}), not {d['domain']}")
+        data = Friction.from_fields(name, Fs=Fs, Bv=Bv, vs=vs, smooth=smooth)
+        old = d["kind"], d.get("friction")
+        d["kind"], d["friction"] = "friction", data.as_fields()
+        self._changed()
+        try:
+            self._check_static_limit(name)
+        except Exception:
+            d["kind"], d["friction"] = old
+            if old[1] is None:
+                del d["friction"]
+            self._changed()
+            raise
+
+    def coulomb_level(self, name):
+        """The Coulomb level of friction element ``name``: its input value
+        (:meth:`set_values`) or its numeric source value; None if neither.
+
+        >>> import lineargraph as lg
+        >>> s = lg.System(); s.mass("m", "v"); s.friction("Ffr", "v", value=2.0)
+        >>> s.coulomb_level("Ffr")
+        2.0
+        """
+        if name in self._values:
+            return self._values[name]
+        value = self.elements[name].value
+        return float(value) if value is not None and value.is_number else None
+
+    def _check_static_limit(self, name):
+        fc = self.coulomb_level(name)
+        if fc is not None:
+            self.elements[name].friction.static_limit(name, fc)
+
     def _typed_source(kind, domain):
         def method(self, name, n1, n2=None, value=None, **kwargs):
             self._check_kwargs(method.__name__, kwargs)
@@ -526,7 +760,7 @@ class System:
     del _typed_source, _n
 
     # ------------------------------------------------------------ two-ports
-    def _two_port(self, kind, name, port1, port2, param, value, domains):
+    def _two_port(self, kind, name, port1, port2, param, value, domains, data=None):
         _check_name(name)
         ports = []
         for i, p in enumerate((port1, port2), start=1):
@@ -550,17 +784,14 @@ class System:
         expr = to_expr(param if param is not None else name, f"element {name!r} parameter")
         if expr.free_symbols & {sp.Symbol("t")}:
             raise ElementError(f"element {name!r}: a two-port parameter must not depend on time")
-        k = KINDS[kind]
+        text = _stored(expr, name, "parameter")
         branches = (f"{name}_1", f"{name}_2")
         edges = []
-        for i, ((u, v), d) in enumerate(zip(ports, doms), start=1):
+        for i, ((u, v), d) in enumerate(zip(ports, doms)):
             self._claim(u, d, name)
             self._claim(v, d, name)
-            edges.append((u, v, branches[i - 1], dict(kind=kind, domain=d.name if d else None,
-                                                      etype=k.etype.value, port=i,
-                                                      param=str(expr), value=None)))
-        el = Element(name, k, branches, param=expr)
-        self._register(el, edges)
+            edges.append((u, v, branches[i], d.name if d else None))
+        self._register(name, kind, edges, dict(data or {}, param=text))
         if value is not None:
             syms = sorted(expr.free_symbols, key=str)
             if len(syms) != 1:
@@ -650,14 +881,14 @@ class System:
         if not isinstance(sym, str):
             raise ElementError(f"element {name!r}: area= must be a symbol name")
         _check_name(sym, "symbol")
-        self._two_port("gyrator", name, mech_port, fluid_port, f"1/{sym}", None,
-                       ("translational", "fluid"))
-        self._elements[name].extra["piston_area"] = sym
-        for e in self.graph.edges(keys=True, data=True):
-            if e[3]["element"] == name:
-                e[3]["piston_area"] = sym
+        self._two_port("piston", name, mech_port, fluid_port, f"1/{sym}", None,
+                       KINDS["piston"].domains, {"area": sym})
         if value is not None:
-            self._set_value(sym, value, name, positive=True)
+            try:
+                self._set_value(sym, value, name, positive=True)
+            except Exception:
+                self.remove(name)
+                raise
 
     # ------------------------------------------------------------- editing
     def remove(self, name):
@@ -668,70 +899,86 @@ class System:
         >>> len(s.elements)
         0
         """
-        if name not in self._elements:
+        if name not in self._branch_keys:
             raise ElementError(f"no element named {name!r}")
-        el = self._elements.pop(name)
-        for u, v, k in list(self.graph.edges(keys=True)):
-            if k in el.branches:
-                self.graph.remove_edge(u, v, k)
+        for k in self._branch_keys.pop(name):
+            u, v = self._ends.pop(k)
+            self.graph.remove_edge(u, v, k)
         for n in [n for n in self.graph.nodes if self.graph.degree(n) == 0 and n not in self.grounds]:
             self.graph.remove_node(n)
         # re-number declaration order
-        rank = {name: i for i, name in enumerate(self._elements)}
-        for u, v, k, d in self.graph.edges(keys=True, data=True):
-            if d["element"] in rank:
-                d["order"] = rank[d["element"]]
+        for i, keys in enumerate(self._branch_keys.values()):
+            for k in keys:
+                self.graph.edges[(*self._ends[k], k)]["order"] = i
         self._changed()
 
     def set_values(self, values=None, **kwargs):
         """Set numeric values of parameters and of source inputs by symbol name.
 
+        Every value is checked before any is set: a parameter must be a
+        finite real number, positive for a linear one-port (and a piston's
+        area), nonzero otherwise; an input a finite number (non-negative
+        for a friction level) or an expression of ``t``.  The derived
+        models (normal tree, state model, stuck/slip modes) are dropped.
+
         >>> import lineargraph as lg
         >>> s = lg.System(); s.resistor("R", "a", "b"); s.set_values(R=2.0)
         >>> s.values["R"]
         2.0
+        >>> s.set_values(R=-5)
+        Traceback (most recent call last):
+        ...
+        lineargraph.exceptions.ParameterError: element 'R': parameter R must be positive, got -5.0
         """
         vals = dict(values or {}, **kwargs)
+        elements = self.elements
+        owners = {}
+        for e in elements.values():
+            if e.etype.is_source:
+                owners.setdefault(e.name, e)
+            for expr in (e.param, e.law[1] if e.law is not None else None):
+                for sym in (expr.free_symbols if expr is not None else ()):
+                    owners.setdefault(sym.name, e)
         known = self.parameter_names() | self.input_names()
+        numbers_, signals = {}, {}
         for k, v in vals.items():
             if k not in known:
-                close = difflib.get_close_matches(k, sorted(known), n=1)
+                close = difflib.get_close_matches(str(k), sorted(known), n=1)
                 hint = f"; did you mean {close[0]!r}?" if close else ""
                 raise ParameterError(f"unknown parameter {k!r}{hint}")
-            owner = self._owner_of(k)
-            el = self._elements.get(owner)
-            positive = el is not None and el.kind.etype in (EnergyType.A, EnergyType.T, EnergyType.D) \
-                and el.law is None
-            if el is not None and el.extra.get("piston_area") == k:
-                positive = True
-            if k in self.input_names():
+            el = owners.get(k)
+            if el is not None and el.etype.is_source and el.name == k:
                 if isinstance(v, str):
                     v = to_expr(v, f"input {k!r}")
                 if isinstance(v, sp.Basic) and not v.is_number:
-                    self._elements[k] = Element(el.name, el.kind, el.branches, value=v)
-                    self.values.pop(k, None)
+                    signals[k] = _stored(v, k, "input")
                     continue
-                if isinstance(v, bool) or not isinstance(v, numbers.Real) or not math.isfinite(v):
-                    raise ParameterError(f"input {k!r}: value {v!r} is not a finite number")
-                self.values[k] = float(v)  # an input may be zero or negative
-            else:
-                self._set_value(k, v, owner, positive=positive)
+                v = _finite(v, k, f"input {k!r}")
+                if el.friction is not None:  # a friction level: Fc >= 0 and Fs >= Fc
+                    el.friction.static_limit(k, _friction_number(k, "Fc", v))
+                numbers_[k] = v  # an input may be zero or negative
+            elif v is not None:
+                positive = el is not None and (el.area == sp.Symbol(k) or (
+                    el.etype in (EnergyType.A, EnergyType.T, EnergyType.D) and el.law is None))
+                numbers_[k] = self._checked_value(k, v, el.name if el is not None else None,
+                                                  positive)
+        for k, text in signals.items():
+            self.graph.edges[(*self._ends[k], k)]["value"] = text
+            self._values.pop(k, None)
+        self._values.update(numbers_)
         self._changed()
 
-    def _owner_of(self, symbol):
-        for e in self._elements.values():
-            if e.name == symbol and e.kind.etype.is_source:
-                return e.name
-            if e.param is not None and sp.Symbol(symbol) in e.param.free_symbols:
-                return e.name
-            if e.law is not None and sp.Symbol(symbol) in e.law[1].free_symbols:
-                return e.name
-        return None
-
     def parameter_names(self):
-        """Names of all parameter symbols (not inputs), as a set."""
+        """Names of all parameter symbols (not inputs), as a set.
+
+        >>> import lineargraph as lg
+        >>> s = lg.System(); s.voltage_source("Vs", "a", value="V0*sin(w*t)")
+        >>> s.piston("p", ("v", "gnd_t"), ("q", "gnd_f"), "A")
+        >>> sorted(s.parameter_names())
+        ['A', 'V0', 'w']
+        """
         names = set()
-        for e in self._elements.values():
+        for e in self.elements.values():
             if e.param is not None:
                 names |= {s.name for s in e.param.free_symbols}
             if e.law is not None:
@@ -741,8 +988,14 @@ class System:
         return names - self.input_names()
 
     def input_names(self):
-        """Names of the inputs (one per source), as a set."""
-        return {e.name for e in self._elements.values() if e.kind.etype.is_source}
+        """Names of the inputs (one per source), as a set.
+
+        >>> import lineargraph as lg
+        >>> s = lg.System(); s.voltage_source("Vs", "a"); s.resistor("R", "a", "gnd_e")
+        >>> s.input_names()
+        {'Vs'}
+        """
+        return {name for name, e in self.elements.items() if e.etype.is_source}
 
     # ------------------------------------------------------------- pipeline
     def validate(self):
@@ -807,21 +1060,244 @@ class System:
         return draw(self, view, **kwargs)
 
     # ------------------------------------------------------------------ I/O
-    def to_json(self, **kwargs):
-        """The system as a JSON string (networkx node-link data)."""
-        from .io import to_json
+    def to_dict(self):
+        """The system as a JSON-ready dict: networkx node-link data of the
+        graph, with graph attributes ``format``, ``version``, ``name``,
+        ``values``, ``grounds``, ``keep_in_tree``, ``keep_in_links`` and
+        (if declared) ``units``.
 
-        return to_json(self, **kwargs)
+        >>> import lineargraph as lg
+        >>> s = lg.System("R"); s.resistor("R", "a", "gnd_e", 2.0)
+        >>> d = s.to_dict(); d["graph"]["values"], d["links"][0]["param"]
+        ({'R': 2.0}, 'R')
+        """
+        data = nx.node_link_data(self.graph, edges="links")
+        data["graph"] = {
+            "format": FORMAT, "version": 1, "name": self.name,
+            "values": dict(self._values), "grounds": sorted(self.grounds),
+            "keep_in_tree": list(self.keep_in_tree), "keep_in_links": list(self.keep_in_links),
+        }
+        if self.graph.graph.get("units"):
+            data["graph"]["units"] = dict(self.graph.graph["units"])
+        for e in data["links"]:
+            if e.get("friction") is not None:
+                e["friction"] = dict(e["friction"])
+        data["links"].sort(key=lambda e: (e["order"], e["port"]))
+        return data
+
+    @classmethod
+    def from_dict(cls, data):
+        """Rebuild a System from :meth:`to_dict` output, through the DSL, so
+        every check a model file gets applies to a saved system too.
+        Nothing is executed: expressions are read with
+        :func:`lineargraph.core.parsing.parse_expr`.  Files written before
+        friction and pistons were element kinds (a through source with a
+        ``friction`` field, a gyrator with a ``piston_area`` field) load into
+        those kinds.  Bad or contradictory data is a :class:`ParseError`
+        naming the element and the field.
+
+        >>> import lineargraph as lg
+        >>> s = lg.System("R"); s.resistor("R", "a", "gnd_e", 2.0)
+        >>> lg.System.from_dict(s.to_dict()).values
+        {'R': 2.0}
+        """
+        return _Reader(cls, data).system
+
+    def to_json(self, indent=1):
+        """The system as a JSON string (see :meth:`to_dict`).
+
+        >>> import lineargraph as lg
+        >>> s = lg.System(); s.resistor("R", "a", "b")
+        >>> '"kind": "resistor"' in s.to_json()
+        True
+        """
+        return json.dumps(self.to_dict(), indent=indent)
 
     @classmethod
     def from_json(cls, text):
-        """Read a system from a JSON string written by :meth:`to_json`."""
-        from .io import from_json
+        """Read a system from a JSON string written by :meth:`to_json`.
 
-        return from_json(text)
+        >>> import lineargraph as lg
+        >>> s = lg.System(); s.voltage_source("Vs", "a"); s.set_values(Vs="sin(t)")
+        >>> lg.System.from_json(s.to_json()).elements["Vs"].value
+        sin(t)
+        """
+        try:
+            data = json.loads(text)
+        except (json.JSONDecodeError, TypeError, ValueError, RecursionError) as exc:
+            # ValueError: an integer of more than 4300 digits; RecursionError: deep nesting
+            raise ParseError(f"saved system: not valid JSON ({exc})") from None
+        return cls.from_dict(data)
 
     def save(self, path):
-        """Write the system to a JSON file."""
-        from .io import save
+        """Write the system to a JSON file (see :func:`lineargraph.core.io.load`).
 
-        save(self, path)
+        >>> import lineargraph as lg, os, tempfile
+        >>> s = lg.System(); s.resistor("R", "a", "b", 1.0)
+        >>> path = os.path.join(tempfile.mkdtemp(), "r.json"); s.save(path)
+        >>> lg.load(path).values
+        {'R': 1.0}
+        """
+        with open(path, "w", encoding="utf-8") as fh:
+            fh.write(self.to_json())
+
+
+def _field(d, key, where, types=None, required=True):
+    if key not in d:
+        if required:
+            raise ParseError(f"{where}: missing field {key!r}")
+        return None
+    v = d[key]
+    if v is None and required:
+        raise ParseError(f"{where}: field {key!r} must not be null")
+    if types is not None and v is not None and not isinstance(v, types):
+        raise ParseError(f"{where}: field {key!r} must be {types}, got {type(v).__name__}")
+    return v
+
+
+class _Reader:
+    """Reads one saved system (:meth:`System.from_dict`)."""
+
+    def __init__(self, cls, data):
+        if not isinstance(data, dict):
+            raise ParseError("saved system: expected a JSON object")
+        graph = _field(data, "graph", "saved system", dict)
+        if graph.get("format") != FORMAT:
+            raise ParseError(f"saved system: field 'graph.format' must be {FORMAT!r}")
+        self.system = s = cls(str(_field(graph, "name", "graph", str)))
+        self.friction = {}  # friction data, set once the values are (Fs >= Fc)
+        self._grounds(data, graph)
+        links = _field(data, "links", "saved system", list)
+        by_element = {}
+        for i, e in enumerate(links):
+            where = f"links[{i}]"
+            if not isinstance(e, dict):
+                raise ParseError(f"{where}: expected an object")
+            name = _field(e, "element", where, str)
+            for key in ("order", "port"):
+                if key in e and (isinstance(e[key], bool) or not isinstance(e[key], int)):
+                    raise ParseError(f"{where}: field {key!r} must be an integer")
+            by_element.setdefault(name, []).append(e)
+        order = sorted(by_element.items(), key=lambda kv: min(x.get("order", 0) for x in kv[1]))
+        for name, edges in order:
+            edges.sort(key=lambda x: x.get("port", 0))
+            try:
+                self._element(name, edges)
+            except ParseError:
+                raise
+            except LineargraphError as exc:
+                raise type(exc)(f"saved system, {exc}") from None
+        vals = _field(graph, "values", "graph", dict, required=False) or {}
+        for k, v in vals.items():
+            if not isinstance(v, (int, float)) or isinstance(v, bool):
+                raise ParseError(f"graph.values: value of {k!r} must be a number")
+        if vals:
+            s.set_values(vals)
+        for name, fields in self.friction.items():
+            s.set_friction(name, **fields)
+        units = _field(graph, "units", "graph", dict, required=False)
+        if units:
+            self._units(units)
+        for key in ("keep_in_tree", "keep_in_links"):
+            req = list(_field(graph, key, "graph", list, required=False) or [])
+            if not all(isinstance(b, str) for b in req):
+                raise ParseError(f"graph.{key}: must be a list of branch or element names")
+            setattr(s, key, req)
+
+    def _grounds(self, data, graph):
+        grounds = _field(graph, "grounds", "graph", list, required=False) or []
+        node_list = data.get("nodes", [])
+        if grounds and not isinstance(node_list, list):
+            raise ParseError("saved system: field 'nodes' must be a list")
+        nodes = {x.get("id"): x for x in node_list if isinstance(x, dict)
+                 and isinstance(x.get("id"), str)} if grounds else {}
+        for n in grounds:
+            if not isinstance(n, str) or not isinstance(nodes.get(n, {}).get("domain"), str):
+                raise ParseError(f"graph.grounds: ground {n!r} needs a string name and a node "
+                                 "with a string 'domain'")
+            self.system.ground(n, nodes[n]["domain"])
+
+    def _units(self, units):
+        s = self.system
+        known = s.parameter_names() | s.input_names()
+        for k, u in units.items():
+            if not isinstance(u, str):
+                raise ParseError(f"graph.units: unit of {k!r} must be a string")
+            if k not in known:
+                raise ParseError(f"graph.units: {k!r} is no parameter or input of the system")
+            try:
+                dimension(u)
+            except UnitError as exc:
+                raise ParseError(f"graph.units: parameter {k!r}: {exc}") from None
+        s.graph.graph["units"] = dict(units)
+
+    def _element(self, name, edges):
+        s = self.system
+        where = f"element {name!r}"
+        e = edges[0]
+        kind = _field(e, "kind", where, str)
+        if kind not in KINDS:
+            close = difflib.get_close_matches(kind, list(KINDS), n=1)
+            hint = f"; did you mean {close[0]!r}?" if close else ""
+            raise ElementError(f"saved system, {where}: field 'kind' names an unknown element "
+                               f"kind {kind!r}{hint}")
+        for x in edges:
+            for key, want in (("kind", kind), ("etype", KINDS[kind].etype.value)):
+                if key in x and x[key] != want:
+                    raise ParseError(f"{where}: field {key!r} is {x[key]!r} on one branch, "
+                                     f"but the element is a {kind} ({want!r})")
+        friction = e.get("friction")
+        if friction is not None and kind not in ("friction", "through_source"):
+            raise ParseError(f"{where}: field 'friction' belongs to a friction element, "
+                             f"not a {kind}")
+        if kind == "friction" and friction is None:
+            raise ParseError(f"{where}: missing field 'friction'")
+        area = e.get("area", e.get("piston_area"))
+        if "area" in e and "piston_area" in e and e["area"] != e["piston_area"]:
+            raise ParseError(f"{where}: fields 'area' and 'piston_area' differ")
+        if area is not None and kind not in ("piston", "gyrator"):
+            raise ParseError(f"{where}: field 'area' belongs to a piston, not a {kind}")
+        src, dst = _field(e, "source", where), _field(e, "target", where)
+        dom = _field(e, "domain", where, str, required=False)
+        param = _field(e, "param", where, str, required=False)
+        if kind in ("transformer", "gyrator", "piston"):
+            if len(edges) != 2:
+                raise ParseError(f"{where}: a {kind} needs two port branches, found {len(edges)}")
+            e2 = edges[1]
+            p = parse_expr(param, f"{where} field 'param'") if param is not None else None
+            p2 = e2.get("param")
+            if p2 is not None and (not isinstance(p2, str)
+                                   or parse_expr(p2, f"{where} field 'param'") != p):
+                raise ParseError(f"{where}: field 'param' differs between the two ports "
+                                 f"({param!r} and {p2!r})")
+            ports = ((src, dst), (_field(e2, "source", where), _field(e2, "target", where)))
+            doms = (dom, _field(e2, "domain", where, str, required=False))
+            if kind == "piston" or area is not None:
+                if not isinstance(area, str) or not IDENTIFIER.match(area):
+                    raise ParseError(f"{where}: field 'area' must be a symbol name, got {area!r}")
+                if p is not None and p != 1 / sp.Symbol(area):
+                    raise ParseError(f"{where}: field 'param' is {param!r}, but a piston of "
+                                     f"area {area} has the modulus 1/{area}")
+                s.piston(name, ports[0], ports[1], area)
+            else:
+                getattr(s, kind)(name, ports[0], ports[1], p, domains=doms)
+        elif kind in ("across_source", "through_source", "friction"):
+            val = _field(e, "value", where, str, required=False)
+            val = parse_expr(val, f"{where} field 'value'") if val is not None else None
+            if friction is not None:
+                if not isinstance(friction, dict) or set(friction) - set(Friction.FIELDS):
+                    raise ParseError(f"{where}: field 'friction' must be an object with keys "
+                                     + ", ".join(Friction.FIELDS))
+                self.friction[name] = {k: v for k, v in friction.items() if v is not None}
+                kind = "through_source"
+            getattr(s, kind)(name, src, dst, val, domain=dom)
+        elif kind == "nonlinear":
+            which = _field(e, "law", where, str)
+            if which not in ("through", "across"):
+                raise ParseError(f"{where}: field 'law' must be 'through' or 'across'")
+            law = parse_expr(_field(e, "law_expr", where, str), f"{where} field 'law_expr'")
+            s.nonlinear(name, src, dst, domain=dom, **{which: law})
+        else:
+            if param is not None and not param.isidentifier():
+                raise ParseError(f"{where}: field 'param' must be a symbol name, got {param!r}")
+            s.add(kind, name, src, dst, symbol=param)

@@ -345,7 +345,7 @@ def element_table(system, **kwargs):
                 val = ", ".join(f"{s}={_fmt(vals[s])}" if s in vals else f"{s}=?" for s in syms)
                 unit = ""
             else:
-                key = el.extra.get("piston_area")
+                key = None if el.area is None else el.area.name
                 par = key if key else sp.sstr(el.param)
                 syms = [key] if key else sorted((s.name for s in el.param.free_symbols), key=str)
                 if len(syms) == 1:
