@@ -1,14 +1,16 @@
 """Coulomb, static (breakaway), viscous and Stribeck friction as an element.
 
-A friction element is a **through source** branch between a mechanical
-node and its reference (``n1 -> n2``), carrying friction metadata.  Its
+A friction element (kind ``friction``, :meth:`lineargraph.System.friction`)
+is a **through source** branch between a mechanical node and its reference
+(``n1 -> n2``) whose element carries its
+:class:`~lineargraph.core.elements.Friction` data.  Its
 through variable ``F_<name>`` is the force it takes from the node (the
 package's sign convention: ``U*F`` is the power it takes in), its across
 variable ``U_<name>`` the sliding velocity.  In the plain
 :meth:`System.state_model` it stays an ordinary through source: the input
 ``<name>`` is a constant force drawn from the node (thesis eq. 4.28, where
 the Coulomb force ``F_c`` is a source).  :func:`lineargraph.sim.driver.simulate`
-sees the metadata and simulates it as a hybrid system:
+sees the friction data and simulates it as a hybrid system:
 
 slip (``U != 0``)
     the element is the through source ``F = d*(Fc + (Fs - Fc)*exp(-(U/vs)^2)) + Bv*U``
@@ -48,12 +50,10 @@ Examples
 """
 
 from dataclasses import dataclass, fields
-import math
 import numbers
 
 import sympy as sp
 
-from ..core.elements import EnergyType
 from ..exceptions import ElementError, ModelError, ParameterError, TreeError
 from ..core.reduction import StateModel
 from ..core.classification import derivative_symbol
@@ -102,27 +102,6 @@ class FrictionSpec:
         return out
 
 
-def _num(name, what, v, positive=False, allow_zero=True):
-    if isinstance(v, bool) or not isinstance(v, numbers.Real) or not math.isfinite(float(v)):
-        raise ParameterError(f"friction {name!r}: {what} must be a finite number, got {v!r}")
-    v = float(v)
-    if v < 0 or (positive and v == 0) or (not allow_zero and v == 0):
-        raise ParameterError(f"friction {name!r}: {what} must be "
-                             f"{'positive' if positive else 'non-negative'}, got {v}")
-    return v
-
-
-def _mech_ground(system, node):
-    dom = system._node_domain(node)
-    if dom == "translational":
-        return "gnd_t"
-    if dom == "rotational":
-        return "gnd_r"
-    raise ElementError(
-        f"friction: node {node!r} must belong to the translational or rotational domain "
-        f"(it is {dom or 'of unknown domain'}); declare a mass or inertia on it first")
-
-
 def attach(system, name, node, n2=None, *, Fc, Fs=None, Bv=0.0, vs=None, smooth=None, **kwargs):
     """Attach a friction element to a mechanical node.
 
@@ -160,15 +139,9 @@ def attach(system, name, node, n2=None, *, Fc, Fs=None, Bv=0.0, vs=None, smooth=
     if kwargs:
         raise ElementError(f"friction.attach() got unknown keyword argument(s): "
                            f"{', '.join(sorted(kwargs))}")
-    if n2 is None:
-        n2 = _mech_ground(system, str(node))
-    Fc = _num(name, "Fc", Fc)
-    system.through_source(name, node, n2, Fc)
-    try:
-        mark(system, name, Fs=Fs, Bv=Bv, vs=vs, smooth=smooth)
-    except Exception:
-        system.remove(name)
-        raise
+    if not isinstance(Fc, numbers.Real) or isinstance(Fc, bool):
+        raise ParameterError(f"friction {name!r}: Fc must be a finite number, got {Fc!r}")
+    system.friction(name, node, n2, Fc, Fs=Fs, Bv=Bv, vs=vs, smooth=smooth)
 
 
 def mark(system, name, *, Fs=None, Bv=0.0, vs=None, smooth=None, **kwargs):
@@ -184,44 +157,29 @@ def mark(system, name, *, Fs=None, Bv=0.0, vs=None, smooth=None, **kwargs):
     if kwargs:
         raise ElementError(f"friction.mark() got unknown keyword argument(s): "
                            f"{', '.join(sorted(kwargs))}")
-    el = system.elements.get(name)
-    if el is None or el.etype is not EnergyType.THROUGH_SOURCE:
-        raise ElementError(f"friction: {name!r} is not a through source of the system")
-    u, v, d = system.branch(name)
-    if d["domain"] not in ("translational", "rotational"):
-        raise ElementError(f"friction {name!r}: the branch must be mechanical, not {d['domain']}")
-    # the metadata is an attribute of the branch, so it is part of the graph and
-    # round-trips through JSON like everything else
-    d["friction"] = {"Fs": None if Fs is None else _num(name, "Fs", Fs),
-                     "Bv": _num(name, "Bv", Bv),
-                     "vs": None if vs is None else _num(name, "vs", vs, positive=True),
-                     "smooth": None if smooth is None else _num(name, "smooth", smooth,
-                                                                positive=True)}
-    system._changed()
-    spec = elements(system)[name]  # validates Fs >= Fc
-    del spec
+    system.set_friction(name, Fs=Fs, Bv=Bv, vs=vs, smooth=smooth)
 
 
 def elements(system):
-    """The friction elements of ``system``: a dict name -> :class:`FrictionSpec`."""
+    """The friction elements of ``system``: a dict name -> :class:`FrictionSpec`
+    (their element data, with the Coulomb level resolved).
+
+    >>> import lineargraph as lg
+    >>> s = lg.System(); s.mass("m", "v", value=1.0); s.friction("Ffr", "v", value=2.0, Bv=0.5)
+    >>> elements(s)["Ffr"]
+    FrictionSpec(name='Ffr', coulomb=2.0, static=2.0, viscous=0.5, stribeck_velocity=None, smooth=None)
+    """
     out = {}
     for name, el in system.elements.items():
-        if not el.etype.is_source:
+        if el.friction is None:
             continue
-        meta = system.branch(name)[2].get("friction")
-        if meta is None:
-            continue
-        fc = system.values.get(name)
-        if fc is None:
-            fc = float(el.value) if el.value is not None and el.value.is_number else None
+        fc = system.coulomb_level(name)
         if fc is None:
             raise ParameterError(f"friction {name!r}: the Coulomb level (input {name}) has no "
                                  "numeric value")
-        fs = fc if meta["Fs"] is None else meta["Fs"]
-        if fs < fc:
-            raise ParameterError(f"friction {name!r}: static limit Fs={fs} is below the Coulomb "
-                                 f"level Fc={fc}")
-        out[name] = FrictionSpec(name, fc, fs, meta["Bv"], meta["vs"], meta["smooth"])
+        f = el.friction
+        out[name] = FrictionSpec(name, fc, f.static_limit(name, fc), f.viscous,
+                                 f.stribeck_velocity, f.smooth)
     return out
 
 
@@ -245,11 +203,6 @@ def friction_law(spec, U, direction):
     if spec.viscous:
         law += sp.Symbol(f"{n}_viscous") * U
     return law
-
-
-#: Stuck-mode state models by (system JSON, tree requests, stuck set): the
-#: derivation is the costly part of a hybrid simulation.
-_STUCK_CACHE = {}
 
 
 def _replace(model, **changes):
@@ -299,34 +252,30 @@ class HybridModel:
             self._modes[stuck] = self._derive(stuck)
         return self._modes[stuck]
 
+    def _stuck_model(self, stuck):
+        """The state model with the elements in ``stuck`` stuck (cached on
+        the system, so dropped when it changes)."""
+        s = self.system.copy()
+        for name in self.hybrid:
+            if name in stuck:
+                u, v, d = s.branch(name)
+                s.remove(name)
+                s.across_source(name, u, v, 0.0, domain=d["domain"])
+        try:
+            return s.state_model()
+        except TreeError:
+            s.keep_in_tree = []
+            try:
+                return s.state_model()
+            except TreeError as exc:
+                raise ModelError(f"friction: the stuck model ({', '.join(sorted(stuck))}) "
+                                 f"cannot be derived: {exc}") from None
+
     def _derive(self, stuck):
         s = self.system
-        key = None
         if stuck:
-            key = (s.to_json(), tuple(s.keep_in_tree), stuck)
-        if key is not None and key in _STUCK_CACHE:
-            base = _STUCK_CACHE[key]
-        elif stuck:
-            s = self.system.copy()
-            for name in self.hybrid:
-                if name in stuck:
-                    u, v, d = s.branch(name)
-                    s.remove(name)
-                    s.across_source(name, u, v, 0.0, domain=d["domain"])
-            try:
-                base = s.state_model()
-            except TreeError:
-                kept = list(s.keep_in_tree)
-                s.keep_in_tree = []
-                try:
-                    base = s.state_model()
-                except TreeError as exc:
-                    raise ModelError(f"friction: the stuck model ({', '.join(sorted(stuck))}) "
-                                     f"cannot be derived: {exc}") from None
-                s.keep_in_tree = kept
-            if len(_STUCK_CACHE) > 32:
-                _STUCK_CACHE.clear()
-            _STUCK_CACHE[key] = base
+            base = s._cached(("stuck", tuple(s.keep_in_tree), tuple(s.keep_in_links), stuck),
+                             lambda: self._stuck_model(stuck))
         else:
             base = s.state_model()
         obs = dict(base.observed)
