@@ -193,6 +193,14 @@ def test_a_value_that_cannot_be_saved_is_refused():
     assert "Vs" not in s.elements
 
 
+def test_a_source_value_keeps_every_digit():
+    s = lg.System()
+    s.voltage_source("Vs", "a", value=1 / 3); s.resistor("R", "a", "gnd_e")
+    s.set_values(R=1 / 7)
+    for s2 in (s, s.copy(), lg.System.from_json(s.to_json())):
+        assert float(s2.elements["Vs"].value) == 1 / 3 and s2.values["R"] == 1 / 7
+
+
 def test_two_port_parameter_is_stored_once():
     s = lg.System()
     s.transformer("tf", ("a", "gnd_e"), ("w", "gnd_r"), "1/rho")

@@ -57,6 +57,7 @@ from types import MappingProxyType
 
 import networkx as nx
 import sympy as sp
+from sympy.printing.str import StrPrinter
 
 from .domains import DOMAINS, domain_of_ground, get_domain
 from .elements import KINDS, Element, EnergyType, Friction, _friction_number
@@ -100,11 +101,21 @@ def _parsed(text):
     return parse_expr(text, "stored expression")
 
 
+class _ExactPrinter(StrPrinter):
+    """``str`` of an expression with every double-precision float written
+    so that it reads back exactly (``0.3333333333333333``, not ``0.333333333333333``)."""
+
+    def _print_Float(self, expr):
+        if expr._prec == 53:
+            return repr(float(expr))
+        return super()._print_Float(expr)
+
+
 def _stored(expr, element, what):
     """The string that stores ``expr`` in the graph; refuses an expression
     that its string would not give back (so a system holds nothing it
     cannot save)."""
-    text = str(expr)
+    text = _ExactPrinter().doprint(expr)
     try:
         back = _parsed(text)
     except ParseError:
@@ -931,14 +942,7 @@ class System:
         lineargraph.exceptions.ParameterError: element 'R': parameter R must be positive, got -5.0
         """
         vals = dict(values or {}, **kwargs)
-        elements = self.elements
-        owners = {}
-        for e in elements.values():
-            if e.etype.is_source:
-                owners.setdefault(e.name, e)
-            for expr in (e.param, e.law[1] if e.law is not None else None):
-                for sym in (expr.free_symbols if expr is not None else ()):
-                    owners.setdefault(sym.name, e)
+        owners = self._owners()
         known = self.parameter_names() | self.input_names()
         numbers_, signals = {}, {}
         for k, v in vals.items():
@@ -967,6 +971,27 @@ class System:
             self._values.pop(k, None)
         self._values.update(numbers_)
         self._changed()
+
+    def _owners(self):
+        """Symbol name -> the first element (in declaration order) it
+        belongs to: a source by its input name, any element by the symbols
+        of its parameter or law."""
+        def build():
+            owners = {}
+            for e in self.elements.values():
+                if e.etype.is_source:
+                    owners.setdefault(e.name, e)
+                for expr in (e.param, e.law[1] if e.law is not None else None):
+                    for sym in (expr.free_symbols if expr is not None else ()):
+                        owners.setdefault(sym.name, e)
+            return owners
+
+        return self._cached("owners", build)
+
+    def _owner_of(self, symbol):
+        """The name of the element that owns parameter or input ``symbol``, or None."""
+        el = self._owners().get(symbol)
+        return None if el is None else el.name
 
     def parameter_names(self):
         """Names of all parameter symbols (not inputs), as a set.
