@@ -1,10 +1,9 @@
-"""Small helpers shared by the tests (no derivation logic here)."""
+"""Small helpers shared by the tests (no derivation logic, no systems: those
+are in ``systems.py``)."""
 
 import os
 
 import sympy as sp
-
-import lineargraph as lg
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -32,11 +31,3 @@ def charpoly(model, s=sp.Symbol("s")):
 
 def same(a, b):
     return sp.simplify(sp.sympify(a) - sp.sympify(b)) == 0
-
-
-def chapter3():
-    return lg.load_model(model_path("dc_motor_rack_pinion.py"))
-
-
-def chapter4():
-    return lg.load_model(model_path("eversion_robot.py"))

@@ -15,6 +15,7 @@ from lineargraph import design
 from lineargraph.exceptions import AnalysisError
 
 from conftest import MODELS
+from systems import free_mass, mass_spring_damper, rlc_series
 
 S = sp.Symbol
 
@@ -30,21 +31,11 @@ def robot():
 
 
 def rlc(R=1.0, L=0.5, C=0.2):
-    s = lg.System("series RLC")
-    s.voltage_source("Vs", "a", value=1.0)
-    s.resistor("R", "a", "b", R)
-    s.inductor("L", "b", "c", value=L)
-    s.capacitor("C", "c", value=C)
-    return s.state_model(outputs=["V_C", "i_L"])
+    return rlc_series(Vs=1.0, R=R, L=L, C=C).state_model(outputs=["V_C", "i_L"])
 
 
 def msd(m=2.0, k=50.0, b=3.0):
-    s = lg.System("mass-spring-damper")
-    s.force_source("F", "v", value=1.0)
-    s.mass("m", "v", value=m)
-    s.spring("k", "v", value=k)
-    s.damper("b", "v", value=b)
-    return s.state_model(outputs=["U_m", "F_k"])
+    return mass_spring_damper(F=1.0, m=m, k=k, b=b).state_model(outputs=["U_m", "F_k"])
 
 
 # ------------------------------------------------------------- equilibria
@@ -107,9 +98,7 @@ def test_nonlinear_equilibrium_falls_back_to_numeric():
 
 # --------------------------------------------------------- linearization
 def drag_model(law="c*a**2"):
-    s = lg.System("mass with drag")
-    s.force_source("F", "v", value=4.0)
-    s.mass("m", "v", value=1.0)
+    s = free_mass(F=4.0, m=1.0, name="mass with drag")
     s.nonlinear("drag", "v", domain="translational", through=law, values={"c": 1.0})
     return s.state_model(outputs=["U_m", "F_drag"])
 

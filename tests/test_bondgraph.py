@@ -11,8 +11,8 @@ from lineargraph.teaching.bondgraph import (ROLE, assign_causality, bond_graph, 
                                    draw_bond_graph)
 from lineargraph.core.elements import EnergyType  # noqa: E402
 
-from helpers import chapter3, chapter4  # noqa: E402
-import teaching_systems as systems  # noqa: E402
+import systems  # noqa: E402
+from systems import chapter3, chapter4  # noqa: E402
 
 
 def all_systems():

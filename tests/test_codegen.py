@@ -7,7 +7,7 @@ import pytest
 import sympy as sp
 
 import lineargraph as lg
-from helpers import chapter3, chapter4
+from systems import chapter3, chapter4, rc
 
 
 def _num(M, values):
@@ -46,9 +46,8 @@ def test_bad_parameters_raise_naming_them():
         g.rhs(0.0, [0, 0], [1.0], {"Rx": 1.0})
     with pytest.raises(lg.ParameterError, match="'L'.*not finite"):
         g.parameter_vector({"L": float("nan")})
-    s = lg.System(); s.voltage_source("Vs", "a"); s.resistor("R", "a", "b"); s.capacitor("C", "b")
     with pytest.raises(lg.ParameterError, match="C, R"):
-        lg.codegen.generate(s.state_model()).parameter_vector()
+        lg.codegen.generate(rc().state_model()).parameter_vector()
 
 
 def test_bound_model_folds_values_and_matches_generic():

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import lineargraph as lg
-from helpers import chapter4
+from systems import chapter4, free_mass
 
 import numba  # noqa: F401  (in the test extra; the backend is optional for users)
 
@@ -22,8 +22,7 @@ def test_numba_rhs_and_jacobian_equal_numpy():
 
 
 def test_numba_nonlinear_law_and_time_input():
-    s = lg.System()
-    s.force_source("F", "v", value="2*sin(3*t)"); s.mass("m", "v", value=0.5)
+    s = free_mass(F="2*sin(3*t)", m=0.5)
     s.nonlinear("d", "v", domain="translational", through="c*a*Abs(a)", values={"c": 0.7})
     m = s.state_model()
     g = lg.codegen.generate(m)

@@ -9,15 +9,14 @@ import sympy as sp
 
 import lineargraph as lg
 from helpers import ROOT
+from systems import mass_damper
 
 sys.path.insert(0, os.path.join(ROOT, "models"))
 import eversion_velocity_control as ch6  # noqa: E402
 
 
 def _plant():
-    s = lg.System("mass-damper"); s.force_source("F", "v"); s.mass("m", "v", value=1.0)
-    s.damper("b", "v", value=2.0)
-    return s
+    return mass_damper(m=1.0, b=2.0)
 
 
 def test_p_loop_is_a_state_model_with_analytic_steady_state():

@@ -3,12 +3,7 @@
 import pytest
 
 import lineargraph as lg
-
-
-def base():
-    s = lg.System()
-    s.voltage_source("Vs", "a"); s.resistor("R", "a", "b"); s.capacitor("C", "b")
-    return s
+from systems import free_mass, rc
 
 
 def test_loop_of_across_sources():
@@ -45,7 +40,7 @@ def test_non_positive_or_non_finite_parameter(value):
 
 
 def test_non_positive_value_via_set_values():
-    s = base()
+    s = rc()
     with pytest.raises(lg.ParameterError, match="'C'.*positive"):
         s.set_values(C=-2)
     with pytest.raises(lg.ParameterError, match="unknown parameter 'Rx'; did you mean 'R'"):
@@ -53,13 +48,13 @@ def test_non_positive_value_via_set_values():
 
 
 def test_missing_parameter_value_when_numbers_are_needed():
-    m = base().state_model()
+    m = rc().state_model()
     with pytest.raises(lg.ParameterError, match="R, C|C, R"):
         m.numeric_values()
 
 
 def test_duplicate_element_name():
-    s = base()
+    s = rc()
     with pytest.raises(lg.ElementError, match="duplicate element name 'R'"):
         s.inductor("R", "b", "c")
 
@@ -127,11 +122,11 @@ def test_singular_algebraic_loop_is_a_model_error():
 
 def test_outputs_with_unknown_names():
     with pytest.raises(lg.ModelError, match="unknown name.*V_X"):
-        base().state_model(outputs=["V_X"])
+        rc().state_model(outputs=["V_X"])
 
 
 def test_nonlinear_model_has_no_A():
-    s = lg.System(); s.force_source("F", "v"); s.mass("m", "v")
+    s = free_mass()
     s.nonlinear("d", "v", domain="translational", through="c*a**3")
     with pytest.raises(lg.ModelError, match="nonlinear"):
         s.state_model().A

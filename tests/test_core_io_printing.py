@@ -7,12 +7,11 @@ import sympy as sp
 
 import lineargraph as lg
 from lineargraph.core.printing import equations_latex, equations_text, model_latex
+from systems import rc, rlc_series
 
 
 def rlc():
-    s = lg.System("RLC")
-    s.voltage_source("Vs", "a", value="5*sin(t)"); s.resistor("R", "a", "b", 1.0)
-    s.inductor("L", "b", "c"); s.capacitor("C", "c", value=1e-3)
+    s = rlc_series(Vs="5*sin(t)", R=1.0, C=1e-3, name="RLC")
     s.nonlinear("Dn", "c", domain="electrical", through="g0*a**3", values={"g0": 2.0})
     return s
 
@@ -83,7 +82,6 @@ def test_source_expression_of_time_is_default_input():
 
 
 def test_output_that_is_a_state_prints():
-    s = lg.System(); s.voltage_source("Vs", "a"); s.resistor("R", "a", "b"); s.capacitor("C", "b")
-    m = s.state_model(outputs=["V_C"])
+    m = rc().state_model(outputs=["V_C"])
     assert "V_C = V_C" in str(m)
     assert m.C == sp.Matrix([[1]])

@@ -17,6 +17,7 @@ from lineargraph.core.laws import Var
 from lineargraph.core.reduction import dependency_blocks
 from lineargraph.numeric.fastpath import numeric_state_space
 from lineargraph.teaching.trace import derivation
+from systems import free_mass, gear_two_inertias
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 p, N, G = sp.symbols("p N G")
@@ -158,10 +159,7 @@ def test_every_kind_points_to_its_law():
 
 
 def test_equation_set_carries_the_causal_equations():
-    s = lg.System()
-    s.torque_source("Ts", "w1"); s.inertia("J1", "w1")
-    s.transformer("gear", ("w1", "gnd_r"), ("w2", "gnd_r"), "n")
-    s.inertia("J2", "w2"); s.rot_damper("B2", "w2")
+    s = gear_two_inertias(rotor_damper=False)
     eqs = s.equations()
     got = [(name, str(eqs.symbol(c.target)), sp.sstr(c.rhs(eqs.symbol)), c.role)
            for name, c in eqs.causal]
@@ -304,7 +302,7 @@ def test_a_new_law_flows_through_every_stage(doubled_kind):
 
 
 def test_nonlinear_law_reaches_the_fast_path_as_a_named_error():
-    s = lg.System(); s.force_source("F", "v"); s.mass("m", "v", value=1.0)
+    s = free_mass(m=1.0)
     s.nonlinear("drag", "v", domain="translational", through="c*a**3", values={"c": 1.0})
     with pytest.raises(lg.ModelError, match="element 'drag' is nonlinear"):
         numeric_state_space(s)

@@ -8,7 +8,8 @@ import pytest
 import sympy as sp
 
 import lineargraph as lg
-from helpers import S, chapter3, chapter4, charpoly, model_path, same, transfer_function
+from helpers import S, charpoly, model_path, same, transfer_function
+from systems import chapter3, chapter4
 
 R, L, Kt, n, rho, J1, J2, B1, B2, m, B, Vs = S("R L Kt n rho J1 J2 B1 B2 m B Vs")
 i_L, U_m = S("i_L U_m")

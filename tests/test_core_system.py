@@ -15,22 +15,18 @@ import lineargraph as lg
 from lineargraph.core.elements import KINDS, EnergyType, Friction
 from lineargraph.exceptions import ElementError, ParameterError, ParseError
 from helpers import model_path
+from systems import free_mass
+import systems
 
 t = sp.Symbol("t")
 
 
 def rc():
-    s = lg.System("RC")
-    s.voltage_source("Vs", "a", value=1.0)
-    s.resistor("R", "a", "b", 2.0)
-    s.capacitor("C", "b", value=0.5)
-    return s
+    return systems.rc(Vs=1.0, R=2.0, C=0.5)
 
 
 def block():
-    s = lg.System("block")
-    s.force_source("F", "v", value=0.0)
-    s.mass("m", "v", value=1.0)
+    s = free_mass(F=0.0, m=1.0, name="block")
     lg.friction.attach(s, "Ffr", "v", Fc=2.0, Fs=3.0, Bv=0.1, vs=0.2)
     return s
 

@@ -5,7 +5,7 @@ import pytest
 import sympy as sp
 
 import lineargraph as lg
-from helpers import chapter3, chapter4
+from systems import chapter3, chapter4
 from test_core_textbook import gear_pair
 
 

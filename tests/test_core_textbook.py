@@ -9,6 +9,7 @@ import sympy as sp
 
 import lineargraph as lg
 from helpers import S, charpoly, same, transfer_function
+from systems import free_mass, mass_spring_damper, rc, rlc_parallel, rlc_series
 
 
 def assert_rhs(model, expected):
@@ -20,29 +21,21 @@ def assert_rhs(model, expected):
 
 
 def test_series_rlc():
-    s = lg.System()
-    s.voltage_source("Vs", "a"); s.resistor("R", "a", "b")
-    s.inductor("L", "b", "c"); s.capacitor("C", "c")
     R, L, C, Vs, i, v = S("R L C Vs i_L V_C")
-    m = s.state_model(outputs=["V_C"])
+    m = rlc_series().state_model(outputs=["V_C"])
     assert_rhs(m, {"i_L": (Vs - R * i - v) / L, "V_C": i / C})
     s_ = sp.Symbol("s")
     assert same(transfer_function(m)[0, 0], 1 / (L * C * s_**2 + R * C * s_ + 1))
 
 
 def test_parallel_rlc():
-    s = lg.System()
-    s.current_source("Is", "a"); s.resistor("R", "a")
-    s.inductor("L", "a"); s.capacitor("C", "a")
     R, L, C, Is, i, v = S("R L C Is i_L V_C")
-    assert_rhs(s.state_model(), {"V_C": (Is - v / R - i) / C, "i_L": v / L})
+    assert_rhs(rlc_parallel().state_model(), {"V_C": (Is - v / R - i) / C, "i_L": v / L})
 
 
 def test_mass_spring_damper():
-    s = lg.System()
-    s.force_source("F", "v"); s.mass("m", "v"); s.spring("k", "v"); s.damper("b", "v")
     F, m, k, b, U, Fk = S("F m k b U_m F_k")
-    model = s.state_model(outputs=["F_k/k"])  # displacement = F_k / k
+    model = mass_spring_damper().state_model(outputs=["F_k/k"])  # displacement = F_k / k
     assert_rhs(model, {"U_m": (F - Fk - b * U) / m, "F_k": k * U})
     s_ = sp.Symbol("s")
     assert same(transfer_function(model)[0, 0], 1 / (m * s_**2 + b * s_ + k))
@@ -148,8 +141,7 @@ def test_piston_driving_a_mass():
 
 def test_nonlinear_dissipator_both_causal_forms():
     for law in ({"through": "c*a**3"}, {"across": "f/c"}):
-        s = lg.System()
-        s.force_source("F", "v"); s.mass("m", "v")
+        s = free_mass()
         s.nonlinear("d", "v", domain="translational", **law)
         F, m, c, U = S("F m c U_m")
         want = (F - c * U**3) / m if "through" in law else (F - c * U) / m
@@ -229,8 +221,6 @@ def test_same_input_same_tree_and_state_order():
 
 @pytest.mark.parametrize("value", [0.5, 2.0])
 def test_values_are_kept_and_symbols_stay(value):
-    s = lg.System(); s.voltage_source("Vs", "a"); s.resistor("R", "a", "b", value)
-    s.capacitor("C", "b", value=1e-6)
-    m = s.state_model()
+    m = rc(R=value, C=1e-6).state_model()
     assert m.values == {"R": value, "C": 1e-6}
     assert sp.Symbol("R") in m.parameters

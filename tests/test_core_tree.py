@@ -14,6 +14,7 @@ import pytest
 
 import lineargraph as lg
 from lineargraph.core.elements import EnergyType
+from systems import rlc_series
 
 KINDS = ["capacitor", "inductor", "resistor"]
 
@@ -149,15 +150,8 @@ def test_loops_and_cutsets_are_consistent():
         assert all(cut[k] == -loop[k] for k in loop)
 
 
-def rlc():
-    s = lg.System()
-    s.voltage_source("Vs", "a"); s.resistor("R", "a", "b")
-    s.inductor("L", "b", "c"); s.capacitor("C", "c")
-    return s
-
-
 def test_keep_in_tree_and_links_requests():
-    s = rlc()
+    s = rlc_series()
     nt = s.normal_tree(keep_in_tree=["L"])
     assert "L" in nt.tree and "R" in nt.links
     nt = s.normal_tree(keep_in_links=["C"])
@@ -174,7 +168,7 @@ def test_keep_in_tree_and_links_requests():
 ])
 def test_impossible_requests_say_why(kwargs, words):
     with pytest.raises(lg.TreeError) as e:
-        rlc().normal_tree(**kwargs)
+        rlc_series().normal_tree(**kwargs)
     for w in words:
         assert w in str(e.value)
 

@@ -13,8 +13,9 @@ from lineargraph.cli import main  # noqa: E402
 from lineargraph.teaching.drawing import (LINK_STYLE, TREE_STYLE, TYPE_COLORS, branch_artists,  # noqa: E402
                                  draw, layout)
 
-from helpers import chapter3, chapter4, model_path  # noqa: E402
-import teaching_systems as systems  # noqa: E402
+from helpers import model_path  # noqa: E402
+import systems  # noqa: E402
+from systems import chapter3, chapter4  # noqa: E402
 
 
 def labels(ax):

@@ -13,6 +13,7 @@ from lineargraph.analysis.estimation import IdentifiabilityWarning
 from lineargraph.exceptions import AnalysisError
 
 from conftest import MODELS
+from systems import rc
 
 
 @pytest.fixture(scope="module")
@@ -76,11 +77,7 @@ def test_unidentifiable_pair_warns(robot):
         fit = estimation.estimate(robot, data, ["B3", "Rf"])
     assert not fit.identifiable and fit.rank == 1
     # an RC circuit's step response fixes R*C only
-    s = lg.System("RC")
-    s.voltage_source("Vs", "a", value=1.0)
-    s.resistor("R", "a", "b", 2.0)
-    s.capacitor("C", "b", value=0.5)
-    m = s.state_model(outputs=["V_C"])
+    m = rc(Vs=1.0, R=2.0, C=0.5).state_model(outputs=["V_C"])
     tt = np.linspace(0.1, 4, 40)
     with pytest.warns(IdentifiabilityWarning):
         estimation.estimate(m, {"t": tt, "V_C": 1 - np.exp(-tt)}, ["R", "C"])

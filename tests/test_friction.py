@@ -6,12 +6,12 @@ import numpy as np
 import pytest
 
 import lineargraph as lg
-from helpers import chapter4
+from systems import chapter4, free_mass
 
 
 def test_breakaway_under_force_ramp_at_static_limit():
     c, Fs, Fc, m = 2.0, 3.0, 2.0, 1.0
-    s = lg.System("block"); s.force_source("F", "v", value=f"{c}*t"); s.mass("m", "v", value=m)
+    s = free_mass(F=f"{c}*t", m=m, name="block")
     lg.friction.attach(s, "Ffr", "v", Fc=Fc, Fs=Fs)
     r = lg.simulate(s, 3.0, rtol=1e-10, atol=1e-12)
     assert [e[1] for e in r.events] == ["Ffr breaks away (+)"]
@@ -28,7 +28,7 @@ def test_breakaway_under_force_ramp_at_static_limit():
 
 
 def test_callable_input_and_t_eval_across_a_switch():
-    s = lg.System("block"); s.force_source("F", "v", value=0.0); s.mass("m", "v", value=1.0)
+    s = free_mass(F=0.0, m=1.0, name="block")
     lg.friction.attach(s, "Ffr", "v", Fc=2.0, Fs=3.0)
     te = np.linspace(0.0, 3.0, 7)
     r = lg.simulate(s, 3.0, inputs={"F": lambda t: 2 * t}, t_eval=te, rtol=1e-10, atol=1e-12)
@@ -85,7 +85,7 @@ def test_mass_spring_coulomb_loses_4Fc_over_k_per_cycle_and_stops_in_band():
 
 
 def test_stribeck_breaks_at_static_and_slides_lower():
-    s = lg.System("block"); s.force_source("F", "v", value="t"); s.mass("m", "v", value=1.0)
+    s = free_mass(F="t", m=1.0, name="block")
     lg.friction.attach(s, "Ffr", "v", Fc=1.0, Fs=2.0, vs=0.01)
     r = lg.simulate(s, 4.0)
     assert r.events[0][0] == pytest.approx(2.0, rel=1e-9)

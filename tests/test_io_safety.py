@@ -24,6 +24,7 @@ from hypothesis import strategies as st
 
 import lineargraph as lg
 from lineargraph.exceptions import ElementError, LineargraphError, ParseError, UnitError
+from systems import rc
 
 FULL = os.environ.get("LINEARGRAPH_FULL", "") not in ("", "0")
 
@@ -204,10 +205,7 @@ def test_a_model_file_is_code_run_on_load(tmp_path):
 def test_a_saved_system_is_parsed_never_run(tmp_path, marker):
     # the same system saved as JSON, with code where only data may be
     code = f"__import__('os').system('touch {marker}')"
-    s = lg.System(code)
-    s.voltage_source("Vs", "a", value=1.0)
-    s.resistor("R", "a", "b", 2.0)
-    s.capacitor("C", "b", value=0.5)
+    s = rc(Vs=1.0, R=2.0, C=0.5, name=code)
     path = tmp_path / "saved.json"
     lg.save(s, str(path))
     loaded = lg.load_model(str(path))

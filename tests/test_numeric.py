@@ -11,6 +11,7 @@ import sympy as sp
 import lineargraph as lg
 from lineargraph.core.generators import msd_chain, rlc_ladder
 from lineargraph.numeric import LTI, numeric_state_space
+from systems import gear_two_inertias, rc
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 MODELS = sorted(glob.glob(os.path.join(ROOT, "models", "*.py")))
@@ -66,10 +67,7 @@ def test_random_ladders(seed):
 
 
 def gear(values=True):
-    s = lg.System("gear")
-    s.torque_source("Ts", "w1"); s.inertia("J1", "w1"); s.rot_damper("B1", "w1")
-    s.transformer("gear", ("w1", "gnd_r"), ("w2", "gnd_r"), "n")
-    s.inertia("J2", "w2"); s.rot_damper("B2", "w2")
+    s = gear_two_inertias(name="gear")
     s.set_values(J1=0.3, B1=0.2, n=3.0, J2=1.5, B2=0.7)
     return s
 
@@ -122,8 +120,7 @@ def test_values_override():
 
 
 def test_errors_name_the_culprit():
-    s = lg.System("nl")
-    s.voltage_source("Vs", "a", value=1.0); s.resistor("R", "a", "b", 1.0); s.capacitor("C", "b", value=1.0)
+    s = rc(Vs=1.0, R=1.0, C=1.0, name="nl")
     s.nonlinear("diode", "b", domain="electrical", through=sp.Symbol("a") ** 3)
     with pytest.raises(lg.ModelError, match="diode"):
         numeric_state_space(s)
@@ -192,9 +189,7 @@ def test_large_ladder_uses_sparse_expm_multiply():
 
 
 def test_discretize_one_state():
-    s = lg.System("RC")
-    s.voltage_source("Vs", "a", value=1.0); s.resistor("R", "a", "b", 2.0); s.capacitor("C", "b", value=0.5)
-    Ad, Bd = discretize(numeric_state_space(s), 0.3)
+    Ad, Bd = discretize(numeric_state_space(rc(Vs=1.0, R=2.0, C=0.5)), 0.3)
     assert np.isclose(Ad[0, 0], np.exp(-0.3)) and np.isclose(Bd[0, 0], 1 - np.exp(-0.3))
 
 

@@ -18,33 +18,23 @@ from lineargraph.exceptions import AnalysisError, SimulationError
 from lineargraph.numeric import LTI, metrics, numeric_state_space
 from lineargraph.sim.driver import SimulationResult
 from lineargraph.sim.linear import simulate_linear
+import systems
+from systems import rlc_series
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 MODELS = sorted(glob.glob(os.path.join(ROOT, "models", "*.py")))
 
 
 def rc(R=2.0, C=0.5):
-    s = lg.System("RC")
-    s.voltage_source("Vs", "a", value=1.0)
-    s.resistor("R", "a", "b", R)
-    s.capacitor("C", "b", value=C)
-    return s
+    return systems.rc(Vs=1.0, R=R, C=C)
 
 
 def free_mass():
-    s = lg.System("free mass")
-    s.force_source("F", "v", value=1.0)
-    s.mass("m", "v", value=2.0)
-    return s
+    return systems.free_mass(F=1.0, m=2.0)
 
 
 def rlc_system(R=1.0, L=0.5, C=0.2):
-    s = lg.System("RLC")
-    s.voltage_source("Vs", "a", value=1.0)
-    s.resistor("R", "a", "b", R)
-    s.inductor("L", "b", "c", value=L)
-    s.capacitor("C", "c", value=C)
-    return s
+    return rlc_series(Vs=1.0, R=R, L=L, C=C, name="RLC")
 
 
 # ------------------------------------------------------- the reproductions
@@ -75,9 +65,7 @@ def test_simulate_linear_takes_a_state_model_and_an_lti():
     with pytest.raises(SimulationError, match=r"LTI 'RC' has its outputs: V_C"):
         simulate_linear(an.lti(m), t, outputs=["i_R"])
     with pytest.raises(SimulationError, match=r"model 'RC': no value for parameter\(s\) C"):
-        s2 = lg.System("RC")
-        s2.voltage_source("Vs", "a"); s2.resistor("R", "a", "b", 1.0); s2.capacitor("C", "b")
-        simulate_linear(s2.state_model(), t)
+        simulate_linear(systems.rc(R=1.0).state_model(), t)
     with pytest.raises(SimulationError, match="got int"):
         simulate_linear(3, t)
 
@@ -291,14 +279,12 @@ def test_lti_is_immutable_validated_and_has_a_clear_repr():
 
 
 def test_from_model_errors_name_the_parameter():
-    s = lg.System("RC")
-    s.voltage_source("Vs", "a"); s.resistor("R", "a", "b", 1.0); s.capacitor("C", "b")
+    s = systems.rc(R=1.0)
     with pytest.raises(AnalysisError, match=r"model 'RC': no value for parameter\(s\) C"):
         LTI.from_model(s.state_model())
     with pytest.raises(AnalysisError, match="unknown parameter 'Cx'; did you mean 'C'"):
         LTI.from_model(s.state_model(), {"Cx": 1.0})
-    nl = lg.System("nl")
-    nl.force_source("F", "v"); nl.mass("m", "v", value=1.0)
+    nl = systems.free_mass(m=1.0, name="nl")
     nl.nonlinear("drag", "v", domain="translational", through="c*a**2")
     with pytest.raises(AnalysisError, match="nonlinear; linearize"):
         LTI.from_model(nl.state_model(), {"c": 1.0})

@@ -17,6 +17,7 @@ import pytest
 
 import lineargraph as lg
 from lineargraph.exceptions import ParameterError, SimulationError
+from systems import free_mass, gear_two_inertias, mass_damper
 
 WALL = 30.0  # no test case may take longer than this (s)
 
@@ -95,12 +96,8 @@ def test_twelve_decades_get_an_implicit_method_automatically():
 
 
 def gear(n):
-    s = lg.System("gear ratio near zero")
-    s.torque_source("Ts", "w1", value=1.0); s.inertia("J1", "w1", value=1e-3)
-    s.rot_damper("B1", "w1", value=1e-2)
-    s.transformer("gear", ("w1", "gnd_r"), ("w2", "gnd_r"), "n", value=n)
-    s.inertia("J2", "w2", value=1e-3); s.rot_damper("B2", "w2", value=1e-2)
-    return s
+    return gear_two_inertias(Ts=1.0, J1=1e-3, B1=1e-2, n=n, J2=1e-3, B2=1e-2,
+                             name="gear ratio near zero")
 
 
 @pytest.mark.parametrize("n", [1e-3, 1e-6, 1e-9])
@@ -124,9 +121,8 @@ def test_gear_ratio_exactly_zero_is_a_clear_error():
 
 
 def friction_block():
-    s = lg.System("block with Coulomb friction")
-    s.force_source("F", "v", value=1.0)  # below the breakaway force: it must stick
-    s.mass("m", "v", value=1.0); s.damper("b", "v", value=0.1)
+    # F = 1 is below the breakaway force: it must stick
+    s = mass_damper(F=1.0, m=1.0, b=0.1, name="block with Coulomb friction")
     lg.friction.attach(s, "Ffr", "v", Fc=2.0, Fs=3.0)
     return s
 
@@ -161,8 +157,7 @@ def test_sign_friction_law_at_zero_velocity_fails_clearly_or_finishes():
     """Coulomb friction written as a plain law ``Fc*sign(a)``: the right-hand
     side jumps at zero velocity and an explicit solver chatters.  With a
     small step bound it must stop with an error naming the bound."""
-    s = lg.System("sign friction")
-    s.force_source("F", "v", value=1.0); s.mass("m", "v", value=1.0)
+    s = free_mass(F=1.0, m=1.0, name="sign friction")
     s.nonlinear("fr", "v", domain="translational", through="Fc*sign(a)", values={"Fc": 2.0})
     try:
         r, wall = timed(lg.simulate, s, 5.0, x0=[0.0], method="RK45", max_steps=5000,

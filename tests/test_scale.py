@@ -16,6 +16,7 @@ smod = importlib.import_module("lineargraph.core.reduction")  # the module, not 
 mmod = importlib.import_module("lineargraph.core.model")  # StateModel and its views
 from lineargraph.core.generators import msd_chain, rlc_ladder
 from lineargraph.numeric.fastpath import numeric_state_space
+from systems import gear_two_inertias, rc
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -26,18 +27,13 @@ def _small_systems():
     out["rlc4"] = rlc_ladder(4)
     out["rlc3-symbolic"] = rlc_ladder(3, values=None)
     out["msd4"] = msd_chain(4)
-    s = lg.System("gear")
-    s.torque_source("Ts", "w1"); s.inertia("J1", "w1")
-    s.transformer("gear", ("w1", "gnd_r"), ("w2", "gnd_r"), "n")
-    s.inertia("J2", "w2"); s.rot_damper("B2", "w2")
-    out["gear"] = s
+    out["gear"] = gear_two_inertias(rotor_damper=False, name="gear")
     s = lg.System("bridge")
     s.voltage_source("Vs", "a"); s.resistor("R1", "a", "b"); s.resistor("R2", "b", "gnd_e")
     s.resistor("R3", "a", "c"); s.resistor("R4", "c", "gnd_e"); s.resistor("R5", "b", "c")
     s.capacitor("C", "b", "c"); s.inductor("L", "a", "d"); s.resistor("R6", "d", "gnd_e")
     out["bridge"] = s
-    s = lg.System("cubic")
-    s.voltage_source("Vs", "a"); s.resistor("R", "a", "b"); s.capacitor("C", "b")
+    s = rc(name="cubic")
     s.nonlinear("NL", "b", domain="electrical", through=sp.Symbol("g") * sp.Symbol("a") ** 3)
     out["cubic"] = s
     return out

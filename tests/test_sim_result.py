@@ -19,14 +19,11 @@ from lineargraph.numeric.fastpath import numeric_state_space  # noqa: E402
 from lineargraph.sim.linear import simulate_linear  # noqa: E402
 from lineargraph.sim.result import SimulationResult  # noqa: E402
 from lineargraph.sim.sensitivity import sensitivities  # noqa: E402
+import systems  # noqa: E402
 
 
 def rc(R=2.0, C=0.5):
-    s = lg.System("RC")
-    s.voltage_source("Vs", "a", value=1.0)
-    s.resistor("R", "a", "b", R)
-    s.capacitor("C", "b", value=C)
-    return s
+    return systems.rc(Vs=1.0, R=R, C=C)
 
 
 T = np.linspace(0.0, 3.0, 31)

@@ -6,7 +6,7 @@ import scipy.linalg
 import sympy as sp
 
 import lineargraph as lg
-from helpers import chapter3
+from systems import chapter3, rc
 
 
 def _num(M, values):
@@ -31,9 +31,7 @@ def test_chapter3_motor_matches_matrix_exponential():
 
 
 def _rc():
-    s = lg.System("RC"); s.voltage_source("Vs", "a", value=1.0)
-    s.resistor("R", "a", "b", 2.0); s.capacitor("C", "b", value=0.5)
-    return s
+    return rc(Vs=1.0, R=2.0, C=0.5)
 
 
 def test_inputs_constant_expression_callable():

@@ -12,6 +12,7 @@ from lineargraph import studies
 from lineargraph.exceptions import AnalysisError
 
 from conftest import MODELS
+from systems import free_mass
 
 
 @pytest.fixture(scope="module")
@@ -71,10 +72,7 @@ def test_batched_metrics_equal_the_scalar_ones_exactly(motor):
 
 
 def test_sweep_dc_gain_of_a_free_integrator_is_the_analysis_error():
-    s = lg.System("free mass")
-    s.force_source("F", "v", value=1.0)
-    s.mass("m", "v", value=2.0)
-    m = s.state_model()
+    m = free_mass(F=1.0, m=2.0).state_model()
     with pytest.raises(AnalysisError) as batched:  # was a bare numpy LinAlgError
         studies.sweep(m, {"m": [1.0]}, ["dc_gain"])
     with pytest.raises(AnalysisError) as scalar:
@@ -149,9 +147,7 @@ def test_sensitivity_of_nonlinear_model_and_plot():
     import matplotlib
 
     matplotlib.use("Agg")
-    s = lg.System("drag")
-    s.force_source("F", "v", value=4.0)
-    s.mass("m", "v", value=1.0)
+    s = free_mass(F=4.0, m=1.0, name="drag")
     s.nonlinear("drag", "v", domain="translational", through="c*a**2", values={"c": 1.0})
     m = s.state_model(outputs=["U_m"])
     t = np.linspace(0, 10, 21)

@@ -5,7 +5,7 @@ import pytest
 import lineargraph as lg
 from lineargraph.teaching.tables import Table, counts_table, element_table, variables_table
 
-from helpers import chapter3, chapter4
+from systems import chapter3, chapter4
 
 
 def counts(system, **kw):

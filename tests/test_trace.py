@@ -7,7 +7,8 @@ import lineargraph as lg
 from lineargraph.core.parsing import parse_expr
 from lineargraph.teaching.trace import check_equation, derivation, derivations
 
-from helpers import chapter3, chapter4
+import systems
+from systems import chapter3, chapter4, free_mass
 
 EQ_3_84 = ("-U_m*(n**2*B1 + B2 + rho**2*B)/(rho**2*m + n**2*J1 + J2)"
            " + i_L*(n*Kt*rho)/(rho**2*m + n**2*J1 + J2)")
@@ -109,9 +110,7 @@ def test_trace_with_algebraic_loop_and_dependent_capacitor():
 
 
 def test_traces_of_many_systems_end_in_the_model():
-    import teaching_systems as systems
-
-    nl = lg.System("drag"); nl.force_source("F", "v"); nl.mass("m", "v")
+    nl = free_mass(name="drag")
     nl.nonlinear("drag", "v", domain="translational", through="c*a**3")
     cases = [f() for f in systems.CAUSALITY_SYSTEMS.values()] + [nl]
     for s in cases:

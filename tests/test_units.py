@@ -15,6 +15,7 @@ from lineargraph.units.report import check
 from lineargraph.cli import main
 from lineargraph.core.elements import KINDS
 from lineargraph.exceptions import ElementError, ParameterError, UnitError
+from systems import free_mass, rc
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 DATA = os.path.join(HERE, "data")
@@ -195,7 +196,7 @@ def test_declare_checks_names_and_units():
 
 # ------------------------------------------------------------ the checks
 def test_nonlinear_law_inconsistent_is_reported():
-    s = lg.System("drag"); s.force_source("F", "v"); s.mass("m", "v")
+    s = free_mass(name="drag")
     s.nonlinear("drag", "v", domain="translational", through="c*a**3 + a")
     r = check(s)
     assert not r.ok and r.elements() == ["drag"]
@@ -226,8 +227,7 @@ def test_friction_law_with_a_speed_in_rpm():
                                          ("V0*sin(t)", "error"), ("12*sin(100*t)", "warning"),
                                          ("V0*t", None)])
 def test_source_expressions(value, level):
-    s = lg.System("src"); s.voltage_source("Vs", "a", "gnd_e", value)
-    s.resistor("R", "a", "b"); s.capacitor("C", "b")
+    s = rc(Vs=value, name="src")
     r = check(s)
     if level is None:
         assert r.findings == (), str(r)
@@ -238,8 +238,7 @@ def test_source_expressions(value, level):
 
 
 def test_output_expressions_are_checked():
-    s = lg.System("RC"); s.voltage_source("Vs", "a"); s.resistor("R", "a", "b")
-    s.capacitor("C", "b")
+    s = rc()
     assert check(s, outputs=["V_R*i_R", "V_C + V_R", "C*V_C"]).ok
     r = check(s, outputs=["V_C + i_R"])
     assert not r.ok and r.errors[0].element == "output V_C + i_R"
