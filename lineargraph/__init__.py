@@ -21,6 +21,11 @@ from .core import (DOMAINS, KINDS, Domain, EnergyType, StateModel, System, equat
 from .exceptions import (AnalysisError, ArgumentError, ElementError, LineargraphError,
                          MissingExtraError, ModelError, ParameterError, ParseError,
                          SimulationError, TopologyError, TreeError, UnitError)
+from .core.views import register_view
+
+# the core's views of a system that live in higher layers (imported on first use)
+register_view("draw", "lineargraph.teaching.drawing:draw")
+del register_view
 
 __version__ = "0.1.0"
 

@@ -67,9 +67,9 @@ def reference_routes(monkeypatch):
     def build():
         monkeypatch.setattr(smod, "_collect_affine", lambda e, xs: None)
         for mod in (smod, mmod):
-            monkeypatch.setattr(mod, "_affine_terms", lambda e, xset: None)
-            monkeypatch.setattr(mod, "_cancel", sp.cancel)
-        monkeypatch.setattr(smod, "_TidyOnRead",
+            monkeypatch.setattr(mod, "affine_terms", lambda e, xset: None)
+            monkeypatch.setattr(mod, "cancel_coefficient", sp.cancel)
+        monkeypatch.setattr(smod, "TidyOnRead",
                             lambda raw: _EagerObserved({k: mmod._tidy(e) for k, e in raw.items()}))
     return build
 

@@ -194,7 +194,36 @@ assert all(k.domain is None or k.domain in DOMAINS for k in KINDS.values())
 assert all(d in DOMAINS for k in KINDS.values() for d in k.domains or ())
 
 
-def _friction_number(element, what, v, positive=False):
+def friction_number(element, what, v, positive=False):
+    """``v`` as a float, checked as a friction level ``what`` of ``element``
+    (for the package: shared by :class:`Friction` and
+    :class:`~lineargraph.core.system.System`).
+
+    Parameters
+    ----------
+    element : str
+        The friction element's name (for the message).
+    what : str
+        The level's name (``"Fc"``, ``"Fs"``, ``"Bv"``, ...).
+    v : real
+        The value.
+    positive : bool
+        Refuse 0 as well as a negative value.
+
+    Raises
+    ------
+    ParameterError
+        ``v`` is not a finite real number, or is negative (or zero).
+
+    Examples
+    --------
+    >>> friction_number("f", "Fc", 2)
+    2.0
+    >>> friction_number("f", "vs", 0, positive=True)
+    Traceback (most recent call last):
+    ...
+    lineargraph.exceptions.ParameterError: friction 'f': vs must be positive, got 0.0
+    """
     if isinstance(v, bool) or not isinstance(v, numbers.Real) or not math.isfinite(float(v)):
         raise ParameterError(f"friction {element!r}: {what} must be a finite number, got {v!r}")
     v = float(v)
@@ -244,10 +273,10 @@ class Friction:
         """Checked friction data of ``element`` from the keyword fields
         ``Fs``, ``Bv``, ``vs``, ``smooth``; raises :class:`ParameterError`
         naming the element and the field."""
-        return cls(None if Fs is None else _friction_number(element, "Fs", Fs),
-                   _friction_number(element, "Bv", Bv),
-                   None if vs is None else _friction_number(element, "vs", vs, positive=True),
-                   None if smooth is None else _friction_number(element, "smooth", smooth,
+        return cls(None if Fs is None else friction_number(element, "Fs", Fs),
+                   friction_number(element, "Bv", Bv),
+                   None if vs is None else friction_number(element, "vs", vs, positive=True),
+                   None if smooth is None else friction_number(element, "smooth", smooth,
                                                                 positive=True))
 
     def as_fields(self):

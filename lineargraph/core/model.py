@@ -26,6 +26,7 @@ from .._api import params_alias
 from ..exceptions import ModelError
 from .parameters import resolve_parameters
 from .parsing import to_expr
+from .printing import model_latex, model_text
 from .classification import derivative_symbol, t
 
 __all__ = ["StateModel"]
@@ -103,7 +104,7 @@ class StateModel:
             fs = e.free_symbols
             if t in fs:
                 return False
-            if _affine_terms(e, xu) is not None:
+            if affine_terms(e, xu) is not None:
                 continue  # affine by structure: every coefficient is free of xu (and of t)
             # d e / d v is zero for every v that does not occur in e
             for v in fs & xu:
@@ -127,13 +128,13 @@ class StateModel:
         for i, e in enumerate(exprs):
             fs = e.free_symbols
             present = [v for v in wrt if v in fs]
-            coeffs = _affine_terms(e, set(present)) if present else None
+            coeffs = affine_terms(e, set(present)) if present else None
             for v in present:
                 if coeffs is not None:
                     d = sp.Add(*coeffs[v]) if v in coeffs else sp.S.Zero
                 else:
                     d = sp.diff(e, v)
-                M[i, col[v]] = _cancel(d)
+                M[i, col[v]] = cancel_coefficient(d)
         return M
 
     @cached_property
@@ -253,20 +254,18 @@ class StateModel:
                                   where=f"model {self.name!r}")
 
     def __str__(self):
-        from .printing import model_text
-
         return model_text(self)
 
     def _repr_latex_(self):
-        from .printing import model_latex
-
         return "$\\displaystyle " + model_latex(self) + "$"
 
 
-class _TidyOnRead(Mapping):
+class TidyOnRead(Mapping):
     """The observed expressions, each passed through :func:`_tidy` the first
     time it is read (cancelling every branch variable of a large network up
-    front costs more than the rest of the derivation)."""
+    front costs more than the rest of the derivation).  For the package:
+    :func:`lineargraph.core.reduction.state_model` wraps its observed
+    expressions in it."""
 
     __slots__ = ("_raw", "_done")
 
@@ -320,10 +319,11 @@ def _is_monomial(e):
     return False
 
 
-def _cancel(e):
+def cancel_coefficient(e):
     """:func:`sympy.cancel`, skipped for a monomial (already canonical) and
     memoised (sympy expressions are immutable and hash by structure; a
-    cancelled coefficient of a state equation is met again in ``A``)."""
+    cancelled coefficient of a state equation is met again in ``A``).
+    Shared with :mod:`lineargraph.core.reduction`."""
     if _is_monomial(e):
         return e
     c = _CANCELLED.get(e)
@@ -345,10 +345,11 @@ _CANCELLED = {}
 CANCEL_LIMIT = 400
 
 
-def _affine_terms(e, xset):
+def affine_terms(e, xset):
     """``{x: [terms of its coefficient]}`` with key ``1`` for the terms free
     of ``xset``, when ``e`` is affine in ``xset`` by its structure (sums and
-    products, no expansion); None otherwise."""
+    products, no expansion); None otherwise.  Shared with
+    :mod:`lineargraph.core.reduction`."""
     fs = e.free_symbols
     if not fs & xset:
         return {1: [e]}
@@ -357,7 +358,7 @@ def _affine_terms(e, xset):
     if e.is_Add:
         out = {}
         for a in e.args:
-            d = _affine_terms(a, xset)
+            d = affine_terms(a, xset)
             if d is None:
                 return None
             for k, v in d.items():
@@ -367,7 +368,7 @@ def _affine_terms(e, xset):
         dep = [i for i, a in enumerate(e.args) if a.free_symbols & xset]
         if len(dep) != 1:
             return None
-        d = _affine_terms(e.args[dep[0]], xset)
+        d = affine_terms(e.args[dep[0]], xset)
         if d is None:
             return None
         rest = sp.Mul(*[a for i, a in enumerate(e.args) if i != dep[0]])

@@ -15,7 +15,6 @@ State model of 'RC': order 1, states V_C, inputs Vs
 import sympy as sp
 
 from .formulation import EquationSet
-from .reduction import StateModel
 
 __all__ = ["latex", "model_text", "model_latex", "equations_text", "equations_latex"]
 
@@ -34,13 +33,17 @@ def _names(exprs):
 def latex(obj):
     """LaTeX of a sympy object, a state model or an equation set.
 
+    A state model is recognised by its ``equations`` and ``output_equations``
+    (duck-typed: :mod:`lineargraph.core.model` imports this module for its
+    ``str`` and ``_repr_latex_``, so this module does not import it).
+
     >>> latex(sp.Symbol("Omega_J1"))
     '\\\\Omega_{J1}'
     """
-    if isinstance(obj, StateModel):
-        return model_latex(obj)
     if isinstance(obj, EquationSet):
         return equations_latex(obj)
+    if hasattr(obj, "equations") and hasattr(obj, "output_equations"):
+        return model_latex(obj)
     return sp.latex(obj, symbol_names=_names([sp.sympify(obj)]))
 
 

@@ -55,7 +55,7 @@ from .formulation import equations
 from ..exceptions import ModelError
 from .tree import gc_paused
 from .classification import derivative_symbol, t
-from .model import StateModel, _TidyOnRead, _affine_terms, _cancel, CANCEL_LIMIT
+from .model import StateModel, TidyOnRead, affine_terms, cancel_coefficient, CANCEL_LIMIT
 
 __all__ = ["state_model", "dependency_blocks"]
 
@@ -157,7 +157,7 @@ def input_derivative_error(state, source, elements):
 def _affine_coeffs(e, xs):
     """``{x: cancelled coefficient}`` of the ``xs`` in ``e`` when ``e`` is
     structurally affine in them with no constant term; None otherwise."""
-    d = _affine_terms(e, set(xs))
+    d = affine_terms(e, set(xs))
     if d is None:
         return None
     if 1 in d and sp.Add(*d.pop(1)) != 0:
@@ -165,7 +165,7 @@ def _affine_coeffs(e, xs):
     out = {}
     for x in xs:
         if x in d:
-            c = _cancel(sp.Add(*d[x]))
+            c = cancel_coefficient(sp.Add(*d[x]))
             if c != 0:
                 out[x] = c
     return out
@@ -224,7 +224,7 @@ def _collect_affine(e, xs):
             d = sp.diff(e, x)
             if d.free_symbols & xset:
                 return None
-            d = _cancel(d)
+            d = cancel_coefficient(d)
             if d != 0:
                 coeffs[x] = d
     return sp.Add(*[c * x for x, c in coeffs.items()])
@@ -348,7 +348,7 @@ def _derive(system, eqs, outputs):
         observed[f[b]] = sub(F_expr[b]) if not dsym else sub(F_expr[b]).xreplace(sol)
     for D, _, _ in dsym.values():
         observed[D] = sol[D]
-    observed = _TidyOnRead(observed)
+    observed = TidyOnRead(observed)
 
     params = set()
     for e in rhs:

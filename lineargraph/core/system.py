@@ -59,11 +59,17 @@ import sympy as sp
 from sympy.printing.str import StrPrinter
 
 from .domains import DOMAINS, domain_of_ground, get_domain
-from .elements import KINDS, Element, EnergyType, Friction, _friction_number
+from .elements import KINDS, Element, EnergyType, Friction, friction_number
 from ..exceptions import (ElementError, LineargraphError, ParameterError, ParseError,
                           TopologyError, UnitError)
 from .parsing import IDENTIFIER, parse_expr, to_expr
 from .quantities import dimension, parameter_unit, to_si
+from .classification import variables
+from .formulation import equations
+from .reduction import state_model
+from .tree import normal_tree
+from .validation import branch_domains, validate
+from .views import resolve_view
 from .._api import check_kwargs, suggest
 
 __all__ = ["System", "ParameterValues"]
@@ -262,7 +268,7 @@ class System:
         >>> el = s.elements["pst"]; el.kind.name, el.param, el.area
         ('piston', 1/A, A)
         """
-        return self._cached("elements", lambda: MappingProxyType(
+        return self.cached("elements", lambda: MappingProxyType(
             {name: self._element(name, keys) for name, keys in self._branch_keys.items()}))
 
     def _element(self, name, keys):
@@ -726,7 +732,7 @@ class System:
         """
         check_kwargs(self.friction, kwargs)
         if isinstance(value, numbers.Real):
-            value = _friction_number(name, "Fc", value)
+            value = friction_number(name, "Fc", value)
         data = Friction.from_fields(name, Fs=Fs, Bv=Bv, vs=vs, smooth=smooth)
         self._source("friction", name, n1, n2, value, domain, into=False,
                      data={"friction": data.as_fields()})
@@ -1045,7 +1051,7 @@ class System:
                     continue
                 v = _finite(v, k, f"input {k!r}")
                 if el.friction is not None:  # a friction level: Fc >= 0 and Fs >= Fc
-                    el.friction.static_limit(k, _friction_number(k, "Fc", v))
+                    el.friction.static_limit(k, friction_number(k, "Fc", v))
                 numbers_[k] = v  # an input may be zero or negative
             elif v is not None:
                 positive = el is not None and (el.area == sp.Symbol(k) or (
@@ -1072,10 +1078,23 @@ class System:
                         owners.setdefault(sym.name, e)
             return owners
 
-        return self._cached("owners", build)
+        return self.cached("owners", build)
 
-    def _owner_of(self, symbol):
-        """The name of the element that owns parameter or input ``symbol``, or None."""
+    def owner_of(self, symbol):
+        """The name of the element that owns parameter or input ``symbol``, or None.
+
+        Parameters
+        ----------
+        symbol : str
+            The name of a parameter or input symbol.
+
+        Examples
+        --------
+        >>> import lineargraph as lg
+        >>> s = lg.System(); s.voltage_source("Vs", "a"); s.resistor("R", "a", "gnd_e")
+        >>> s.owner_of("R"), s.owner_of("L")
+        ('R', None)
+        """
         el = self._owners().get(symbol)
         return None if el is None else el.name
 
@@ -1120,8 +1139,6 @@ class System:
         ...
         lineargraph.exceptions.TopologyError: node 'b' is touched only by branch 'R'; did you mean 'a'?
         """
-        from .validation import branch_domains, validate
-
         if self.graph.number_of_edges():
             # the check is pure; the system records the domains it tells (unknown ones resolved)
             branches, nodes = branch_domains(self)
@@ -1132,7 +1149,25 @@ class System:
         validate(self)
         return self
 
-    def _cached(self, key, fn):
+    def cached(self, key, fn):
+        """``fn()``, computed once per ``key`` until the system changes (for
+        the package: the derived trees, equations, models and friction modes
+        are cached on the system this way).
+
+        Parameters
+        ----------
+        key : hashable
+            What is cached (e.g. ``("tree", keep_in_tree, keep_in_links)``).
+        fn : callable
+            Computes the value, with no argument.
+
+        Examples
+        --------
+        >>> import lineargraph as lg
+        >>> s = lg.System(); s.resistor("R", "a", "gnd_e", 1.0)
+        >>> s.cached("answer", lambda: 42), s.cached("answer", lambda: 0)
+        (42, 42)
+        """
         if key not in self._cache:
             self._cache[key] = fn()
         return self._cache[key]
@@ -1145,11 +1180,9 @@ class System:
         keep_in_tree, keep_in_links : sequence of str, optional
             Branches to keep in the tree and in the links.
         """
-        from .tree import normal_tree
-
         kt = tuple(self.keep_in_tree if keep_in_tree is None else keep_in_tree)
         kl = tuple(self.keep_in_links if keep_in_links is None else keep_in_links)
-        return self._cached(("tree", kt, kl), lambda: normal_tree(self, kt, kl))
+        return self.cached(("tree", kt, kl), lambda: normal_tree(self, kt, kl))
 
     def variables(self, keep_in_tree=None, keep_in_links=None):
         """Primary, secondary and state variables (see :mod:`lineargraph.core.classification`).
@@ -1159,8 +1192,6 @@ class System:
         keep_in_tree, keep_in_links : sequence of str, optional
             Tree requests (default: the system's own).
         """
-        from .classification import variables
-
         return variables(self, self.normal_tree(keep_in_tree, keep_in_links))
 
     def equations(self, keep_in_tree=None, keep_in_links=None):
@@ -1172,10 +1203,8 @@ class System:
         keep_in_tree, keep_in_links : sequence of str, optional
             Tree requests (default: the system's own).
         """
-        from .formulation import equations
-
         tree = self.normal_tree(keep_in_tree, keep_in_links)
-        return self._cached(("eqs", tree.tree, tree.links), lambda: equations(self, tree))
+        return self.cached(("eqs", tree.tree, tree.links), lambda: equations(self, tree))
 
     def state_model(self, outputs=None, keep_in_tree=None, keep_in_links=None):
         """The symbolic state model (see :func:`lineargraph.core.reduction.state_model`).
@@ -1187,18 +1216,21 @@ class System:
         keep_in_tree, keep_in_links : sequence of str, optional
             Tree requests (default: the system's own).
         """
-        from .reduction import state_model
-
         tree = self.normal_tree(keep_in_tree, keep_in_links)
         outs = tuple(str(o) for o in outputs) if outputs is not None else ()
         key = ("model", tree.tree, tree.links, outs)
         if outputs is not None and not all(isinstance(o, str) for o in outputs):
             return state_model(self, tree, outputs=outputs)
-        return self._cached(key, lambda: state_model(self, tree, outputs=outputs))
+        return self.cached(key, lambda: state_model(self, tree, outputs=outputs))
 
     def draw(self, view="all", **kwargs):
         """Draw the linear graph, normal tree and links (see :func:`lineargraph.teaching.drawing.draw`);
         returns a matplotlib Figure.
+
+        The drawing lives in the teaching layer, above the core: the method
+        calls the view ``"draw"`` of :mod:`lineargraph.core.views`, which
+        ``import lineargraph`` registers as ``"lineargraph.teaching.drawing:draw"``
+        and which is imported (with matplotlib) on the first call.
 
         Parameters
         ----------
@@ -1207,9 +1239,7 @@ class System:
         **kwargs
             Options of :func:`lineargraph.teaching.draw`.
         """
-        from ..teaching.drawing import draw
-
-        return draw(self, view, **kwargs)
+        return resolve_view("draw")(self, view, **kwargs)
 
     # ------------------------------------------------------------------ I/O
     def to_dict(self):

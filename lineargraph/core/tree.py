@@ -119,10 +119,11 @@ class NormalTree:
 
     def in_tree(self, branch):
         """Whether ``branch`` is a tree branch."""
-        return branch in self._tree_set
+        return branch in self.tree_set
 
     @property
-    def _tree_set(self):
+    def tree_set(self):
+        """The tree branches as a frozenset (fast membership tests)."""
         return frozenset(self.tree)
 
 
