@@ -34,7 +34,7 @@ import numpy as np
 
 from .._api import check_kwargs, params_alias
 from ..exceptions import AnalysisError, SimulationError
-from ..sim.sensitivity import _SensitivitySystem
+from ..sim.sensitivity import SensitivitySystem
 
 __all__ = ["IdentifiabilityWarning", "Measurements", "read_measurements", "write_measurements",
            "Estimate", "estimate"]
@@ -344,7 +344,7 @@ def estimate(model, data, parameters, *, initial=None, inputs=None, x0=None, par
     clash = sorted(set(vals) & set(pnames))
     if clash:
         raise AnalysisError(f"{', '.join(clash)} both fitted and fixed in params=")
-    sysm = _SensitivitySystem(model, pnames, outputs=outs, inputs=inputs, values=vals)
+    sysm = SensitivitySystem(model, pnames, outputs=outs, inputs=inputs, values=vals)
     init = dict(sysm.nominal)
     init.update({str(k): float(v) for k, v in (initial or {}).items()})
     bad = sorted(set(str(k) for k in (initial or {})) - set(pnames))

@@ -41,6 +41,7 @@ import warnings
 
 import numpy as np
 import scipy.sparse as sps
+import sympy as sp
 
 from ..core.domains import DOMAINS
 from ..core.elements import EnergyType
@@ -80,8 +81,6 @@ def _param_value(p, vals, element):
             f"element {element!r}: parameter {missing[0]} has no value; pass params= or "
             "System.set_values, or use the symbolic state_model"
         )
-    import sympy as sp
-
     return float(p.xreplace({s: sp.Float(vals[s.name]) for s in p.free_symbols}))
 
 
@@ -151,7 +150,7 @@ def _numeric_state_space(system, outputs, params, keep_in_tree, keep_in_links, s
         raise ParameterError(f"sparse must be None, True or False, got {sparse!r}")
     tree = system.normal_tree(keep_in_tree, keep_in_links)
     et, ends = tree.etypes, tree.ends
-    in_tree = tree._tree_set
+    in_tree = tree.tree_set
     order = sorted(et, key={b: i for i, b in enumerate(system.branches)}.get)
 
     # columns: states, then inputs, then derivatives of dependent storage

@@ -28,6 +28,7 @@ import scipy.sparse as sps
 import sympy as sp
 
 from .._api import params_alias
+from ..core.model import StateModel
 from ..core.parameters import resolve_parameters
 from ..exceptions import AnalysisError, ModelError
 
@@ -397,8 +398,6 @@ class LTI:
         >>> m.equations, m.output_exprs
         ((Eq(dx/dt, u - x),), (2*x,))
         """
-        from ..core.reduction import StateModel
-
         xs = tuple(sp.Symbol(n) for n in self.states)
         us = tuple(sp.Symbol(n) for n in self.inputs)
         ys = tuple(sp.Symbol(n) for n in self.outputs)

@@ -46,8 +46,10 @@ from .._api import check_kwargs
 from ..core.parameters import resolve_parameters
 from ..exceptions import ArgumentError, ModelError, ParameterError, SimulationError
 from ..core.parsing import to_expr
-from ..core.reduction import StateModel
+from ..core.model import StateModel
+from ..core.system import System
 from ..core.classification import t as T_SYMBOL
+from . import friction
 from .result import SimulationResult, unit_of
 
 __all__ = ["simulate", "SimulationResult", "choose_method", "unit_of"]
@@ -127,9 +129,6 @@ class _Engine:
 
     def __init__(self, obj, outputs, params, inputs, backend="numpy"):
         self.backend = backend
-        from . import friction
-        from ..core.system import System
-
         self.transform = None
         if _is_controlled(obj):
             self.transform = obj.transform
@@ -141,7 +140,7 @@ class _Engine:
                 # cached on the system (dropped when it changes), so repeated runs
                 # reuse the derived modes and their generated code
                 key = ("hybrid", self.transform, tuple(str(o) for o in outputs or ()))
-                self.hybrid = obj._cached(key, lambda: friction.HybridModel(
+                self.hybrid = obj.cached(key, lambda: friction.HybridModel(
                     obj, transform=self.transform, outputs=outputs))
                 base = self.hybrid.mode(frozenset()).model
             else:
@@ -261,7 +260,7 @@ class _Engine:
         """Function mapping the state of binding ``src`` to that of ``dst``."""
         k = (src.key, dst.key)
         if k not in self._maps:
-            sm, dm = self._model(src), self._model(dst)
+            sm, dm = self.model_of(src), self.model_of(dst)
             if sm is dm:
                 self._maps[k] = lambda t, x: np.array(x, dtype=float)
             else:
@@ -277,7 +276,8 @@ class _Engine:
                 self._maps[k] = src.bound.function(exprs, "mode map")
         return self._maps[k]
 
-    def _model(self, b):
+    def model_of(self, b):
+        """The state model of binding ``b``: the base model, or its friction mode's."""
         return self.base if b.mode is None else b.mode.model
 
     def friction_force(self, b, name, t, x):
@@ -391,7 +391,7 @@ def _branch_values(eng, t, x, modes, name):
     for key in set(modes):
         idx = [i for i, k in enumerate(modes) if k == key]
         b = eng.binding(*key)
-        model = eng._model(b)
+        model = eng.model_of(b)
         sym = sp.Symbol(name)
         if sym in model.observed:
             e = model.observed[sym]  # as derived (express() would re-simplify it)
@@ -487,7 +487,7 @@ def _options(method, rtol, atol, max_step, first_step, max_steps, max_wall_time)
                 max_steps=int(max_steps), max_wall_time=max_wall_time)
 
 
-def _integrate(fun, x0, t, *, t0=0.0, jac=None, method="RK45", rtol=1e-6, atol=1e-9,
+def integrate_ode(fun, x0, t, *, t0=0.0, jac=None, method="RK45", rtol=1e-6, atol=1e-9,
                max_step=None, first_step=None, max_steps=200_000, max_wall_time=120.0):
     """Integrate ``x' = fun(t, x)`` from ``x0`` at ``t0``, reporting at the
     increasing times ``t`` (``>= t0``), with the stepping and the budgets
@@ -496,7 +496,8 @@ def _integrate(fun, x0, t, *, t0=0.0, jac=None, method="RK45", rtol=1e-6, atol=1
     ``n_steps``, ``wall_time``.
 
     Raises :class:`SimulationError` as :func:`simulate` does (a budget
-    reached, a solver failure, a non-finite state).
+    reached, a solver failure, a non-finite state).  For the package: the
+    sensitivities (:mod:`lineargraph.sim.sensitivity`) integrate with it.
     """
     opts = _options(method, rtol, atol, max_step, first_step, max_steps, max_wall_time)
     budget = _Budget(opts["max_steps"], opts["max_wall_time"])

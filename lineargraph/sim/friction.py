@@ -306,7 +306,7 @@ class HybridModel:
     def _derive(self, stuck):
         s = self.system
         if stuck:
-            base = s._cached(("stuck", tuple(s.keep_in_tree), tuple(s.keep_in_links), stuck),
+            base = s.cached(("stuck", tuple(s.keep_in_tree), tuple(s.keep_in_links), stuck),
                              lambda: self._stuck_model(stuck))
         else:
             base = s.state_model()

@@ -26,7 +26,11 @@ import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sps
 
-from ..exceptions import SimulationError
+from ..core.model import StateModel
+from ..core.system import System
+from ..exceptions import AnalysisError, SimulationError
+from ..numeric.fastpath import numeric_state_space
+from ..numeric.lti import LTI
 from .result import SimulationResult
 
 __all__ = ["discretize", "simulate_linear", "sparse_rhs"]
@@ -34,12 +38,6 @@ __all__ = ["discretize", "simulate_linear", "sparse_rhs"]
 
 def _as_ss(model, outputs):
     """The numeric LTI of ``model`` (System, StateModel or LTI)."""
-    from ..core.reduction import StateModel
-    from ..core.system import System
-    from ..exceptions import AnalysisError
-    from ..numeric.fastpath import numeric_state_space
-    from ..numeric.lti import LTI
-
     if isinstance(model, LTI):
         if outputs is not None:
             raise SimulationError(f"outputs= needs a System or a StateModel (the LTI "
@@ -148,9 +146,6 @@ def simulate_linear(model, t, x0=None, u=None, *, outputs=None, method="auto"):
     """
     if method not in ("auto", "dense", "sparse"):
         raise SimulationError(f"method must be 'auto', 'dense' or 'sparse', got {method!r}")
-    from ..numeric.fastpath import numeric_state_space
-    from ..core.system import System
-
     ss = _as_ss(model, outputs)
     t = np.asarray(t, dtype=float)
     if t.ndim != 1 or len(t) < 2:

@@ -28,15 +28,17 @@ from ..core.parameters import resolve_parameters
 from ..exceptions import AnalysisError
 from ..core.classification import t as _t
 from ..numeric.codegen import jacobian, lambdify
-from .driver import _integrate
+from .driver import integrate_ode
 from .result import SimulationResult
 
 __all__ = ["sensitivities"]
 
 
-class _SensitivitySystem:
+class SensitivitySystem:
     """The model and its forward sensitivity equations for a fixed set of
-    parameters to vary (the others and the inputs folded in)."""
+    parameters to vary (the others and the inputs folded in); for the
+    package: :func:`sensitivities` and :mod:`lineargraph.analysis.estimation`
+    integrate it."""
 
     def __init__(self, model, parameters, *, outputs=None, inputs=None, values=None):
         name = model.name
@@ -171,7 +173,7 @@ class _SensitivitySystem:
             return J
 
         z0 = np.concatenate([x0, np.zeros(n * q)])
-        Z, info = _integrate(rhs, z0, t, t0=t0, jac=jac, method=method, rtol=rtol,
+        Z, info = integrate_ode(rhs, z0, t, t0=t0, jac=jac, method=method, rtol=rtol,
                              atol=1e-12 if atol is None else atol, max_steps=max_steps,
                              max_wall_time=max_wall_time)
         X = Z[:, :n]
@@ -262,7 +264,7 @@ def sensitivities(model, parameters, t, *, outputs=None, inputs=None, x0=None, p
     """
     params = params_alias("sensitivities", params, values)
     check_kwargs(sensitivities, kwargs)
-    sysm = _SensitivitySystem(model, parameters, outputs=outputs, inputs=inputs, values=params)
+    sysm = SensitivitySystem(model, parameters, outputs=outputs, inputs=inputs, values=params)
     p = sysm.pvector()
     t = np.asarray(t, float)
     if t.ndim != 1 or t.size == 0 or np.any(np.diff(t) <= 0) or t[0] < 0:

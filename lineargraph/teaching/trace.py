@@ -38,6 +38,10 @@ from dataclasses import dataclass
 import sympy as sp
 
 from ..core.formulation import equations
+from ..core.model import StateModel
+from ..core.parsing import parse_expr
+from ..core.printing import latex
+from ..core.system import System
 from .._api import check_kwargs
 from ..exceptions import ModelError, ParseError
 from ..core.classification import derivative_symbol
@@ -85,8 +89,6 @@ class Derivation:
 
     def to_latex(self):
         """An ``aligned`` block, one step per row with the reason as ``\\text``."""
-        from ..core.printing import latex
-
         rows = []
         for i, st in enumerate(self.steps):
             left = latex(st.eq.lhs) if i == 0 else ""
@@ -278,9 +280,6 @@ def derivations(source, system=None, keep_in_tree=None, keep_in_links=None):
 
 
 def _model_and_system(source, system, keep_in_tree, keep_in_links):
-    from ..core.model import StateModel
-    from ..core.system import System
-
     if isinstance(source, System):
         if system is not None:
             raise ModelError("give system= only with a StateModel")
@@ -391,7 +390,6 @@ def check_equation(model, state, student, **kwargs):
     (False, 'wrong coefficient of the term in U_m: derived -b/m, given -1/m')
     """
     check_kwargs(check_equation, kwargs)
-    from ..core.parsing import parse_expr
 
     i = _state_index(model, state)
     x = model.states[i]

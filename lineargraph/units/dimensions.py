@@ -292,7 +292,7 @@ def unit_table(system):
         except UnitError:
             continue
         if not math.isclose(factor, 1.0, rel_tol=1e-9):
-            owner = system._owner_of(name)  # noqa: SLF001
+            owner = system.owner_of(name)
             el = system.elements.get(owner) if owner else None
             label = _elem_label(el) if el is not None else f"parameter {name!r}"
             v = values[name]
