@@ -95,21 +95,10 @@ def test_only_cli_defines_command_line_code():
 LAZY_OK = {"pint", "control", "pandas", "dask", "distributed", "tqdm", "numba",
            "matplotlib", "scipy", "numpy", "difflib"}
 
-#: Function-level imports of the package's own modules that remain, in files
-#: restructured on other branches (each entry goes when its import does).
-KNOWN_DODGES = {
-    "lineargraph/core/io.py": {"..sim.friction", "..units.dimensions", ".system"},
-    "lineargraph/core/reduction.py": {".printing", "..exceptions"},
-    "lineargraph/core/system.py": {".io", ".quantities", ".validation", ".tree",
-                                   ".classification", ".formulation", ".reduction",
-                                   "..teaching.drawing"},
-    "lineargraph/numeric/fastpath.py": {"sympy"},
-    "lineargraph/sim/driver.py": {".", "..core.system"},
-    "lineargraph/sim/linear.py": {"..numeric.fastpath", "..core.system"},
-    "lineargraph/teaching/trace.py": {"..core.printing", "..core.formulation",
-                                      "..core.reduction", "..core.system", "..core.parsing"},
-    "lineargraph/analysis/studies.py": {"..numeric.codegen"},
-}
+#: Function-level imports of the package's own modules that remain (none: a
+#: module imports what it needs at its top; a view of a higher layer is named by
+#: a string in :mod:`lineargraph.core.views`).
+KNOWN_DODGES = {}
 
 
 def _function_imports():
@@ -136,14 +125,9 @@ def test_no_function_level_imports_but_lazy_extras():
     assert _function_imports() == {"lineargraph/cli.py": {".sim.driver"}, **KNOWN_DODGES}
 
 
-#: Private names still imported across modules, replaced on other branches:
-#: ``_check_kwargs`` (one argument checker for the whole package) and
-#: ``_SensitivitySystem`` (sensitivities move to lineargraph.sim).
-KNOWN_PRIVATE = {
-    "lineargraph/analysis/design.py": {"an._check_kwargs"},
-    "lineargraph/analysis/estimation.py": {"_check_kwargs", "_SensitivitySystem"},
-    "lineargraph/analysis/studies.py": {"_check_kwargs"},
-}
+#: Private names still imported across modules (none: what is shared has a
+#: public name in its home module).
+KNOWN_PRIVATE = {}
 
 
 def test_no_private_names_imported_across_modules():
