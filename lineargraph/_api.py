@@ -15,7 +15,7 @@ import warnings
 
 from .exceptions import ArgumentError, MissingExtraError
 
-__all__ = ["check_kwargs", "require_extra", "params_alias", "suggest", "staged", "EXTRAS"]
+__all__ = ["check_kwargs", "require_extra", "params_alias", "suggest", "EXTRAS"]
 
 #: Top-level module of an optional dependency -> its extra in ``pyproject.toml``.
 EXTRAS = {
@@ -27,8 +27,6 @@ EXTRAS = {
     "tqdm": "progress",
     "numba": "numba",
 }
-
-_STAGED = {}
 
 
 def suggest(name, known):
@@ -54,49 +52,7 @@ def _keywords(func):
             if p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY) and n != "self"]
 
 
-def _reduce_to_base(self):
-    return (type(self).__bases__[0], self.args)
-
-
-def staged(error, stage=None):
-    """The class ``error``, made to derive from the stage error ``stage`` too.
-
-    For backward compatibility: where a function raised a stage error
-    (``ElementError``, ``SimulationError``, ``AnalysisError`` ...) before the
-    package's contract named :class:`ArgumentError` or :class:`ParameterError`,
-    it raises ``staged(ArgumentError, ElementError)``: an instance of both,
-    named like ``error`` (and pickled as ``error``).
-
-    Parameters
-    ----------
-    error : type
-        The contract's exception class.
-    stage : type, optional
-        The stage error; ``None`` gives ``error`` itself.
-
-    Returns
-    -------
-    type
-
-    Examples
-    --------
-    >>> from lineargraph.exceptions import ArgumentError, ElementError
-    >>> E = staged(ArgumentError, ElementError)
-    >>> E.__name__, issubclass(E, ArgumentError), issubclass(E, ElementError)
-    ('ArgumentError', True, True)
-    """
-    if stage is None or issubclass(error, stage):
-        return error
-    key = (error, stage)
-    if key not in _STAGED:
-        _STAGED[key] = type(error.__name__, (error, stage),
-                            {"__module__": error.__module__, "__doc__": error.__doc__,
-                             "__qualname__": error.__qualname__,
-                             "__reduce__": _reduce_to_base})
-    return _STAGED[key]
-
-
-def check_kwargs(func, kwargs, known=None, *, stage=None):
+def check_kwargs(func, kwargs, known=None):
     """Raise :class:`~lineargraph.exceptions.ArgumentError` if ``kwargs`` is
     not empty.
 
@@ -110,9 +66,6 @@ def check_kwargs(func, kwargs, known=None, *, stage=None):
     known : iterable of str, optional
         The keywords the function accepts (default: those of ``func``'s
         signature).
-    stage : type, optional
-        A stage error the raised error also derives from (for functions
-        that raised it for an unknown keyword before).
 
     Raises
     ------
@@ -135,8 +88,8 @@ def check_kwargs(func, kwargs, known=None, *, stage=None):
         known = () if isinstance(func, str) else _keywords(func)
     bad = sorted(kwargs)
     words = "argument" if len(bad) == 1 else "arguments"
-    raise staged(ArgumentError, stage)(f"{name}() got unknown keyword {words} "
-                         f"{', '.join(map(repr, bad))}{suggest(bad[0], known)}")
+    raise ArgumentError(f"{name}() got unknown keyword {words} "
+                        f"{', '.join(map(repr, bad))}{suggest(bad[0], known)}")
 
 
 def require_extra(module, feature):

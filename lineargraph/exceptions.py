@@ -50,10 +50,8 @@ class ParameterError(LineargraphError, ValueError):
     """A parameter is unknown to the model, has no value, or its value is
     not a finite real number or out of range.
 
-    Raised by :func:`lineargraph.core.parameters.resolve_parameters`; from
-    the functions of :mod:`lineargraph.analysis`, which raised
-    :class:`AnalysisError` for these before, it is also an
-    :class:`AnalysisError`.
+    Raised by :func:`lineargraph.core.parameters.resolve_parameters`, from
+    every stage (a model, a simulation, an analysis) alike.
     """
 
 
@@ -83,12 +81,9 @@ class ArgumentError(LineargraphError, TypeError):
     type, an option outside its choices (``view=``, ``prefer=``) or a name
     the object does not have (a table's column).
 
-    Raised by :func:`lineargraph._api.check_kwargs`.  Where a function
-    raised a stage error for an unknown keyword before (an element
-    declaration: :class:`ElementError`; :func:`lineargraph.simulate`:
-    :class:`SimulationError`; the controller builders:
-    :class:`ParameterError`), the error is also an instance of that stage
-    error, so existing ``except`` clauses keep working.
+    Raised by :func:`lineargraph._api.check_kwargs`, from every function
+    alike (an element declaration, :func:`lineargraph.simulate`, an
+    analysis); it is not also a stage error.
     """
 
 

@@ -64,7 +64,7 @@ def test_controller_errors_name_what_is_wrong():
     with pytest.raises(lg.ParameterError, match="Kd needs a filter"):
         lg.controllers.pid(m, output="U_m", source="F", setpoint=1.0, Kp=1.0, Ki=1.0, Kd=1.0,
                        Tf=None)
-    with pytest.raises(lg.ParameterError, match="unknown keyword"):
+    with pytest.raises(lg.ArgumentError, match="unknown keyword"):
         lg.controllers.p(m, output="U_m", source="F", setpoint=1.0, Kp=1.0, gain=2)
 
 

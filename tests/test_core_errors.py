@@ -96,7 +96,7 @@ def test_mass_must_connect_to_reference():
 
 
 def test_unknown_keyword_rejected():
-    with pytest.raises(lg.ElementError, match="unknown keyword argument.*resistance"):
+    with pytest.raises(lg.ArgumentError, match="unknown keyword argument.*resistance"):
         lg.System().resistor("R", "a", "b", resistance=3)
 
 

@@ -105,7 +105,7 @@ def test_bad_friction_values():
     with pytest.raises(lg.ParameterError, match="Fs=1.0 is below the Coulomb level Fc=2.0"):
         lg.friction.attach(s, "Ffr", "v", Fc=2.0, Fs=1.0)
     assert "Ffr" not in s.elements
-    with pytest.raises(lg.ElementError, match="unknown keyword"):
+    with pytest.raises(lg.ArgumentError, match="unknown keyword"):
         lg.friction.attach(s, "Ffr", "v", Fc=2.0, mu=0.3)
     s.capacitor("C", "e")
     with pytest.raises(lg.ElementError, match="translational or rotational"):

@@ -14,7 +14,7 @@ import lineargraph as lg
 from lineargraph import analysis as an
 from lineargraph import studies
 from lineargraph.core.generators import rlc_ladder
-from lineargraph.exceptions import AnalysisError, SimulationError
+from lineargraph.exceptions import AnalysisError, ParameterError, SimulationError
 from lineargraph.numeric import LTI, metrics, numeric_state_space
 from lineargraph.sim.driver import SimulationResult
 from lineargraph.sim.linear import simulate_linear
@@ -74,7 +74,7 @@ def test_simulate_linear_takes_a_state_model_and_an_lti():
     assert np.allclose(r["i_R"], np.exp(-t) / 2.0, atol=1e-13)
     with pytest.raises(SimulationError, match=r"LTI 'RC' has its outputs: V_C"):
         simulate_linear(an.lti(m), t, outputs=["i_R"])
-    with pytest.raises(SimulationError, match=r"model 'RC': no value for parameter\(s\) C"):
+    with pytest.raises(ParameterError, match=r"model 'RC': no value for parameter\(s\) C"):
         s2 = lg.System("RC")
         s2.voltage_source("Vs", "a"); s2.resistor("R", "a", "b", 1.0); s2.capacitor("C", "b")
         simulate_linear(s2.state_model(), t)
@@ -293,9 +293,9 @@ def test_lti_is_immutable_validated_and_has_a_clear_repr():
 def test_from_model_errors_name_the_parameter():
     s = lg.System("RC")
     s.voltage_source("Vs", "a"); s.resistor("R", "a", "b", 1.0); s.capacitor("C", "b")
-    with pytest.raises(AnalysisError, match=r"model 'RC': no value for parameter\(s\) C"):
+    with pytest.raises(ParameterError, match=r"model 'RC': no value for parameter\(s\) C"):
         LTI.from_model(s.state_model())
-    with pytest.raises(AnalysisError, match="unknown parameter 'Cx'; did you mean 'C'"):
+    with pytest.raises(ParameterError, match="unknown parameter 'Cx'; did you mean 'C'"):
         LTI.from_model(s.state_model(), {"Cx": 1.0})
     nl = lg.System("nl")
     nl.force_source("F", "v"); nl.mass("m", "v", value=1.0)

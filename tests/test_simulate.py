@@ -83,7 +83,7 @@ def test_bad_input_raises_own_errors():
     for bad in (0.0, -1.0, float("nan")):
         with pytest.raises(lg.SimulationError, match="t_end must be a positive"):
             lg.simulate(s, bad)
-    with pytest.raises(lg.SimulationError, match="unknown keyword.*tend"):
+    with pytest.raises(lg.ArgumentError, match="unknown keyword.*tend"):
         lg.simulate(s, 1.0, tend=2)
     with pytest.raises(lg.SimulationError, match="unknown input 'Vx'"):
         lg.simulate(s, 1.0, inputs={"Vx": 1.0})

@@ -14,7 +14,7 @@ from lineargraph import units
 from lineargraph.units.report import check
 from lineargraph.cli import main
 from lineargraph.core.elements import KINDS
-from lineargraph.exceptions import ElementError, ParameterError, UnitError
+from lineargraph.exceptions import ArgumentError, ParameterError, UnitError
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 DATA = os.path.join(HERE, "data")
@@ -291,7 +291,7 @@ def test_random_networks_have_consistent_state_equations():
 
 def test_check_rejects_unknown_keywords():
     s = lg.System(); s.voltage_source("Vs", "a"); s.resistor("R", "a")
-    with pytest.raises(ElementError, match="colour"):
+    with pytest.raises(ArgumentError, match="colour"):
         check(s, colour="red")
 
 

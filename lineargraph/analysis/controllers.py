@@ -249,7 +249,7 @@ def p(model, *, output, source, setpoint, Kp, limits=None, **kwargs):
     >>> lg.controllers.p(s.state_model(), output="U_m", source="F", setpoint=1.0, Kp=9.0).rhs
     (F_Kp*(F_ref - U_m)/m - U_m*b/m,)
     """
-    check_kwargs(p, kwargs, stage=ParameterError)
+    check_kwargs(p, kwargs)
     return close_loop(model, Controller(output, source, setpoint, Kp, limits=limits))
 
 
@@ -267,7 +267,7 @@ def pi(model, *, output, source, setpoint, Kp, Ki, limits=None, Tt=None, **kwarg
     Tt : float, optional
         Time constant of the back-calculation anti-windup (needs ``limits``).
     """
-    check_kwargs(pi, kwargs, stage=ParameterError)
+    check_kwargs(pi, kwargs)
     return close_loop(model, Controller(output, source, setpoint, Kp, Ki=Ki, limits=limits, Tt=Tt))
 
 
@@ -284,7 +284,7 @@ def pid(model, *, output, source, setpoint, Kp, Ki, Kd, Tf, limits=None, Tt=None
     Tf : float
         Time constant of the derivative filter.
     """
-    check_kwargs(pid, kwargs, stage=ParameterError)
+    check_kwargs(pid, kwargs)
     return close_loop(model, Controller(output, source, setpoint, Kp, Ki=Ki, Kd=Kd, Tf=Tf,
                                         limits=limits, Tt=Tt))
 

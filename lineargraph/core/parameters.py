@@ -19,7 +19,7 @@ lineargraph.exceptions.ParameterError: model 'RC': unknown parameter 'Rx'; did y
 import math
 import numbers
 
-from .._api import staged, suggest
+from .._api import suggest
 from ..exceptions import ArgumentError, ParameterError
 
 __all__ = ["resolve_parameters", "parameter_number"]
@@ -72,7 +72,7 @@ def parameter_number(name, value):
 
 
 def resolve_parameters(names, own=None, params=None, *, where="model", also=(),
-                       allow_missing=False, stage=None):
+                       allow_missing=False):
     """The numeric value of every parameter in ``names``: ``params``
     overriding ``own``.
 
@@ -93,9 +93,6 @@ def resolve_parameters(names, own=None, params=None, *, where="model", also=(),
         same dict); they are checked by the caller and not returned.
     allow_missing : bool
         Leave out parameters without a value instead of raising.
-    stage : type, optional
-        A stage error the raised :class:`ParameterError` also derives from
-        (see :func:`lineargraph._api.staged`).
 
     Returns
     -------
@@ -120,15 +117,6 @@ def resolve_parameters(names, own=None, params=None, *, where="model", also=(),
     >>> resolve_parameters(["R", "C"], {"R": 2.0}, allow_missing=True)
     {'R': 2.0}
     """
-    try:
-        return _resolve(names, own, params, where, also, allow_missing)
-    except ParameterError as exc:
-        if stage is None:
-            raise
-        raise staged(ParameterError, stage)(*exc.args) from None
-
-
-def _resolve(names, own, params, where, also, allow_missing):
     names = [str(n) for n in names]
     known = set(names)
     given = {}

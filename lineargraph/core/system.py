@@ -445,7 +445,7 @@ class System:
         >>> s.values
         {'R1': 10.0}
         """
-        check_kwargs(self.add, kwargs, stage=ElementError)
+        check_kwargs(self.add, kwargs)
         if kind not in KINDS:
             raise ElementError(f"element {name!r}: unknown element kind {kind!r}"
                                f"{suggest(kind, KINDS)}")
@@ -508,7 +508,7 @@ class System:
         k = KINDS[kind]
 
         def method(self, name, n1, n2=None, value=None, *, symbol=None, **kwargs):
-            check_kwargs(method, kwargs, stage=ElementError)
+            check_kwargs(method, kwargs)
             self.add(kind, name, n1, n2, value, symbol=symbol)
 
         method.__name__ = kind
@@ -585,7 +585,7 @@ class System:
         >>> s.state_model().rhs
         ((F - U_m**3*c)/m,)
         """
-        check_kwargs(self.nonlinear, kwargs, stage=ElementError)
+        check_kwargs(self.nonlinear, kwargs)
         _check_name(name)
         if (through is None) == (across is None):
             raise ElementError(f"element {name!r}: give exactly one of through= or across=")
@@ -659,7 +659,7 @@ class System:
         >>> s.elements["Vs"].value
         12.0000000000000
         """
-        check_kwargs(self.across_source, kwargs, stage=ElementError)
+        check_kwargs(self.across_source, kwargs)
         self._source("across_source", name, n1, n2, value, domain, into=False)
 
     def through_source(self, name, n1, n2=None, value=None, *, domain=None, **kwargs):
@@ -690,7 +690,7 @@ class System:
         >>> s.branch("F")[:2]
         ('gnd_t', 'v')
         """
-        check_kwargs(self.through_source, kwargs, stage=ElementError)
+        check_kwargs(self.through_source, kwargs)
         self._source("through_source", name, n1, n2, value, domain, into=True)
 
     def friction(self, name, n1, n2=None, value=None, *, Fs=None, Bv=0.0, vs=None, smooth=None,
@@ -789,7 +789,7 @@ class System:
 
     def _typed_source(kind, domain):
         def method(self, name, n1, n2=None, value=None, **kwargs):
-            check_kwargs(method, kwargs, stage=ElementError)
+            check_kwargs(method, kwargs)
             self._source(kind, name, n1, n2, value, domain, into=kind == "through_source")
 
         d = DOMAINS[domain]
@@ -904,7 +904,7 @@ class System:
         >>> s.elements["motor"].branches
         ('motor_1', 'motor_2')
         """
-        check_kwargs(self.transformer, kwargs, stage=ElementError)
+        check_kwargs(self.transformer, kwargs)
         self._two_port("transformer", name, port1, port2, ratio, value, domains)
 
     def gyrator(self, name, port1, port2, modulus=None, *, value=None, domains=None, **kwargs):
@@ -932,7 +932,7 @@ class System:
         >>> s.graph.edges["b", "gnd_e", "gy_2"]["etype"]
         'GY'
         """
-        check_kwargs(self.gyrator, kwargs, stage=ElementError)
+        check_kwargs(self.gyrator, kwargs)
         self._two_port("gyrator", name, port1, port2, modulus, value, domains)
 
     def piston(self, name, mech_port, fluid_port, area=None, *, value=None, **kwargs):
@@ -959,7 +959,7 @@ class System:
         >>> s.elements["pst"].param
         1/A
         """
-        check_kwargs(self.piston, kwargs, stage=ElementError)
+        check_kwargs(self.piston, kwargs)
         sym = area if area is not None else name
         if not isinstance(sym, str):
             raise ElementError(f"element {name!r}: area= must be a symbol name")

@@ -109,7 +109,7 @@ def parameter_values(model, params=None, *, allow_missing=False, values=None):
     Raises
     ------
     ParameterError
-        (also an :class:`AnalysisError`) when ``params`` names something
+        When ``params`` names something
         that is not a parameter of the model, a parameter has no value
         (unless ``allow_missing``) or a value is not a finite number.
 
@@ -124,7 +124,7 @@ def parameter_values(model, params=None, *, allow_missing=False, values=None):
     params = params_alias("parameter_values", params, values)
     syms = {p.name: p for p in model.parameters}
     vals = resolve_parameters(syms, model.values, params, where=f"model {model_name(model)!r}",
-                              allow_missing=allow_missing, stage=AnalysisError)
+                              allow_missing=allow_missing)
     return {syms[n]: v for n, v in vals.items()}
 
 
@@ -348,8 +348,8 @@ class LTI:
         Raises
         ------
         ParameterError
-            (also an AnalysisError) for an unknown parameter name or a
-            parameter without a value (named).
+            For an unknown parameter name or a parameter without a
+            value (named).
         AnalysisError
             For a nonlinear model.
 

@@ -569,6 +569,8 @@ def simulate(model, t_end, x0=None, inputs=None, params=None, *, outputs=None, m
         says which).
     ParameterError
         For an unknown parameter name or a non-finite value.
+    ArgumentError
+        For an unknown keyword argument or ``params`` that is not a dict.
 
     Examples
     --------
@@ -582,7 +584,7 @@ def simulate(model, t_end, x0=None, inputs=None, params=None, *, outputs=None, m
     ...
     lineargraph.exceptions.SimulationError: t_end must be a positive finite number, got 0.0
     """
-    check_kwargs(simulate, kwargs, stage=SimulationError)
+    check_kwargs(simulate, kwargs)
     t_end = _positive("t_end", t_end)
     opts = _options(method, rtol, atol, max_step, first_step, max_steps, max_wall_time)
     if t_eval is not None:

@@ -55,7 +55,7 @@ import numbers
 import sympy as sp
 
 from .._api import check_kwargs
-from ..exceptions import ElementError, ModelError, ParameterError, TreeError
+from ..exceptions import ModelError, ParameterError, TreeError
 from ..core.reduction import StateModel
 from ..core.classification import derivative_symbol
 
@@ -137,7 +137,7 @@ def attach(system, name, node, n2=None, *, Fc, Fs=None, Bv=0.0, vs=None, smooth=
     >>> lg.friction.elements(s)["Ffr"].static
     1.5
     """
-    check_kwargs(attach, kwargs, stage=ElementError)
+    check_kwargs(attach, kwargs)
     if not isinstance(Fc, numbers.Real) or isinstance(Fc, bool):
         raise ParameterError(f"friction {name!r}: Fc must be a finite number, got {Fc!r}")
     system.friction(name, node, n2, Fc, Fs=Fs, Bv=Bv, vs=vs, smooth=smooth)
@@ -170,7 +170,7 @@ def mark(system, name, *, Fs=None, Bv=0.0, vs=None, smooth=None, **kwargs):
     >>> lg.friction.elements(s)["Fc"].coulomb
     2.0
     """
-    check_kwargs(mark, kwargs, stage=ElementError)
+    check_kwargs(mark, kwargs)
     system.set_friction(name, Fs=Fs, Bv=Bv, vs=vs, smooth=smooth)
 
 

@@ -25,7 +25,7 @@ import sympy as sp
 
 from .._api import check_kwargs, params_alias
 from ..core.parameters import resolve_parameters
-from ..exceptions import AnalysisError
+from ..exceptions import AnalysisError, ParameterError
 from ..core.classification import t as _t
 from ..numeric.codegen import jacobian, lambdify
 from .driver import _integrate
@@ -52,7 +52,7 @@ class _SensitivitySystem:
         in_syms = {u.name: u for u in model.inputs}
         unknown = [p for p in pnames if p not in params and p not in in_syms]
         if unknown:
-            raise AnalysisError(
+            raise ParameterError(
                 f"model {name!r} has no parameter {', '.join(map(repr, unknown))}; its parameters "
                 f"are {', '.join(params) or '(none)'} (a constant input, "
                 f"{', '.join(in_syms) or 'none here'}, may be fitted too)")
@@ -84,13 +84,12 @@ class _SensitivitySystem:
         self._where = where = f"model {name!r}"
         fixed = resolve_parameters([p for p in params if p not in pnames], model.values,
                                    {k: v for k, v in vals.items() if k not in pnames},
-                                   where=where, also=list(in_syms) + pnames,
-                                   stage=AnalysisError)
+                                   where=where, also=list(in_syms) + pnames)
         sub = {params[p]: sp.Float(v) for p, v in fixed.items()}
         own = {p: model.values.get(p) if p in params else model.input_values.get(p)
                for p in pnames}
         self.nominal = resolve_parameters(pnames, own, {k: vals[k] for k in pnames if k in vals},
-                                          where=where, allow_missing=True, stage=AnalysisError)
+                                          where=where, allow_missing=True)
         inputs = dict(inputs or {})
         bad = sorted(str(k) for k in inputs if str(k) not in in_syms)
         if bad:
@@ -137,8 +136,7 @@ class _SensitivitySystem:
 
     def pvector(self):
         """The nominal values of the varied parameters, in their order."""
-        d = resolve_parameters(self.parameters, self.nominal, None, where=self._where,
-                               stage=AnalysisError)
+        d = resolve_parameters(self.parameters, self.nominal, None, where=self._where)
         return np.array([d[k] for k in self.parameters])
 
     def solve(self, t, p, x0=None, *, t0=0.0, method="LSODA", rtol=1e-8, atol=None,
@@ -244,8 +242,10 @@ def sensitivities(model, parameters, t, *, outputs=None, inputs=None, x0=None, p
 
     Raises
     ------
+    ParameterError
+        For a parameter the model lacks or a parameter without a value.
     AnalysisError
-        For a parameter, input or output the model lacks, a value missing,
+        For an input or output the model lacks, an input without a value,
         a bad time grid.
     SimulationError
         When ``max_steps`` or ``max_wall_time`` is reached (the message

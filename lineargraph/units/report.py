@@ -31,7 +31,7 @@ check 'RC': no unit or dimension problems (3 elements, 1 state equation checked)
 from dataclasses import dataclass
 
 from .._api import check_kwargs
-from ..exceptions import ElementError, LineargraphError
+from ..exceptions import LineargraphError
 from .dimensions import Finding, check_dimensions, declare, unit_table
 
 __all__ = ["CheckReport", "check"]
@@ -114,7 +114,7 @@ def check(system, *, outputs=None, units=None, **kwargs):
     >>> r.ok, r.elements()
     (False, ['J1'])
     """
-    check_kwargs(check, kwargs, stage=ElementError)
+    check_kwargs(check, kwargs)
     if units:
         declare(system, units)
     model = None
