@@ -10,7 +10,7 @@ import pytest
 import lineargraph as lg
 from lineargraph import estimation, studies
 from lineargraph.analysis.estimation import IdentifiabilityWarning
-from lineargraph.exceptions import AnalysisError
+from lineargraph.exceptions import AnalysisError, ParameterError
 
 from conftest import MODELS
 
@@ -93,7 +93,7 @@ def test_bad_input_names_the_problem(motor, tmp_path):
     t = np.linspace(0, 0.1, 11)
     with pytest.raises(AnalysisError, match="'omega'.*not outputs"):
         estimation.estimate(motor, {"t": t, "omega": t}, ["R"])
-    with pytest.raises(AnalysisError, match="no parameter 'Rs'"):
+    with pytest.raises(ParameterError, match="no parameter 'Rs'"):
         estimation.estimate(motor, {"t": t, "i_L": t}, ["Rs"])
     bad = tmp_path / "bad.csv"
     bad.write_text("t,i_L\n0,1\n0.2,2\n0.1,3\n")

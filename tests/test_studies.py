@@ -9,7 +9,7 @@ import pytest
 import lineargraph as lg
 from lineargraph import analysis as an
 from lineargraph import studies
-from lineargraph.exceptions import AnalysisError
+from lineargraph.exceptions import AnalysisError, ParameterError
 
 from conftest import MODELS
 
@@ -101,7 +101,7 @@ def test_monte_carlo_reproducible_and_distributions(motor):
 
 
 def test_bad_study_input_is_named(motor):
-    with pytest.raises(AnalysisError, match="no parameter.*Rx"):
+    with pytest.raises(ParameterError, match="no parameter.*Rx"):
         studies.sweep(motor, {"Rx": [1.0]})
     with pytest.raises(AnalysisError, match="unknown metric 'poles'"):
         studies.sweep(motor, {"R": [1.0]}, ["poles"])
@@ -166,5 +166,5 @@ def test_sensitivity_of_nonlinear_model_and_plot():
     fig = sens.plot(["dU_m/dc", "dU_m/dF"], ax=ax)
     assert fig is ax.figure and len(ax.get_lines()) == 2
     plt.close(fig)
-    with pytest.raises(AnalysisError, match="no parameter 'k'"):
+    with pytest.raises(ParameterError, match="no parameter 'k'"):
         studies.sensitivities(m, ["k"], t)

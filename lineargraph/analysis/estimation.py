@@ -307,9 +307,10 @@ def estimate(model, data, parameters, *, initial=None, inputs=None, x0=None, par
 
     Raises
     ------
+    ParameterError
+        For a parameter the model lacks.
     AnalysisError
-        For a parameter the model lacks, a column that is no output of the
-        model, bad time data.
+        For a column that is no output of the model, bad time data.
 
     Warns
     -----

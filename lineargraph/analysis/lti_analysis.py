@@ -77,9 +77,11 @@ def lti(model, params=None, *, values=None, **kwargs):
 
     Raises
     ------
+    ParameterError
+        For an unknown parameter or a parameter without a value.
     AnalysisError
-        For a nonlinear model, a parameter without a value, ``params=``
-        with an LTI (its numbers are fixed), or something else.
+        For a nonlinear model, ``params=`` with an LTI (its numbers are
+        fixed), or something else.
 
     Examples
     --------

@@ -47,7 +47,7 @@ import sympy as sp
 from .lti_analysis import eigenvalues, name_index, parameter_values, symbolic_matrices
 from .._api import check_kwargs, params_alias, require_extra
 from ..numeric import metrics as _metrics
-from ..exceptions import AnalysisError, MissingExtraError
+from ..exceptions import AnalysisError, MissingExtraError, ParameterError
 from ..sim.sensitivity import sensitivities
 
 __all__ = ["StudyResult", "evaluate", "sweep", "monte_carlo", "sensitivities", "METRICS"]
@@ -289,9 +289,12 @@ def evaluate(model, samples, metrics=("eigenvalues",), *, params=None, input=Non
 
     Raises
     ------
+    ParameterError
+        For unknown parameters (in ``samples`` or ``params``) or parameters
+        without a value.
     AnalysisError
-        For unknown parameters or metrics, samples of unequal length, or a
-        nonlinear model.
+        For unknown metrics, samples of unequal length, or a nonlinear
+        model.
     """
     params = params_alias("evaluate", params, values)
     check_kwargs(evaluate, kwargs)
@@ -300,16 +303,16 @@ def evaluate(model, samples, metrics=("eigenvalues",), *, params=None, input=Non
     samples = {str(k): np.atleast_1d(np.asarray(v, float)) for k, v in samples.items()}
     unknown = sorted(set(samples) - set(ev.names))
     if unknown:
-        raise AnalysisError(f"model {model.name!r} has no parameter(s) {', '.join(unknown)}; its "
-                            f"parameters are {', '.join(ev.names)}")
+        raise ParameterError(f"model {model.name!r} has no parameter(s) {', '.join(unknown)}; its "
+                             f"parameters are {', '.join(ev.names)}")
     lens = {k: v.shape for k, v in samples.items()}
     if len({v for v in lens.values()}) > 1 or any(len(v) != 1 for v in lens.values()):
         raise AnalysisError(f"samples must be 1-D arrays of one length; got shapes {lens}")
     N = next(iter(lens.values()))[0] if lens else 1
     missing = [n for n in ev.names if n not in samples and sp.Symbol(n) not in base]
     if missing:
-        raise AnalysisError(f"parameter(s) {', '.join(missing)} of model {model.name!r} have no "
-                            "value; give them in params= or samples")
+        raise ParameterError(f"parameter(s) {', '.join(missing)} of model {model.name!r} have no "
+                             "value; give them in params= or samples")
     metrics = list(metrics)
     for m in metrics:
         if not callable(m) and m not in METRICS:
