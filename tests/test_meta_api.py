@@ -26,7 +26,7 @@ import sympy as sp
 import lineargraph as lg
 from lineargraph import _api
 from lineargraph.core.parameters import parameter_number, resolve_parameters
-from lineargraph.exceptions import (AnalysisError, ArgumentError, ElementError, LineargraphError,
+from lineargraph.exceptions import (ArgumentError, ElementError, LineargraphError,
                                     MissingExtraError, ParameterError, SimulationError)
 
 numpydoc_docscrape = pytest.importorskip("numpydoc.docscrape")
@@ -128,6 +128,8 @@ KWARGS_CALLS = {
         lambda kw: lg.System().gyrator("G", ("a", "g"), ("w", "g_r"), "k", **kw),
     "lineargraph.core.system.System.piston":
         lambda kw: lg.System().piston("P", ("v", "g_t"), ("p", "g_f"), "A", **kw),
+    "lineargraph.core.system.System.set_friction":
+        lambda kw: _mass().set_friction("F", Fs=2.0, **kw),
     "lineargraph.sim.driver.simulate": lambda kw: lg.simulate(_rc(), 1.0, **kw),
     "lineargraph.sim.friction.attach":
         lambda kw: lg.friction.attach(_mass(), "Ffr", "v", Fc=1.0, **kw),
@@ -202,7 +204,6 @@ KWARGS_NOT_OPTIONS = {
     "lineargraph.core.system.System.set_values": "parameter names (unknown: ParameterError)",
     "lineargraph.units.dimensions.declare": "parameter names (unknown: ParameterError)",
     "lineargraph.core.system.System.draw": "forwarded to lineargraph.teaching.draw",
-    "lineargraph.core.system.System.to_json": "forwarded to lineargraph.core.io.to_json",
     "lineargraph.sim.result.SimulationResult.plot": "matplotlib line properties",
     "lineargraph.analysis.studies.StudyResult.plot": "matplotlib line properties",
 }
@@ -221,8 +222,9 @@ def test_unknown_keyword_raises_argument_error(qualname):
     call = KWARGS_CALLS[qualname]
     short = qualname.rsplit(".", 1)[1]
     with pytest.raises(ArgumentError, match=rf"{short}\(\) got unknown keyword argument "
-                                            r"'bogus_option'"):
+                                            r"'bogus_option'") as e:
         call({"bogus_option": 1})
+    assert type(e.value) is ArgumentError  # the contract's type, not also a stage error
 
 
 def test_unknown_keyword_of_draw_and_to_json_is_argument_error():
@@ -353,42 +355,37 @@ def test_resolver_accepts_extra_names_without_returning_them():
     assert resolve_parameters(["R"], {"R": 1.0}, {"Vs": 5.0}, also=["Vs"]) == {"R": 1.0}
 
 
-# every place that turns parameters into numbers, with the bad params
+# every place that turns parameters into numbers, called with the bad params
 RESOLVING = {
-    "StateModel.numeric_values": (lambda p: _model().numeric_values(p), None),
-    "numeric_state_space": (lambda p: lg.numeric_state_space(_rc(), params=p), None),
-    "parameter_values": (lambda p: lg.analysis.parameter_values(_model(), p), AnalysisError),
-    "lti": (lambda p: lg.analysis.lti(_model(), p), AnalysisError),
-    "codegen": (lambda p: lg.codegen.generate(_model()).parameter_vector(p), None),
-    "codegen.generate": (lambda p: lg.codegen.generate(_model(), p), None),
-    "simulate": (lambda p: lg.simulate(_rc(), 1.0, params=p), None),
-    "evaluate": (lambda p: lg.studies.evaluate(_model(), {"C": [0.5]}, params=p), AnalysisError),
-    "sensitivities":
-        (lambda p: lg.studies.sensitivities(_model(), ["C"], [0.0, 1.0], params=p), AnalysisError),
-    "estimate": (lambda p: lg.estimation.estimate(_model(), _measurements(), ["R"], params=p),
-                 AnalysisError),
-    "root_locus": (lambda p: lg.design.root_locus(_mass().state_model(outputs=["U_m"]),
-                                                  output="U_m", source="F", gains=[1.0],
-                                                  params={"m" + k[1:] if k == "Rx" else k: v
-                                                          for k, v in p.items()}),
-                   AnalysisError),
+    "StateModel.numeric_values": lambda p: _model().numeric_values(p),
+    "numeric_state_space": lambda p: lg.numeric_state_space(_rc(), params=p),
+    "parameter_values": lambda p: lg.analysis.parameter_values(_model(), p),
+    "lti": lambda p: lg.analysis.lti(_model(), p),
+    "LTI.from_model": lambda p: lg.numeric.LTI.from_model(_model(), p),
+    "codegen": lambda p: lg.codegen.generate(_model()).parameter_vector(p),
+    "codegen.generate": lambda p: lg.codegen.generate(_model(), p),
+    "simulate": lambda p: lg.simulate(_rc(), 1.0, params=p),
+    "evaluate": lambda p: lg.studies.evaluate(_model(), {"C": [0.5]}, params=p),
+    "sensitivities": lambda p: lg.studies.sensitivities(_model(), ["C"], [0.0, 1.0], params=p),
+    "estimate": lambda p: lg.estimation.estimate(_model(), _measurements(), ["R"], params=p),
+    "root_locus": lambda p: lg.design.root_locus(_mass().state_model(outputs=["U_m"]),
+                                                 output="U_m", source="F", gains=[1.0],
+                                                 params={"m" + k[1:] if k == "Rx" else k: v
+                                                         for k, v in p.items()}),
 }
 
 
 @pytest.mark.parametrize("where", sorted(RESOLVING))
 def test_every_resolver_site_names_an_unknown_parameter(where):
-    call, stage = RESOLVING[where]
     with pytest.raises(ParameterError, match=r"unknown parameter '(Rx|mx)'; did you mean") as e:
-        call({"Rx": 1.0})
-    if stage is not None:  # backward compatible: analysis raised AnalysisError before
-        assert isinstance(e.value, stage)
+        RESOLVING[where]({"Rx": 1.0})
+    assert type(e.value) is ParameterError  # from analysis too: not also an AnalysisError
 
 
 @pytest.mark.parametrize("where", sorted(set(RESOLVING) - {"root_locus"}))
 def test_every_resolver_site_refuses_a_non_finite_value(where):
-    call, _ = RESOLVING[where]
     with pytest.raises(ParameterError, match=r"parameter 'C': value nan is not a finite number"):
-        call({"C": float("nan")})
+        RESOLVING[where]({"C": float("nan")})
 
 
 def test_numeric_values_no_longer_ignores_an_unknown_name():
@@ -403,20 +400,83 @@ def test_simulate_takes_constant_inputs_with_the_parameters():
 
 
 # --------------------------------------------------------------- error contract
-def test_argument_error_is_a_type_error_and_keeps_the_old_stage_error():
+def test_argument_error_is_a_plain_type_error_at_every_stage():
     with pytest.raises(ArgumentError) as e:
         lg.System().resistor("R", "a", "b", resistance=3)
-    assert isinstance(e.value, TypeError) and isinstance(e.value, ElementError)
-    assert type(e.value).__name__ == "ArgumentError"
+    assert isinstance(e.value, TypeError) and not isinstance(e.value, ElementError)
+    assert type(e.value) is ArgumentError
     assert str(e.value) == "resistor() got unknown keyword argument 'resistance'"
     back = pickle.loads(pickle.dumps(e.value))
     assert type(back) is ArgumentError and back.args == e.value.args
     with pytest.raises(ArgumentError, match=r"simulate\(\) got unknown keyword argument 'tend'; "
                                             r"did you mean 't_end'\?") as e:
         lg.simulate(_rc(), 1.0, tend=2.0)
-    assert isinstance(e.value, SimulationError)
+    assert not isinstance(e.value, SimulationError)
+    with pytest.raises(ArgumentError, match=r"p\(\) got unknown keyword argument 'gain'") as e:
+        lg.controllers.p(_mass().state_model(), output="U_m", source="F", setpoint=1.0, Kp=1.0,
+                         gain=2.0)
+    assert not isinstance(e.value, ParameterError)
     with pytest.raises(ArgumentError, match=r"unknown keyword arguments 'a', 'b'"):
         lg.analysis.lti(_model(), b=1, a=2)
+
+
+def test_no_hybrid_error_classes_are_built():
+    # one class per contract error: no run-time (ArgumentError, stage) hybrids
+    assert not hasattr(_api, "staged")
+    assert "stage" not in inspect.signature(_api.check_kwargs).parameters
+    assert "stage" not in inspect.signature(resolve_parameters).parameters
+    errors = []
+    for call in (lambda: lg.System().capacitor("C", "a", capacitance=1.0),
+                 lambda: lg.friction.mark(_mass(), "F", mu=0.3),
+                 lambda: lg.units.check(_rc(), colour="red"),
+                 lambda: lg.analysis.parameter_values(_model(), {"Rx": 1.0}),
+                 lambda: lg.studies.sensitivities(_model(), ["C"], [0.0, 1.0], params={"Cx": 1})):
+        with pytest.raises(LineargraphError) as e:
+            call()
+        errors.append(type(e.value))
+    assert errors == [ArgumentError] * 3 + [ParameterError] * 2
+    assert ArgumentError.__mro__[1:3] == (LineargraphError, TypeError)
+    assert ParameterError.__mro__[1:3] == (LineargraphError, ValueError)
+
+
+def test_unknown_or_unvalued_study_parameters_are_parameter_errors():
+    # a name the model lacks: in the samples, among the varied or the fitted parameters
+    with pytest.raises(ParameterError, match=r"model 'RC' has no parameter\(s\) Cx; its "
+                                             r"parameters are C, R$") as e:
+        lg.studies.evaluate(_model(), {"Cx": [1.0]})
+    assert type(e.value) is ParameterError
+    with pytest.raises(ParameterError, match=r"model 'RC' has no parameter 'L'; its parameters "
+                                             r"are C, R \(a constant input, Vs, may be fitted") as e:
+        lg.studies.sensitivities(_model(), ["L"], [0.0, 1.0])
+    assert type(e.value) is ParameterError
+    with pytest.raises(ParameterError, match=r"model 'RC' has no parameter 'Rs'") as e:
+        lg.estimation.estimate(_model(), _measurements(), ["Rs"])
+    assert type(e.value) is ParameterError
+    # C has no value: neither stored, nor in params=, nor sampled
+    s = lg.System("RC")
+    s.voltage_source("Vs", "a", value=1.0)
+    s.resistor("R", "a", "b", 2.0)
+    s.capacitor("C", "b")
+    with pytest.raises(ParameterError, match=r"parameter\(s\) C of model 'RC' have no value; "
+                                             r"give them in params= or samples"):
+        lg.studies.evaluate(s.state_model(outputs=["V_C"]), {"R": [1.0, 2.0]})
+
+
+def test_coulomb_level_names_an_unknown_element():
+    s = _mass()
+    s.set_friction("F", Fs=2.0)
+    assert s.coulomb_level("F") == 1.0  # the source value is the Coulomb level
+    with pytest.raises(ElementError, match=r"no element named 'FF'; did you mean 'F'\?"):
+        s.coulomb_level("FF")
+
+
+def test_set_friction_rejects_a_bad_static_limit_and_leaves_the_source():
+    s = _mass()
+    with pytest.raises(ParameterError, match=r"friction 'F': static limit Fs=0.5 is below"):
+        s.set_friction("F", Fs=0.5)
+    assert s.elements["F"].kind.name == "through_source" and s.elements["F"].friction is None
+    with pytest.raises(ElementError, match=r"friction: 'm' is not a through source"):
+        s.set_friction("m")
 
 
 def test_no_bare_lineargraph_error_for_bad_options():

@@ -741,6 +741,34 @@ class System:
         friction element whose Coulomb level is its value, or give a
         friction element new data (see :meth:`friction`).
 
+        Parameters
+        ----------
+        name : str
+            A through source (or friction element) of the system, on a
+            translational or rotational branch.
+        Fs : float, optional
+            Static limit, ``Fs >= Fc`` (default: the Coulomb level ``Fc``).
+        Bv : float, optional
+            Viscous coefficient (default 0).
+        vs : float, optional
+            Stribeck velocity (default: no Stribeck effect).
+        smooth : float, optional
+            Velocity scale of a tanh-smoothed friction law (default: the
+            hybrid stick/slip simulation).
+        **kwargs
+            Rejected: an unknown keyword is an :class:`ArgumentError`.
+
+        Raises
+        ------
+        ElementError
+            When ``name`` is not a through source of the system or its
+            branch is not mechanical.
+        ParameterError
+            For a bad friction value (``Fs`` below the Coulomb level, a
+            negative coefficient); the element is left unchanged.
+
+        Examples
+        --------
         >>> import lineargraph as lg
         >>> s = lg.System(); s.mass("m", "v", value=1.0); s.through_source("Fc", "v", "gnd_t", 2.0)
         >>> s.set_friction("Fc", Fs=2.5); s.elements["Fc"].kind.name
@@ -772,11 +800,29 @@ class System:
         """The Coulomb level of friction element ``name``: its input value
         (:meth:`set_values`) or its numeric source value; None if neither.
 
+        Parameters
+        ----------
+        name : str
+            A friction element (or through source) of the system.
+
+        Returns
+        -------
+        float or None
+
+        Raises
+        ------
+        ElementError
+            When the system has no element ``name``.
+
+        Examples
+        --------
         >>> import lineargraph as lg
         >>> s = lg.System(); s.mass("m", "v"); s.friction("Ffr", "v", value=2.0)
         >>> s.coulomb_level("Ffr")
         2.0
         """
+        if name not in self._branch_keys:
+            raise ElementError(f"no element named {name!r}{suggest(name, self._branch_keys)}")
         if name in self._values:
             return self._values[name]
         value = self.elements[name].value
@@ -1248,6 +1294,23 @@ class System:
         those kinds.  Bad or contradictory data is a :class:`ParseError`
         naming the element and the field.
 
+        Parameters
+        ----------
+        data : dict
+            The node-link data of :meth:`to_dict` (``graph``, ``nodes``,
+            ``links``).
+
+        Returns
+        -------
+        System
+
+        Raises
+        ------
+        ParseError
+            For data that is not a saved system, naming the field at fault.
+
+        Examples
+        --------
         >>> import lineargraph as lg
         >>> s = lg.System("R"); s.resistor("R", "a", "gnd_e", 2.0)
         >>> lg.System.from_dict(s.to_dict()).values
@@ -1258,6 +1321,17 @@ class System:
     def to_json(self, indent=1):
         """The system as a JSON string (see :meth:`to_dict`).
 
+        Parameters
+        ----------
+        indent : int or None, optional
+            Indentation of the JSON text (``None``: one line).
+
+        Returns
+        -------
+        str
+
+        Examples
+        --------
         >>> import lineargraph as lg
         >>> s = lg.System(); s.resistor("R", "a", "b")
         >>> '"kind": "resistor"' in s.to_json()
@@ -1269,6 +1343,22 @@ class System:
     def from_json(cls, text):
         """Read a system from a JSON string written by :meth:`to_json`.
 
+        Parameters
+        ----------
+        text : str
+            The JSON text.
+
+        Returns
+        -------
+        System
+
+        Raises
+        ------
+        ParseError
+            When ``text`` is not valid JSON or not a saved system.
+
+        Examples
+        --------
         >>> import lineargraph as lg
         >>> s = lg.System(); s.voltage_source("Vs", "a"); s.set_values(Vs="sin(t)")
         >>> lg.System.from_json(s.to_json()).elements["Vs"].value
@@ -1284,6 +1374,13 @@ class System:
     def save(self, path):
         """Write the system to a JSON file (see :func:`lineargraph.core.io.load`).
 
+        Parameters
+        ----------
+        path : str or os.PathLike
+            The file to write (overwritten), UTF-8 JSON of :meth:`to_json`.
+
+        Examples
+        --------
         >>> import lineargraph as lg, os, tempfile
         >>> s = lg.System(); s.resistor("R", "a", "b", 1.0)
         >>> path = os.path.join(tempfile.mkdtemp(), "r.json"); s.save(path)
