@@ -51,8 +51,8 @@ from hypothesis import strategies as st
 
 import crosscheck as cc
 import lineargraph as lg
-from lineargraph.exceptions import (ElementError, LineargraphError, ModelError, ParameterError,
-                                    TopologyError, TreeError, UnitError)
+from lineargraph.exceptions import (ArgumentError, ElementError, LineargraphError, ModelError,
+                                    ParameterError, TopologyError, TreeError, UnitError)
 
 FULL = os.environ.get("LINEARGRAPH_FULL", "") not in ("", "0")
 N_VALID = 1000 if FULL else 60
@@ -339,7 +339,7 @@ def test_malformed_networks_raise_own_errors(case):
                 "bad_value": (ParameterError, UnitError), "duplicate_name": ElementError,
                 "dangling_node": TopologyError, "two_port_self": TopologyError,
                 "bad_name": ElementError, "bad_node": TopologyError, "tree_request": TreeError,
-                "unknown_kwarg": ElementError, "unknown_parameter": ParameterError,
+                "unknown_kwarg": ArgumentError, "unknown_parameter": ParameterError,
                 "two_port_domain": TopologyError}[fault]
     try:
         act()

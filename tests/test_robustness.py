@@ -173,13 +173,16 @@ def test_sign_friction_law_at_zero_velocity_fails_clearly_or_finishes():
         assert r.status == "finished" and np.max(np.abs(r["U_m"])) < 1e-3
 
 
-@pytest.mark.parametrize("kwargs,match", [
-    (dict(max_steps=0), "max_steps"), (dict(max_steps=1.5), "max_steps"),
-    (dict(max_wall_time=-1.0), "max_wall_time"), (dict(max_wall_time=float("nan")), "max_wall_time"),
-    (dict(method="Euler"), "method"), (dict(colour="red"), "colour"),
+@pytest.mark.parametrize("kwargs,match,error", [
+    (dict(max_steps=0), "max_steps", SimulationError),
+    (dict(max_steps=1.5), "max_steps", SimulationError),
+    (dict(max_wall_time=-1.0), "max_wall_time", SimulationError),
+    (dict(max_wall_time=float("nan")), "max_wall_time", SimulationError),
+    (dict(method="Euler"), "method", SimulationError),
+    (dict(colour="red"), "colour", lg.ArgumentError),
 ])
-def test_bad_bounds_are_clear_errors(kwargs, match):
-    with pytest.raises(SimulationError, match=match):
+def test_bad_bounds_are_clear_errors(kwargs, match, error):
+    with pytest.raises(error, match=match):
         lg.simulate(stiff(), 1.0, **kwargs)
 
 
