@@ -451,7 +451,7 @@ class System:
         >>> s.values
         {'R1': 10.0}
         """
-        check_kwargs(self.add, kwargs, stage=ElementError)
+        check_kwargs(self.add, kwargs)
         if kind not in KINDS:
             raise ElementError(f"element {name!r}: unknown element kind {kind!r}"
                                f"{suggest(kind, KINDS)}")
@@ -514,7 +514,7 @@ class System:
         k = KINDS[kind]
 
         def method(self, name, n1, n2=None, value=None, *, symbol=None, **kwargs):
-            check_kwargs(method, kwargs, stage=ElementError)
+            check_kwargs(method, kwargs)
             self.add(kind, name, n1, n2, value, symbol=symbol)
 
         method.__name__ = kind
@@ -591,7 +591,7 @@ class System:
         >>> s.state_model().rhs
         ((F - U_m**3*c)/m,)
         """
-        check_kwargs(self.nonlinear, kwargs, stage=ElementError)
+        check_kwargs(self.nonlinear, kwargs)
         _check_name(name)
         if (through is None) == (across is None):
             raise ElementError(f"element {name!r}: give exactly one of through= or across=")
@@ -665,7 +665,7 @@ class System:
         >>> s.elements["Vs"].value
         12.0000000000000
         """
-        check_kwargs(self.across_source, kwargs, stage=ElementError)
+        check_kwargs(self.across_source, kwargs)
         self._source("across_source", name, n1, n2, value, domain, into=False)
 
     def through_source(self, name, n1, n2=None, value=None, *, domain=None, **kwargs):
@@ -696,7 +696,7 @@ class System:
         >>> s.branch("F")[:2]
         ('gnd_t', 'v')
         """
-        check_kwargs(self.through_source, kwargs, stage=ElementError)
+        check_kwargs(self.through_source, kwargs)
         self._source("through_source", name, n1, n2, value, domain, into=True)
 
     def friction(self, name, n1, n2=None, value=None, *, Fs=None, Bv=0.0, vs=None, smooth=None,
@@ -747,6 +747,34 @@ class System:
         friction element whose Coulomb level is its value, or give a
         friction element new data (see :meth:`friction`).
 
+        Parameters
+        ----------
+        name : str
+            A through source (or friction element) of the system, on a
+            translational or rotational branch.
+        Fs : float, optional
+            Static limit, ``Fs >= Fc`` (default: the Coulomb level ``Fc``).
+        Bv : float, optional
+            Viscous coefficient (default 0).
+        vs : float, optional
+            Stribeck velocity (default: no Stribeck effect).
+        smooth : float, optional
+            Velocity scale of a tanh-smoothed friction law (default: the
+            hybrid stick/slip simulation).
+        **kwargs
+            Rejected: an unknown keyword is an :class:`ArgumentError`.
+
+        Raises
+        ------
+        ElementError
+            When ``name`` is not a through source of the system or its
+            branch is not mechanical.
+        ParameterError
+            For a bad friction value (``Fs`` below the Coulomb level, a
+            negative coefficient); the element is left unchanged.
+
+        Examples
+        --------
         >>> import lineargraph as lg
         >>> s = lg.System(); s.mass("m", "v", value=1.0); s.through_source("Fc", "v", "gnd_t", 2.0)
         >>> s.set_friction("Fc", Fs=2.5); s.elements["Fc"].kind.name
@@ -778,11 +806,29 @@ class System:
         """The Coulomb level of friction element ``name``: its input value
         (:meth:`set_values`) or its numeric source value; None if neither.
 
+        Parameters
+        ----------
+        name : str
+            A friction element (or through source) of the system.
+
+        Returns
+        -------
+        float or None
+
+        Raises
+        ------
+        ElementError
+            When the system has no element ``name``.
+
+        Examples
+        --------
         >>> import lineargraph as lg
         >>> s = lg.System(); s.mass("m", "v"); s.friction("Ffr", "v", value=2.0)
         >>> s.coulomb_level("Ffr")
         2.0
         """
+        if name not in self._branch_keys:
+            raise ElementError(f"no element named {name!r}{suggest(name, self._branch_keys)}")
         if name in self._values:
             return self._values[name]
         value = self.elements[name].value
@@ -795,7 +841,7 @@ class System:
 
     def _typed_source(kind, domain):
         def method(self, name, n1, n2=None, value=None, **kwargs):
-            check_kwargs(method, kwargs, stage=ElementError)
+            check_kwargs(method, kwargs)
             self._source(kind, name, n1, n2, value, domain, into=kind == "through_source")
 
         d = DOMAINS[domain]
@@ -910,7 +956,7 @@ class System:
         >>> s.elements["motor"].branches
         ('motor_1', 'motor_2')
         """
-        check_kwargs(self.transformer, kwargs, stage=ElementError)
+        check_kwargs(self.transformer, kwargs)
         self._two_port("transformer", name, port1, port2, ratio, value, domains)
 
     def gyrator(self, name, port1, port2, modulus=None, *, value=None, domains=None, **kwargs):
@@ -938,7 +984,7 @@ class System:
         >>> s.graph.edges["b", "gnd_e", "gy_2"]["etype"]
         'GY'
         """
-        check_kwargs(self.gyrator, kwargs, stage=ElementError)
+        check_kwargs(self.gyrator, kwargs)
         self._two_port("gyrator", name, port1, port2, modulus, value, domains)
 
     def piston(self, name, mech_port, fluid_port, area=None, *, value=None, **kwargs):
@@ -965,7 +1011,7 @@ class System:
         >>> s.elements["pst"].param
         1/A
         """
-        check_kwargs(self.piston, kwargs, stage=ElementError)
+        check_kwargs(self.piston, kwargs)
         sym = area if area is not None else name
         if not isinstance(sym, str):
             raise ElementError(f"element {name!r}: area= must be a symbol name")
@@ -1278,6 +1324,23 @@ class System:
         those kinds.  Bad or contradictory data is a :class:`ParseError`
         naming the element and the field.
 
+        Parameters
+        ----------
+        data : dict
+            The node-link data of :meth:`to_dict` (``graph``, ``nodes``,
+            ``links``).
+
+        Returns
+        -------
+        System
+
+        Raises
+        ------
+        ParseError
+            For data that is not a saved system, naming the field at fault.
+
+        Examples
+        --------
         >>> import lineargraph as lg
         >>> s = lg.System("R"); s.resistor("R", "a", "gnd_e", 2.0)
         >>> lg.System.from_dict(s.to_dict()).values
@@ -1288,6 +1351,17 @@ class System:
     def to_json(self, indent=1):
         """The system as a JSON string (see :meth:`to_dict`).
 
+        Parameters
+        ----------
+        indent : int or None, optional
+            Indentation of the JSON text (``None``: one line).
+
+        Returns
+        -------
+        str
+
+        Examples
+        --------
         >>> import lineargraph as lg
         >>> s = lg.System(); s.resistor("R", "a", "b")
         >>> '"kind": "resistor"' in s.to_json()
@@ -1299,6 +1373,22 @@ class System:
     def from_json(cls, text):
         """Read a system from a JSON string written by :meth:`to_json`.
 
+        Parameters
+        ----------
+        text : str
+            The JSON text.
+
+        Returns
+        -------
+        System
+
+        Raises
+        ------
+        ParseError
+            When ``text`` is not valid JSON or not a saved system.
+
+        Examples
+        --------
         >>> import lineargraph as lg
         >>> s = lg.System(); s.voltage_source("Vs", "a"); s.set_values(Vs="sin(t)")
         >>> lg.System.from_json(s.to_json()).elements["Vs"].value
@@ -1314,6 +1404,13 @@ class System:
     def save(self, path):
         """Write the system to a JSON file (see :func:`lineargraph.core.io.load`).
 
+        Parameters
+        ----------
+        path : str or os.PathLike
+            The file to write (overwritten), UTF-8 JSON of :meth:`to_json`.
+
+        Examples
+        --------
         >>> import lineargraph as lg, os, tempfile
         >>> s = lg.System(); s.resistor("R", "a", "b", 1.0)
         >>> path = os.path.join(tempfile.mkdtemp(), "r.json"); s.save(path)
