@@ -7,7 +7,7 @@ same elements in the same order, nodes, parameter symbols and values, and
 the same derived state models, for every parameter set.
 
 The reference, ``tests/data/models_before_builder.json``, was written by
-this module (``python tests/test_models_builder.py``) from the model files
+this module (``python tests/core/test_core_models_builder.py``) from the model files
 as they were before.  State equations are compared symbolically, so that a
 different (equal) printed form of an expression is not a change.
 """
@@ -23,7 +23,7 @@ import sympy as sp
 import lineargraph as lg
 from lineargraph.cli import model_json
 
-HERE = os.path.dirname(os.path.abspath(__file__))
+HERE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))  # tests/
 MODELS = os.path.join(os.path.dirname(HERE), "models")
 REFERENCE = os.path.join(HERE, "data", "models_before_builder.json")
 

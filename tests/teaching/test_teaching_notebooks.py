@@ -9,7 +9,7 @@ import nbclient  # the 'test' extra: nbclient, nbformat, ipykernel
 import nbformat
 import pytest
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 EXAMPLES = os.path.join(ROOT, "examples")
 NOTEBOOKS = sorted(glob.glob(os.path.join(EXAMPLES, "*.ipynb")))
 CELL_TIMEOUT = 90  # seconds per cell (nbclient kills the cell and fails the test)

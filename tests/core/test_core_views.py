@@ -15,7 +15,7 @@ from lineargraph.core.elements import friction_number
 from lineargraph.core.printing import equations_latex, latex, model_latex, model_text
 from lineargraph.exceptions import ArgumentError, ParameterError
 
-ROOT = pathlib.Path(__file__).resolve().parents[1]
+ROOT = pathlib.Path(__file__).resolve().parents[2]
 
 
 def _rc():

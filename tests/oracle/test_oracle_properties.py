@@ -24,7 +24,7 @@
 Counts and seed
 ---------------
 Quick default run: 60 valid, 60 malformed and 60 wild examples.  Full
-run (``LINEARGRAPH_FULL=1 python -m pytest tests/test_properties.py``):
+run (``LINEARGRAPH_FULL=1 python -m pytest tests/oracle/test_oracle_properties.py``):
 1000 valid, 1000 malformed and 1000 wild examples.  Hypothesis runs with
 ``derandomize=True`` and no example database, so every run draws the same
 examples (hypothesis derives the seed from each test function, so the
@@ -51,6 +51,7 @@ from hypothesis import strategies as st
 
 import crosscheck as cc
 import lineargraph as lg
+from lineargraph.units import check as units_check
 from lineargraph.exceptions import (ArgumentError, ElementError, LineargraphError, ModelError,
                                     ParameterError, TopologyError, TreeError, UnitError)
 
@@ -423,3 +424,26 @@ def test_report_counts(capsys):
         print(f"\nproperty tests ({'full' if FULL else 'quick'} run): {STATS}; "
               f"wild refusals by error: {REFUSALS}")
     assert math.isfinite(STATS["tf_entries"])
+
+
+def test_random_networks_have_consistent_state_equations():
+    """The engine's equations of random networks all pass the dimension check
+    (moved here from the units tests: it draws the networks of this module)."""
+
+    @settings(max_examples=25, derandomize=True, database=None, deadline=None,
+              suppress_health_check=list(HealthCheck))
+    @given(valid_network())
+    def run(b):
+        try:
+            b.s.state_model()
+        except lg.ModelError:
+            return
+        r = units_check(b.s)
+        thermal_two_ports = {
+            e.name for e in b.s.elements.values() if e.etype.is_two_port
+            and len({b.s.branch(x)[2]["domain"] for x in e.branches} | {"thermal"}) == 2
+            and "thermal" in {b.s.branch(x)[2]["domain"] for x in e.branches}}
+        # the only finding allowed: a two-port between thermal and another domain
+        assert set(r.elements()) == thermal_two_ports and not r.warnings, f"{r}\n{b.code()}"
+
+    run()

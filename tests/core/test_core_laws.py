@@ -19,7 +19,7 @@ from lineargraph.numeric.fastpath import numeric_state_space
 from lineargraph.teaching.trace import derivation
 from systems import free_mass, gear_two_inertias
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 p, N, G = sp.symbols("p N G")
 
 

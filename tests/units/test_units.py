@@ -17,7 +17,7 @@ from lineargraph.core.elements import KINDS
 from lineargraph.exceptions import ArgumentError, ParameterError, UnitError
 from systems import free_mass, rc
 
-HERE = os.path.dirname(os.path.abspath(__file__))
+HERE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))  # tests/
 DATA = os.path.join(HERE, "data")
 MODELS = os.path.join(os.path.dirname(HERE), "models")
 
@@ -262,30 +262,6 @@ def test_a_wrong_term_in_a_state_equation_is_reported():
     assert [f.element for f in findings] == ["L"]
     assert "i_L/L" in findings[0].message
 
-
-def test_random_networks_have_consistent_state_equations():
-    """The engine's equations of random networks all pass the dimension check."""
-    from hypothesis import HealthCheck, given, settings
-
-    import test_properties as tp
-
-    @settings(max_examples=25, derandomize=True, database=None, deadline=None,
-              suppress_health_check=list(HealthCheck))
-    @given(tp.valid_network())
-    def run(b):
-        try:
-            b.s.state_model()
-        except lg.ModelError:
-            return
-        r = check(b.s)
-        thermal_two_ports = {
-            e.name for e in b.s.elements.values() if e.etype.is_two_port
-            and len({b.s.branch(x)[2]["domain"] for x in e.branches} | {"thermal"}) == 2
-            and "thermal" in {b.s.branch(x)[2]["domain"] for x in e.branches}}
-        # the only finding allowed: a two-port between thermal and another domain
-        assert set(r.elements()) == thermal_two_ports and not r.warnings, f"{r}\n{b.code()}"
-
-    run()
 
 
 def test_check_rejects_unknown_keywords():

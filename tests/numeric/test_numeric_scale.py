@@ -18,7 +18,7 @@ from lineargraph.core.generators import msd_chain, rlc_ladder
 from lineargraph.numeric.fastpath import numeric_state_space
 from systems import gear_two_inertias, rc
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 
 def _small_systems():

@@ -21,7 +21,7 @@ from lineargraph.sim.linear import simulate_linear
 import systems
 from systems import rlc_series
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 MODELS = sorted(glob.glob(os.path.join(ROOT, "models", "*.py")))
 
 

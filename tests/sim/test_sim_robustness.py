@@ -142,7 +142,7 @@ def test_friction_started_at_zero_velocity_breaks_away():
 def test_thesis_robot_with_friction_starts_at_rest():
     import os
 
-    path = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "models",
+    path = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), "models",
                         "eversion_robot.py")
     s = lg.load_model(path, "corrected")
     try:
