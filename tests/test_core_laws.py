@@ -149,12 +149,76 @@ def test_every_kind_points_to_its_law():
         "thermal_resistance": laws.RESISTIVE, "damper": laws.CONDUCTIVE,
         "rot_damper": laws.CONDUCTIVE, "nonlinear": laws.NONLINEAR,
         "transformer": laws.TRANSFORMER, "gyrator": laws.GYRATOR,
+        # a piston of area A is a gyrator of modulus 1/A (mechanical port first)
+        "piston": laws.GYRATOR,
     }
+    sources = {"across_source": EnergyType.ACROSS_SOURCE,
+               "through_source": EnergyType.THROUGH_SOURCE,
+               # friction is a through source f = Fc (stick/slip only when simulated)
+               "friction": EnergyType.THROUGH_SOURCE}
+    assert sorted(KINDS) == sorted(set(expected) | set(sources))
     for name, kind in KINDS.items():
-        if kind.etype.is_source:
-            assert kind.law is None, name
+        if name in sources:
+            assert kind.etype is sources[name] and kind.law is None, name
         else:
-            assert kind.law is expected[name], name
+            assert not kind.etype.is_source and kind.law is expected[name], name
+    assert KINDS["piston"].etype is EnergyType.GYRATOR
+    assert KINDS["piston"].domains == ("translational", "fluid")
+    assert KINDS["friction"].domains == ("translational", "rotational")
+
+
+def _piston_causal(s):
+    eqs = s.equations()
+    return [(str(eqs.symbol(c.target)), c.rhs(eqs.symbol)) for n, c in eqs.causal if n == "pst"]
+
+
+@pytest.mark.parametrize("placement", ["links", "tree"])
+def test_piston_follows_the_gyrator_law_of_modulus_one_over_area(placement):
+    A = sp.Symbol("A")
+    s = lg.System("piston")
+    s.force_source("F", "v")
+    if placement == "links":  # a piston driving a mass into a fluid capacitance
+        s.mass("m", "v")
+        s.piston("pst", ("v", "gnd_t"), ("p", "gnd_f"), "A")
+        s.fluid_capacitance("Cf", "p")
+    else:  # a spring and a fluid inertance leave both ports to the tree
+        s.spring("k", "v")
+        s.piston("pst", ("v", "gnd_t"), ("p", "gnd_f"), "A")
+        s.fluid_inertance("If", "p")
+    el = s.elements["pst"]
+    assert el.kind is KINDS["piston"] and el.area == A and el.param == 1 / A
+    in_tree = tuple(b in s.normal_tree().tree for b in el.branches)
+    assert in_tree == ((False, False) if placement == "links" else (True, True))
+    U, F, Q, P = sp.symbols("U_pst_1 F_pst_1 Q_pst_2 P_pst_2")
+    got = _piston_causal(s)
+    if placement == "links":  # f2 = a1/G, f1 = -a2/G: Q = A U, F = -A P
+        assert got == [("Q_pst_2", A * U), ("F_pst_1", -A * P)]
+    else:  # a1 = G f2, a2 = -G f1: U = Q/A, P = -F/A
+        assert got == [("U_pst_1", Q / A), ("P_pst_2", -F / A)]
+    # exactly the gyrator's causal form with G = 1/A
+    gy = laws.GYRATOR.causal(el.branches, in_tree, 1 / A)
+    assert [str(c) for c in el.kind.law.causal(el.branches, in_tree, el.param)] == \
+        [str(c) for c in gy]
+    # the written elemental equations: U = Q/A and P = -F/A (that is, F = -A P)
+    assert [str(e.eq) for e in s.equations().elemental if "pst" in str(e.eq)] == [
+        "Eq(U_pst_1, Q_pst_2/A)", "Eq(P_pst_2, -F_pst_1/A)"]
+
+
+def test_piston_drives_a_mass_into_a_fluid_capacitance():
+    """Hand derivation: the fluid pushes the mass with A*P_Cf, and the mass
+    moving at U_m draws A*U_m from the capacitance."""
+    s = lg.System("piston")
+    s.force_source("F", "v"); s.mass("m", "v")
+    s.piston("pst", ("v", "gnd_t"), ("p", "gnd_f"), "A")
+    s.fluid_capacitance("Cf", "p")
+    m = s.state_model()
+    Fs, M, A, Cf, U, P = sp.symbols("F m A Cf U_m P_Cf")
+    assert m.states == (U, P)
+    assert [sp.simplify(f - g) for f, g in zip(m.rhs, ((Fs + A * P) / M, -A * U / Cf))] == [0, 0]
+    # the numeric path reads the same law with the area's value
+    s.set_values({"m": 2.0, "A": 0.5, "Cf": 4.0})
+    ss = numeric_state_space(s)
+    assert np.allclose(ss.A, [[0.0, 0.25], [-0.125, 0.0]]) and np.allclose(ss.B, [[0.5], [0.0]])
 
 
 def test_equation_set_carries_the_causal_equations():

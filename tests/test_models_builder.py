@@ -6,10 +6,22 @@ the builder:
 same elements in the same order, nodes, parameter symbols and values, and
 the same derived state models, for every parameter set.
 
-The reference, ``tests/data/models_before_builder.json``, was written by
-this module (``python tests/test_models_builder.py``) from the model files
-as they were before.  State equations are compared symbolically, so that a
-different (equal) printed form of an expression is not a change.
+The reference, ``tests/data/models_before_builder.json``, is written by
+this module from the model files as they were before the builder (commit
+8eb13fd), run with today's code, so that it records today's element data
+(the piston kind and its area, the friction kind and its friction data)::
+
+    mkdir /tmp/before
+    for f in dc_motor_rack_pinion eversion_robot eversion_velocity_control; do
+        git show 8eb13fd:models/$f.py > /tmp/before/$f.py; done
+    python tests/test_models_builder.py /tmp/before
+
+(The first reference, taken before piston and friction were element
+kinds, had the growing element's ``Fc`` as a ``through_source`` and the
+piston as a ``gyrator``; regenerated as above it differs from it in those
+two kind names and the added element data only: the same derived state
+models, printed identically.)  State equations are compared symbolically,
+so that a different (equal) printed form of an expression is not a change.
 """
 
 import importlib.util
@@ -34,8 +46,8 @@ SETS = {
 }
 
 
-def _module(file):
-    path = os.path.join(MODELS, file)
+def _module(file, models=MODELS):
+    path = os.path.join(models, file)
     spec = importlib.util.spec_from_file_location("models_" + file[:-3], path)
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
@@ -48,22 +60,28 @@ def _model(model):
     return d
 
 
-def describe(file, parameter_set):
+def _friction(system):
+    """Each friction element's data, with its Coulomb level resolved."""
+    return {name: [spec.coulomb, spec.static, spec.viscous, spec.stribeck_velocity, spec.smooth]
+            for name, spec in sorted(lg.friction.elements(system).items())}
+
+
+def describe(file, parameter_set, models=MODELS):
     """Everything a model file's ``build(parameter_set)`` determines, as JSON data."""
-    system = lg.load_model(os.path.join(MODELS, file), parameter_set)
+    system = lg.load_model(os.path.join(models, file), parameter_set)
     out = {
         "name": system.name,
-        "elements": [[e.name, e.kind.name, list(e.branches), str(e.param), str(e.value)]
-                     for e in system.elements.values()],
+        "elements": [[e.name, e.kind.name, list(e.branches), str(e.param), str(e.value),
+                      str(e.area)] for e in system.elements.values()],
         "branches": {b: [str(system.branch(b)[0]), str(system.branch(b)[1]),
                          system.branch(b)[2]["domain"]] for b in system.branches},
         "values": {k: (v if isinstance(v, float) else str(v)) for k, v in system.values.items()},
         "keep_in_tree": list(system.keep_in_tree),
-        "friction": sorted(lg.friction.elements(system)),
+        "friction": _friction(system),
         "model": _model(system.state_model()),
     }
     if file == "eversion_velocity_control.py":
-        mod = _module(file)
+        mod = _module(file, models)
         out["thesis_loop"] = _model(mod.thesis_loop(parameter_set).state_model())
         out["pi_loop"] = _model(mod.pi_loop(parameter_set).state_model())
     return out
@@ -148,7 +166,10 @@ def test_drive_refuses_a_rack_node_of_another_domain():
 
 
 if __name__ == "__main__":
-    data = {f"{f}:{p}": describe(f, p) for f, p in CASES}
+    if len(sys.argv) != 2 or os.path.samefile(sys.argv[1], MODELS):
+        sys.exit("usage: python tests/test_models_builder.py DIR, DIR holding the model files "
+                 "as they were before the builder (see the module docstring)")
+    data = {f"{f}:{p}": describe(f, p, sys.argv[1]) for f, p in CASES}
     with open(REFERENCE, "w") as fh:
         json.dump(data, fh, indent=1, sort_keys=True)
         fh.write("\n")
