@@ -365,3 +365,43 @@ def test_load_error_is_reported_by_check(capsys, tmp_path):
     p.write_text("{nope")
     assert main(["check", str(p)]) == 1
     assert "not valid JSON" in capsys.readouterr().out
+
+
+# ----------------------------------------------- the piston and friction kinds
+def test_a_piston_area_in_the_wrong_unit_blames_the_area():
+    s = lg.System("piston"); s.force_source("F", "v"); s.mass("m", "v", value=1.0)
+    s.piston("pst", ("v", "gnd_t"), ("p", "gnd_f"), "A", value=0.5)
+    s.fluid_capacitance("Cf", "p", value=1.0)
+    r = check(s, units={"A": "m"})
+    assert r.elements() == ["pst"]
+    assert str(r.errors[0]) == (
+        "error: element 'pst' (piston): its modulus 1/A has dimension 1/m, but it must be "
+        "across1/through2 = (m/s)/(m^3/s) = 1/m^2 (translational port 1, fluid port 2) "
+        "[A: m from declared m]. The area A of piston 'pst' must be in m^2.")
+    assert check(s, units={"A": "m^2"}).ok
+
+
+@pytest.mark.parametrize("domain, right, wrong", [("translational", "N", "N*m"),
+                                                  ("rotational", "N*m", "N")])
+def test_a_friction_level_is_a_force_or_a_torque(domain, right, wrong):
+    s = lg.System("friction")
+    node = "v" if domain == "translational" else "w"
+    (s.mass if domain == "translational" else s.inertia)("J", node, value=1.0)
+    s.friction("Ffr", node, value=2.0, Fs=3.0)
+    assert s.elements["Ffr"].kind is KINDS["friction"]
+    assert check(s, units={"Ffr": right}).ok
+    r = check(s, units={"Ffr": wrong})
+    assert r.elements() == ["Ffr"]
+    what = "force" if domain == "translational" else "torque"
+    assert f"element 'Ffr' (friction): its input Ffr ({what}) has dimension" in str(r)
+    assert f"but it must be {right} (" in str(r) and f"from declared {wrong}]" in str(r)
+
+
+def test_a_source_input_declared_in_another_domain_s_unit_is_an_error(capsys):
+    path = os.path.join(HERE, "..", "models", "eversion_robot.py")
+    assert main(["check", path, "--unit", "Vs=A"]) == 1
+    out = capsys.readouterr().out
+    assert "element 'Vs' (across_source): its input Vs (voltage) has dimension A, but it " \
+           "must be V" in out
+    assert main(["check", path, "--unit", "Fc=N", "--unit", "Vs=V"]) == 0
+    capsys.readouterr()

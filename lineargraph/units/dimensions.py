@@ -65,6 +65,7 @@ from dataclasses import dataclass
 import sympy as sp
 
 from ..core.domains import DOMAINS
+from ..core.elements import EnergyType
 from .._api import suggest
 from ..core.parsing import to_expr
 from ..exceptions import LineargraphError, ParameterError, UnitError
@@ -158,8 +159,10 @@ def _elem_label(el):
 
 
 def _two_port_hint(system, el, doms):
+    if el.area is not None:  # a piston: the modulus is 1/A, so the area is at fault
+        return f" The area {el.area} of piston {el.name!r} must be in m^2."
     if set(doms) == {"translational", "fluid"}:
-        if el.kind.name == "gyrator":
+        if el.etype is EnergyType.GYRATOR:
             return (" A piston of area A is a gyrator of modulus 1/A (flow Q = A*U, force "
                     "F = A*P); a modulus A means Q = U/A, which is not a flow. Use System.piston.")
         return (" A piston couples velocity to flow and force to pressure: it is a gyrator "
@@ -221,17 +224,25 @@ def unit_table(system):
                 local["f"], target, what = dimension(dom.through_unit), dimension(dom.across_unit), \
                     f"its law a = {sp.sstr(expr)} ({dom.across})"
         elif el.etype.is_source:
-            if el.value is None or dom is None or el.value.is_number:
+            if dom is None:
                 continue
-            expr = el.value
-            target = dimension(dom.across_unit if el.kind.name == "across_source" else dom.through_unit)
-            what = f"its value {sp.sstr(expr)}"
+            across = el.etype is EnergyType.ACROSS_SOURCE
+            target = dimension(dom.across_unit if across else dom.through_unit)
+            if el.value is None or el.value.is_number:  # its input: check a declared unit
+                if el.name not in table:
+                    continue
+                expr = sp.Symbol(el.name)
+                what = f"its input {el.name} ({dom.across if across else dom.through})"
+            else:
+                expr = el.value
+                what = f"its value {sp.sstr(expr)}"
         elif el.param is not None:
             expr = el.param
             target = parameter_dimension(system, el.name)
             if target is None:
                 continue
-            word = {"transformer": "ratio", "gyrator": "modulus"}.get(el.kind.name, "parameter")
+            word = {EnergyType.TRANSFORMER: "ratio", EnergyType.GYRATOR: "modulus"}.get(
+                el.etype, "parameter")
             what = f"its {word} {sp.sstr(expr)}"
         else:
             continue
