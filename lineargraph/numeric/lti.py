@@ -39,7 +39,7 @@ def model_name(model):
     return getattr(model, "name", "model")
 
 
-def name_index(names, which, what, where):
+def name_index(names, which, what, where, error=AnalysisError):
     """Index of ``which`` (a name, a symbol or an int) in ``names``.
 
     Parameters
@@ -52,6 +52,8 @@ def name_index(names, which, what, where):
         What a name is (``"input"``, ``"output"`` ...), for the message.
     where : str
         Whose names they are, for the message.
+    error : type
+        The exception class to raise (the caller's stage error).
 
     Returns
     -------
@@ -75,12 +77,11 @@ def name_index(names, which, what, where):
     names = [str(n) for n in names]
     if isinstance(which, numbers.Integral) and not isinstance(which, bool):
         if not 0 <= which < len(names):
-            raise AnalysisError(f"{what} index {which} out of range for {where} "
-                                f"({len(names)} {what}s)")
+            raise error(f"{what} index {which} out of range for {where} ({len(names)} {what}s)")
         return int(which)
     if str(which) not in names:
-        raise AnalysisError(f"{where} has no {what} {str(which)!r}; its {what}s are "
-                            f"{', '.join(names) or '(none)'}")
+        raise error(f"{where} has no {what} {str(which)!r}; its {what}s are "
+                    f"{', '.join(names) or '(none)'}")
     return names.index(str(which))
 
 

@@ -30,6 +30,7 @@ import numpy as np
 from .._api import require_extra
 from ..exceptions import AnalysisError, SimulationError
 from ..numeric import metrics as _metrics
+from ..numeric.lti import name_index
 from ..core.domains import DOMAINS
 
 __all__ = ["SimulationResult", "unit_of", "step_info"]
@@ -260,15 +261,7 @@ class SimulationResult:
         return self.branch(name)
 
     def _index(self, names, which, what):
-        if isinstance(which, (int, np.integer)) and not isinstance(which, bool):
-            if not 0 <= which < len(names):
-                raise SimulationError(f"{what} index {which} out of range for the result of "
-                                      f"{self.name!r} ({len(names)} {what}s)")
-            return int(which)
-        if str(which) not in names:
-            raise SimulationError(f"the result of {self.name!r} has no {what} {str(which)!r}; "
-                                  f"its {what}s are {', '.join(names) or '(none)'}")
-        return names.index(str(which))
+        return name_index(names, which, what, f"the result of {self.name!r}", SimulationError)
 
     def sensitivity(self, output, parameter):
         """``dy/dp`` of one output (name or index) to one parameter, (nt,).
