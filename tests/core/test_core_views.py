@@ -14,16 +14,13 @@ from lineargraph.core import views
 from lineargraph.core.elements import friction_number
 from lineargraph.core.printing import equations_latex, latex, model_latex, model_text
 from lineargraph.exceptions import ArgumentError, ParameterError
+import systems
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 
 
 def _rc():
-    s = lg.System("RC")
-    s.voltage_source("Vs", "a", value=1.0)
-    s.resistor("R", "a", "b", 2.0)
-    s.capacitor("C", "b", value=0.5)
-    return s
+    return systems.rc(Vs=1.0, R=2.0, C=0.5)
 
 
 def test_core_does_not_load_the_drawing_until_draw_is_called():
