@@ -2,20 +2,24 @@
 the deprecated ``values=`` keyword.
 
 Every public function that takes ``**kwargs`` passes what is left of them
-to :func:`check_kwargs`; every import of an optional dependency goes
+to :func:`check_kwargs`; every other public function is decorated with
+:func:`checked_arguments`, which turns a call that does not fit its
+signature into the same error; every import of an optional dependency goes
 through :func:`require_extra`; every function that took ``values=`` for
 parameter overrides resolves it with :func:`params_alias`.  The errors
 come from :mod:`lineargraph.exceptions`.
 """
 
 import difflib
+import functools
 import importlib
 import inspect
 import warnings
 
-from .exceptions import ArgumentError, MissingExtraError
+from .exceptions import ArgumentError, LineargraphError, MissingExtraError
 
-__all__ = ["check_kwargs", "require_extra", "params_alias", "suggest", "EXTRAS"]
+__all__ = ["check_kwargs", "checked_arguments", "require_extra", "params_alias", "suggest",
+           "EXTRAS"]
 
 #: Top-level module of an optional dependency -> its extra in ``pyproject.toml``.
 EXTRAS = {
@@ -43,13 +47,22 @@ def suggest(name, known):
     return f"; did you mean {close[0]!r}?" if close else ""
 
 
-def _keywords(func):
-    try:
-        sig = inspect.signature(func)
-    except (TypeError, ValueError):
-        return ()
+def _keywords(func, sig=None):
+    if sig is None:
+        try:
+            sig = inspect.signature(func)
+        except (TypeError, ValueError):
+            return ()
     return [n for n, p in sig.parameters.items()
-            if p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY) and n != "self"]
+            if p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY) and n not in ("self", "cls")]
+
+
+def _unknown_keywords(name, bad, known):
+    """The message of an unknown keyword (or several), with the suggestion."""
+    bad = sorted(bad)
+    words = "argument" if len(bad) == 1 else "arguments"
+    return (f"{name}() got unknown keyword {words} "
+            f"{', '.join(map(repr, bad))}{suggest(bad[0], known)}")
 
 
 def check_kwargs(func, kwargs, known=None):
@@ -86,10 +99,75 @@ def check_kwargs(func, kwargs, known=None):
     name = func if isinstance(func, str) else getattr(func, "__name__", str(func))
     if known is None:
         known = () if isinstance(func, str) else _keywords(func)
-    bad = sorted(kwargs)
-    words = "argument" if len(bad) == 1 else "arguments"
-    raise ArgumentError(f"{name}() got unknown keyword {words} "
-                        f"{', '.join(map(repr, bad))}{suggest(bad[0], known)}")
+    raise ArgumentError(_unknown_keywords(name, kwargs, known))
+
+
+def checked_arguments(func):
+    """Decorate a public function without ``**kwargs`` so that a call that
+    does not fit its signature raises
+    :class:`~lineargraph.exceptions.ArgumentError` (an unknown keyword, a
+    missing argument, too many positional arguments).
+
+    A good call costs one extra frame: the arguments are bound to the
+    signature (computed once, here) only when a :class:`TypeError` that is
+    not a :class:`~lineargraph.exceptions.LineargraphError` escapes.  When
+    they bind, that error came from inside the function and propagates
+    unchanged.  ``functools.wraps`` keeps the name, the docstring (and its
+    doctests) and, through ``__wrapped__``, the signature.  Decorate
+    methods in the class body, under ``staticmethod``/``classmethod``.
+
+    Parameters
+    ----------
+    func : function
+        The public function.
+
+    Returns
+    -------
+    function
+        The checked function.
+
+    Examples
+    --------
+    >>> @checked_arguments
+    ... def modes(model, params=None):
+    ...     return model
+    >>> modes("RC", param={"R": 1})
+    Traceback (most recent call last):
+    ...
+    lineargraph.exceptions.ArgumentError: modes() got unknown keyword argument 'param'; did you mean 'params'?
+    >>> modes()
+    Traceback (most recent call last):
+    ...
+    lineargraph.exceptions.ArgumentError: modes() missing a required argument: 'model'
+    >>> str(inspect.signature(modes))
+    '(model, params=None)'
+    """
+    sig = inspect.signature(func)
+    name = func.__name__
+    known = _keywords(func, sig)
+    takes = {n for n, p in sig.parameters.items()
+             if p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY)}
+
+    @functools.wraps(func)
+    def checked(*args, **kwargs):
+        try:
+            return func(*args, **kwargs)
+        except TypeError as exc:
+            if isinstance(exc, LineargraphError):
+                raise
+            try:
+                sig.bind(*args, **kwargs)
+            except TypeError as bad:
+                unknown = [k for k in kwargs if k not in takes]
+                if unknown:
+                    raise ArgumentError(_unknown_keywords(name, unknown, known)) from None
+                what = str(bad)
+                raise ArgumentError(f"{name}() {'got ' if what.startswith('multiple') else ''}"
+                                    f"{what}") from None
+            raise
+
+    checked.__checked_arguments__ = True
+    return checked
 
 
 def require_extra(module, feature):
