@@ -6,6 +6,10 @@ contract, the parameter resolver and the ``params=`` keyword.
   with :class:`lineargraph.ArgumentError`; :data:`KWARGS_CALLS` says how to
   call each one (a new public callable with ``**kwargs`` fails
   :func:`test_kwargs_table_is_complete` until it is added).
+* Every other public callable is decorated with
+  :func:`lineargraph._api.checked_arguments`, so that a call that does not
+  fit its signature is an :class:`lineargraph.ArgumentError` too (or is in
+  :data:`NOT_CHECKED`, with the reason).
 * Every public callable documents each of its parameters in the numpydoc
   ``Parameters`` section of its docstring.
 
@@ -230,6 +234,128 @@ def test_unknown_keyword_raises_argument_error(qualname):
 def test_unknown_keyword_of_draw_and_to_json_is_argument_error():
     with pytest.raises(ArgumentError, match="draw\\(\\) got unknown keyword argument 'colour'"):
         _rc().draw(colour="red")
+
+
+# ---------------------------------------- public callables without **kwargs
+# public callables without **kwargs left undecorated (no ArgumentError), and why
+NOT_CHECKED = {
+    "lineargraph.numeric.codegen.GeneratedModel.rhs": "per-step right-hand side: no extra frame",
+    "lineargraph.numeric.codegen.GeneratedModel.jac": "per-step Jacobian: no extra frame",
+    "lineargraph.numeric.codegen.GeneratedModel.outputs": "per-sample outputs: no extra frame",
+    "lineargraph.numeric.codegen.BoundModel.rhs": "called by solve_ivp at every step",
+    "lineargraph.numeric.codegen.BoundModel.jac": "called by solve_ivp at every Jacobian update",
+    "lineargraph.numeric.codegen.BoundModel.u": "called at every output sample",
+    "lineargraph.numeric.codegen.BoundModel.function": "called in event functions at every step",
+}
+
+BOGUS = "lineargraph_no_such_keyword"
+
+
+def _checked(fn):
+    return getattr(fn, "__checked_arguments__", False)
+
+
+CHECKED = sorted(q for q, fn in PUBLIC.items() if _checked(fn))
+
+
+def test_every_public_callable_checks_its_arguments():
+    unchecked = sorted(q for q, fn in PUBLIC.items()
+                       if not _takes_var_kwargs(fn) and not _checked(fn) and q not in NOT_CHECKED)
+    assert not unchecked, ("public callables neither decorated with checked_arguments nor taking "
+                           f"**kwargs nor in NOT_CHECKED: {unchecked}")
+    stale = sorted(q for q in NOT_CHECKED if q not in PUBLIC or _checked(PUBLIC[q]))
+    assert not stale, f"NOT_CHECKED entries that are not undecorated public callables: {stale}"
+    both = sorted(q for q in CHECKED if _takes_var_kwargs(PUBLIC[q]))
+    assert not both, f"decorated callables with **kwargs (use check_kwargs): {both}"
+    assert len(CHECKED) > 100
+
+
+@pytest.mark.parametrize("qualname", CHECKED)
+def test_a_bogus_keyword_raises_argument_error(qualname):
+    fn = PUBLIC[qualname]
+    short = qualname.rsplit(".", 1)[1]
+    with pytest.raises(ArgumentError, match=rf"^{short}\(\) got unknown keyword argument "
+                                            rf"'{BOGUS}'") as e:
+        fn(**{BOGUS: 1})
+    assert type(e.value) is ArgumentError
+    assert e.value.__cause__ is None and e.value.__suppress_context__
+
+
+def test_methods_and_classmethods_raise_argument_error():
+    s = _rc()
+    with pytest.raises(ArgumentError, match=r"^branch\(\) got unknown keyword argument 'ky'; "
+                                            r"did you mean 'key'\?$"):
+        s.branch(ky="R")
+    with pytest.raises(ArgumentError, match=r"^from_dict\(\) got unknown keyword argument 'strict'"):
+        lg.System.from_dict(s.to_dict(), strict=True)
+    with pytest.raises(ArgumentError, match=r"^from_model\(\) got unknown keyword argument"):
+        lg.numeric.LTI.from_model(_model(), param={"R": 1.0})
+    r = lg.simulate(s, 1.0)
+    with pytest.raises(ArgumentError, match=r"^branch\(\) missing a required argument: 'name'$"):
+        r.branch()
+
+
+def test_missing_and_surplus_arguments_raise_argument_error():
+    with pytest.raises(ArgumentError, match=r"^modes\(\) missing a required argument: 'model'$"):
+        lg.analysis.modes()
+    with pytest.raises(ArgumentError, match=r"^natural_frequencies\(\) too many positional "
+                                            r"arguments$"):
+        lg.numeric.metrics.natural_frequencies([-1.0 + 2.0j], 2)
+    with pytest.raises(ArgumentError, match=r"^modes\(\) got unknown keyword argument 'param'; "
+                                            r"did you mean 'params'\?$"):
+        lg.analysis.modes(_model(), param={"R": 4.0})
+    with pytest.raises(ArgumentError, match=r"^normal_tree\(\) got unknown keyword arguments "
+                                            r"'a', 'b'"):
+        lg.core.tree.normal_tree(_rc(), b=1, a=2)
+    with pytest.raises(ArgumentError, match=r"^eigenvalues\(\) got multiple values for argument"):
+        lg.numeric.metrics.eigenvalues(np.eye(2)[None], A=np.eye(2)[None])
+    # and a good call gives what the undecorated function gives
+    assert lg.analysis.modes(_model(), params={"R": 4.0}).time_constants[0] == pytest.approx(2.0)
+
+
+def test_a_type_error_from_inside_is_not_an_argument_error():
+    s = _rc()
+
+    def u(t):
+        raise TypeError("my own bug")
+
+    with pytest.raises(TypeError, match="^my own bug$") as e:
+        lg.sim.simulate_linear(s.state_model(), [0.0, 1.0], u=u)
+    assert type(e.value) is TypeError
+    # an ArgumentError raised inside keeps its own message
+    with pytest.raises(ArgumentError, match="^model 'RC': params must be a dict of name to value, got list$"):
+        lg.analysis.modes(_model(), params=[("R", 1.0)])
+
+    @_api.checked_arguments
+    def deep(x):
+        return sum([x, "a"])
+
+    with pytest.raises(TypeError, match="unsupported operand") as e:
+        deep(1)
+    assert type(e.value) is TypeError
+
+
+def test_decorated_functions_keep_signature_docstring_and_doctests():
+    import doctest
+
+    from lineargraph.core.system import System
+    from lineargraph.numeric import metrics
+
+    fn = metrics.natural_frequencies
+    assert _checked(fn) and not _checked(fn.__wrapped__)
+    assert inspect.signature(fn) == inspect.signature(fn.__wrapped__)
+    assert str(inspect.signature(lg.analysis.modes)) == "(model, params=None, *, values=None)"
+    assert str(inspect.signature(System.branch)) == "(self, key)"
+    assert str(inspect.signature(System.from_dict)) == "(data)"
+    assert (fn.__name__, fn.__module__, fn.__doc__) == \
+        ("natural_frequencies", "lineargraph.numeric.metrics", fn.__wrapped__.__doc__)
+    found = {t.name for t in doctest.DocTestFinder().find(metrics) if t.examples}
+    assert "lineargraph.numeric.metrics.natural_frequencies" in found
+    assert pickle.loads(pickle.dumps(fn)) is fn  # dask ships it by reference
+    # the per-step functions stay plain methods
+    from lineargraph.numeric.codegen import BoundModel, GeneratedModel
+    assert not hasattr(GeneratedModel.rhs, "__wrapped__")
+    assert not hasattr(BoundModel.rhs, "__wrapped__")
 
 
 # ------------------------------------------------------------------ docstrings

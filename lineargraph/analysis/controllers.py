@@ -44,7 +44,7 @@ import numbers
 
 import sympy as sp
 
-from .._api import check_kwargs
+from .._api import check_kwargs, checked_arguments
 from ..exceptions import ModelError, ParameterError
 from ..core.parsing import to_expr
 from ..core.reduction import StateModel
@@ -206,6 +206,7 @@ class ControlledSystem:
         return self.system.name
 
 
+@checked_arguments
 def close_loop(model, controller):
     """Close ``controller`` around ``model`` (StateModel -> StateModel;
     System -> ControlledSystem).  The output is checked at once.

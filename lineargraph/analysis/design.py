@@ -35,7 +35,7 @@ import sympy as sp
 from . import controllers as control
 from . import lti_analysis as an
 from . import studies
-from .._api import check_kwargs, params_alias
+from .._api import check_kwargs, checked_arguments, params_alias
 from ..exceptions import AnalysisError
 
 __all__ = ["RootLocus", "root_locus", "PIDesign", "design_pi", "InputAuthority",
@@ -110,6 +110,7 @@ class RootLocus:
         return ax
 
 
+@checked_arguments
 def root_locus(model, *, output, source, gains, params=None, values=None):
     """Closed-loop poles for proportional gains ``gains``.
 
@@ -257,6 +258,7 @@ def design_pi(model, *, output, source, settling_time, overshoot, params=None, k
                     info["overshoot"], an.eigenvalues(final), final, resp, int(ok.sum()))
 
 
+@checked_arguments
 def with_values(model, values):
     """A copy of ``model`` with parameter ``values`` (name -> float) set.
 
@@ -307,6 +309,7 @@ class InputAuthority:
     controllable: bool
 
 
+@checked_arguments
 def input_authority(model, inputs, outputs, *, params=None, tol=1e-9, values=None):
     """Steady-state gain matrix, its rank and controllability for a choice
     of control inputs.
@@ -346,6 +349,7 @@ def input_authority(model, inputs, outputs, *, params=None, tol=1e-9, values=Non
                           c.controllable)
 
 
+@checked_arguments
 def steady_state_inputs(model, targets, inputs, *, params=None, fixed=None, report=(), values=None):
     """The constant levels of ``inputs`` that bring ``targets`` (output
     name -> value) to steady state, the other inputs held at ``fixed`` (or

@@ -32,7 +32,7 @@ import warnings
 
 import numpy as np
 
-from .._api import check_kwargs, params_alias
+from .._api import check_kwargs, checked_arguments, params_alias
 from ..exceptions import AnalysisError, SimulationError
 from ..sim.sensitivity import SensitivitySystem
 
@@ -142,6 +142,7 @@ def read_measurements(path, *, time="t", **kwargs):
     return Measurements(t, {h: np.asarray(v, float) for h, v in cols.items()}, source)
 
 
+@checked_arguments
 def write_measurements(path, t, data, *, time="t"):
     """Write a CSV readable by :func:`read_measurements` (NaN as empty cells).
 
@@ -239,6 +240,7 @@ class Estimate:
     message: str
     nfev: int
 
+    @checked_arguments
     def summary(self):
         """A text table of the estimates, standard errors and correlations."""
         w = max(len(p) for p in self.parameters)

@@ -27,7 +27,7 @@ from types import MappingProxyType
 import numpy as np
 import sympy as sp
 
-from .._api import check_kwargs, params_alias
+from .._api import check_kwargs, checked_arguments, params_alias
 from ..exceptions import AnalysisError
 from ..core.classification import t as _t
 from ..numeric.lti import (model_name, parameter_values)
@@ -68,6 +68,7 @@ class OperatingPoint:
     symbolic: bool
     model_name: str = ""
 
+    @checked_arguments
     def evalf(self, values):
         """The point as floats, ``values`` mapping parameter (and symbolic
         input) symbols or names to numbers.

@@ -35,7 +35,7 @@ from dataclasses import dataclass
 import numpy as np
 import sympy as sp
 
-from .._api import check_kwargs, params_alias
+from .._api import check_kwargs, checked_arguments, params_alias
 from ..exceptions import AnalysisError
 from ..core.model import StateModel
 from ..core.system import System
@@ -151,6 +151,7 @@ class Modes:
         nonzero real part."""
         return float(_metrics.stiffness_ratio(self.eigenvalues[None])[0])
 
+    @checked_arguments
     def table(self):
         """A text table of the modes."""
         rows = ["eigenvalue                      wn [rad/s]   zeta      tau [s]"]
@@ -160,6 +161,7 @@ class Modes:
         return "\n".join(rows)
 
 
+@checked_arguments
 def eigenvalues(model, params=None, *, values=None):
     """Eigenvalues of the state matrix, sorted by increasing ``|Re|``.
 
@@ -184,6 +186,7 @@ def eigenvalues(model, params=None, *, values=None):
     return modes(model, params).eigenvalues
 
 
+@checked_arguments
 def modes(model, params=None, *, values=None):
     """Eigenvalues, natural frequencies, damping ratios and time constants.
 
@@ -216,6 +219,7 @@ def modes(model, params=None, *, values=None):
                  _metrics.time_constants(lam)[0])
 
 
+@checked_arguments
 def stiffness_ratio(model, params=None, *, values=None):
     """``max |Re lambda| / min |Re lambda|`` of the state matrix.
 
@@ -242,6 +246,7 @@ def stiffness_ratio(model, params=None, *, values=None):
 
 
 # --------------------------------------------------------- transfer functions
+@checked_arguments
 def transfer_matrix(model, *, params=None, inputs=None, outputs=None, values=None):
     """The symbolic transfer matrix ``C (sI - A)^-1 B + D`` in :data:`s`,
     each entry cancelled.
@@ -300,6 +305,7 @@ def transfer_matrix(model, *, params=None, inputs=None, outputs=None, values=Non
                        else sp.factor(sp.cancel(sp.together(e)), s))
 
 
+@checked_arguments
 def transfer_function(model, input, output, *, params=None, values=None):
     """The symbolic transfer function from ``input`` to ``output``.
 
@@ -461,6 +467,7 @@ class FrequencyResponse:
     inputs: tuple
     outputs: tuple
 
+    @checked_arguments
     def magnitude(self, output=0, input=0):
         """``|H(j omega)|`` of one entry.
 
@@ -471,6 +478,7 @@ class FrequencyResponse:
         """
         return np.abs(self._h(output, input))
 
+    @checked_arguments
     def magnitude_db(self, output=0, input=0):
         """``20 log10 |H(j omega)|`` of one entry.
 
@@ -481,6 +489,7 @@ class FrequencyResponse:
         """
         return 20 * np.log10(self.magnitude(output, input))
 
+    @checked_arguments
     def phase_deg(self, output=0, input=0):
         """Unwrapped phase in degrees.
 
@@ -495,6 +504,7 @@ class FrequencyResponse:
         return self.H[:, name_index(self.outputs, output, "output", "response"),
                       name_index(self.inputs, input, "input", "response")]
 
+    @checked_arguments
     def plot(self, output=0, input=0, axes=None):
         """Bode plot (magnitude in dB and phase in degrees); returns the figure.
 
@@ -560,6 +570,7 @@ def frequency_response(model, omega=None, *, input=None, output=None, params=Non
                              sys.inputs, sys.outputs)
 
 
+@checked_arguments
 def bode_plot(model, input=0, output=0, omega=None, *, params=None, axes=None, values=None):
     """Bode plot of one input-output pair; returns the matplotlib figure.
 
@@ -594,6 +605,7 @@ def bode_plot(model, input=0, output=0, omega=None, *, params=None, axes=None, v
 
 
 # --------------------------------------------------- gains, controllability
+@checked_arguments
 def steady_state_gain(model, *, inputs=None, outputs=None, params=None, values=None):
     """DC gain ``G(0) = D - C A^-1 B`` (outputs x inputs).
 
@@ -654,6 +666,7 @@ class Controllability:
     margins: np.ndarray
 
 
+@checked_arguments
 def controllability(model, inputs=None, *, params=None, tol=1e-9, values=None):
     """Which modes ``inputs`` can move (PBH test, robust to stiffness).
 

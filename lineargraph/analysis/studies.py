@@ -45,7 +45,7 @@ import numpy as np
 import sympy as sp
 
 from .lti_analysis import eigenvalues, name_index, parameter_values, symbolic_matrices
-from .._api import check_kwargs, params_alias, require_extra
+from .._api import check_kwargs, checked_arguments, params_alias, require_extra
 from ..numeric import metrics as _metrics
 from ..exceptions import AnalysisError, MissingExtraError, ParameterError
 from ..sim.sensitivity import sensitivities
@@ -172,6 +172,7 @@ class StudyResult:
             raise AnalysisError(f"study has no metric {metric!r}; it has "
                                 f"{', '.join(self.results)}") from None
 
+    @checked_arguments
     def to_dataframe(self):
         """A pandas DataFrame of the parameters and the scalar metrics
         (per output for (N, ny) metrics)."""

@@ -26,6 +26,7 @@ from types import MappingProxyType
 
 import sympy as sp
 
+from .._api import checked_arguments
 from .domains import DOMAINS
 from .elements import EnergyType
 
@@ -116,6 +117,7 @@ class Variables:
         return self.across[branch] if etype is EnergyType.A else self.through[branch]
 
 
+@checked_arguments
 def variables(system, tree=None):
     """Symbols and classification for ``system`` under ``tree``.
 

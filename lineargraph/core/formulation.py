@@ -30,6 +30,7 @@ from types import MappingProxyType
 
 import sympy as sp
 
+from .._api import checked_arguments
 from .elements import EnergyType
 from .classification import derivative_symbol, variables
 
@@ -151,6 +152,7 @@ def causal_equations(system, tree, across=None, through=None, param=None):
     return tuple(out)
 
 
+@checked_arguments
 def equations(system, tree=None):
     """The equations of ``system`` under ``tree`` (default: its normal tree).
 

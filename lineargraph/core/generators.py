@@ -19,6 +19,7 @@ Examples
 
 import random
 
+from .._api import checked_arguments
 from ..exceptions import ParameterError
 from .system import System
 
@@ -33,6 +34,7 @@ def _check(n, values, seed):
     return random.Random(seed)
 
 
+@checked_arguments
 def rlc_ladder(n, *, values="random", seed=0):
     """An ``n``-section RLC ladder: a voltage source ``Vs`` at the input,
     per section ``k`` a series resistor ``Rk`` and inductor ``Lk`` and a
@@ -71,6 +73,7 @@ def rlc_ladder(n, *, values="random", seed=0):
     return s
 
 
+@checked_arguments
 def msd_chain(n, *, values="random", seed=0):
     """An ``n``-mass chain: a force source ``Fs`` on the first mass, each
     mass ``mk`` joined to the previous one (the first to the wall) by a
@@ -105,6 +108,7 @@ def msd_chain(n, *, values="random", seed=0):
     return s
 
 
+@checked_arguments
 def dc_motor_drive(system, rack="v", *, damper_first=False):
     """Declare on ``system`` a DC motor driving a rack through a gear and a
     rack and pinion (thesis chapter 3, the drive of chapters 4 and 6).

@@ -27,6 +27,7 @@ Examples
 import importlib.util
 import os
 
+from .._api import checked_arguments
 from ..exceptions import ParseError
 from .system import System
 
@@ -74,6 +75,7 @@ def from_json(text):
     return System.from_json(text)
 
 
+@checked_arguments
 def save(system, path):
     """Write ``system`` to ``path`` as JSON: :meth:`System.save`.
 
@@ -87,6 +89,7 @@ def save(system, path):
     system.save(path)
 
 
+@checked_arguments
 def load(path):
     """Read a System from a JSON file written by :func:`save`.
 
@@ -110,6 +113,7 @@ def load(path):
     return System.from_json(text)
 
 
+@checked_arguments
 def load_model(path, parameter_set=None):
     """Load a model: a Python model file (code, executed) or a saved JSON
     system (data, never executed).

@@ -22,7 +22,7 @@ from types import MappingProxyType
 
 import sympy as sp
 
-from .._api import params_alias
+from .._api import checked_arguments, params_alias
 from ..exceptions import ModelError
 from .parameters import resolve_parameters
 from .parsing import to_expr
@@ -158,12 +158,14 @@ class StateModel:
         return self._linear(list(self.output_exprs), list(self.inputs))
 
     # ------------------------------------------------------------ queries
+    @checked_arguments
     def symbols(self):
         """Every name an output expression may use, mapped to its symbol."""
         table = {s.name: s for s in self.observed}
         table.update({s.name: s for s in self.states + self.inputs + self.parameters})
         return table
 
+    @checked_arguments
     def express(self, expr):
         """``expr`` (a string or sympy expression of branch variables,
         states, inputs and parameters) as an expression of states and inputs.
@@ -194,6 +196,7 @@ class StateModel:
         obs = self.observed
         return _tidy(e.xreplace({s: obs[s] for s in e.free_symbols if s in obs}))
 
+    @checked_arguments
     def with_outputs(self, outputs):
         """A copy of the model with ``outputs`` (names or expressions).
 
@@ -220,6 +223,7 @@ class StateModel:
         d.update(outputs=tuple(names), output_exprs=tuple(exprs))
         return StateModel(**d)
 
+    @checked_arguments
     def numeric_values(self, params=None, *, values=None):
         """Every parameter's numeric value (name to float).
 

@@ -24,7 +24,7 @@ from fractions import Fraction
 import sympy as sp
 
 from .domains import DOMAINS
-from .._api import require_extra
+from .._api import checked_arguments, require_extra
 from .elements import KINDS
 from .parsing import to_expr
 from ..exceptions import UnitError
@@ -35,6 +35,7 @@ __all__ = ["ureg", "Dimension", "dimension", "variable_unit", "parameter_unit",
 _UREG = None
 
 
+@checked_arguments
 def ureg():
     """The shared pint UnitRegistry (pint imported on first use).
 
@@ -113,6 +114,7 @@ _DIM_CACHE = {}
 _NAMED = None
 
 
+@checked_arguments
 def dimension(unit):
     """The :class:`Dimension` of a pint unit string (or a Dimension).
 
@@ -199,6 +201,7 @@ def unit_names():
     return _NAMED
 
 
+@checked_arguments
 def variable_unit(domain, which):
     """SI unit of the ``"across"`` or ``"through"`` variable of ``domain``.
 
@@ -264,6 +267,7 @@ def _two_port_unit(system, el):
     return f"({d1.across_unit})/({d2.through_unit})"
 
 
+@checked_arguments
 def parameter_dimension(system, element):
     """The :class:`Dimension` the parameter (expression) of ``element`` must
     have, or None when the kind does not fix it (sources, nonlinear laws,
@@ -294,6 +298,7 @@ def parameter_dimension(system, element):
     return None
 
 
+@checked_arguments
 def parameter_unit(system, element):
     """The SI unit (pint syntax) of the value given for ``element`` (its
     ``value=`` or ``set_values`` entry), or None when not fixed.
@@ -363,6 +368,7 @@ def _guard_quantity_text(text, where):
         raise UnitError(f"{where}: chained powers are not allowed in {text!r}")
 
 
+@checked_arguments
 def to_si(text, element=None, expected=None):
     """Convert a value string with a unit to an SI float.
 
@@ -717,6 +723,7 @@ class ChainedTable:
         return default
 
 
+@checked_arguments
 def dimension_of(expr, units, where="expression"):
     """The dimension of ``expr`` given the units of its symbols.
 

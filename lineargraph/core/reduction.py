@@ -50,6 +50,7 @@ from sympy.polys.matrices import DomainMatrix
 from sympy.polys.matrices.exceptions import DMNonInvertibleMatrixError
 from sympy.polys.polyerrors import CoercionFailed
 
+from .._api import checked_arguments
 from .elements import EnergyType
 from .formulation import equations
 from ..exceptions import ModelError
@@ -230,6 +231,7 @@ def _collect_affine(e, xs):
     return sp.Add(*[c * x for x, c in coeffs.items()])
 
 
+@checked_arguments
 def state_model(system, tree=None, outputs=None, *, equation_set=None):
     """Derive the state model of ``system``.
 

@@ -70,7 +70,7 @@ from .reduction import state_model
 from .tree import normal_tree
 from .validation import branch_domains, validate
 from .views import resolve_view
-from .._api import check_kwargs, suggest
+from .._api import check_kwargs, checked_arguments, suggest
 
 __all__ = ["System", "ParameterValues"]
 
@@ -285,6 +285,7 @@ class System:
         """Branch keys in declaration order."""
         return [b for keys in self._branch_keys.values() for b in keys]
 
+    @checked_arguments
     def branch(self, key):
         """The edge ``(n1, n2, attrs)`` of branch ``key``.
 
@@ -312,6 +313,7 @@ class System:
     def _changed(self):
         self._cache.clear()
 
+    @checked_arguments
     def copy(self):
         """An independent copy of the system (the same graph, values,
         reference nodes, tree requests and declared units), made in time
@@ -487,6 +489,7 @@ class System:
     def _is_ground(self, node, dom):
         return node == dom.ground or node in self.grounds
 
+    @checked_arguments
     def ground(self, node, domain):
         """Declare ``node`` a reference node of ``domain`` (besides the
         default ``gnd_*`` names).
@@ -802,6 +805,7 @@ class System:
             self._changed()
             raise
 
+    @checked_arguments
     def coulomb_level(self, name):
         """The Coulomb level of friction element ``name``: its input value
         (:meth:`set_values`) or its numeric source value; None if neither.
@@ -1026,6 +1030,7 @@ class System:
                 raise
 
     # ------------------------------------------------------------- editing
+    @checked_arguments
     def remove(self, name):
         """Remove element ``name`` (both branches of a two-port).
 
@@ -1126,6 +1131,7 @@ class System:
 
         return self.cached("owners", build)
 
+    @checked_arguments
     def owner_of(self, symbol):
         """The name of the element that owns parameter or input ``symbol``, or None.
 
@@ -1144,6 +1150,7 @@ class System:
         el = self._owners().get(symbol)
         return None if el is None else el.name
 
+    @checked_arguments
     def parameter_names(self):
         """Names of all parameter symbols (not inputs), as a set.
 
@@ -1163,6 +1170,7 @@ class System:
                 names |= {s.name for s in e.value.free_symbols} - {"t"}
         return names - self.input_names()
 
+    @checked_arguments
     def input_names(self):
         """Names of the inputs (one per source), as a set.
 
@@ -1174,6 +1182,7 @@ class System:
         return {name for name, e in self.elements.items() if e.etype.is_source}
 
     # ------------------------------------------------------------- pipeline
+    @checked_arguments
     def validate(self):
         """Check the system; raise the package's own error naming what is
         wrong.  Returns the system itself.
@@ -1195,6 +1204,7 @@ class System:
         validate(self)
         return self
 
+    @checked_arguments
     def cached(self, key, fn):
         """``fn()``, computed once per ``key`` until the system changes (for
         the package: the derived trees, equations, models and friction modes
@@ -1218,6 +1228,7 @@ class System:
             self._cache[key] = fn()
         return self._cache[key]
 
+    @checked_arguments
     def normal_tree(self, keep_in_tree=None, keep_in_links=None):
         """The normal tree (see :func:`lineargraph.core.tree.normal_tree`).
 
@@ -1230,6 +1241,7 @@ class System:
         kl = tuple(self.keep_in_links if keep_in_links is None else keep_in_links)
         return self.cached(("tree", kt, kl), lambda: normal_tree(self, kt, kl))
 
+    @checked_arguments
     def variables(self, keep_in_tree=None, keep_in_links=None):
         """Primary, secondary and state variables (see :mod:`lineargraph.core.classification`).
 
@@ -1240,6 +1252,7 @@ class System:
         """
         return variables(self, self.normal_tree(keep_in_tree, keep_in_links))
 
+    @checked_arguments
     def equations(self, keep_in_tree=None, keep_in_links=None):
         """Elemental, continuity and compatibility equations
         (see :func:`lineargraph.core.formulation.equations`).
@@ -1252,6 +1265,7 @@ class System:
         tree = self.normal_tree(keep_in_tree, keep_in_links)
         return self.cached(("eqs", tree.tree, tree.links), lambda: equations(self, tree))
 
+    @checked_arguments
     def state_model(self, outputs=None, keep_in_tree=None, keep_in_links=None):
         """The symbolic state model (see :func:`lineargraph.core.reduction.state_model`).
 
@@ -1288,6 +1302,7 @@ class System:
         return resolve_view("draw")(self, view, **kwargs)
 
     # ------------------------------------------------------------------ I/O
+    @checked_arguments
     def to_dict(self):
         """The system as a JSON-ready dict: networkx node-link data of the
         graph, with graph attributes ``format``, ``version``, ``name``,
@@ -1314,6 +1329,7 @@ class System:
         return data
 
     @classmethod
+    @checked_arguments
     def from_dict(cls, data):
         """Rebuild a System from :meth:`to_dict` output, through the DSL, so
         every check a model file gets applies to a saved system too.
@@ -1348,6 +1364,7 @@ class System:
         """
         return _Reader(cls, data).system
 
+    @checked_arguments
     def to_json(self, indent=1):
         """The system as a JSON string (see :meth:`to_dict`).
 
@@ -1370,6 +1387,7 @@ class System:
         return json.dumps(self.to_dict(), indent=indent)
 
     @classmethod
+    @checked_arguments
     def from_json(cls, text):
         """Read a system from a JSON string written by :meth:`to_json`.
 
@@ -1401,6 +1419,7 @@ class System:
             raise ParseError(f"saved system: not valid JSON ({exc})") from None
         return cls.from_dict(data)
 
+    @checked_arguments
     def save(self, path):
         """Write the system to a JSON file (see :func:`lineargraph.core.io.load`).
 

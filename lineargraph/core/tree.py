@@ -39,6 +39,7 @@ from types import MappingProxyType
 
 import networkx as nx
 
+from .._api import checked_arguments
 from .domains import DOMAINS
 from .elements import PRIORITY, EnergyType
 from ..exceptions import TreeError
@@ -136,6 +137,7 @@ def _branch_table(system):
     return rows
 
 
+@checked_arguments
 def normal_tree(system, keep_in_tree=(), keep_in_links=()):
     """Choose a normal tree of ``system``.
 

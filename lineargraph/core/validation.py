@@ -9,6 +9,7 @@ sources, cut-sets of through sources) are found by
 
 import difflib
 
+from .._api import checked_arguments
 from .domains import DOMAINS
 from ..exceptions import TopologyError
 
@@ -84,6 +85,7 @@ def branch_domains(system):
     return edge_dom, node_dom
 
 
+@checked_arguments
 def validate(system):
     """Raise :class:`~lineargraph.exceptions.TopologyError` on an ill-formed
     graph; return None.  A pure check: the system is not changed.

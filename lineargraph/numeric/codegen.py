@@ -40,7 +40,7 @@ import weakref
 import numpy as np
 import sympy as sp
 
-from .._api import require_extra
+from .._api import checked_arguments, require_extra
 from ..core.parameters import resolve_parameters
 from ..exceptions import ParameterError, SimulationError
 from ..core.classification import t as T_SYMBOL
@@ -48,6 +48,7 @@ from ..core.classification import t as T_SYMBOL
 __all__ = ["GeneratedModel", "BoundModel", "generate", "lambdify", "lambdify_array"]
 
 
+@checked_arguments
 def lambdify(args, exprs, what="function"):
     """``sympy.lambdify`` of a list of expressions with CSE, returning a
     function that gives a float numpy array.
@@ -100,6 +101,7 @@ def _no_heaviside(e):
     return e.replace(lambda a: isinstance(a, sp.Heaviside), lambda a: _H(a.args[0]))
 
 
+@checked_arguments
 def lambdify_array(args, exprs, what="function", shape=None):
     """Like :func:`lambdify`, but the generated function itself builds and
     returns the float array (one Python call per evaluation: what the
@@ -217,6 +219,7 @@ class GeneratedModel:
         self.orderings = order
 
     # ----------------------------------------------------------- parameters
+    @checked_arguments
     def parameter_vector(self, params=None):
         """The parameter vector ``p``: the defaults with ``params`` (a dict by
         name) overriding them.  Raises :class:`ParameterError` naming a
@@ -293,6 +296,7 @@ class GeneratedModel:
         """
         return self._out(t, x, u, self._pvec(p))
 
+    @checked_arguments
     def function(self, exprs, what="expressions"):
         """A ``(t, x, u, p)`` function of any expressions of the model's
         states, inputs and parameters.
@@ -306,6 +310,7 @@ class GeneratedModel:
         """
         return lambdify((T_SYMBOL, self._x, self._u, self._ps), list(exprs), what)
 
+    @checked_arguments
     def bind(self, params=None, inputs=None, backend="numpy"):
         """A :class:`BoundModel`: the functions with the parameter values and
         the non-callable inputs folded into the expressions; ``backend``
@@ -502,6 +507,7 @@ def jacobian(exprs, wrt):
     return M.xreplace(back)
 
 
+@checked_arguments
 def generate(model, params=None):
     """Generate the numpy functions of ``model``.
 

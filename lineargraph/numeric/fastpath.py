@@ -48,7 +48,7 @@ from ..core.elements import EnergyType
 from ..core.formulation import causal_equations
 from ..core.reduction import (dependency_blocks, higher_index_error, input_derivative_error,
                               loop_label, singular_error, source_values, storage_label)
-from .._api import params_alias
+from .._api import checked_arguments, params_alias
 from ..core.parameters import resolve_parameters
 from ..exceptions import ModelError, ParameterError
 from ..core.tree import gc_paused
@@ -89,6 +89,7 @@ def _combine(out, row, c):
         out[k] = out.get(k, 0.0) + c * v
 
 
+@checked_arguments
 def numeric_state_space(system, outputs=None, params=None, *, keep_in_tree=None,
                         keep_in_links=None, sparse=None, values=None):
     """The numeric state-space matrices of a linear ``system``.

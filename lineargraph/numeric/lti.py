@@ -27,7 +27,7 @@ import numpy as np
 import scipy.sparse as sps
 import sympy as sp
 
-from .._api import params_alias
+from .._api import checked_arguments, params_alias
 from ..core.model import StateModel
 from ..core.parameters import resolve_parameters
 from ..exceptions import AnalysisError, ModelError
@@ -39,6 +39,7 @@ def model_name(model):
     return getattr(model, "name", "model")
 
 
+@checked_arguments
 def name_index(names, which, what, where, error=AnalysisError):
     """Index of ``which`` (a name, a symbol or an int) in ``names``.
 
@@ -89,6 +90,7 @@ def aslist(x):
     return list(x) if isinstance(x, (list, tuple)) else [x]
 
 
+@checked_arguments
 def parameter_values(model, params=None, *, allow_missing=False, values=None):
     """The numeric value of every parameter of ``model``: its own
     ``values`` updated with ``params``.
@@ -130,6 +132,7 @@ def parameter_values(model, params=None, *, allow_missing=False, values=None):
     return {syms[n]: v for n, v in vals.items()}
 
 
+@checked_arguments
 def symbolic_matrices(model):
     """``(A, B, C, D)`` of a linear StateModel as sympy matrices (``C = I``,
     ``D = 0`` when it has no outputs) and the output names.
@@ -270,6 +273,7 @@ class LTI:
         """Whether the matrices are scipy.sparse."""
         return sps.issparse(self.A)
 
+    @checked_arguments
     def dense(self):
         """The same model with dense numpy arrays (itself when dense).
 
@@ -282,6 +286,7 @@ class LTI:
             return self
         return replace(self, **{k: getattr(self, k).toarray() for k in "ABCD"})
 
+    @checked_arguments
     def select(self, inputs=None, outputs=None):
         """The sub-system from ``inputs`` to ``outputs`` (names or indices;
         default all).
@@ -331,6 +336,7 @@ class LTI:
 
     # ------------------------------------------------------- conversions
     @classmethod
+    @checked_arguments
     def from_model(cls, model, params=None, *, values=None):
         """The numbers of a linear StateModel: ``A, B, C, D`` at the model's
         parameter values, ``params`` overriding them.
@@ -387,6 +393,7 @@ class LTI:
                    values={p.name: v for p, v in pv.items()},
                    input_values=dict(model.input_values), name=name)
 
+    @checked_arguments
     def to_state_model(self):
         """A :class:`~lineargraph.StateModel` of these numbers (no
         parameters, no tree): ``x' = A x + B u`` with the outputs ``C x + D u``

@@ -33,6 +33,7 @@ array([-1., -2.])
 
 import numpy as np
 
+from .._api import checked_arguments
 from ..exceptions import AnalysisError
 
 __all__ = ["eigenvalues", "natural_frequencies", "damping_ratios", "time_constants",
@@ -60,6 +61,7 @@ def _names(names, n, prefix):
 
 
 # ------------------------------------------------------------------- modes
+@checked_arguments
 def eigenvalues(A):
     """Eigenvalues of each state matrix, in one order: increasing
     ``|Re lambda|``, ties by increasing ``Im lambda``.
@@ -88,6 +90,7 @@ def eigenvalues(A):
     return np.take_along_axis(lam, order, axis=-1)
 
 
+@checked_arguments
 def natural_frequencies(lam):
     """``|lambda|``, rad/s, of eigenvalues ``lam`` (any shape).
 
@@ -109,6 +112,7 @@ def natural_frequencies(lam):
     return np.abs(np.asarray(lam, complex))
 
 
+@checked_arguments
 def damping_ratios(lam):
     """``-Re(lambda) / |lambda|`` (1 for a pole at zero).
 
@@ -132,6 +136,7 @@ def damping_ratios(lam):
     return np.where(wn > 0, -lam.real / np.where(wn > 0, wn, 1.0), 1.0)
 
 
+@checked_arguments
 def time_constants(lam):
     """``-1 / Re(lambda)``: ``inf`` for a pole on the imaginary axis,
     negative for an unstable one.
@@ -155,6 +160,7 @@ def time_constants(lam):
     return np.where(re != 0, -1.0 / np.where(re != 0, re, 1.0), np.inf)
 
 
+@checked_arguments
 def spectral_abscissa(lam):
     """The largest real part of each row of eigenvalues (``-inf`` for no
     states).
@@ -177,6 +183,7 @@ def spectral_abscissa(lam):
     return np.max(np.asarray(lam, complex).real, axis=-1, initial=-np.inf)
 
 
+@checked_arguments
 def min_damping(lam):
     """The smallest damping ratio of each row of eigenvalues (1 for no
     states).
@@ -199,6 +206,7 @@ def min_damping(lam):
     return np.min(damping_ratios(lam), axis=-1, initial=1.0)
 
 
+@checked_arguments
 def stiffness_ratio(lam):
     """``max |Re lambda| / min |Re lambda|`` over the eigenvalues of each row
     with nonzero real part (1 when there are none).
@@ -227,6 +235,7 @@ def stiffness_ratio(lam):
 
 
 # -------------------------------------------------------- frequency domain
+@checked_arguments
 def frequency_response(A, B, C, D, omega):
     """``H(j omega) = C (j omega I - A)^-1 B + D`` on the grid ``omega``.
 
@@ -286,6 +295,7 @@ def _free_integrator(A, states):
     return ", ".join(str(states[i]) for i in idx)
 
 
+@checked_arguments
 def dc_gain(A, B, C, D, *, states=None, name="model"):
     """DC gain ``G(0) = D - C A^-1 B`` of each system.
 
@@ -402,6 +412,7 @@ def _response(A, B, C, t, kind):
     return y
 
 
+@checked_arguments
 def step_response(A, B, C, D, t):
     """Responses from rest to a unit step of each input, exact at the
     samples ``t`` (any increasing grid, even uneven).
@@ -439,6 +450,7 @@ def step_response(A, B, C, D, t):
     return _response(A, B, C, t, "step") + D[:, None]
 
 
+@checked_arguments
 def impulse_response(A, B, C, t):
     """Responses ``C e^(At) B`` to a unit impulse of each input (the
     ``D delta(t)`` term left out).
@@ -474,6 +486,7 @@ def impulse_response(A, B, C, t):
     return _response(A, B, C, t, "impulse")
 
 
+@checked_arguments
 def step_info(t, y, *, settling=0.02):
     """Step characteristics along the last axis of ``y`` (time samples at
     ``t``): final value, overshoot (percent), rise time (10-90 %), settling
@@ -529,6 +542,7 @@ def step_info(t, y, *, settling=0.02):
 
 
 # ------------------------------------------------------------- default grids
+@checked_arguments
 def time_grid(lam, n=1000):
     """A time grid over seven of the slowest stable time constants of the
     eigenvalues ``lam`` (one system, shape (n_states,)).
@@ -560,6 +574,7 @@ def time_grid(lam, n=1000):
     return np.linspace(0.0, 7.0 / slow, n)
 
 
+@checked_arguments
 def frequency_grid(lam, n=500):
     """A log grid from a hundredth of the slowest to a hundred times the
     fastest natural frequency of the eigenvalues ``lam`` (one system).

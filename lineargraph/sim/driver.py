@@ -42,7 +42,7 @@ from scipy import integrate, optimize
 
 from ..numeric.codegen import generate
 from ..numeric.lti import LTI
-from .._api import check_kwargs
+from .._api import check_kwargs, checked_arguments
 from ..core.parameters import resolve_parameters
 from ..exceptions import ArgumentError, ModelError, ParameterError, SimulationError
 from ..core.parsing import to_expr
@@ -58,6 +58,7 @@ _METHODS = {"RK45": integrate.RK45, "RK23": integrate.RK23, "DOP853": integrate.
             "Radau": integrate.Radau, "BDF": integrate.BDF, "LSODA": integrate.LSODA}
 _IMPLICIT = {"Radau", "BDF", "LSODA"}
 
+@checked_arguments
 def choose_method(jac, t_end):
     """``(method, info)`` from the eigenvalues of the Jacobian ``jac``
     (an array) at the initial state.

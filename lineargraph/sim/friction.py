@@ -54,7 +54,7 @@ import numbers
 
 import sympy as sp
 
-from .._api import check_kwargs
+from .._api import check_kwargs, checked_arguments
 from ..exceptions import ModelError, ParameterError, TreeError
 from ..core.reduction import StateModel
 from ..core.classification import derivative_symbol
@@ -174,6 +174,7 @@ def mark(system, name, *, Fs=None, Bv=0.0, vs=None, smooth=None, **kwargs):
     system.set_friction(name, Fs=Fs, Bv=Bv, vs=vs, smooth=smooth)
 
 
+@checked_arguments
 def elements(system):
     """The friction elements of ``system``: a dict name -> :class:`FrictionSpec`
     (their element data, with the Coulomb level resolved).
@@ -204,6 +205,7 @@ def elements(system):
     return out
 
 
+@checked_arguments
 def friction_law(spec, U, direction):
     """The slip law ``F(U)`` of ``spec`` in symbols (direction a symbol or
     +-1): ``d*(Fc + (Fs-Fc)*exp(-(U/vs)^2)) + Bv*U``; with ``smooth`` the

@@ -26,6 +26,7 @@ import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sps
 
+from .._api import checked_arguments
 from ..core.model import StateModel
 from ..core.system import System
 from ..exceptions import AnalysisError, SimulationError
@@ -57,6 +58,7 @@ def _as_ss(model, outputs):
                           f"{type(model).__name__}")
 
 
+@checked_arguments
 def discretize(ss, dt):
     """Exact zero-order-hold discretisation ``(Ad, Bd)`` of ``ss`` (dense).
 
@@ -103,6 +105,7 @@ def _inputs_on_grid(u, t, nu):
     return U
 
 
+@checked_arguments
 def simulate_linear(model, t, x0=None, u=None, *, outputs=None, method="auto"):
     """Simulate a linear model exactly on the uniform grid ``t``.
 
@@ -197,6 +200,7 @@ def _linear_outputs(ss, X, U):
     return X @ C.T + U @ D.T
 
 
+@checked_arguments
 def sparse_rhs(model, u=None):
     """``(fun, jac)`` for :func:`scipy.integrate.solve_ivp` of a linear model:
     ``fun(t, x) = A x + B u(t)`` with a sparse ``A``, and ``jac`` the sparse

@@ -27,7 +27,7 @@ import warnings
 
 import numpy as np
 
-from .._api import require_extra
+from .._api import checked_arguments, require_extra
 from ..exceptions import AnalysisError, SimulationError
 from ..numeric import metrics as _metrics
 from ..numeric.lti import name_index
@@ -41,6 +41,7 @@ for _d in DOMAINS.values():
     _UNIT[_d.through_letter] = _d.through_unit
 
 
+@checked_arguments
 def unit_of(name):
     """The SI unit of a branch variable from its name (``U_m`` -> ``m/s``),
     or ``""`` when the name is not a branch variable (an expression such as
@@ -68,6 +69,7 @@ def unit_of(name):
     return ""
 
 
+@checked_arguments
 def step_info(t, y, *, settling=0.02):
     """Final value, overshoot (percent), rise time (10-90 %) and settling
     time (last exit from the ``settling`` band) of a step response.
@@ -263,6 +265,7 @@ class SimulationResult:
     def _index(self, names, which, what):
         return name_index(names, which, what, f"the result of {self.name!r}", SimulationError)
 
+    @checked_arguments
     def sensitivity(self, output, parameter):
         """``dy/dp`` of one output (name or index) to one parameter, (nt,).
 
@@ -297,16 +300,19 @@ class SimulationResult:
             self.sensitivity(0, 0)  # raises the error naming the remedy
         return np.array([self.values[k] for k in self.parameters])
 
+    @checked_arguments
     def relative(self):
         """Relative sensitivities ``(p / y) dy/dp``, NaN where ``y = 0``."""
         p = self._pvalues()
         with np.errstate(divide="ignore", invalid="ignore"):
             return np.where(self.y[:, :, None] != 0, self.S * p / self.y[:, :, None], np.nan)
 
+    @checked_arguments
     def scaled(self):
         """``p dy/dp``: the change of ``y`` per relative change of ``p``."""
         return self.S * self._pvalues()
 
+    @checked_arguments
     def branch(self, name):
         """Any branch variable (or expression of branch variables, states,
         inputs and parameters) at every time of the result, recomputed from
@@ -352,6 +358,7 @@ class SimulationResult:
                 "StateModel instead)")
         return np.asarray(self._branch(name), dtype=float).reshape(self.t.size)
 
+    @checked_arguments
     def info(self, output=0, settling=0.02):
         """Step characteristics of one output (name or index): see
         :func:`step_info`.
@@ -378,6 +385,7 @@ class SimulationResult:
         cols = list(self.states + self.outputs + self.sensitivity_names)
         return cols + [str(v) for v in variables or ()]
 
+    @checked_arguments
     def to_dataframe(self, variables=None):
         """A pandas DataFrame indexed by ``t``: the states, the outputs, the
         sensitivities and the extra ``variables`` (names of branch
@@ -412,6 +420,7 @@ class SimulationResult:
         cols = {c: self[c] for c in self._columns(variables)}
         return pd.DataFrame(cols, index=pd.Index(self.t, name="t"))
 
+    @checked_arguments
     def to_csv(self, path, variables=None):
         """Write ``t``, the states, the outputs, the sensitivities (and
         ``variables``) as CSV.
@@ -431,6 +440,7 @@ class SimulationResult:
                    fmt="%.12g")
 
     # -------------------------------------------------------------- plot
+    @checked_arguments
     def unit(self, name):
         """The SI unit of a signal: from the domain of a branch variable
         (``U_m`` -> ``m/s``), of the source of an input (``Vs`` -> ``V``),
@@ -469,6 +479,7 @@ class SimulationResult:
                 return unit_of(k)
         return ""
 
+    @checked_arguments
     def label(self, name):
         """``"name [unit]"`` (or the name when its unit is unknown).
 

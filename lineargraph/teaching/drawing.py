@@ -34,7 +34,7 @@ import networkx as nx
 
 from ..core.domains import DOMAINS
 from ..core.elements import EnergyType
-from .._api import check_kwargs
+from .._api import check_kwargs, checked_arguments
 from ..exceptions import ArgumentError
 
 __all__ = ["draw", "layout", "branch_artists", "TYPE_COLORS", "TREE_STYLE", "LINK_STYLE",
@@ -84,6 +84,7 @@ def _ground_counts(system):
     return cnt
 
 
+@checked_arguments
 def layout(system, dx=1.0, dy=2.2, gap=1.2, fan=1.2):
     """Node positions ``{node: (x, y)}`` and component boxes.
 
@@ -186,6 +187,7 @@ def _comp_key(system, comp):
     return min(order.get(n, 1e9) for n in comp)
 
 
+@checked_arguments
 def branch_artists(ax):
     """``{branch: artist}`` of the branch arcs drawn on ``ax``.
 

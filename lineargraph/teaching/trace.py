@@ -42,7 +42,7 @@ from ..core.model import StateModel
 from ..core.parsing import parse_expr
 from ..core.printing import latex
 from ..core.system import System
-from .._api import check_kwargs
+from .._api import check_kwargs, checked_arguments
 from ..exceptions import ModelError, ParseError
 from ..core.classification import derivative_symbol
 
@@ -260,6 +260,7 @@ def derivation(source, state, system=None, keep_in_tree=None, keep_in_links=None
     return Derivation(x, tuple(steps))
 
 
+@checked_arguments
 def derivations(source, system=None, keep_in_tree=None, keep_in_links=None):
     """:func:`derivation` of every state, in state order.
 

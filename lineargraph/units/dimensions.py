@@ -66,7 +66,7 @@ import sympy as sp
 
 from ..core.domains import DOMAINS
 from ..core.elements import EnergyType
-from .._api import suggest
+from .._api import checked_arguments, suggest
 from ..core.parsing import to_expr
 from ..exceptions import LineargraphError, ParameterError, UnitError
 
@@ -120,6 +120,7 @@ def declare(system, units=None, **kwargs):
     system.graph.graph["units"] = out
 
 
+@checked_arguments
 def declared_units(system):
     """The declared units of ``system`` (name to unit string).
 
@@ -170,6 +171,7 @@ def _two_port_hint(system, el, doms):
     return ""
 
 
+@checked_arguments
 def unit_table(system):
     """Units of every parameter, by symbol name, and the findings met
     while building the table.
@@ -342,6 +344,7 @@ def _branch_units(system):
     return out
 
 
+@checked_arguments
 def check_dimensions(system, model=None, outputs=None):
     """Check every unit and dimension of ``system``; return findings.
 
