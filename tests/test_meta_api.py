@@ -286,7 +286,8 @@ def test_methods_and_classmethods_raise_argument_error():
     with pytest.raises(ArgumentError, match=r"^branch\(\) got unknown keyword argument 'ky'; "
                                             r"did you mean 'key'\?$"):
         s.branch(ky="R")
-    with pytest.raises(ArgumentError, match=r"^from_dict\(\) got unknown keyword argument 'strict'"):
+    with pytest.raises(ArgumentError,
+                       match=r"^from_dict\(\) got unknown keyword argument 'strict'"):
         lg.System.from_dict(s.to_dict(), strict=True)
     with pytest.raises(ArgumentError, match=r"^from_model\(\) got unknown keyword argument"):
         lg.numeric.LTI.from_model(_model(), param={"R": 1.0})
@@ -323,7 +324,8 @@ def test_a_type_error_from_inside_is_not_an_argument_error():
         lg.sim.simulate_linear(s.state_model(), [0.0, 1.0], u=u)
     assert type(e.value) is TypeError
     # an ArgumentError raised inside keeps its own message
-    with pytest.raises(ArgumentError, match="^model 'RC': params must be a dict of name to value, got list$"):
+    with pytest.raises(ArgumentError,
+                       match="^model 'RC': params must be a dict of name to value, got list$"):
         lg.analysis.modes(_model(), params=[("R", 1.0)])
 
     @_api.checked_arguments
