@@ -26,6 +26,7 @@ runs, and matplotlib when a figure is drawn.
 
 import argparse
 import json
+import os
 import sys
 
 import sympy as sp
@@ -266,6 +267,12 @@ def main(argv=None):
     except LineargraphError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
+    except BrokenPipeError:
+        # the reader went away (``lineargraph equations M | head``): end quietly,
+        # with stdout pointed at devnull so the interpreter's final flush is silent
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 0
 
 
 if __name__ == "__main__":

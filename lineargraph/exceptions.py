@@ -81,9 +81,12 @@ class ArgumentError(LineargraphError, TypeError):
     type, an option outside its choices (``view=``, ``prefer=``) or a name
     the object does not have (a table's column).
 
-    Raised by :func:`lineargraph._api.check_kwargs`, from every function
-    alike (an element declaration, :func:`lineargraph.simulate`, an
-    analysis); it is not also a stage error.
+    Raised by :func:`lineargraph._api.checked_arguments` (every public
+    callable without ``**kwargs``: a call that does not bind, an unknown,
+    missing or surplus argument) and :func:`lineargraph._api.check_kwargs`
+    (``**kwargs``), from every function alike (an element declaration,
+    :func:`lineargraph.simulate`, an analysis); it is not also a stage
+    error.
     """
 
 

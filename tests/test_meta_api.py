@@ -28,6 +28,7 @@ import pytest
 import sympy as sp
 
 import lineargraph as lg
+import systems
 from lineargraph import _api
 from lineargraph.core.parameters import parameter_number, resolve_parameters
 from lineargraph.exceptions import (ArgumentError, ElementError, LineargraphError,
@@ -88,11 +89,7 @@ def _takes_var_kwargs(fn):
 
 # ------------------------------------------------------------ fixtures of the table
 def _rc():
-    s = lg.System("RC")
-    s.voltage_source("Vs", "a", value=1.0)
-    s.resistor("R", "a", "b", 2.0)
-    s.capacitor("C", "b", value=0.5)
-    return s
+    return systems.rc(Vs=1.0, R=2.0, C=0.5)
 
 
 def _mass():

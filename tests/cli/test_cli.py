@@ -2,6 +2,9 @@
 
 import csv
 import json
+import shlex
+import subprocess
+import sys
 
 import numpy as np
 
@@ -40,3 +43,13 @@ def test_param_override_and_errors(tmp_path, capsys):
     assert "not a number" in capsys.readouterr().err
     assert main(["simulate", model, "--t-end", "-1"]) == 2
     assert "t_end" in capsys.readouterr().err
+
+
+def test_piping_into_head_ends_quietly():
+    """``lineargraph equations MODEL | head -3``: no BrokenPipeError traceback."""
+    cmd = (f"{shlex.quote(sys.executable)} -m lineargraph.cli equations "
+           f"{shlex.quote(model_path('eversion_robot.py'))} | head -3")
+    r = subprocess.run(["bash", "-c", cmd], capture_output=True, text=True, timeout=120)
+    assert r.stdout.splitlines()[0].startswith("Elemental equations")
+    assert len(r.stdout.splitlines()) == 3
+    assert "Traceback" not in r.stderr and "BrokenPipe" not in r.stderr, r.stderr
