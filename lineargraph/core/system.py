@@ -83,7 +83,7 @@ _RESERVED = {"t", "pi", "E", "I", "oo", "S", "N", "O", "Q"}
 
 
 def _check_name(name, what="element"):
-    if not isinstance(name, str) or not IDENTIFIER.match(name):
+    if not isinstance(name, str) or not IDENTIFIER.match(name) or not name[0].isalpha():
         raise ElementError(
             f"{what} name {name!r} is not valid: use letters, digits and '_', "
             "starting with a letter"

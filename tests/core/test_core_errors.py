@@ -100,6 +100,12 @@ def test_bad_names():
         lg.System().resistor("R 1", "a", "b")
     with pytest.raises(lg.ElementError, match="reserved"):
         lg.System().resistor("t", "a", "b")
+    # the message says "starting with a letter": an underscore first is refused too
+    # (found by the full property run)
+    for name in ("__x", "_R", "1R"):
+        with pytest.raises(lg.ElementError, match="starting with a letter"):
+            lg.System().resistor(name, "a", "b")
+    lg.System().resistor("R_1", "a", "b")  # underscores inside are fine
 
 
 def test_domain_cannot_be_inferred():
