@@ -34,6 +34,7 @@ Examples
 
 import math
 import numbers
+import reprlib
 import time
 
 import numpy as np
@@ -449,12 +450,9 @@ def _as_x0(x0, names):
                                   + ", ".join(names))
         x = np.zeros(n)
         for k, v in x0.items():
-            x[names.index(k)] = v
+            x[names.index(k)] = _real_values(f"x0[{k!r}]", v, scalar=True).reshape(-1)[0]
     else:
-        try:
-            x = np.array(x0, dtype=float).reshape(-1)
-        except (TypeError, ValueError):
-            raise SimulationError(f"x0 must be numbers, got {x0!r}") from None
+        x = _real_values("x0", x0).reshape(-1)
         if x.size != n:
             raise SimulationError(f"x0 has {x.size} values but the model has {n} states "
                                   f"({', '.join(names)})")
@@ -462,6 +460,26 @@ def _as_x0(x0, names):
         bad = [names[i] for i in range(n) if not np.isfinite(x[i])]
         raise SimulationError(f"x0: non-finite initial value of {', '.join(bad)}")
     return x
+
+
+def _real_values(name, v, scalar=False):
+    """``v`` as a float array, or a :class:`SimulationError` naming the
+    argument ``name`` when ``v`` is not real numbers: a complex value
+    (never cut to its real part), a string, a bool, anything else numpy
+    would convert or refuse with its own error.  ``scalar``: ``v`` must be
+    a single number."""
+    try:
+        a = np.asarray(v)
+    except Exception:  # a ragged sequence, an object numpy cannot read
+        a = None
+    if a is not None and a.dtype == object:
+        ok = all(isinstance(e, numbers.Real) and not isinstance(e, (bool, np.bool_))
+                 for e in a.reshape(-1))
+        a = a.astype(float) if ok else None
+    if a is None or a.dtype.kind not in "iuf" or (scalar and a.size != 1):
+        what = "a real number" if scalar else "real numbers"
+        raise SimulationError(f"{name} must be {what}, got {reprlib.repr(v)}")
+    return a.astype(float)
 
 
 def _positive(name, v, allow_none=False):
@@ -590,7 +608,10 @@ def simulate(model, t_end, x0=None, inputs=None, params=None, *, outputs=None, m
     t_end = _positive("t_end", t_end)
     opts = _options(method, rtol, atol, max_step, first_step, max_steps, max_wall_time)
     if t_eval is not None:
-        t_eval = np.asarray(t_eval, dtype=float).reshape(-1)
+        t_eval = _real_values("t_eval", t_eval).reshape(-1)
+        if not np.all(np.isfinite(t_eval)):
+            raise SimulationError(f"t_eval: non-finite time(s) "
+                                  f"{', '.join(map(str, t_eval[~np.isfinite(t_eval)]))}")
         if t_eval.size == 0 or np.any(np.diff(t_eval) <= 0) or t_eval[0] < 0 or t_eval[-1] > t_end:
             raise SimulationError("t_eval must be increasing times within [0, t_end]")
 
