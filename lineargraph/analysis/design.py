@@ -37,6 +37,7 @@ from . import lti_analysis as an
 from . import studies
 from .._api import check_kwargs, checked_arguments, params_alias
 from ..exceptions import AnalysisError
+from ..core.parsing import as_expr
 
 __all__ = ["RootLocus", "root_locus", "PIDesign", "design_pi", "InputAuthority",
            "input_authority", "steady_state_inputs", "with_values"]
@@ -403,14 +404,17 @@ def steady_state_inputs(model, targets, inputs, *, params=None, fixed=None, repo
     u_fix = []
     for u in others:
         v = fixed.get(u, m.input_values.get(u))
-        if v is None or sp.sympify(v).free_symbols:
+        e = None if v is None else as_expr(v, f"fixed={{{u!r}: ...}}: input {u!r}")
+        if e is None or e.free_symbols:
             raise AnalysisError(f"input {u!r} has no constant value; give it in fixed=")
-        u_fix.append(float(v))
+        u_fix.append(_level(e, f"fixed={{{u!r}: ...}}: input {u!r}"))
     Gall = an.steady_state_gain(m, params=params)
     G, Ge = Gall[:len(outs)], Gall[len(outs):]
     Gf = G[:, [names.index(u) for u in free]]
     Go = G[:, [names.index(u) for u in others]]
-    y = np.array([float(targets[o]) for o in outs]) - (Go @ np.array(u_fix) if others else 0.0)
+    goal = {o: _level(as_expr(targets[o], f"targets={{{o!r}: ...}}: output {o!r}"),
+                      f"targets={{{o!r}: ...}}: output {o!r}") for o in outs}
+    y = np.array([goal[o] for o in outs]) - (Go @ np.array(u_fix) if others else 0.0)
     u, *_ = np.linalg.lstsq(Gf, y, rcond=None)
     reached = Gf @ u + (Go @ np.array(u_fix) if others else 0.0)
     ufull = np.zeros(len(names))
@@ -420,4 +424,15 @@ def steady_state_inputs(model, targets, inputs, *, params=None, fixed=None, repo
     rep = Ge @ ufull if extra else []
     return {"inputs": {k: float(v) for k, v in zip(free, u)},
             "outputs": {o: float(v) for o, v in zip(outs + extra, list(reached) + list(rep))},
-            "residual": {o: float(v - targets[o]) for o, v in zip(outs, reached)}}
+            "residual": {o: float(v - goal[o]) for o, v in zip(outs, reached)}}
+
+
+def _level(e, field):
+    """The float of the constant expression ``e``, or an AnalysisError naming ``field``."""
+    try:
+        v = float(e)
+    except (TypeError, ValueError):
+        raise AnalysisError(f"{field}: {e} is not a real number") from None
+    if not np.isfinite(v):
+        raise AnalysisError(f"{field}: {e} is not finite")
+    return v

@@ -30,6 +30,7 @@ import sympy as sp
 from .._api import check_kwargs, checked_arguments, params_alias
 from ..exceptions import AnalysisError
 from ..core.classification import t as _t
+from ..core.parsing import as_expr
 from ..numeric.lti import (model_name, parameter_values)
 
 __all__ = ["OperatingPoint", "operating_point", "linearize"]
@@ -39,7 +40,7 @@ __all__ = ["OperatingPoint", "operating_point", "linearize"]
 
 
 def _signal_value(u, value, where):
-    v = sp.sympify(value)
+    v = as_expr(value, f"{where}: input {u}")
     if v.free_symbols & {_t}:
         raise AnalysisError(f"{where}: input {u} = {value} depends on time; an operating point "
                             "needs constant inputs (give inputs={...})")
@@ -83,12 +84,13 @@ class OperatingPoint:
         (dict, dict)
             States and inputs, symbol to float.
         """
-        sub = {sp.Symbol(str(k)): v for k, v in dict(values).items()}
+        sub = {sp.Symbol(str(k)): as_expr(v, f"evalf: value of {k}")
+               for k, v in dict(values).items()}
         out = []
         for d in (self.states, self.inputs):
             o = {}
             for k, e in d.items():
-                v = sp.sympify(e).xreplace(sub)
+                v = as_expr(e, f"operating point of {self.model_name!r}: {k}").xreplace(sub)
                 try:
                     o[k] = float(v)
                 except TypeError:
@@ -173,7 +175,7 @@ def operating_point(model, inputs=None, *, params=None, method="auto", guess=Non
     xs = list(model.states)
     if method in ("auto", "symbolic"):
         u_sym = {u: given.get(u, u) for u in model.inputs}
-        rhs = [sp.sympify(f).xreplace(u_sym) for f in model.rhs]
+        rhs = [as_expr(f, "model expression").xreplace(u_sym) for f in model.rhs]
         sol = None
         if not xs:
             sol = {}
@@ -189,7 +191,7 @@ def operating_point(model, inputs=None, *, params=None, method="auto", guess=Non
         if v is None:
             raise AnalysisError(f"operating point of {name!r}: input {u.name!r} has no value; "
                                 "give it in inputs=")
-        v = sp.sympify(v).xreplace(pv)
+        v = as_expr(v, f"model {name!r}: input {u}").xreplace(pv)
         try:
             u_num[u] = float(_signal_value(u, v, f"model {name!r}"))
         except TypeError:
@@ -197,7 +199,7 @@ def operating_point(model, inputs=None, *, params=None, method="auto", guess=Non
                                 "number (numeric solution)") from None
     sub = dict(pv)
     sub.update(u_num)
-    F = sp.Matrix([sp.sympify(f).xreplace(sub) for f in model.rhs])
+    F = sp.Matrix([as_expr(f, "model expression").xreplace(sub) for f in model.rhs])
     fun = sp.lambdify([xs], list(F), "numpy")
     jac = sp.lambdify([xs], F.jacobian(xs).tolist(), "numpy")
     from scipy.optimize import root
@@ -215,7 +217,7 @@ def operating_point(model, inputs=None, *, params=None, method="auto", guess=Non
 
 
 def _simplify(e):
-    e = sp.sympify(e)
+    e = as_expr(e, "expression")
     try:
         return sp.factor(sp.cancel(e)) if e.count_ops() < 300 else e
     except (sp.PolynomialError, TypeError, ValueError):
@@ -254,7 +256,7 @@ def _solve_symbolic(model, rhs, xs, values, guess, method):
     best, dist = None, np.inf
     for sl in sols:
         try:
-            v = np.array([complex(sp.sympify(sl[x]).xreplace(pv)) for x in xs])
+            v = np.array([complex(as_expr(sl[x]).xreplace(pv)) for x in xs])
         except TypeError:
             if method == "symbolic":
                 raise AnalysisError(
@@ -364,14 +366,16 @@ def linearize(model, point=None, *, states=None, inputs=None, params=None, tol=1
                 key = next((k for k in (inputs or {}) if str(k) == u.name), None)
                 v = inputs[key] if key is not None else model.input_values.get(u.name, u)
                 u0[u] = _signal_value(u, v, f"model {name!r}")
-            x0 = {snames[str(k)]: sp.sympify(v) for k, v in states.items()}
+            x0 = {snames[str(k)]: as_expr(v, f"model {name!r}: state {k}")
+                  for k, v in states.items()}
             point = OperatingPoint(x0, u0, True, name)
     elif not isinstance(point, OperatingPoint):
         raise AnalysisError("point must be an OperatingPoint (or give states= and inputs=)")
     xs, us = list(model.states), list(model.inputs)
-    sub = {x: sp.sympify(point.states[x]) for x in xs}
-    sub.update({u: sp.sympify(point.inputs.get(u, u)) for u in us})
-    f0 = [sp.sympify(f).xreplace(sub) for f in model.rhs]
+    where = f"operating point of {name!r}"
+    sub = {x: as_expr(point.states[x], f"{where}: state {x}") for x in xs}
+    sub.update({u: as_expr(point.inputs.get(u, u), f"{where}: input {u}") for u in us})
+    f0 = [as_expr(f, "model expression").xreplace(sub) for f in model.rhs]
     if check and (user_point or not point.symbolic):
         _check_equilibrium(model, f0, params, tol, point)
     dx = [x - sub[x] for x in xs]
@@ -384,7 +388,7 @@ def linearize(model, point=None, *, states=None, inputs=None, params=None, tol=1
     nsub = _numeric_sub(model, params, sub)
 
     def lin(e, const=None):
-        e = sp.sympify(e)
+        e = as_expr(e, "expression")
         c = e.xreplace(sub) if const is None else const
         terms = [c]
         er = e.xreplace(real)
@@ -409,14 +413,14 @@ def linearize(model, point=None, *, states=None, inputs=None, params=None, tol=1
 
 def _numeric_sub(model, values, sub):
     pv = parameter_values(model, values, allow_missing=True)
-    return {k: sp.sympify(v).xreplace(pv) for k, v in sub.items()} | dict(pv)
+    return {k: as_expr(v).xreplace(pv) for k, v in sub.items()} | dict(pv)
 
 
 def _check_equilibrium(model, f0, values, tol, point):
     name = model_name(model)
     pv = parameter_values(model, values, allow_missing=True)
     for x, f in zip(model.states, f0):
-        e = sp.sympify(f)
+        e = as_expr(f, "model expression")
         if e == 0:
             continue
         v = e.xreplace(pv)

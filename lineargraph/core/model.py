@@ -25,7 +25,7 @@ import sympy as sp
 from .._api import checked_arguments, params_alias
 from ..exceptions import ModelError
 from .parameters import resolve_parameters
-from .parsing import to_expr
+from .parsing import as_expr
 from .printing import model_latex, model_text
 from .classification import derivative_symbol, t
 
@@ -184,7 +184,7 @@ class StateModel:
         (V_C**2 - 2*V_C*Vs + Vs**2)/R
         """
         table = self.symbols()
-        e = to_expr(expr, "output", symbols=table) if isinstance(expr, str) else sp.sympify(expr)
+        e = as_expr(expr, "output", symbols=table)
         known = set(table.values()) | {t}
         unknown = sorted((s.name for s in e.free_symbols if s not in known))
         if unknown:

@@ -25,7 +25,7 @@ import sympy as sp
 
 from ..exceptions import ParseError
 
-__all__ = ["parse_expr", "to_expr", "FUNCTIONS", "IDENTIFIER"]
+__all__ = ["parse_expr", "to_expr", "as_expr", "FUNCTIONS", "IDENTIFIER"]
 
 #: Functions an expression string may call.
 FUNCTIONS = {
@@ -173,3 +173,54 @@ def to_expr(value, field="expression", symbols=None):
     if isinstance(value, str):
         return parse_expr(value, field, symbols)
     raise ParseError(f"{field}: cannot use a {type(value).__name__} as an expression")
+
+
+def as_expr(value, field="expression", symbols=None):
+    """A caller's value as a sympy object, never running Python: the
+    replacement of ``sympy.sympify`` for anything a caller may give.
+
+    Strings go through :func:`parse_expr`; sympy objects are returned as
+    they are; numbers (Python's or numpy's) are converted by sympy's
+    strict conversion, which never parses a string.
+
+    Parameters
+    ----------
+    value : str, number or sympy object
+        The value.
+    field : str
+        What is being read, for the error message.
+    symbols : dict, optional
+        Names mapped to existing sympy objects, for a string.
+
+    Returns
+    -------
+    sympy.Basic
+
+    Raises
+    ------
+    ParseError
+        Naming ``field``, for a string that is no safe expression, a
+        boolean, ``None`` or any other value that is no number.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> as_expr("2*R"), as_expr(np.float64(0.5)), as_expr(3)
+    (2*R, 0.500000000000000, 3)
+    >>> as_expr("__import__('os').system('true')", "input 'Vs'")
+    Traceback (most recent call last):
+    ...
+    lineargraph.exceptions.ParseError: input 'Vs': only calls of named functions are allowed ...
+    """
+    if isinstance(value, str):
+        return parse_expr(value, field, symbols)
+    if isinstance(value, sp.Basic):
+        return value
+    if not isinstance(value, bool) and type(value).__name__ != "bool_":
+        try:
+            e = sp.sympify(value, strict=True)
+        except (sp.SympifyError, TypeError, ValueError, AttributeError):
+            e = None
+        if isinstance(e, sp.Basic) and not isinstance(e, sp.logic.boolalg.BooleanAtom):
+            return e
+    raise ParseError(f"{field}: cannot use {value!r} ({type(value).__name__}) as an expression")

@@ -15,6 +15,7 @@ State model of 'RC': order 1, states V_C, inputs Vs
 import sympy as sp
 
 from .formulation import EquationSet
+from .parsing import parse_expr
 
 __all__ = ["latex", "model_text", "model_latex", "equations_text", "equations_latex"]
 
@@ -44,7 +45,9 @@ def latex(obj):
         return equations_latex(obj)
     if hasattr(obj, "equations") and hasattr(obj, "output_equations"):
         return model_latex(obj)
-    return sp.latex(obj, symbol_names=_names([sp.sympify(obj)]))
+    if isinstance(obj, str):
+        obj = parse_expr(obj, "latex()")
+    return sp.latex(obj, symbol_names=_names([sp.sympify(obj, strict=True)]))
 
 
 def model_text(model):

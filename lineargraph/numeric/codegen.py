@@ -44,6 +44,7 @@ from .._api import checked_arguments, require_extra
 from ..core.parameters import resolve_parameters
 from ..exceptions import ParameterError, SimulationError
 from ..core.classification import t as T_SYMBOL
+from ..core.parsing import as_expr
 
 __all__ = ["GeneratedModel", "BoundModel", "generate", "lambdify", "lambdify_array"]
 
@@ -70,7 +71,7 @@ def lambdify(args, exprs, what="function"):
     >>> f(1.0, 2.0)
     array([3., 9.])
     """
-    exprs = [_no_heaviside(sp.sympify(e)) for e in exprs]
+    exprs = [_no_heaviside(as_expr(e, what)) for e in exprs]
     if not exprs:
         def empty(*a):
             return np.zeros(0)
@@ -126,7 +127,7 @@ def lambdify_array(args, exprs, what="function", shape=None):
     >>> f(1.0, 2.0)
     array([3., 2.])
     """
-    exprs = [_no_heaviside(sp.sympify(e)) for e in exprs]
+    exprs = [_no_heaviside(as_expr(e, what)) for e in exprs]
     exprs = [sp.Float(e) if e.is_Number else e for e in exprs]
     if not exprs:
         z = np.zeros(shape if shape is not None else 0)
@@ -158,7 +159,7 @@ def numba_array(xs, exprs, what="function", shape=None):
     """
     numba = require_extra("numba", "backend='numba'")
     xv = [sp.Symbol(f"_x{i}") for i in range(len(xs))]
-    exprs = [_no_heaviside(sp.sympify(e)).xreplace(dict(zip(xs, xv))) for e in exprs]
+    exprs = [_no_heaviside(as_expr(e, "expression")).xreplace(dict(zip(xs, xv))) for e in exprs]
     bad = set().union(*(e.free_symbols for e in exprs)) - set(xv) - {T_SYMBOL}
     if bad:
         raise SimulationError(f"backend 'numba': {what} still has symbols "
@@ -368,7 +369,7 @@ class BoundModel:
             if callable(v) and not isinstance(v, sp.Basic):
                 self.callables[u] = v
             else:
-                e = sp.sympify(v)
+                e = as_expr(v, f"input {u}")
                 e = e.xreplace({s: subs[s] for s in e.free_symbols if s in subs})
                 bad = e.free_symbols - {T_SYMBOL}
                 if bad:
@@ -471,7 +472,7 @@ class BoundModel:
         what : str
             Description, for the docstring and messages.
         """
-        exprs = tuple(sp.sympify(e) for e in exprs)
+        exprs = tuple(as_expr(e, what) for e in exprs)
         cache = self.__dict__.setdefault("_fn_cache", {})
         if exprs not in cache:
             cache[exprs] = self._function(exprs, what)
@@ -479,7 +480,7 @@ class BoundModel:
 
     def _function(self, exprs, what):
         xs = list(self.gen.model.states)
-        f = lambdify((T_SYMBOL, xs, self._cu), [sp.sympify(e).xreplace(self._subs) for e in exprs],
+        f = lambdify((T_SYMBOL, xs, self._cu), [as_expr(e, what).xreplace(self._subs) for e in exprs],
                      what)
 
         def g(t, x):
@@ -497,7 +498,7 @@ def jacobian(exprs, wrt):
     >>> jacobian([c*sp.sign(x) + sp.Abs(x)**2], [x])
     Matrix([[2*x]])
     """
-    exprs = [sp.sympify(e) for e in exprs]
+    exprs = [as_expr(e, "expression") for e in exprs]
     syms = set().union(*(e.free_symbols for e in exprs)) | set(wrt)
     fwd = {s_: sp.Dummy(s_.name, real=True) for s_ in syms}
     back = {d: s_ for s_, d in fwd.items()}

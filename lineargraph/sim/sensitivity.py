@@ -27,6 +27,7 @@ from .._api import check_kwargs, params_alias
 from ..core.parameters import resolve_parameters
 from ..exceptions import AnalysisError, ParameterError
 from ..core.classification import t as _t
+from ..core.parsing import as_expr
 from ..numeric.codegen import jacobian, lambdify
 from .driver import integrate_ode
 from .result import SimulationResult
@@ -107,15 +108,15 @@ class SensitivitySystem:
             if callable(v) and not isinstance(v, sp.Basic):
                 raise AnalysisError(f"input {u.name!r}: give a number or an expression of t "
                                     "(a string or sympy), not a Python callable")
-            e = sp.sympify(v).xreplace(sub)
+            e = as_expr(v, f"input {u.name!r}").xreplace(sub)
             if e.free_symbols - {_t}:
                 raise AnalysisError(f"input {u.name!r} = {v}: unknown name(s) "
                                     f"{', '.join(sorted(map(str, e.free_symbols - {_t})))}")
             sub[u] = e
         xs = list(model.states)
         self.states = tuple(str(x) for x in xs)
-        f = sp.Matrix([sp.sympify(e).xreplace(sub) for e in model.rhs])
-        g = sp.Matrix([sp.sympify(e).xreplace(sub) for e in oexprs])
+        f = sp.Matrix([as_expr(e, "model expression").xreplace(sub) for e in model.rhs])
+        g = sp.Matrix([as_expr(e, "output").xreplace(sub) for e in oexprs])
         P = self.psyms
         fx = jacobian(f, xs)
         fp = jacobian(f, P)
