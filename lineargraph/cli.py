@@ -16,7 +16,10 @@ Subcommands
 
 MODEL is a model's Python file (code: it is run) or a saved JSON system
 (data: never run).  Every error of the package is printed as one line
-``error: ...`` with exit status 2.
+``error: ...`` with exit status 2; ``lineargraph --debug ...`` (or
+``--debug`` after the subcommand) raises it instead, showing the traceback.
+Output files (``--csv``, ``--plot``) are checked before a simulation
+starts, and an error in writing one is one line as well.
 
 The library modules only provide functions; this module turns command
 lines into calls of them.  Building the parser imports neither scipy nor
@@ -113,10 +116,56 @@ def _parse_assignments(items):
     return out
 
 
+def _image_formats():
+    """The file formats (extensions) matplotlib writes, e.g. ``png``."""
+    import matplotlib  # heavy, loaded only for a plot
+
+    matplotlib.use("Agg")
+    from matplotlib.backend_bases import FigureCanvasBase
+
+    return sorted(FigureCanvasBase.get_supported_filetypes())
+
+
+def _check_output(path, option, formats=None):
+    """Refuse an output file ``path`` of ``option`` that cannot be written
+    (a directory, a missing or read-only directory, a format not in
+    ``formats``) before any work is done: an :class:`ArgumentError` naming
+    the option and the file."""
+    where = f"{option} {path!r}"
+    if os.path.isdir(path):
+        raise ArgumentError(f"{where}: is a directory; give a file name")
+    if formats is not None:
+        ext = os.path.splitext(path)[1].lstrip(".").lower()
+        if ext not in formats:
+            got = f"unknown format {ext!r}" if ext else "no file extension"
+            raise ArgumentError(f"{where}: {got}; use one of " + ", ".join(f".{f}" for f in formats))
+    parent = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(parent):
+        raise ArgumentError(f"{where}: no directory {os.path.dirname(path) or parent!r}")
+    target = path if os.path.exists(path) else parent
+    if not os.access(target, os.W_OK):
+        raise ArgumentError(f"{where}: not writable ({target!r})")
+
+
+def _write(out, option, what, fn, *args, **kwargs):
+    """``fn(*args, **kwargs)`` writing the file ``out``; an error in writing is one
+    :class:`ArgumentError` naming the option and the file."""
+    try:
+        fn(*args, **kwargs)
+    except (OSError, ValueError) as exc:
+        raise ArgumentError(f"{option}: cannot write {what} to {out!r}: {exc}") from None
+    print(f"wrote {out}")
+
+
 def _simulate(args):
     # the driver imports scipy: loaded when a simulation runs, not to build the parser
     from .sim.driver import simulate, unit_of
 
+    # output files are checked before the model is loaded and simulated
+    if args.csv:
+        _check_output(args.csv, "--csv")
+    if args.plot:
+        _check_output(args.plot, "--plot", _image_formats())
     system = load_model(args.model, args.parameter_set)
     r = simulate(system, args.t_end, params=_parse_assignments(args.param),
                  max_steps=args.max_steps, max_wall_time=args.max_wall_time)
@@ -129,14 +178,9 @@ def _simulate(args):
     if len(r.events) > 20:
         print(f"  ... {len(r.events) - 20} more events")
     if args.csv:
-        r.to_csv(args.csv)
-        print(f"wrote {args.csv}")
+        _write(args.csv, "--csv", "the CSV", r.to_csv, args.csv)
     if args.plot:
-        import matplotlib  # heavy, loaded only for a plot
-
-        matplotlib.use("Agg")
-        r.plot(path=args.plot)
-        print(f"wrote {args.plot}")
+        _write(args.plot, "--plot", "the plot", r.plot, path=args.plot)
     return 0
 
 
@@ -199,15 +243,21 @@ def build_parser():
     """
     p = argparse.ArgumentParser(prog="lineargraph",
                                 description="Linear graphs to state equations and simulators.")
+    p.add_argument("--debug", action="store_true",
+                   help="on an error, show the traceback instead of one line")
+    # also accepted after the subcommand (SUPPRESS: the subcommand does not reset it)
+    debug = argparse.ArgumentParser(add_help=False)
+    debug.add_argument("--debug", action="store_true", default=argparse.SUPPRESS,
+                       help="on an error, show the traceback instead of one line")
     sub = p.add_subparsers(dest="command", required=True)
 
-    e = sub.add_parser("equations", help="derive and print the state equations")
+    e = sub.add_parser("equations", parents=[debug], help="derive and print the state equations")
     e.add_argument("model", help=_MODEL_HELP)
     e.add_argument("--format", choices=("text", "latex", "json"), default="text")
     e.add_argument("--parameter-set", default=None, help=_PARAMETER_SET_HELP)
     e.set_defaults(func=_equations)
 
-    s = sub.add_parser("simulate", help="simulate a model and write its plot / CSV")
+    s = sub.add_parser("simulate", parents=[debug], help="simulate a model and write its plot / CSV")
     s.add_argument("model", help=_MODEL_HELP)
     s.add_argument("--t-end", type=float, default=5.0, help="end time in s (default 5)")
     s.add_argument("--param", action="append", metavar="NAME=VALUE",
@@ -220,7 +270,7 @@ def build_parser():
     s.add_argument("--max-wall-time", type=float, default=120.0, help="wall-time bound, s")
     s.set_defaults(func=_simulate)
 
-    d = sub.add_parser("draw", help="draw the linear graph, normal tree and links")
+    d = sub.add_parser("draw", parents=[debug], help="draw the linear graph, normal tree and links")
     d.add_argument("model", help=_MODEL_HELP)
     d.add_argument("--out", required=True, help="output image file (.png, .svg, .pdf)")
     d.add_argument("--parameter-set", default=None, help=_PARAMETER_SET_HELP)
@@ -229,7 +279,7 @@ def build_parser():
     d.set_defaults(func=_draw)
 
     c = sub.add_parser(
-        "check", help="check units and dimensions of a model (exit 1 on an error)")
+        "check", parents=[debug], help="check units and dimensions of a model (exit 1 on an error)")
     c.add_argument("model", help="model .py file (run) or saved .json system (read)")
     c.add_argument("--parameter-set", default=None, help=_PARAMETER_SET_HELP)
     c.add_argument("--unit", action="append", default=[], metavar="NAME=UNIT",
@@ -253,7 +303,8 @@ def main(argv=None):
     int
         The exit status: 0 on success, 1 when ``check`` finds an error,
         2 on an error of the package (printed as one line ``error: ...``
-        on stderr).
+        on stderr; with ``--debug`` the error is raised, its traceback
+        shown).
 
     Examples
     --------
@@ -265,6 +316,8 @@ def main(argv=None):
     try:
         return args.func(args)
     except LineargraphError as exc:
+        if args.debug:
+            raise
         print(f"error: {exc}", file=sys.stderr)
         return 2
     except BrokenPipeError:

@@ -26,9 +26,10 @@ Examples
 
 import importlib.util
 import os
+import traceback
 
 from .._api import checked_arguments
-from ..exceptions import ParseError
+from ..exceptions import LineargraphError, ParseError
 from .system import System
 
 __all__ = ["to_dict", "from_dict", "to_json", "from_json", "save", "load", "load_model"]
@@ -110,7 +111,31 @@ def load(path):
             text = fh.read()
     except OSError as exc:
         raise ParseError(f"cannot read {path}: {exc}") from None
+    except UnicodeDecodeError as exc:
+        raise ParseError(f"cannot read {path}: not UTF-8 text (byte {exc.start}: {exc.reason})") \
+            from None
     return System.from_json(text)
+
+
+def _run_model_code(path, what, fn, *args):
+    """``fn(*args)``, code of the model file ``path``: an exception that is
+    not the package's own becomes a :class:`ParseError` naming the file,
+    the line of the file where it was raised and the exception (chained, so
+    ``lineargraph --debug`` shows its traceback)."""
+    try:
+        return fn(*args)
+    except LineargraphError:
+        raise
+    except Exception as exc:
+        line = getattr(exc, "lineno", None) if isinstance(exc, SyntaxError) else None
+        if line is None:
+            here = os.path.abspath(path)
+            lines = [fr.lineno for fr in traceback.extract_tb(exc.__traceback__)
+                     if os.path.abspath(fr.filename) == here]
+            line = lines[-1] if lines else None
+        at = f", line {line}" if line is not None else ""
+        raise ParseError(f"model file {path!r}{at}: {what} raised "
+                         f"{type(exc).__name__}: {exc}") from exc
 
 
 @checked_arguments
@@ -129,6 +154,14 @@ def load_model(path, parameter_set=None):
     Returns
     -------
     System
+
+    Raises
+    ------
+    ParseError
+        When the file is missing, not UTF-8 or not a saved system, or when
+        the model file's code raises an exception that is not the
+        package's own (the message names the file, its line and the
+        exception).
     """
     if str(path).endswith(".json"):
         if parameter_set is not None:
@@ -141,7 +174,7 @@ def load_model(path, parameter_set=None):
     if spec is None or spec.loader is None:
         raise ParseError(f"cannot load model file {path!r} (expected a .py or .json file)")
     mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
+    _run_model_code(path, "running it", spec.loader.exec_module, mod)
     if hasattr(mod, "build"):
         sets = getattr(mod, "PARAMETER_SETS", None)
         if parameter_set is not None:
@@ -149,9 +182,9 @@ def load_model(path, parameter_set=None):
                 raise ParseError(
                     f"model {path!r} has no parameter set {parameter_set!r}; "
                     f"it has: {', '.join(sets)}")
-            system = mod.build(parameter_set)
+            system = _run_model_code(path, "build()", mod.build, parameter_set)
         else:
-            system = mod.build()
+            system = _run_model_code(path, "build()", mod.build)
     elif isinstance(getattr(mod, "system", None), System):
         if parameter_set is not None:
             raise ParseError(f"model {path!r} has no named parameter sets")

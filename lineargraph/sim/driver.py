@@ -44,7 +44,8 @@ from ..numeric.codegen import generate
 from ..numeric.lti import LTI
 from .._api import check_kwargs, checked_arguments
 from ..core.parameters import resolve_parameters
-from ..exceptions import ArgumentError, ModelError, ParameterError, SimulationError
+from ..exceptions import (ArgumentError, LineargraphError, ModelError, ParameterError,
+                          SimulationError)
 from ..core.parsing import to_expr
 from ..core.model import StateModel
 from ..core.system import System
@@ -257,6 +258,31 @@ class _Engine:
     def _value(self, name, default):
         return self.params.get(name, default)
 
+    def input_fault(self, t):
+        """The message naming the first input that has no finite value at
+        time ``t`` (or whose function raises there), or None."""
+        subs = dict(self.base.values)
+        subs.update(self.params)
+        for name in self.input_names:
+            v = self.inputs[name]
+            try:
+                if isinstance(v, sp.Basic):
+                    raw = v.xreplace({s: sp.Float(subs[str(s)]) for s in v.free_symbols
+                                      if str(s) in subs}).xreplace({T_SYMBOL: sp.Float(t)})
+                    raw = sp.nsimplify(raw) if raw.has(sp.zoo, sp.oo, sp.nan) else raw.evalf()
+                else:
+                    raw = v(t) if callable(v) else v
+                val = complex(raw)
+                ok = math.isfinite(val.real) and math.isfinite(val.imag) and val.imag == 0
+                why = f"it is {raw}"
+            except (ArithmeticError, ValueError, TypeError) as exc:
+                ok, why = False, f"{type(exc).__name__}: {exc}"
+            if not ok:
+                shown = v if isinstance(v, sp.Basic) else "its function"
+                return (f"input {name!r} = {shown} cannot be evaluated at t={t:.6g} s ({why}); "
+                        "give an input that is finite on [0, t_end]")
+        return None
+
     def mapper(self, src, dst):
         """Function mapping the state of binding ``src`` to that of ``dst``."""
         k = (src.key, dst.key)
@@ -330,19 +356,62 @@ def _crossed(g_old, g_new, direction):
     return (g_old < 0 <= g_new) or (g_old > 0 >= g_new)
 
 
-def _segment(fun, jac, evs, t0, x0, t_end, method, opts, budget, record, t_eval):
+def _segment(fun, jac, evs, t0, x0, t_end, method, opts, budget, record, t_eval,
+             diagnose=None):
     """Integrate ``x' = fun(t, x)`` (Jacobian ``jac``, a function or an
     array, for the implicit methods) from ``t0`` until ``t_end`` or the
     first of the events ``evs``, within ``budget``; ``record(sol, t_old,
     t_new, t_eval, x_new)`` takes each step.  Returns ``(t, x, event_index
-    or None, nfev, njev)``."""
+    or None, nfev, njev)``.
+
+    An arithmetic error or a ``ValueError`` while evaluating (``1/t`` at
+    ``t = 0``) is a :class:`SimulationError` giving the time, and the
+    message of ``diagnose(t)`` when that names a culprit (an input)."""
     kw = dict(rtol=opts["rtol"], atol=opts["atol"], max_step=opts["max_step"])
     if opts.get("first_step"):
         kw["first_step"] = min(opts["first_step"], t_end - t0)
-    if method in _IMPLICIT and jac is not None:
-        kw["jac"] = jac
     if t_end - t0 <= 0:
         return t0, x0, None, 0, 0
+    last = [t0]  # the time of the latest evaluation, for the message of a failing one
+
+    def rhs(t, x):
+        last[0] = t
+        return fun(t, x)
+
+    if method in _IMPLICIT and jac is not None:
+        if callable(jac):
+            def jacobian(t, x):
+                last[0] = t
+                return jac(t, x)
+        elif method == "LSODA":  # scipy's LSODA takes a Jacobian function only
+            def jacobian(t, x, J=np.asarray(jac, dtype=float)):
+                return J
+        else:
+            jacobian = jac
+        kw["jac"] = jacobian
+    try:
+        return _steps(rhs, evs, t0, x0, t_end, method, kw, budget, record, t_eval)
+    except LineargraphError:
+        raise
+    except _EVALUATION_ERRORS as exc:
+        raise _evaluation_error(exc, last[0], diagnose) from exc
+
+
+#: what a generated function raises on a value it cannot compute (1/0, log(-1) of math)
+_EVALUATION_ERRORS = (ArithmeticError, ValueError)
+
+
+def _evaluation_error(exc, t, diagnose=None):
+    """The :class:`SimulationError` for ``exc``, raised evaluating the model
+    at time ``t``: ``diagnose(t)`` names the culprit when it finds one."""
+    t = float(t)
+    detail = diagnose(t) if diagnose is not None else None
+    return SimulationError(detail or f"the right-hand side cannot be evaluated at t={t:.6g} s "
+                                     f"({type(exc).__name__}: {exc})")
+
+
+def _steps(fun, evs, t0, x0, t_end, method, kw, budget, record, t_eval):
+    """The stepping of :func:`_segment`, with the solver options ``kw``."""
     solver = _METHODS[method](fun, t0, np.array(x0, dtype=float), t_end, **kw)
     g_old = [e[0](t0, x0) for e in evs]
     while True:
@@ -601,26 +670,31 @@ def simulate(model, t_end, x0=None, inputs=None, params=None, *, outputs=None, m
     x = _as_x0(x0, names)
     budget = _Budget(opts["max_steps"], opts["max_wall_time"])
 
-    # initial mode
-    if eng.hybrid is not None and eng.hybrid.hybrid:
-        b0 = eng.binding(frozenset(), tuple((n, 1.0) for n in eng.hybrid.hybrid))
-        stuck, dirs = set(), {}
-        for n in eng.hybrid.hybrid:
-            U = float(b0.bound.function([b0.mode.velocity[n]])(0.0, x)[0])
-            if U == 0.0:
-                stuck.add(n)
-                dirs[n] = 1.0
-            else:
-                dirs[n] = 1.0 if U > 0 else -1.0
-        b, xm = eng.settle(0.0, x, stuck, dirs)
-    else:
-        b = eng.binding()
-        xm = x
+    # initial mode (at t = 0: an input without a value there is named)
+    try:
+        if eng.hybrid is not None and eng.hybrid.hybrid:
+            b0 = eng.binding(frozenset(), tuple((n, 1.0) for n in eng.hybrid.hybrid))
+            stuck, dirs = set(), {}
+            for n in eng.hybrid.hybrid:
+                U = float(b0.bound.function([b0.mode.velocity[n]])(0.0, x)[0])
+                if U == 0.0:
+                    stuck.add(n)
+                    dirs[n] = 1.0
+                else:
+                    dirs[n] = 1.0 if U > 0 else -1.0
+            b, xm = eng.settle(0.0, x, stuck, dirs)
+        else:
+            b = eng.binding()
+            xm = x
 
-    if method is None:
-        method, info = choose_method(b.bound.jac(0.0, xm), t_end)
-    else:
-        info = "method given by the caller"
+        if method is None:
+            method, info = choose_method(b.bound.jac(0.0, xm), t_end)
+        else:
+            info = "method given by the caller"
+    except LineargraphError:
+        raise
+    except _EVALUATION_ERRORS as exc:
+        raise _evaluation_error(exc, 0.0, eng.input_fault) from exc
 
     T, X, M = [0.0], [x.copy()], [b.key]
 
@@ -655,7 +729,7 @@ def simulate(model, t_end, x0=None, inputs=None, params=None, *, outputs=None, m
         t_new, x_new, ev, nf, nj = _segment(
             b.bound.rhs, b.bound.jac if b.bound.jac_matrix is None else b.bound.jac_matrix,
             b.events, t, xm, t_end, method, opts, budget,
-            lambda *a, b=b: record(b, *a), t_eval)
+            lambda *a, b=b: record(b, *a), t_eval, eng.input_fault)
         nfev += nf
         njev += nj
         if ev is None:

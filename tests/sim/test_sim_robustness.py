@@ -191,3 +191,30 @@ def test_derivation_of_a_large_random_stiff_network_is_bounded():
         s.capacitor(f"C{k}", f"n{k}", value=10.0 ** (-3 + k % 5))
     m, wall = timed(s.state_model)
     assert m.order == 16 and wall < WALL
+
+
+# issue 12, item 11: inputs that cannot be evaluated, and LSODA with a constant Jacobian
+def _rc():
+    s = lg.System("RC"); s.voltage_source("Vs", "a", value=1.0)
+    s.resistor("R", "a", "b", 1.0); s.capacitor("C", "b", value=1.0)
+    return s
+
+
+@pytest.mark.parametrize("method", [None, "RK45", "LSODA", "Radau", "BDF"])
+@pytest.mark.parametrize("u", ["1/t", lambda t: 1 / t])
+def test_input_undefined_at_t0_is_a_simulation_error_naming_it(method, u):
+    with pytest.raises(SimulationError, match=r"input 'Vs' .*t=0 s"):
+        timed(lg.simulate, _rc(), 1.0, inputs={"Vs": u}, method=method)
+
+
+def test_lsoda_on_the_chapter4_robot_and_a_linear_model():
+    from lineargraph.core.io import load_model
+    from helpers import model_path
+
+    robot = load_model(model_path("eversion_robot.py"))
+    r, _ = timed(lg.simulate, robot, 0.05, method="LSODA")
+    ref = lg.simulate(robot, 0.05)
+    assert r.status == "finished" and r.method == "LSODA"
+    assert np.allclose(r.x[-1], ref.x[-1], rtol=1e-3, atol=1e-6)
+    lin, _ = timed(lg.simulate, _rc(), 2.0, method="LSODA", rtol=1e-8, atol=1e-10)
+    assert abs(lin["V_C"][-1] - (1 - np.exp(-2.0))) < 1e-6
