@@ -32,6 +32,7 @@ import sys
 import sympy as sp
 
 from .core.io import load_model
+from .core.parsing import expr_text
 from .core.printing import equations_text, model_latex
 from .exceptions import ArgumentError, LineargraphError, ParameterError, UnitError
 from .teaching.drawing import VIEWS, draw
@@ -48,10 +49,19 @@ def model_json(model):
     """The JSON document of ``lineargraph equations --format json``.
 
     Fields: ``name``, ``states``, ``inputs``, ``parameters`` (name to value
-    or null), ``input_values``, ``rhs`` (state name to a sympy-parsable
-    string), ``A`` and ``B`` (lists of lists of strings, null for a
-    nonlinear model), ``order``, ``tree``, ``links``, ``dependent_storage``
-    and ``counts``.
+    or null), ``input_values``, ``rhs`` (state name to an expression
+    string), ``A`` and ``B`` (lists of lists of expression strings, null
+    for a nonlinear model), ``order``, ``tree``, ``links``,
+    ``dependent_storage`` and ``counts``.
+
+    Every expression string is written by
+    :func:`lineargraph.core.parsing.expr_text` and reads back exactly with
+    :func:`lineargraph.core.parsing.parse_expr` (which runs no code); every
+    name in it is a symbol, so ``I``, ``N``, ``S``, ``gamma`` or ``nan``
+    mean the symbols of those names, Euler's number is ``exp(1)`` and
+    floats keep all their digits.  ``sympy.sympify`` reads some names as
+    its own objects (``I`` as the imaginary unit, ``gamma`` as a function):
+    use ``parse_expr``.
 
     >>> import lineargraph as lg
     >>> s = lg.System("RC"); s.voltage_source("Vs", "a"); s.resistor("R", "a", "b", 2.0)
@@ -59,9 +69,12 @@ def model_json(model):
     >>> d = model_json(s.state_model())
     >>> d["states"], d["rhs"], d["parameters"]
     (['V_C'], {'V_C': '-V_C/(C*R) + Vs/(C*R)'}, {'C': None, 'R': 2.0})
+    >>> from lineargraph.core.parsing import parse_expr
+    >>> parse_expr(d["rhs"]["V_C"]) == s.state_model().rhs[0]
+    True
     """
     def mat(m):
-        return [[sp.sstr(x) for x in row] for row in m.tolist()]
+        return [[expr_text(x) for x in row] for row in m.tolist()]
 
     lin = model.is_linear
     return {
@@ -69,9 +82,9 @@ def model_json(model):
         "states": [str(x) for x in model.states],
         "inputs": [str(u) for u in model.inputs],
         "parameters": {p.name: model.values.get(p.name) for p in model.parameters},
-        "input_values": {k: (v if isinstance(v, float) else str(v))
+        "input_values": {k: (v if isinstance(v, float) else expr_text(v))
                          for k, v in model.input_values.items()},
-        "rhs": {str(x): sp.sstr(f) for x, f in zip(model.states, model.rhs)},
+        "rhs": {str(x): expr_text(f) for x, f in zip(model.states, model.rhs)},
         "A": mat(model.A) if lin else None,
         "B": mat(model.B) if lin else None,
         "order": model.order,

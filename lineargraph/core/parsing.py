@@ -15,6 +15,14 @@ Kt*n/(L*rho)
 Traceback (most recent call last):
 ...
 lineargraph.exceptions.ParseError: expression: '__import__' is not an allowed function (in "__import__('os')")
+
+Every other name is a plain :class:`sympy.Symbol` (``I``, ``N``, ``S``,
+``gamma``, ``oo``, ``nan`` ... are symbols, not sympy's objects), except
+``pi``, the number, and ``E``, which is refused: sympy reads it as Euler's
+number, so a symbol ``E`` would mean one thing here and another wherever
+the text is given to sympy.  Write ``exp(1)`` for the number.
+:func:`expr_text` writes an expression so that :func:`parse_expr` gives
+it back exactly.
 """
 
 import ast
@@ -22,10 +30,11 @@ import math
 import re
 
 import sympy as sp
+from sympy.printing.str import StrPrinter
 
 from ..exceptions import ParseError
 
-__all__ = ["parse_expr", "to_expr", "FUNCTIONS", "IDENTIFIER"]
+__all__ = ["parse_expr", "to_expr", "expr_text", "FUNCTIONS", "IDENTIFIER", "REFUSED_NAMES"]
 
 #: Functions an expression string may call.
 FUNCTIONS = {
@@ -35,7 +44,14 @@ FUNCTIONS = {
     "abs": sp.Abs, "sign": sp.sign, "Heaviside": sp.Heaviside, "Min": sp.Min,
     "Max": sp.Max, "atan2": sp.atan2,
 }
-_CONSTANTS = {"pi": sp.pi, "E": sp.E}
+_CONSTANTS = {"pi": sp.pi}
+
+#: Names an expression may not use, with the reason (sympy reads ``E`` as
+#: Euler's number; here it is neither that nor a symbol).
+REFUSED_NAMES = {
+    "E": "it is Euler's number to sympy: write exp(1) for the number, "
+         "another name (E_y, Ey ...) for a symbol",
+}
 
 #: Names of elements, nodes and symbols: Python identifiers.
 IDENTIFIER = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
@@ -103,6 +119,9 @@ def parse_expr(text, field="expression", symbols=None):
                 return symbols[name]
             if name in _CONSTANTS:
                 return _CONSTANTS[name]
+            if name in REFUSED_NAMES:
+                raise ParseError(f"{field}: name {name!r} is not allowed, {REFUSED_NAMES[name]} "
+                                 f"(in {text!r})")
             if name in FUNCTIONS:
                 raise ParseError(f"{field}: function {name!r} used without arguments (in {text!r})")
             if name.startswith("__"):
@@ -173,3 +192,54 @@ def to_expr(value, field="expression", symbols=None):
     if isinstance(value, str):
         return parse_expr(value, field, symbols)
     raise ParseError(f"{field}: cannot use a {type(value).__name__} as an expression")
+
+
+class _ExactPrinter(StrPrinter):
+    """``str`` of an expression that :func:`parse_expr` reads back: every
+    double-precision float with all its digits (``0.3333333333333333``),
+    Euler's number as ``exp(1)``."""
+
+    def _print_Float(self, expr):
+        if expr._prec == 53:
+            return repr(float(expr))
+        return super()._print_Float(expr)
+
+    def _print_Exp1(self, expr):
+        return "exp(1)"
+
+
+def expr_text(expr):
+    """The text of ``expr`` that :func:`parse_expr` reads back as ``expr``.
+
+    Floats keep every digit and Euler's number is written ``exp(1)``; a
+    symbol is its name, whatever sympy would make of that name
+    (``parse_expr`` reads ``I``, ``N``, ``gamma``, ``nan`` ... as symbols).
+
+    Parameters
+    ----------
+    expr : sympy.Basic or number
+        The expression.
+
+    Returns
+    -------
+    str
+
+    Raises
+    ------
+    ParseError
+        For an expression holding ``I``, ``oo``, ``zoo`` or ``nan`` (sympy's
+        objects, not symbols of those names), which no text reads back as.
+
+    Examples
+    --------
+    >>> e = parse_expr("gamma*N/3 + exp(1)*x + 0.1")
+    >>> expr_text(e)
+    'N*gamma/3 + exp(1)*x + 0.1'
+    >>> parse_expr(expr_text(e)) == e
+    True
+    """
+    expr = expr if isinstance(expr, sp.Basic) else sp.sympify(expr)
+    if expr.has(sp.I, sp.oo, sp.zoo, sp.nan):
+        raise ParseError(f"expression {expr} has no text that parse_expr reads back: "
+                         "it is not finite and real")
+    return _ExactPrinter().doprint(expr)

@@ -56,13 +56,12 @@ from types import MappingProxyType
 
 import networkx as nx
 import sympy as sp
-from sympy.printing.str import StrPrinter
 
 from .domains import DOMAINS, domain_of_ground, get_domain
 from .elements import KINDS, Element, EnergyType, Friction, friction_number
 from ..exceptions import (ElementError, LineargraphError, ParameterError, ParseError,
                           TopologyError, UnitError)
-from .parsing import IDENTIFIER, parse_expr, to_expr
+from .parsing import FUNCTIONS, IDENTIFIER, REFUSED_NAMES, expr_text, parse_expr, to_expr
 from .quantities import dimension, parameter_unit, to_si
 from .classification import variables
 from .formulation import equations
@@ -79,7 +78,12 @@ FORMAT = "lineargraph-system"
 _DATA_FIELDS = ("param", "value", "law", "law_expr", "area", "friction")
 
 _GROUNDED = {"mass", "inertia", "fluid_capacitance", "thermal_capacitance"}
-_RESERVED = {"t", "pi", "E", "I", "oo", "S", "N", "O", "Q"}
+#: Names no element or symbol may take: time, the names sympy's parser
+#: reads as its own objects, and the names :mod:`lineargraph.core.parsing`
+#: does not read as symbols (``pi``, ``E`` and the function names).
+_RESERVED = {"t", "pi", "E", "I", "oo", "S", "N", "O", "Q"} | set(REFUSED_NAMES) | set(FUNCTIONS)
+#: Identifiers :func:`parse_expr` does not read as a plain symbol.
+_NOT_SYMBOLS = {"pi"} | set(REFUSED_NAMES) | set(FUNCTIONS)
 
 
 def _check_name(name, what="element"):
@@ -89,7 +93,8 @@ def _check_name(name, what="element"):
             "starting with a letter"
         )
     if name in _RESERVED:
-        raise ElementError(f"{what} name {name!r} is reserved (it clashes with a sympy name)")
+        raise ElementError(f"{what} name {name!r} is reserved (it clashes with a sympy name"
+                           + (" or a function of expressions" if name in FUNCTIONS else "") + ")")
 
 
 def _node(n, element):
@@ -102,26 +107,19 @@ def _node(n, element):
 def _parsed(text):
     """The expression of a stored expression string (memoised: the element
     view of a graph is rebuilt after every change)."""
-    if IDENTIFIER.match(text):
+    if IDENTIFIER.match(text) and text not in _NOT_SYMBOLS:
         return sp.Symbol(text)
     return parse_expr(text, "stored expression")
-
-
-class _ExactPrinter(StrPrinter):
-    """``str`` of an expression with every double-precision float written
-    so that it reads back exactly (``0.3333333333333333``, not ``0.333333333333333``)."""
-
-    def _print_Float(self, expr):
-        if expr._prec == 53:
-            return repr(float(expr))
-        return super()._print_Float(expr)
 
 
 def _stored(expr, element, what):
     """The string that stores ``expr`` in the graph; refuses an expression
     that its string would not give back (so a system holds nothing it
     cannot save)."""
-    text = _ExactPrinter().doprint(expr)
+    if expr.has(sp.I, sp.oo, sp.zoo, sp.nan) or (
+            expr.is_number and (expr.is_real is not True or expr.is_finite is not True)):
+        raise ParameterError(f"element {element!r}: {what} {expr} is not a finite real number")
+    text = expr_text(expr)
     try:
         back = _parsed(text)
     except ParseError:
@@ -142,7 +140,11 @@ def _finite(value, symbol, where):
         value = float(value)
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
         raise ParameterError(f"{where}: value {value!r} is not a number")
-    value = float(value)
+    try:
+        value = float(value)
+    except OverflowError:
+        raise ParameterError(f"{where}: value of {symbol} is not finite (too large for a "
+                             "float)") from None
     if not math.isfinite(value):
         raise ParameterError(f"{where}: value of {symbol} is not finite ({value})")
     return value
@@ -913,6 +915,8 @@ class System:
         if expr.free_symbols & {sp.Symbol("t")}:
             raise ElementError(f"element {name!r}: a two-port parameter must not depend on time")
         text = _stored(expr, name, "parameter")
+        if expr.is_number and expr == 0:
+            raise ParameterError(f"element {name!r}: parameter {expr} must not be zero")
         branches = (f"{name}_1", f"{name}_2")
         edges = []
         for i, ((u, v), d) in enumerate(zip(ports, doms)):
@@ -1092,6 +1096,9 @@ class System:
         numbers_, signals = {}, {}
         for k, v in vals.items():
             if k not in known:
+                if k in _RESERVED:
+                    raise ParameterError(f"parameter name {k!r} is reserved: no element, symbol "
+                                         f"or expression can use it{suggest(k, known)}")
                 raise ParameterError(f"unknown parameter {k!r}{suggest(k, known)}")
             el = owners.get(k)
             if el is not None and el.etype.is_source and el.name == k:
