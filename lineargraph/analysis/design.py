@@ -30,7 +30,6 @@ from dataclasses import dataclass, replace
 from types import MappingProxyType
 
 import numpy as np
-import sympy as sp
 
 from . import controllers as control
 from . import lti_analysis as an
