@@ -10,6 +10,7 @@ import re
 import pytest
 
 import lineargraph as lg
+import systems
 from lineargraph import analysis as an
 from lineargraph.analysis import design
 from lineargraph.exceptions import ParseError
@@ -21,11 +22,7 @@ def payload(marker):
 
 @pytest.fixture
 def rc():
-    s = lg.System("RC")
-    s.voltage_source("Vs", "a", value=1.0)
-    s.resistor("R", "a", "b", 1.0)
-    s.capacitor("C", "b", value=1.0)
-    return s.state_model()
+    return systems.rc(Vs=1.0, R=1.0, C=1.0).state_model()
 
 
 def _no_code(marker, fn, *names):

@@ -2,7 +2,6 @@
 
 import csv
 import json
-import shlex
 import subprocess
 import sys
 
@@ -46,10 +45,15 @@ def test_param_override_and_errors(tmp_path, capsys):
 
 
 def test_piping_into_head_ends_quietly():
-    """``lineargraph equations MODEL | head -3``: no BrokenPipeError traceback."""
-    cmd = (f"{shlex.quote(sys.executable)} -m lineargraph.cli equations "
-           f"{shlex.quote(model_path('eversion_robot.py'))} | head -3")
-    r = subprocess.run(["bash", "-c", cmd], capture_output=True, text=True, timeout=120)
-    assert r.stdout.splitlines()[0].startswith("Elemental equations")
-    assert len(r.stdout.splitlines()) == 3
+    """``lineargraph equations MODEL | head``: no BrokenPipeError traceback.
+
+    The reader is gone before anything is written (stdout is a pipe whose
+    read end is closed), so the write fails every time, not only when the
+    output outgrows the pipe's buffer."""
+    code = ("import os, sys\n"
+            "r, w = os.pipe(); os.close(r); os.dup2(w, 1)\n"
+            "from lineargraph.cli import main\n"
+            f"sys.exit(main(['equations', {model_path('eversion_robot.py')!r}]))\n")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
     assert "Traceback" not in r.stderr and "BrokenPipe" not in r.stderr, r.stderr

@@ -10,16 +10,13 @@ import numpy as np
 import pytest
 
 import lineargraph as lg
+import systems
 from lineargraph.exceptions import SimulationError
 
 
 @pytest.fixture
 def rc():
-    s = lg.System("RC")
-    s.voltage_source("Vs", "a", value=1.0)
-    s.resistor("R", "a", "b", 1.0)
-    s.capacitor("C", "b", value=1.0)
-    return s
+    return systems.rc(Vs=1.0, R=1.0, C=1.0)
 
 
 def _refused(s, name, **kw):
