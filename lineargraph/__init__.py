@@ -16,8 +16,8 @@ on first use.
 import importlib
 
 from . import _compat
-from .core import (DOMAINS, KINDS, Domain, EnergyType, StateModel, System, equations, load,
-                   load_model, normal_tree, save, state_model, t, variables)
+from .core import (DOMAINS, KINDS, Domain, EnergyType, StateModel, System, builtin_models,
+                   equations, load, load_model, normal_tree, save, state_model, t, variables)
 from .exceptions import (AnalysisError, ArgumentError, ElementError, LineargraphError,
                          MissingExtraError, ModelError, ParameterError, ParseError,
                          SimulationError, TopologyError, TreeError, UnitError)
@@ -27,7 +27,7 @@ from .core.views import register_view
 register_view("draw", "lineargraph.teaching.drawing:draw")
 del register_view
 
-__version__ = "0.1.0"
+__version__ = "0.1.0"  # the one place of the version (pyproject reads it)
 
 # name -> (module, attribute or None for the module itself), loaded on first use
 _LAZY = {
@@ -51,8 +51,8 @@ _LAZY = {
 
 __all__ = [
     "System", "StateModel", "Domain", "DOMAINS", "KINDS", "EnergyType", "t",
-    "normal_tree", "variables", "equations", "state_model", "load", "load_model", "save",
-    "LineargraphError", "ElementError", "TopologyError", "TreeError", "ParameterError",
+    "normal_tree", "variables", "equations", "state_model", "load", "load_model", "builtin_models",
+    "save", "LineargraphError", "ElementError", "TopologyError", "TreeError", "ParameterError",
     "ParseError", "ModelError", "UnitError", "SimulationError", "AnalysisError",
     "ArgumentError", "MissingExtraError",
     *_LAZY,

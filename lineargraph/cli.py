@@ -13,10 +13,16 @@ Subcommands
 ``lineargraph check MODEL [--parameter-set NAME] [--unit NAME=UNIT ...] [--output EXPR ...]``
     Check units and dimensions (:func:`lineargraph.units.check`); exit
     status 1 when there is an error, 0 otherwise.
+``lineargraph models``
+    List the models that ship with the package, one line each
+    (:func:`lineargraph.builtin_models`).
+``lineargraph --version``
+    Print the version.
 
-MODEL is a model's Python file (code: it is run) or a saved JSON system
-(data: never run).  Every error of the package is printed as one line
-``error: ...`` with exit status 2; ``lineargraph --debug ...`` (or
+MODEL is a model's Python file (code: it is run), a saved JSON system
+(data: never run) or the name of a built-in model (``eversion_robot``).
+Every error of the package is printed as one line ``error: ...`` with exit
+status 2; ``lineargraph --debug ...`` (or
 ``--debug`` after the subcommand) raises it instead, showing the traceback.
 Output files (``--csv``, ``--plot``) are checked before a simulation
 starts, and an error in writing one is one line as well.
@@ -32,8 +38,8 @@ import json
 import os
 import sys
 
-
-from .core.io import load_model
+from . import __version__
+from .core.io import builtin_models, load_model
 from .core.parsing import expr_text
 from .core.printing import equations_text, model_latex
 from .exceptions import ArgumentError, LineargraphError, ParameterError, UnitError
@@ -41,9 +47,10 @@ from .teaching.drawing import VIEWS, draw
 from .units.dimensions import Finding
 from .units.report import CheckReport, check
 
-__all__ = ["main", "build_parser", "model_json"]
+__all__ = ["build_parser", "main", "model_json"]
 
-_MODEL_HELP = "model .py file or saved .json system"
+_MODEL_HELP = ("model .py file, saved .json system, or the name of a built-in model "
+               "(`lineargraph models` lists them)")
 _PARAMETER_SET_HELP = "named parameter set of a model file"
 
 
@@ -233,6 +240,14 @@ def _check(args):
 
 
 # ------------------------------------------------------------------- parser
+def _models(args):
+    models = builtin_models()
+    width = max(map(len, models), default=0)
+    for name, summary in models.items():
+        print(f"{name:<{width}}  {summary}")
+    return 0
+
+
 def build_parser():
     """The argument parser of the ``lineargraph`` command, with every subcommand.
 
@@ -257,6 +272,7 @@ def build_parser():
                                 description="Linear graphs to state equations and simulators.")
     p.add_argument("--debug", action="store_true",
                    help="on an error, show the traceback instead of one line")
+    p.add_argument("--version", action="version", version=f"lineargraph {__version__}")
     # also accepted after the subcommand (SUPPRESS: the subcommand does not reset it)
     debug = argparse.ArgumentParser(add_help=False)
     debug.add_argument("--debug", action="store_true", default=argparse.SUPPRESS,
@@ -292,13 +308,16 @@ def build_parser():
 
     c = sub.add_parser(
         "check", parents=[debug], help="check units and dimensions of a model (exit 1 on an error)")
-    c.add_argument("model", help="model .py file (run) or saved .json system (read)")
+    c.add_argument("model", help=_MODEL_HELP)
     c.add_argument("--parameter-set", default=None, help=_PARAMETER_SET_HELP)
     c.add_argument("--unit", action="append", default=[], metavar="NAME=UNIT",
                    help="declare the unit a parameter's number is written in (repeatable)")
     c.add_argument("--output", action="append", default=[], metavar="EXPR",
                    help="an output expression to check as well (repeatable)")
     c.set_defaults(func=_check)
+
+    m = sub.add_parser("models", parents=[debug], help="list the models that ship with the package")
+    m.set_defaults(func=_models)
     return p
 
 

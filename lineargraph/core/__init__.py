@@ -21,7 +21,7 @@ from .domains import DOMAINS, Domain
 from .elements import KINDS, Element, ElementKind, EnergyType
 from .classification import Counts, Variables, t, variables
 from .formulation import Equation, EquationSet, equations
-from .io import load, load_model, save
+from .io import builtin_models, load, load_model, save
 from .model import StateModel
 from .reduction import state_model
 from .system import System
@@ -32,5 +32,5 @@ __all__ = [
     "System", "StateModel", "NormalTree", "Variables", "Counts", "Equation", "EquationSet",
     "Domain", "DOMAINS", "KINDS", "Element", "ElementKind", "EnergyType", "t",
     "validate", "normal_tree", "variables", "equations", "state_model",
-    "load", "load_model", "save",
+    "load", "load_model", "builtin_models", "save",
 ]

@@ -12,7 +12,10 @@ anything: expressions are read with
 
 A model file is Python (code, run when loaded): it defines
 ``build(parameter_set=...)`` returning a System, or a module-level
-``system``; :func:`load_model` imports it by path.
+``system``; :func:`load_model` imports it by path.  The model files that
+ship with the package (the folder ``models/`` of the repository, installed
+as ``lineargraph.models``) are reached by name: :func:`builtin_models`
+lists them, ``load_model("eversion_robot")`` loads one.
 
 Examples
 --------
@@ -24,15 +27,25 @@ Examples
 (True, {'R': 10.0})
 """
 
+import ast
 import importlib.util
 import os
 import traceback
 
-from .._api import checked_arguments
+from .._api import checked_arguments, suggest
 from ..exceptions import LineargraphError, ParseError
 from .system import System
 
-__all__ = ["to_dict", "from_dict", "to_json", "from_json", "save", "load", "load_model"]
+__all__ = [
+    "builtin_models",
+    "from_dict",
+    "from_json",
+    "load",
+    "load_model",
+    "save",
+    "to_dict",
+    "to_json",
+]
 
 
 def to_dict(system):
@@ -138,6 +151,72 @@ def _run_model_code(path, what, fn, *args):
                          f"{type(exc).__name__}: {exc}") from exc
 
 
+def _models_folder():
+    """The folder of the built-in model files: the installed package
+    ``lineargraph.models`` (a wheel, or an editable install mapping it to
+    the checkout's ``models/``), else the ``models/`` beside the package
+    in a checkout used without installing; None if neither exists."""
+    try:
+        spec = importlib.util.find_spec("lineargraph.models")
+    except (ImportError, ValueError):
+        spec = None
+    if spec is not None and spec.submodule_search_locations:
+        for folder in spec.submodule_search_locations:
+            if os.path.isdir(folder):
+                return folder
+    here = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    folder = os.path.join(here, "models")
+    return folder if os.path.isfile(os.path.join(folder, "__init__.py")) else None
+
+
+def _first_docstring_line(path):
+    """The summary line of a model file's docstring, read without running it."""
+    try:
+        with open(path, encoding="utf-8") as fh:
+            doc = ast.get_docstring(ast.parse(fh.read(), filename=path))
+    except (OSError, SyntaxError, UnicodeDecodeError, ValueError):
+        return ""
+    return doc.strip().splitlines()[0].strip() if doc else ""
+
+
+@checked_arguments
+def builtin_models():
+    """The model files that ship with lineargraph.
+
+    Returns
+    -------
+    dict
+        Model name (the file name without ``.py``, as ``load_model`` and the
+        CLI take it) -> the summary line of the file's docstring, sorted by
+        name.  The files are read, never run.
+
+    Examples
+    --------
+    >>> models = builtin_models()
+    >>> "eversion_robot" in models and "dc_motor_rack_pinion" in models
+    True
+    >>> models["eversion_robot"]
+    'Thesis chapter 4: the complete eversion-growing robot (figs. 4.3-4.5).'
+    """
+    folder = _models_folder()
+    if folder is None:
+        return {}
+    names = sorted(f[:-3] for f in os.listdir(folder)
+                   if f.endswith(".py") and not f.startswith("_"))
+    return {n: _first_docstring_line(os.path.join(folder, n + ".py")) for n in names}
+
+
+def _model_path(name):
+    """The file of the built-in model ``name`` (a ParseError naming the
+    known ones if there is none)."""
+    known = builtin_models()
+    if name not in known:
+        listing = ", ".join(known) if known else "none are installed"
+        raise ParseError(f"no model file {name!r} and no built-in model of that name"
+                         f"{suggest(name, known)} (built-in models: {listing})")
+    return os.path.join(_models_folder(), name + ".py")
+
+
 @checked_arguments
 def load_model(path, parameter_set=None):
     """Load a model: a Python model file (code, executed) or a saved JSON
@@ -146,7 +225,9 @@ def load_model(path, parameter_set=None):
     Parameters
     ----------
     path : str
-        ``.py`` model file or ``.json`` saved system.
+        ``.py`` model file, ``.json`` saved system, or the name of a model
+        that ships with the package (see :func:`builtin_models`), such as
+        ``"eversion_robot"``.
     parameter_set : str, optional
         For a model file with named parameter sets, the one to use
         (default: the file's own default).
@@ -162,8 +243,22 @@ def load_model(path, parameter_set=None):
         the model file's code raises an exception that is not the
         package's own (the message names the file, its line and the
         exception).
+
+    Examples
+    --------
+    >>> s = load_model("dc_motor_rack_pinion", parameter_set="corrected")
+    >>> s.state_model().order
+    2
+    >>> load_model("eversion_robo")
+    Traceback (most recent call last):
+    ...
+    lineargraph.exceptions.ParseError: no model file 'eversion_robo' and no built-in model of that name; did you mean 'eversion_robot'? (built-in models: ...)
     """
-    if str(path).endswith(".json"):
+    path = os.fspath(path)
+    if not path.endswith((".py", ".json")) and os.sep not in path and "/" not in path \
+            and not os.path.exists(path):
+        path = _model_path(path)
+    if path.endswith(".json"):
         if parameter_set is not None:
             raise ParseError("a saved JSON system has no named parameter sets")
         return load(path)

@@ -57,3 +57,32 @@ def test_piping_into_head_ends_quietly():
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert r.returncode == 0, r.stderr
     assert "Traceback" not in r.stderr and "BrokenPipe" not in r.stderr, r.stderr
+
+
+def test_models_lists_the_builtin_models_and_version_prints_the_version(capsys):
+    import lineargraph as lg
+    import pytest
+
+    assert main(["models"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert [ln.split()[0] for ln in lines] == list(lg.builtin_models())
+    assert any(ln.startswith("eversion_robot ") and "chapter 4" in ln for ln in lines)
+    with pytest.raises(SystemExit) as stop:
+        main(["--version"])
+    assert stop.value.code == 0
+    assert capsys.readouterr().out.strip() == f"lineargraph {lg.__version__}"
+
+
+def test_a_builtin_model_by_name_through_every_subcommand(tmp_path, capsys):
+    assert main(["equations", "dc_motor_rack_pinion", "--format", "json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["order"] == 2
+    assert main(["simulate", "rlc_series", "--t-end", "0.05", "--csv",
+                 str(tmp_path / "rlc.csv")]) == 0
+    with open(tmp_path / "rlc.csv") as fh:
+        rows = list(csv.reader(fh))
+    assert rows[0][:3] == ["t", "i_L", "V_C"]
+    assert main(["check", "two_tanks"]) == 0
+    capsys.readouterr()
+    assert main(["equations", "no_such_builtin"]) == 2
+    assert "built-in models: dc_motor_rack_pinion" in capsys.readouterr().err

@@ -2,12 +2,11 @@
 tree placement against the relation written by hand, the symbolic and
 numeric paths reading the same laws, and a new law as a one-place change."""
 
-import glob
-import os
 
 import numpy as np
 import pytest
 import sympy as sp
+from systems import free_mass, gear_two_inertias
 
 import lineargraph as lg
 from lineargraph.core import laws
@@ -17,9 +16,7 @@ from lineargraph.core.laws import Var
 from lineargraph.core.reduction import dependency_blocks
 from lineargraph.numeric.fastpath import numeric_state_space
 from lineargraph.teaching.trace import derivation
-from systems import free_mass, gear_two_inertias
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 p, N, G = sp.symbols("p N G")
 
 
@@ -246,8 +243,7 @@ def test_equation_set_carries_the_causal_equations():
 
 # ------------------------------------------------- symbolic and numeric paths
 def _model_systems():
-    out = {os.path.basename(f): lg.load_model(f)
-           for f in sorted(glob.glob(os.path.join(ROOT, "models", "*.py")))}
+    out = {name: lg.load_model(name) for name in lg.builtin_models()}
     s = lg.System("gyrator")
     s.current_source("Is", "a", value=1.0); s.capacitor("C1", "a", value=0.5)
     s.gyrator("g", ("a", "gnd_e"), ("c", "gnd_e"), "G", value=2.0)

@@ -2,21 +2,18 @@
 element kinds; copy() and JSON keep everything (lineargraph.core.system)."""
 
 import dataclasses
-import glob
 import json
-import os
 import subprocess
 import sys
 
 import pytest
 import sympy as sp
+import systems
+from systems import free_mass
 
 import lineargraph as lg
 from lineargraph.core.elements import KINDS, EnergyType, Friction
 from lineargraph.exceptions import ElementError, ParameterError, ParseError
-from helpers import model_path
-from systems import free_mass
-import systems
 
 t = sp.Symbol("t")
 
@@ -204,16 +201,9 @@ def test_two_port_parameter_is_stored_once():
 
 
 # ------------------------------------------------------------ round trips
-def all_models():
-    out = {}
-    for path in sorted(glob.glob(model_path("*.py"))):
-        out[os.path.basename(path)] = lg.load_model(path)
-    return out
-
-
-@pytest.mark.parametrize("name", sorted(os.path.basename(p) for p in glob.glob(model_path("*.py"))))
+@pytest.mark.parametrize("name", list(lg.builtin_models()))
 def test_copy_and_json_keep_every_model(name):
-    s = lg.load_model(model_path(name))
+    s = lg.load_model(name)
     lg.units.declare(s, {next(iter(sorted(s.parameter_names()))): "kg"})  # any declared unit
     ref = s.state_model()
     for s2 in (s.copy(), lg.System.from_json(s.to_json())):
