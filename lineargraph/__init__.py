@@ -3,8 +3,8 @@
 The package is layered (see ``docs/architecture.md``): :mod:`lineargraph.core`
 derives the symbolic model (sympy and networkx only); :mod:`.numeric`,
 :mod:`.sim`, :mod:`.analysis`, :mod:`.units` and :mod:`.teaching` build on
-it.  ``import lineargraph`` loads the core; every other name here is loaded
-on first use.
+it.  ``import lineargraph`` loads only the package's exceptions; every other
+name here (``lg.System`` included) is loaded on first use.
 
 >>> import lineargraph as lg
 >>> s = lg.System("RC"); s.voltage_source("Vs", "a"); s.resistor("R", "a", "b")
@@ -16,21 +16,20 @@ on first use.
 import importlib
 
 from . import _compat
-from .core import (DOMAINS, KINDS, Domain, EnergyType, StateModel, System, builtin_models,
-                   equations, load, load_model, normal_tree, save, state_model, t, variables)
 from .exceptions import (AnalysisError, ArgumentError, ElementError, LineargraphError,
                          MissingExtraError, ModelError, ParameterError, ParseError,
                          SimulationError, TopologyError, TreeError, UnitError)
-from .core.views import register_view
 
-# the core's views of a system that live in higher layers (imported on first use)
-register_view("draw", "lineargraph.teaching.drawing:draw")
-del register_view
+__version__ = "0.1.0"  # the one place of the version (pyproject.toml reads it)
 
-__version__ = "0.1.0"  # the one place of the version (pyproject reads it)
-
-# name -> (module, attribute or None for the module itself), loaded on first use
+# name -> (module, attribute or None for the module itself), loaded on first use:
+# ``import lineargraph`` loads no sympy, networkx, scipy or matplotlib (the
+# ``lineargraph`` command's parser is built without them)
 _LAZY = {
+    **{name: ("lineargraph.core", name) for name in (
+        "System", "StateModel", "Domain", "DOMAINS", "KINDS", "EnergyType", "t",
+        "normal_tree", "variables", "equations", "state_model", "load", "load_model",
+        "builtin_models", "save")},
     "simulate": ("lineargraph.sim.driver", "simulate"),
     "numeric_state_space": ("lineargraph.numeric.fastpath", "numeric_state_space"),
     "core": ("lineargraph.core", None),
@@ -50,9 +49,7 @@ _LAZY = {
 }
 
 __all__ = [
-    "System", "StateModel", "Domain", "DOMAINS", "KINDS", "EnergyType", "t",
-    "normal_tree", "variables", "equations", "state_model", "load", "load_model", "builtin_models",
-    "save", "LineargraphError", "ElementError", "TopologyError", "TreeError", "ParameterError",
+    "LineargraphError", "ElementError", "TopologyError", "TreeError", "ParameterError",
     "ParseError", "ModelError", "UnitError", "SimulationError", "AnalysisError",
     "ArgumentError", "MissingExtraError",
     *_LAZY,

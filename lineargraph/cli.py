@@ -28,9 +28,10 @@ Output files (``--csv``, ``--plot``) are checked before a simulation
 starts, and an error in writing one is one line as well.
 
 The library modules only provide functions; this module turns command
-lines into calls of them.  Building the parser imports neither scipy nor
-matplotlib: the simulation driver (scipy) is imported when ``simulate``
-runs, and matplotlib when a figure is drawn.
+lines into calls of them.  Building the parser imports only argparse and
+the package's exceptions (``lineargraph --help`` is as quick as Python's
+start): each subcommand imports what it needs when it runs (sympy and
+networkx to load a model, scipy to simulate, matplotlib to draw).
 """
 
 import argparse
@@ -39,13 +40,7 @@ import os
 import sys
 
 from . import __version__
-from .core.io import builtin_models, load_model
-from .core.parsing import expr_text
-from .core.printing import equations_text, model_latex
 from .exceptions import ArgumentError, LineargraphError, ParameterError, UnitError
-from .teaching.drawing import VIEWS, draw
-from .units.dimensions import Finding
-from .units.report import CheckReport, check
 
 __all__ = ["build_parser", "main", "model_json"]
 
@@ -82,6 +77,8 @@ def model_json(model):
     >>> parse_expr(d["rhs"]["V_C"]) == s.state_model().rhs[0]
     True
     """
+    from .core.parsing import expr_text
+
     def mat(m):
         return [[expr_text(x) for x in row] for row in m.tolist()]
 
@@ -106,6 +103,9 @@ def model_json(model):
 
 # ---------------------------------------------------------------- equations
 def _equations(args):
+    from .core.io import load_model
+    from .core.printing import equations_text, model_latex
+
     system = load_model(args.model, args.parameter_set)
     model = system.state_model()
     if args.format == "json":
@@ -178,6 +178,7 @@ def _write(out, option, what, fn, *args, **kwargs):
 
 def _simulate(args):
     # the driver imports scipy: loaded when a simulation runs, not to build the parser
+    from .core.io import load_model
     from .sim.driver import simulate, unit_of
 
     # output files are checked before the model is loaded and simulated
@@ -205,6 +206,9 @@ def _simulate(args):
 
 # --------------------------------------------------------------------- draw
 def _draw(args):
+    from .core.io import load_model
+    from .teaching.drawing import draw
+
     system = load_model(args.model, args.parameter_set)
     fig = draw(system, view=args.view)
     try:
@@ -228,6 +232,10 @@ def _parse_unit_args(items):
 
 
 def _check(args):
+    from .core.io import load_model
+    from .units.dimensions import Finding
+    from .units.report import CheckReport, check
+
     try:
         system = load_model(args.model, args.parameter_set)
     except LineargraphError as exc:
@@ -241,6 +249,8 @@ def _check(args):
 
 # ------------------------------------------------------------------- parser
 def _models(args):
+    from .core.io import builtin_models
+
     models = builtin_models()
     width = max(map(len, models), default=0)
     for name, summary in models.items():
@@ -302,7 +312,8 @@ def build_parser():
     d.add_argument("model", help=_MODEL_HELP)
     d.add_argument("--out", required=True, help="output image file (.png, .svg, .pdf)")
     d.add_argument("--parameter-set", default=None, help=_PARAMETER_SET_HELP)
-    d.add_argument("--view", choices=VIEWS, default="all")
+    d.add_argument("--view", choices=("graph", "tree", "links", "all"), default="all",
+                   help="what to draw (default all)")
     d.add_argument("--dpi", type=int, default=120)
     d.set_defaults(func=_draw)
 

@@ -121,8 +121,14 @@ def _function_imports():
 
 
 def test_no_function_level_imports_but_lazy_extras():
-    # the command loads the simulation driver (scipy) only when ``simulate`` runs
-    assert _function_imports() == {"lineargraph/cli.py": {".sim.driver"}, **KNOWN_DODGES}
+    # the command builds its parser from argparse alone (``lineargraph --help``
+    # loads no sympy): each subcommand imports the layers it uses when it runs
+    cli = _function_imports().pop("lineargraph/cli.py")
+    assert cli and all(m.startswith((".core.", ".sim.", ".analysis.", ".teaching.", ".units."))
+                       for m in cli), cli
+    rest = _function_imports()
+    rest.pop("lineargraph/cli.py")
+    assert rest == KNOWN_DODGES
 
 
 #: Private names still imported across modules (none: what is shared has a

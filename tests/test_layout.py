@@ -20,11 +20,29 @@ def _run(code):
     return out.stdout.strip()
 
 
-def test_import_lineargraph_loads_only_the_core():
-    loaded = _run("import sys, lineargraph; print(sorted(m for m in ('scipy', 'matplotlib', "
-                  "'lineargraph.sim', 'lineargraph.analysis', 'lineargraph.teaching') "
-                  "if m in sys.modules))")
+HEAVY = "('sympy', 'networkx', 'numpy', 'scipy', 'matplotlib', 'pint', 'lineargraph.core')"
+
+
+def test_import_lineargraph_and_the_cli_parser_load_nothing_heavy():
+    loaded = _run(f"import sys, lineargraph; print(sorted(m for m in {HEAVY} if m in sys.modules))")
     assert loaded == "[]"
+    loaded = _run("import sys; from lineargraph.cli import build_parser; build_parser(); "
+                  f"print(sorted(m for m in {HEAVY} if m in sys.modules))")
+    assert loaded == "[]"
+    # the first use of a core name loads the core, and only the core
+    loaded = _run("import sys, lineargraph as lg; lg.System; print(sorted(m for m in ('scipy', "
+                  "'matplotlib', 'lineargraph.sim', 'lineargraph.analysis', 'lineargraph.teaching')"
+                  " if m in sys.modules))")
+    assert loaded == "[]"
+
+
+def test_the_draw_views_of_the_cli_are_the_drawings_views():
+    from lineargraph.cli import build_parser
+    from lineargraph.teaching.drawing import VIEWS
+
+    draw = build_parser()._subparsers._group_actions[0].choices["draw"]
+    (view,) = [a for a in draw._actions if a.dest == "view"]
+    assert tuple(view.choices) == VIEWS
 
 
 def test_lazy_names_resolve_to_their_layer():

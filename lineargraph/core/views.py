@@ -4,13 +4,13 @@ A *view* is a function ``f(system, ...)`` that lives in a higher layer (the
 drawing of :meth:`System.draw <lineargraph.core.system.System.draw>` is
 :func:`lineargraph.teaching.drawing.draw`, which needs matplotlib).  The core
 never imports those layers: it knows a view only by a ``"module:function"``
-string, registered by the top-level package ``lineargraph/__init__.py`` and
-imported on the first call.  So ``import lineargraph.core`` stays light, the
+string (the package's own views are in the table below; other packages may
+:func:`register_view` theirs), imported on the first call.  So ``import lineargraph.core`` stays light, the
 dependencies point downward, and ``s.draw()`` still works.
 
 Examples
 --------
->>> resolve_view("draw")  # registered by ``import lineargraph``   # doctest: +ELLIPSIS
+>>> resolve_view("draw")  # doctest: +ELLIPSIS
 <function draw at 0x...>
 """
 
@@ -21,7 +21,8 @@ from ..exceptions import ArgumentError
 __all__ = ["register_view", "resolve_view"]
 
 #: view name -> ``"module:function"`` string, replaced by the function on first use
-_VIEWS = {}
+#: (a string names the higher layer without importing it)
+_VIEWS = {"draw": "lineargraph.teaching.drawing:draw"}
 
 
 def register_view(name, target):
