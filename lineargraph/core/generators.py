@@ -116,23 +116,23 @@ def dc_motor_drive(system, rack="v", *, damper_first=False):
     Elements, in this order (parameter symbols are the element names
     unless given):
 
-    ========  ==============================  ==========================  ========
-    element   kind                            nodes                       symbol
-    ========  ==============================  ==========================  ========
-    ``Vs``    voltage source                  ``a`` -> ``gnd_e``          ``Vs``
-    ``R``     resistor (terminal resistance)  ``a`` -> ``b``              ``R``
-    ``L``     inductor (terminal inductance)  ``b`` -> ``c``              ``L``
-    ``motor`` transformer, ``V = Kt*Omega``,  ``(c, gnd_e)``,             ``Kt``
-              ``T = Kt*i``                    ``(w1, gnd_r)``
-    ``J1``    inertia (rotor)                 ``w1``                      ``J1``
-    ``B1``    rotational damper (rotor)       ``w1``                      ``B1``
-    ``gear``  transformer, ``Omega_1 =        ``(w1, gnd_r)``,            ``n``
-              n*Omega_2``                     ``(w2, gnd_r)``
-    ``J2``    inertia (pinion)                ``w2``                      ``J2``
-    ``B2``    rotational damper (pinion)      ``w2``                      ``B2``
-    ``rack``  transformer, ``U = rho*Omega``  ``(rack, gnd_t)``,          ``rho``
-                                              ``(w2, gnd_r)``
-    ========  ==============================  ==========================  ========
+    ==========  ==============================  ==========================  ========
+    element     kind                            nodes                       symbol
+    ==========  ==============================  ==========================  ========
+    ``Vs``      voltage source                  ``a`` -> ``gnd_e``          ``Vs``
+    ``R``       resistor (terminal resistance)  ``a`` -> ``b``              ``R``
+    ``L``       inductor (terminal inductance)  ``b`` -> ``c``              ``L``
+    ``motor``   transformer, ``V = Kt*Omega``,  ``(c, gnd_e)``,             ``Kt``
+                ``T = Kt*i``                    ``(w1, gnd_r)``
+    ``J1``      inertia (rotor)                 ``w1``                      ``J1``
+    ``B1``      rotational damper (rotor)       ``w1``                      ``B1``
+    ``gear``    transformer, ``Omega_1 =        ``(w1, gnd_r)``,            ``n``
+                n*Omega_2``                     ``(w2, gnd_r)``
+    ``J2``      inertia (pinion)                ``w2``                      ``J2``
+    ``B2``      rotational damper (pinion)      ``w2``                      ``B2``
+    ``rack``    transformer, ``U = rho*Omega``  ``(rack, gnd_t)``,          ``rho``
+                                                ``(w2, gnd_r)``
+    ==========  ==============================  ==========================  ========
 
     The caller adds the load on the rack's node (a mass, a spring ...) and
     the values.  ``B1`` is declared before ``J1`` with ``damper_first``:
