@@ -279,6 +279,32 @@ class Friction:
                    None if smooth is None else friction_number(element, "smooth", smooth,
                                                                 positive=True))
 
+    #: Suffixes of the symbols a friction element's laws use besides its
+    #: input (:func:`lineargraph.sim.friction.friction_law`).
+    SUFFIXES = ("static", "vs", "eps", "viscous", "dir")
+
+    @classmethod
+    def symbol_names(cls, element):
+        """The names of the symbols of friction element ``element`` besides
+        its input (Coulomb level): static limit, Stribeck velocity,
+        smoothing scale, viscous coefficient and direction.
+
+        Parameters
+        ----------
+        element : str
+            The friction element's name.
+
+        Returns
+        -------
+        tuple of str
+
+        Examples
+        --------
+        >>> Friction.symbol_names("Ffr")
+        ('Ffr_static', 'Ffr_vs', 'Ffr_eps', 'Ffr_viscous', 'Ffr_dir')
+        """
+        return tuple(f"{element}_{x}" for x in cls.SUFFIXES)
+
     def as_fields(self):
         """The data as the dict of fields :meth:`from_fields` takes."""
         return {"Fs": self.static, "Bv": self.viscous, "vs": self.stribeck_velocity,

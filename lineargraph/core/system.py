@@ -74,8 +74,21 @@ from .._api import check_kwargs, checked_arguments, suggest
 __all__ = ["System", "ParameterValues"]
 
 FORMAT = "lineargraph-system"
+#: The versions of the saved format this package reads (it writes the last).
+VERSIONS = (1,)
 #: Element data fields of an edge (on the element's first branch).
 _DATA_FIELDS = ("param", "value", "law", "law_expr", "area", "friction")
+#: The element data fields a saved element may have, by kind or energy type
+#: (``piston_area``: older files' piston, a gyrator; ``friction``: older
+#: files' friction element, a through source).
+_KIND_FIELDS = {
+    "nonlinear": {"law", "law_expr"}, "friction": {"value", "friction"},
+    "through_source": {"value", "friction"}, "gyrator": {"param", "area", "piston_area"},
+    "piston": {"param", "area", "piston_area"},
+    EnergyType.ACROSS_SOURCE: {"value"}, EnergyType.THROUGH_SOURCE: {"value"},
+    EnergyType.A: {"param"}, EnergyType.T: {"param"}, EnergyType.D: {"param"},
+    EnergyType.TRANSFORMER: {"param"}, EnergyType.GYRATOR: {"param"},
+}
 
 _GROUNDED = {"mass", "inertia", "fluid_capacitance", "thermal_capacitance"}
 #: Names no element or symbol may take: time, the names sympy's parser
@@ -95,6 +108,15 @@ def _check_name(name, what="element"):
     if name in _RESERVED:
         raise ElementError(f"{what} name {name!r} is reserved (it clashes with a sympy name"
                            + (" or a function of expressions" if name in FUNCTIONS else "") + ")")
+
+
+def _domain(domain, element):
+    """The domain called ``domain``, or an :class:`ElementError` naming ``element``."""
+    try:
+        return get_domain(domain)
+    except ElementError as exc:
+        raise ElementError(f"element {element!r}: {exc}" if not element.startswith("ground")
+                           else f"{element}: {exc}") from None
 
 
 def _node(n, element):
@@ -148,6 +170,55 @@ def _finite(value, symbol, where):
     if not math.isfinite(value):
         raise ParameterError(f"{where}: value of {symbol} is not finite ({value})")
     return value
+
+
+#: Branch-variable letters of every domain: a branch of a domain not yet
+#: known claims the names its variables may take in any of them.
+_BRANCH_LETTERS = tuple(sorted({x for d in DOMAINS.values()
+                                for x in (d.across_letter, d.through_letter)}))
+#: The law's own variables (the across ``a`` and the through ``f``), not parameters.
+_LAW_VARIABLES = {"a", "f"}
+
+
+def _claims(name, kind, branches, data):
+    """The names element ``name`` of kind ``kind`` gives its model, as
+    ``(name, role, phrase)``: its name (a source's is its input), the
+    across and through variables of its ``branches`` (``(key, domain)``
+    pairs), the parameter symbols of its element ``data`` (parameter, law,
+    source value) and a friction element's friction parameters
+    (:meth:`Friction.symbol_names`)."""
+    k = KINDS[kind]
+    out = [(name, "input", "input") if k.etype.is_source else (name, "name", "name")]
+    for key, dom in branches:
+        port = "" if key == name else f" (port {key})"
+        if dom is not None:
+            d = DOMAINS[dom]
+            out += [(d.across_name(key), "across", "across variable" + port),
+                    (d.through_name(key), "through", "through variable" + port)]
+        else:  # unknown domain: every name its variables may get
+            out += [(f"{x}_{key}", "branch", "branch variable name" + port)
+                    for x in _BRANCH_LETTERS]
+    for field, skip in (("param", ()), ("law_expr", _LAW_VARIABLES), ("value", ("t",))):
+        text = data.get(field)
+        if text is not None:
+            out += [(sym.name, "parameter", "parameter symbol")
+                    for sym in sorted(_parsed(text).free_symbols, key=str)
+                    if sym.name not in skip]
+    if kind == "friction":
+        out += [(n, "friction", "friction parameter") for n in Friction.symbol_names(name)]
+    return out
+
+
+def _shareable(role1, owner1, role2, owner2, params):
+    """Whether one name may have both claims: parameter symbols are shared,
+    and an element's name may be a parameter symbol if it is one of that
+    element's own (``params``: the owners that claim it as a parameter)."""
+    roles = {role1, role2}
+    if roles == {"parameter"}:
+        return True
+    if roles == {"name", "parameter"}:
+        return (owner1 if role1 == "name" else owner2) in params
+    return False
 
 
 class ParameterValues(Mapping):
@@ -236,6 +307,13 @@ class System:
         # its branch keys in declaration order, and branch key -> its two nodes
         self._branch_keys = {}
         self._ends = {}
+        # the name index (kept by _register, remove, set_values, set_friction): every
+        # name the model uses -> {owner element: ((role, phrase), ...)}, parameter
+        # symbols apart (name -> {owner: phrase}: they may be shared), and element ->
+        # (kind, its claims ((name, role, phrase), ...)); see _check_claims
+        self._names = {}
+        self._params = {}
+        self._claims = {}
         self._values = {}
         self.grounds = set()
         self.keep_in_tree = []
@@ -335,6 +413,9 @@ class System:
             new.graph.graph["units"] = dict(new.graph.graph["units"])
         new._branch_keys = dict(self._branch_keys)
         new._ends = dict(self._ends)
+        new._names = {k: dict(v) for k, v in self._names.items()}
+        new._params = {k: dict(v) for k, v in self._params.items()}
+        new._claims = dict(self._claims)
         new._values = dict(self._values)
         new.grounds = set(self.grounds)
         new.keep_in_tree = list(self.keep_in_tree)
@@ -376,7 +457,7 @@ class System:
 
     def _infer_domain(self, nodes, domain, element):
         if domain is not None:
-            return get_domain(domain)
+            return _domain(domain, element)
         found = {self._node_domain(n) for n in nodes} - {None}
         if len(found) > 1:
             raise TopologyError(
@@ -408,11 +489,22 @@ class System:
         """Add element ``name`` of kind ``kind``: ``edges`` is a list of
         ``(u, v, key, domain)``, one per branch in port order; ``data`` its
         element data (stored on the first branch)."""
-        if name in self._branch_keys:
-            raise ElementError(f"duplicate element name {name!r}")
-        for _, _, b, _ in edges:
-            if b in self._ends or b in self._branch_keys:
-                raise ElementError(f"element {name!r}: branch name {b!r} is already used")
+        try:
+            if name in self._branch_keys:
+                raise ElementError(f"duplicate element name {name!r}")
+            for _, _, b, _ in edges:
+                if b in self._ends or b in self._branch_keys:
+                    raise ElementError(f"element {name!r}: branch name {b!r} is already used")
+            claims = _claims(name, kind, [(key, dom) for _, _, key, dom in edges], data)
+            self._check_claims(name, kind, claims)
+        except LineargraphError:
+            # the nodes this declaration claimed and no branch touches go again
+            for u, v, _, _ in edges:
+                for n in (u, v):
+                    if n in self.graph and self.graph.degree(n) == 0 and n not in self.grounds:
+                        self.graph.remove_node(n)
+            raise
+        self._set_claims(name, kind, claims)
         order = len(self._branch_keys)
         etype = KINDS[kind].etype.value
         two_port = len(edges) == 2
@@ -426,6 +518,76 @@ class System:
         self._branch_keys[name] = tuple(e[2] for e in edges)
         self._changed()
 
+
+    def _check_claims(self, owner, kind, claims):
+        """Refuse the claims ``((name, role, phrase), ...)`` of element
+        ``owner`` (of kind ``kind``) that clash with the claims of the other
+        elements (its own old claims are replaced) or with each other: an
+        :class:`ElementError` naming both owners.  Every name a model uses
+        has one owner and one role, but a parameter symbol may be shared by
+        several elements, and an element's name may be a parameter symbol
+        if it is also one of that element's own parameters.  The cost is
+        proportional to the number of claims, however many elements share
+        a parameter."""
+        mine = {}
+        for name, role, phrase in claims:
+            mine.setdefault(name, []).append((role, phrase))
+        for name, new in mine.items():
+            new.sort(key=lambda c: c[0] == "name")  # report the symbol before the name
+            sharing = self._params.get(name, {})
+            others = [(o, r) for o, rs in self._names.get(name, {}).items() if o != owner
+                      for r in rs]
+            # the index holds compatible claims: one representative parameter holder will do
+            rep = next((o for o in sharing if o != owner), None)
+            if rep is not None:
+                others.append((rep, ("parameter", sharing[rep])))
+            others.sort(key=lambda c: c[1][0] == "name")
+            entries = [(owner, r) for r in new] + others
+            params = {o for o, (role, _) in entries if role == "parameter"} | {
+                o for o, _ in others if o in sharing}
+            for i, (o1, (r1, p1)) in enumerate(entries[:len(new)]):
+                for o2, (r2, p2) in entries[i + 1:]:
+                    if _shareable(r1, o1, r2, o2, params):
+                        continue
+                    here = f"{kind.replace('_', ' ')} {owner!r}: its {p1} {name}"
+                    if o2 == owner:
+                        raise ElementError(f"{here} is also its {p2}")
+                    other = self._claims[o2][0].replace("_", " ")
+                    raise ElementError(f"{here} is the {p2} of {other} {o2!r} (a name has one "
+                                       "role in a model: rename one of them)")
+
+    def _set_claims(self, owner, kind, claims):
+        """Replace the claims of element ``owner`` of kind ``kind`` in the
+        name index (no claims: drop the element from it)."""
+        for name, role, _ in self._claims.pop(owner, (None, ()))[1]:
+            index = self._params if role == "parameter" else self._names
+            held = index.get(name)
+            if held is not None:
+                held.pop(owner, None)
+                if not held:
+                    del index[name]
+        if claims:
+            self._claims[owner] = (kind, tuple(claims))
+            for name, role, phrase in claims:
+                if role == "parameter":
+                    self._params.setdefault(name, {})[owner] = phrase
+                else:
+                    held = self._names.setdefault(name, {})
+                    held[owner] = held.get(owner, ()) + ((role, phrase),)
+
+    def _reclaim(self, owner, **data):
+        """Check and record the claims of element ``owner`` after a change
+        of its data (``data`` overrides its stored element data); returns
+        the checked claims for :meth:`_set_claims`."""
+        keys = self._branch_keys[owner]
+        edges = [self.graph.edges[(*self._ends[k], k)] for k in keys]
+        fields = {f: edges[0].get(f) for f in _DATA_FIELDS}
+        fields.update(data)
+        kind = fields.pop("kind", edges[0]["kind"])
+        claims = _claims(owner, kind, [(k, d.get("domain")) for k, d in zip(keys, edges)],
+                         fields)
+        self._check_claims(owner, kind, claims)
+        return kind, claims
 
     # ------------------------------------------------------------ one-ports
     def add(self, kind, name, n1, n2=None, value=None, *, symbol=None, domain=None, **kwargs):
@@ -466,7 +628,7 @@ class System:
             )
         _check_name(name)
         dom = DOMAINS[k.domain]
-        if domain is not None and get_domain(domain) is not dom:
+        if domain is not None and _domain(domain, name) is not dom:
             raise ElementError(f"element {name!r}: a {kind} belongs to the {dom.name} domain, not {domain}")
         n1 = _node(n1, name)
         n2 = dom.ground if n2 is None else _node(n2, name)
@@ -509,8 +671,8 @@ class System:
         >>> s = lg.System(); s.ground("earth", "electrical")
         >>> s.capacitor("C", "a", "earth")
         """
-        dom = get_domain(domain)
         node = _node(node, "ground")
+        dom = _domain(domain, f"ground {node!r}")
         self._claim(node, dom, f"ground {node}")
         self.grounds.add(node)
         self._changed()
@@ -799,6 +961,7 @@ class System:
         d["kind"], d["friction"] = "friction", data.as_fields()
         self._changed()
         try:
+            claims = self._reclaim(name)
             self._check_static_limit(name)
         except Exception:
             d["kind"], d["friction"] = old
@@ -806,6 +969,7 @@ class System:
                 del d["friction"]
             self._changed()
             raise
+        self._set_claims(name, *claims)
 
     @checked_arguments
     def coulomb_level(self, name):
@@ -1052,6 +1216,7 @@ class System:
         """
         if name not in self._branch_keys:
             raise ElementError(f"no element named {name!r}")
+        self._set_claims(name, None, ())
         for k in self._branch_keys.pop(name):
             u, v = self._ends.pop(k)
             self.graph.remove_edge(u, v, k)
@@ -1116,7 +1281,9 @@ class System:
                     el.etype in (EnergyType.A, EnergyType.T, EnergyType.D) and el.law is None))
                 numbers_[k] = self._checked_value(k, v, el.name if el is not None else None,
                                                   positive)
+        claims = {k: self._reclaim(k, value=text) for k, text in signals.items()}
         for k, text in signals.items():
+            self._set_claims(k, *claims[k])
             self.graph.edges[(*self._ends[k], k)]["value"] = text
             self._values.pop(k, None)
         self._values.update(numbers_)
@@ -1323,7 +1490,7 @@ class System:
         """
         data = nx.node_link_data(self.graph, edges="links")
         data["graph"] = {
-            "format": FORMAT, "version": 1, "name": self.name,
+            "format": FORMAT, "version": VERSIONS[-1], "name": self.name,
             "values": dict(self._values), "grounds": sorted(self.grounds),
             "keep_in_tree": list(self.keep_in_tree), "keep_in_links": list(self.keep_in_links),
         }
@@ -1447,6 +1614,14 @@ class System:
             fh.write(self.to_json())
 
 
+def _symbol_field(name, where, field):
+    """Refuse a saved symbol name that the DSL refuses, naming the field."""
+    try:
+        _check_name(name, "symbol")
+    except ElementError as exc:
+        raise ElementError(f"saved system, {where}: field {field!r}: {exc}") from None
+
+
 def _field(d, key, where, types=None, required=True):
     if key not in d:
         if required:
@@ -1469,6 +1644,10 @@ class _Reader:
         graph = _field(data, "graph", "saved system", dict)
         if graph.get("format") != FORMAT:
             raise ParseError(f"saved system: field 'graph.format' must be {FORMAT!r}")
+        version = graph.get("version", VERSIONS[0])  # the first files wrote none
+        if type(version) is not int or version not in VERSIONS:
+            raise ParseError(f"saved system: field 'graph.version' is {version!r}; this "
+                             f"lineargraph reads version {', '.join(map(str, VERSIONS))}")
         self.system = s = cls(str(_field(graph, "name", "graph", str)))
         self.friction = {}  # friction data, set once the values are (Fs >= Fc)
         self._grounds(data, graph)
@@ -1479,6 +1658,11 @@ class _Reader:
             if not isinstance(e, dict):
                 raise ParseError(f"{where}: expected an object")
             name = _field(e, "element", where, str)
+            if name not in by_element:
+                try:
+                    _check_name(name)
+                except ElementError as exc:
+                    raise ElementError(f"saved system, {where}: field 'element': {exc}") from None
             for key in ("order", "port"):
                 if key in e and (isinstance(e[key], bool) or not isinstance(e[key], int)):
                     raise ParseError(f"{where}: field {key!r} must be an integer")
@@ -1491,7 +1675,12 @@ class _Reader:
             except ParseError:
                 raise
             except LineargraphError as exc:
-                raise type(exc)(f"saved system, {exc}") from None
+                msg = str(exc)
+                msg = msg if msg.startswith("saved system") else f"saved system, {msg}"
+                raise type(exc)(msg if repr(name) in msg
+                                else msg.replace("saved system, ",
+                                                 f"saved system, element {name!r}: ", 1)) from None
+        self._node_domains(data)
         vals = _field(graph, "values", "graph", dict, required=False) or {}
         for k, v in vals.items():
             if not isinstance(v, (int, float)) or isinstance(v, bool):
@@ -1509,6 +1698,24 @@ class _Reader:
                 raise ParseError(f"graph.{key}: must be a list of branch or element names")
             setattr(s, key, req)
 
+    def _node_domains(self, data):
+        """Refuse a saved node domain that is unknown or contradicts the
+        domain its elements give the node."""
+        node_list = data.get("nodes", [])
+        if not isinstance(node_list, list):
+            raise ParseError("saved system: field 'nodes' must be a list")
+        for x in node_list:
+            if not isinstance(x, dict) or x.get("domain") is None:
+                continue
+            n, dom = x.get("id"), x["domain"]
+            if not isinstance(dom, str) or dom not in DOMAINS:
+                raise ParseError(f"nodes: node {n!r}: field 'domain' names an unknown domain "
+                                 f"{dom!r}{suggest(dom, DOMAINS) if isinstance(dom, str) else ''}")
+            have = self.system._node_domain(n) if isinstance(n, str) else None
+            if have is not None and have != dom:
+                raise ParseError(f"nodes: node {n!r}: field 'domain' is {dom!r}, but its "
+                                 f"elements make it {have}")
+
     def _grounds(self, data, graph):
         grounds = _field(graph, "grounds", "graph", list, required=False) or []
         node_list = data.get("nodes", [])
@@ -1520,6 +1727,10 @@ class _Reader:
             if not isinstance(n, str) or not isinstance(nodes.get(n, {}).get("domain"), str):
                 raise ParseError(f"graph.grounds: ground {n!r} needs a string name and a node "
                                  "with a string 'domain'")
+            if nodes[n]["domain"] not in DOMAINS:
+                raise ParseError(f"graph.grounds: ground {n!r}: field 'domain' of its node names "
+                                 f"an unknown domain {nodes[n]['domain']!r}"
+                                 f"{suggest(nodes[n]['domain'], DOMAINS)}")
             self.system.ground(n, nodes[n]["domain"])
 
     def _units(self, units):
@@ -1536,6 +1747,86 @@ class _Reader:
                 raise ParseError(f"graph.units: parameter {k!r}: {exc}") from None
         s.graph.graph["units"] = dict(units)
 
+    @staticmethod
+    def _declare(where, field, declare):
+        """Run the DSL call ``declare``; its error names the field at fault
+        (the nodes for a topology error, the element field for a name clash
+        on the element's own names, else ``field``)."""
+        try:
+            declare()
+        except LineargraphError as exc:
+            msg = str(exc)
+            if "field" in msg:
+                raise
+            if isinstance(exc, TopologyError):
+                hint = "fields 'source', 'target'" + (" and 'domain'" if "domain" in msg else "")
+                hint = hint if "domain" in msg else "fields 'source' and 'target'"
+            elif ": its name " in msg or ": its input " in msg or " variable " in msg.split(
+                    " is the ")[0]:
+                hint = "field 'element'"
+            else:
+                hint = f"field {field!r}"
+            raise type(exc)(f"saved system, {where} ({hint}): "
+                            + msg.split(f"{where}: ", 1)[-1]) from None
+
+    def _structure(self, name, kind, edges):
+        """Refuse links that contradict the element's kind: the number of
+        branches, their ports and keys."""
+        where = f"element {name!r}"
+        k = KINDS[kind]
+        two_port = k.etype in (EnergyType.TRANSFORMER, EnergyType.GYRATOR)
+        if len(edges) != (2 if two_port else 1):
+            raise ParseError(
+                f"{where}: {len(edges)} links for a {kind}, which has "
+                + ("two ports" if two_port else "one branch")
+                + " (a duplicate branch or a duplicate element name)")
+        ports = (1, 2) if two_port else (0,)
+        keys = (f"{name}_1", f"{name}_2") if two_port else (name,)
+        for i, x in enumerate(edges):
+            if "port" in x and x["port"] not in ports:
+                raise ParseError(f"{where}: field 'port' is {x['port']!r}, but a {kind} has "
+                                 f"port{'s' if two_port else ''} "
+                                 f"{' and '.join(map(str, ports))}")
+            if "key" in x and x["key"] != keys[i]:
+                raise ParseError(f"{where}: field 'key' is {x['key']!r}, but the branch of a "
+                                 f"{kind} {name!r} is {keys[i]!r}")
+        if two_port and len({x.get("port", i + 1) for i, x in enumerate(edges)}) != 2:
+            raise ParseError(f"{where}: field 'port' is the same on both links")
+
+    def _kind_fields(self, name, kind, edges):
+        """Refuse element data fields the kind has not (or on a second
+        port) and a domain the kind cannot be in."""
+        where = f"element {name!r}"
+        k = KINDS[kind]
+        two_port = len(edges) == 2
+        allowed = _KIND_FIELDS.get(kind, _KIND_FIELDS.get(k.etype))
+        for i, x in enumerate(edges):
+            for f in _DATA_FIELDS + ("piston_area",):
+                if x.get(f) is None or (i == 0 and f in allowed) or (
+                        # the second port may repeat the parameter (checked equal) and the area
+                        i == 1 and (f == "param" or f in allowed & {"area", "piston_area"}
+                                    and x[f] == edges[0].get(f))):
+                    continue
+                raise ParseError(f"{where}: field {f!r} does not belong to "
+                                 + ("the second port of " if i else "")
+                                 + f"an element of kind {kind!r}")
+        domains = (k.domains if k.domains is not None and two_port
+                   else [k.domain] * len(edges) if k.domain is not None else None)
+        for i, x in enumerate(edges):
+            dom = x.get("domain")
+            if dom is None:
+                continue
+            if not isinstance(dom, str) or dom not in DOMAINS:
+                raise ParseError(f"{where}: field 'domain' names an unknown domain {dom!r}"
+                                 f"{suggest(dom, DOMAINS) if isinstance(dom, str) else ''}")
+            allowed_doms = ([domains[i]] if domains is not None
+                            else k.domains if k.domains is not None and not two_port else None)
+            if allowed_doms is not None and dom not in allowed_doms:
+                raise ParseError(f"{where}: field 'domain' is {dom!r}, but "
+                                 + (f"port {i + 1} of " if two_port else "")
+                                 + f"an element of kind {kind!r} is "
+                                 + " or ".join(allowed_doms))
+
     def _element(self, name, edges):
         s = self.system
         where = f"element {name!r}"
@@ -1544,6 +1835,7 @@ class _Reader:
         if kind not in KINDS:
             raise ElementError(f"saved system, {where}: field 'kind' names an unknown element "
                                f"kind {kind!r}{suggest(kind, KINDS)}")
+        self._structure(name, kind, edges)
         for x in edges:
             for key, want in (("kind", kind), ("etype", KINDS[kind].etype.value)):
                 if key in x and x[key] != want:
@@ -1560,6 +1852,7 @@ class _Reader:
             raise ParseError(f"{where}: fields 'area' and 'piston_area' differ")
         if area is not None and kind not in ("piston", "gyrator"):
             raise ParseError(f"{where}: field 'area' belongs to a piston, not a {kind}")
+        self._kind_fields(name, kind, edges)
         src, dst = _field(e, "source", where), _field(e, "target", where)
         dom = _field(e, "domain", where, str, required=False)
         param = _field(e, "param", where, str, required=False)
@@ -1577,13 +1870,16 @@ class _Reader:
             doms = (dom, _field(e2, "domain", where, str, required=False))
             if kind == "piston" or area is not None:
                 if not isinstance(area, str) or not IDENTIFIER.match(area):
-                    raise ParseError(f"{where}: field 'area' must be a symbol name, got {area!r}")
+                    fld = "area" if "area" in e else "piston_area"
+                    raise ParseError(f"{where}: field {fld!r} must be a symbol name, got {area!r}")
                 if p is not None and p != 1 / sp.Symbol(area):
                     raise ParseError(f"{where}: field 'param' is {param!r}, but a piston of "
                                      f"area {area} has the modulus 1/{area}")
-                s.piston(name, ports[0], ports[1], area)
+                _symbol_field(area, where, "area" if "area" in e else "piston_area")
+                self._declare(where, "area", lambda: s.piston(name, ports[0], ports[1], area))
             else:
-                getattr(s, kind)(name, ports[0], ports[1], p, domains=doms)
+                self._declare(where, "param", lambda: getattr(s, kind)(name, ports[0], ports[1],
+                                                                        p, domains=doms))
         elif kind in ("across_source", "through_source", "friction"):
             val = _field(e, "value", where, str, required=False)
             val = parse_expr(val, f"{where} field 'value'") if val is not None else None
@@ -1593,14 +1889,18 @@ class _Reader:
                                      + ", ".join(Friction.FIELDS))
                 self.friction[name] = {k: v for k, v in friction.items() if v is not None}
                 kind = "through_source"
-            getattr(s, kind)(name, src, dst, val, domain=dom)
+            self._declare(where, "value", lambda: getattr(s, kind)(name, src, dst, val,
+                                                                    domain=dom))
         elif kind == "nonlinear":
             which = _field(e, "law", where, str)
             if which not in ("through", "across"):
                 raise ParseError(f"{where}: field 'law' must be 'through' or 'across'")
             law = parse_expr(_field(e, "law_expr", where, str), f"{where} field 'law_expr'")
-            s.nonlinear(name, src, dst, domain=dom, **{which: law})
+            self._declare(where, "law_expr",
+                          lambda: s.nonlinear(name, src, dst, domain=dom, **{which: law}))
         else:
             if param is not None and not param.isidentifier():
                 raise ParseError(f"{where}: field 'param' must be a symbol name, got {param!r}")
-            s.add(kind, name, src, dst, symbol=param)
+            if param is not None:
+                _symbol_field(param, where, "param")
+            self._declare(where, "param", lambda: s.add(kind, name, src, dst, symbol=param))
