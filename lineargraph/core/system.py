@@ -771,14 +771,31 @@ class System:
         expr = to_expr(text, f"element {name!r} law")
         if sp.Symbol("t") in expr.free_symbols:
             raise ElementError(f"element {name!r}: a dissipator law must not depend on time t")
+        other = sp.Symbol("f" if which == "through" else "a")
+        if other in expr.free_symbols:
+            raise ElementError(f"element {name!r}: a {which}= law is a function of "
+                               f"{'a' if which == 'through' else 'f'}; {other} is the "
+                               f"{'through' if which == 'through' else 'across'} variable it "
+                               "gives, not a parameter")
+        law_params = {x.name for x in expr.free_symbols} - _LAW_VARIABLES
+        for k in (values or {}):
+            if k not in law_params:
+                raise ParameterError(f"element {name!r}: values= names {k!r}, which is no "
+                                     "parameter of the law "
+                                     f"({', '.join(sorted(law_params)) or 'it has none'})")
         text = _stored(expr, name, "law")
         if dom is not None:
             self._claim(n1, dom, name)
             self._claim(n2, dom, name)
         self._register(name, "nonlinear", [(n1, n2, name, dom.name if dom else None)],
                        {"law": which, "law_expr": text})
-        for k, v in (values or {}).items():
-            self._set_value(k, v, name, positive=False)
+        try:
+            checked = {k: self._checked_value(k, v, name, False)
+                       for k, v in (values or {}).items() if v is not None}
+        except Exception:
+            self.remove(name)
+            raise
+        self._values.update(checked)
 
     # -------------------------------------------------------------- sources
     def _source(self, kind, name, n1, n2, value, domain, into, data=None):
