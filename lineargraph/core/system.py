@@ -777,12 +777,6 @@ class System:
                                f"{'a' if which == 'through' else 'f'}; {other} is the "
                                f"{'through' if which == 'through' else 'across'} variable it "
                                "gives, not a parameter")
-        law_params = {x.name for x in expr.free_symbols} - _LAW_VARIABLES
-        for k in (values or {}):
-            if k not in law_params:
-                raise ParameterError(f"element {name!r}: values= names {k!r}, which is no "
-                                     "parameter of the law "
-                                     f"({', '.join(sorted(law_params)) or 'it has none'})")
         text = _stored(expr, name, "law")
         if dom is not None:
             self._claim(n1, dom, name)

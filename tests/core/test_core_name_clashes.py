@@ -216,7 +216,7 @@ def test_the_check_is_constant_per_declaration_however_many_share_a_parameter(mo
     assert large <= 10 * small + 50  # linear, not quadratic, in the number of elements
 
 
-def test_a_law_uses_only_its_own_variable_and_values_name_its_parameters():
+def test_a_law_uses_only_its_own_variable_and_a_refused_value_keeps_nothing():
     s = lg.System()
     s.force_source("F", "v"); s.mass("m", "v", value=1.0)
     with pytest.raises(ElementError, match=r"element 'd': a through= law is a function of a; "
@@ -225,10 +225,6 @@ def test_a_law_uses_only_its_own_variable_and_values_name_its_parameters():
     with pytest.raises(ElementError, match=r"element 'd': an?.*across= law is a function of f; "
                                            r"a is the across variable"):
         s.nonlinear("d", "v", domain="translational", across="c*f + a")
-    with pytest.raises(lg.ParameterError, match=r"element 'd': values= names 'zz', which is no "
-                                                r"parameter of the law \(c\)"):
-        s.nonlinear("d", "v", domain="translational", through="c*a**3", values={"zz": 1.0})
-    assert list(s.elements) == ["F", "m"] and "zz" not in s.values
     s.nonlinear("d", "v", domain="translational", through="c*a**3", values={"c": 2.0})
     assert s.state_model().values["c"] == 2.0
     with pytest.raises(lg.ParameterError, match=r"element 'd2': parameter k must not be zero"):
