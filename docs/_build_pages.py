@@ -83,7 +83,7 @@ def _summary(obj):
         return ""
     para = " ".join(doc.strip().split("\n\n")[0].split())
     end = re.search(r"[.:](\s|$)", para)
-    return para[:end.start() + 1] if end else para
+    return para[:end.start()] + "." if end else para
 
 
 def api_pages(out):
@@ -104,9 +104,9 @@ def api_pages(out):
             if _kind(getattr(mod, n)) != "data":
                 where.setdefault(id(getattr(mod, n)), modname)
     written = []
-    for modname, title in MODULES:
+    for modname, _ in MODULES:
         mod, names = pages[modname]
-        lines = [f"``{modname}``", "=" * (len(modname) + 4), "", title + ".", "",
+        lines = [f"``{modname}``", "=" * (len(modname) + 4), "",
                  f".. automodule:: {modname}", "   :no-members:", "", ".. list-table::",
                  "   :widths: 30 70", ""]
         for n in names:
@@ -136,7 +136,10 @@ def api_pages(out):
     with open(os.path.join(out, "api", "index.rst"), "w") as fh:
         fh.write("API reference\n=============\n\nEvery public name, module by module "
                  "(each object on the page of the module it lives in).\n\n"
-                 ".. toctree::\n   :maxdepth: 1\n\n"
+                 ".. list-table::\n   :widths: 35 65\n\n"
+                 + "".join(f"   * - :doc:`{modname} <{page}>`\n     - {title}\n"
+                           for (modname, title), page in zip(MODULES, written))
+                 + "\n.. toctree::\n   :hidden:\n\n"
                  + "".join(f"   {p}\n" for p in written))
     return written
 
@@ -197,18 +200,18 @@ def _sketch(ax, kind):
         ax.plot([1.0, 4.0], [y, y], color="black", lw=1.2)
         ax.plot([6.0, 9.0], [y, y], color="black", lw=1.2)
         ax.add_patch(Rectangle((4.0, y - 0.35), 2.0, 0.7, fill=False, lw=1.2))
-        ax.text(5.0, y, f"port {port}" if port else "", ha="center", va="center", fontsize=7)
+        ax.text(5.0, y, f"port {port}" if port else "", ha="center", va="center", fontsize=10.2)
         for x, lab, sign in ((1.0, "n1", "+"), (9.0, "n2", "-")):
             ax.plot([x], [y], "o", color="black", ms=5)
-            ax.text(x, y + 0.25, sign, ha="center", va="bottom", fontsize=10, color="tab:red")
-            ax.text(x, y - 0.25, lab + sub, ha="center", va="top", fontsize=7)
-        ax.text(2.5, y + 0.2, f"{a}{sub}", ha="center", va="bottom", fontsize=8, color="tab:red")
+            ax.text(x, y + 0.25, sign, ha="center", va="bottom", fontsize=14.5, color="tab:red")
+            ax.text(x, y - 0.25, lab + sub, ha="center", va="top", fontsize=10.2)
+        ax.text(2.5, y + 0.2, f"{a}{sub}", ha="center", va="bottom", fontsize=11.6, color="tab:red")
         ax.add_patch(FancyArrowPatch((6.4, y - 0.55), (8.6, y - 0.55), arrowstyle="-|>",
                                      mutation_scale=10, lw=1.0, color="tab:blue"))
-        ax.text(7.5, y - 0.65, f"{f}{sub}", ha="center", va="top", fontsize=8, color="tab:blue")
+        ax.text(7.5, y - 0.65, f"{f}{sub}", ha="center", va="top", fontsize=11.6, color="tab:blue")
     law = kind.description.split(": ", 1)[-1]
-    ax.set_title(kind.name.replace("_", " "), fontsize=9, loc="left", pad=2)
-    ax.text(0.2, 0.0, law if len(law) < 48 else law[:46] + "...", fontsize=7, ha="left",
+    ax.set_title(kind.name.replace("_", " "), fontsize=13, loc="left", pad=2)
+    ax.text(0.2, 0.0, law if len(law) < 40 else law[:38] + "...", fontsize=10.2, ha="left",
             va="bottom")
 
 
@@ -235,13 +238,13 @@ def images(out):
     kinds = list(lineargraph.KINDS.values())
     cols = 3
     rows = -(-len(kinds) // cols)
-    fig, axes = plt.subplots(rows, cols, figsize=(10.5, 1.75 * rows))
+    fig, axes = plt.subplots(rows, cols, figsize=(10.5, 2.0 * rows))
     for ax in axes.flat:
         ax.axis("off")
     for ax, kind in zip(axes.flat, kinds):
         _sketch(ax, kind)
-    fig.suptitle("Every element kind: + marks n1 (across = x(n1) - x(n2)); the blue arrow is "
-                 "the through variable's direction, n1 to n2 inside the element", fontsize=9)
+    fig.suptitle("+ marks n1: across = x(n1) - x(n2); the blue arrow: the through variable, "
+                 "n1 to n2 inside the element", fontsize=12)
     fig.tight_layout()
     fig.savefig(os.path.join(img, "elements.png"), dpi=110)
     plt.close(fig)
