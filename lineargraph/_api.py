@@ -10,16 +10,38 @@ parameter overrides resolves it with :func:`params_alias`.  The errors
 come from :mod:`lineargraph.exceptions`.
 """
 
+from __future__ import annotations
+
 import difflib
 import functools
 import importlib
 import inspect
 import warnings
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from typing import TYPE_CHECKING, Any, TypeVar, Union
 
 from .exceptions import ArgumentError, LineargraphError, MissingExtraError
 
+if TYPE_CHECKING:
+    import sympy
+
 __all__ = ["check_kwargs", "checked_arguments", "require_extra", "params_alias", "suggest",
-           "EXTRAS"]
+           "EXTRAS", "Node", "Port", "Value", "Names", "Params"]
+
+# The type aliases of the public API's annotations (checked by mypy in the test run).
+#: A node of a linear graph.
+Node = Union[str, int]
+#: A two-port's port: its two nodes.
+Port = tuple[Node, Node]
+#: A value: a number (SI), a string (an expression, or a number with a unit) or a
+#: sympy expression.
+Value = Union[float, int, str, "sympy.Basic"]
+#: Names of elements, branches or variables.
+Names = Sequence[str]
+#: Parameter values by name (the ``params=`` keyword).
+Params = Mapping[str, Any]
+
+F = TypeVar("F", bound=Callable[..., Any])
 
 #: Top-level module of an optional dependency -> its extra in ``pyproject.toml``.
 EXTRAS = {
@@ -33,7 +55,7 @@ EXTRAS = {
 }
 
 
-def suggest(name, known):
+def suggest(name: object, known: Iterable[object]) -> str:
     """``"; did you mean 'x'?"`` for the known name closest to ``name``, or ``""``.
 
     Examples
@@ -65,7 +87,8 @@ def _unknown_keywords(name, bad, known):
             f"{', '.join(map(repr, bad))}{suggest(bad[0], known)}")
 
 
-def check_kwargs(func, kwargs, known=None):
+def check_kwargs(func: Callable[..., Any], kwargs: Mapping[str, Any],
+                 known: Iterable[str] | None = None) -> None:
     """Raise :class:`~lineargraph.exceptions.ArgumentError` if ``kwargs`` is
     not empty.
 
@@ -102,7 +125,7 @@ def check_kwargs(func, kwargs, known=None):
     raise ArgumentError(_unknown_keywords(name, kwargs, known))
 
 
-def checked_arguments(func):
+def checked_arguments(func: F) -> F:
     """Decorate a public function without ``**kwargs`` so that a call that
     does not fit its signature raises
     :class:`~lineargraph.exceptions.ArgumentError` (an unknown keyword, a
@@ -166,11 +189,11 @@ def checked_arguments(func):
                                     f"{what}") from None
             raise
 
-    checked.__checked_arguments__ = True
-    return checked
+    checked.__checked_arguments__ = True  # type: ignore[attr-defined]
+    return checked  # type: ignore[return-value]
 
 
-def require_extra(module, feature):
+def require_extra(module: str, feature: str) -> Any:
     """Import the optional dependency ``module`` or raise
     :class:`~lineargraph.exceptions.MissingExtraError` naming the extra that
     installs it.
@@ -218,7 +241,8 @@ def require_extra(module, feature):
                                 extra=extra, name=top) from None
 
 
-def params_alias(func, params, values):
+def params_alias(func: str, params: Params | None,
+                 values: Params | None) -> Params | None:
     """``params``, or the deprecated ``values=`` given instead.
 
     Parameters

@@ -55,14 +55,20 @@ Examples
 (True, ('translational', 'rotational'))
 """
 
+from __future__ import annotations
+
 from dataclasses import dataclass
 from enum import Enum
 import math
 import numbers
+from typing import TYPE_CHECKING
 
 from .domains import DOMAINS
 from . import laws
 from ..exceptions import ParameterError
+
+if TYPE_CHECKING:
+    import sympy as sp
 
 __all__ = ["EnergyType", "ElementKind", "KINDS", "Element", "Friction", "PRIORITY"]
 
@@ -79,15 +85,15 @@ class EnergyType(Enum):
     GYRATOR = "GY"  #: one port of an ideal gyrator
 
     @property
-    def is_source(self):
+    def is_source(self) -> bool:
         return self in (EnergyType.ACROSS_SOURCE, EnergyType.THROUGH_SOURCE)
 
     @property
-    def is_storage(self):
+    def is_storage(self) -> bool:
         return self in (EnergyType.A, EnergyType.T)
 
     @property
-    def is_two_port(self):
+    def is_two_port(self) -> bool:
         return self in (EnergyType.TRANSFORMER, EnergyType.GYRATOR)
 
 
@@ -269,7 +275,8 @@ class Friction:
     FIELDS = ("Fs", "Bv", "vs", "smooth")
 
     @classmethod
-    def from_fields(cls, element, Fs=None, Bv=0.0, vs=None, smooth=None):
+    def from_fields(cls, element: str, Fs: float | None = None, Bv: float = 0.0,
+                    vs: float | None = None, smooth: float | None = None) -> Friction:
         """Checked friction data of ``element`` from the keyword fields
         ``Fs``, ``Bv``, ``vs``, ``smooth``; raises :class:`ParameterError`
         naming the element and the field."""
@@ -284,7 +291,7 @@ class Friction:
     SUFFIXES = ("static", "vs", "eps", "viscous", "dir")
 
     @classmethod
-    def symbol_names(cls, element):
+    def symbol_names(cls, element: str) -> tuple[str, ...]:
         """The names of the symbols of friction element ``element`` besides
         its input (Coulomb level): static limit, Stribeck velocity,
         smoothing scale, viscous coefficient and direction.
@@ -305,12 +312,12 @@ class Friction:
         """
         return tuple(f"{element}_{x}" for x in cls.SUFFIXES)
 
-    def as_fields(self):
+    def as_fields(self) -> dict[str, float | None]:
         """The data as the dict of fields :meth:`from_fields` takes."""
         return {"Fs": self.static, "Bv": self.viscous, "vs": self.stribeck_velocity,
                 "smooth": self.smooth}
 
-    def static_limit(self, element, coulomb):
+    def static_limit(self, element: str, coulomb: float) -> float:
         """The static limit given the Coulomb level ``coulomb``, checked
         ``Fs >= Fc`` (:class:`ParameterError` naming the element)."""
         fs = coulomb if self.static is None else self.static
@@ -349,13 +356,13 @@ class Element:
 
     name: str
     kind: ElementKind
-    branches: tuple
-    param: object = None
-    value: object = None
-    law: tuple | None = None
-    area: object = None
+    branches: tuple[str, ...]
+    param: sp.Expr | None = None
+    value: sp.Expr | None = None
+    law: tuple[str, sp.Expr] | None = None
+    area: sp.Symbol | None = None
     friction: Friction | None = None
 
     @property
-    def etype(self):
+    def etype(self) -> EnergyType:
         return self.kind.etype

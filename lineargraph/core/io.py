@@ -27,10 +27,14 @@ Examples
 (True, {'R': 10.0})
 """
 
+from __future__ import annotations
+
 import ast
 import importlib.util
 import os
 import traceback
+from collections.abc import Mapping
+from typing import Any
 
 from .._api import checked_arguments, suggest
 from ..exceptions import LineargraphError, ParseError
@@ -48,7 +52,7 @@ __all__ = [
 ]
 
 
-def to_dict(system):
+def to_dict(system: System) -> dict[str, Any]:
     """The system as a JSON-ready dict (node-link data): :meth:`System.to_dict`.
 
     >>> import lineargraph as lg
@@ -58,7 +62,7 @@ def to_dict(system):
     return system.to_dict()
 
 
-def from_dict(data):
+def from_dict(data: Mapping[str, Any]) -> System:
     """Rebuild a System from :func:`to_dict` output: :meth:`System.from_dict`.
 
     >>> import lineargraph as lg
@@ -68,7 +72,7 @@ def from_dict(data):
     return System.from_dict(data)
 
 
-def to_json(system, indent=1):
+def to_json(system: System, indent: int | None = 1) -> str:
     """The system as a JSON string: :meth:`System.to_json`.
 
     >>> import lineargraph as lg
@@ -78,7 +82,7 @@ def to_json(system, indent=1):
     return system.to_json(indent=indent)
 
 
-def from_json(text):
+def from_json(text: str) -> System:
     """Read a System from a JSON string: :meth:`System.from_json`.
 
     >>> from_json("[]")
@@ -90,7 +94,7 @@ def from_json(text):
 
 
 @checked_arguments
-def save(system, path):
+def save(system: System, path: str | os.PathLike[str]) -> None:
     """Write ``system`` to ``path`` as JSON: :meth:`System.save`.
 
     Parameters
@@ -104,7 +108,7 @@ def save(system, path):
 
 
 @checked_arguments
-def load(path):
+def load(path: str | os.PathLike[str]) -> System:
     """Read a System from a JSON file written by :func:`save`.
 
     Parameters
@@ -180,7 +184,7 @@ def _first_docstring_line(path):
 
 
 @checked_arguments
-def builtin_models():
+def builtin_models() -> dict[str, str]:
     """The model files that ship with lineargraph.
 
     Returns
@@ -206,7 +210,7 @@ def builtin_models():
     return {n: _first_docstring_line(os.path.join(folder, n + ".py")) for n in names}
 
 
-def _model_path(name):
+def _model_path(name: str) -> str:
     """The file of the built-in model ``name`` (a ParseError naming the
     known ones if there is none)."""
     known = builtin_models()
@@ -218,7 +222,7 @@ def _model_path(name):
 
 
 @checked_arguments
-def load_model(path, parameter_set=None):
+def load_model(path: str | os.PathLike[str], parameter_set: str | None = None) -> System:
     """Load a model: a Python model file (code, executed) or a saved JSON
     system (data, never executed).
 
@@ -254,7 +258,7 @@ def load_model(path, parameter_set=None):
     ...
     lineargraph.exceptions.ParseError: no model file 'eversion_robo' and no built-in model of that name; did you mean 'eversion_robot'? (built-in models: ...)
     """
-    path = os.fspath(path)
+    path = str(os.fspath(path))
     if not path.endswith((".py", ".json")) and os.sep not in path and "/" not in path \
             and not os.path.exists(path):
         path = _model_path(path)

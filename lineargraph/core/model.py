@@ -15,19 +15,26 @@ Examples
 (True, (V_C,), Matrix([[-1/(C*R)]]))
 """
 
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
-from collections.abc import Mapping
 from types import MappingProxyType
+from typing import TYPE_CHECKING, Any
 
 import sympy as sp
 
-from .._api import checked_arguments, params_alias
+from .._api import Params, checked_arguments, params_alias
 from ..exceptions import ModelError
 from .parameters import resolve_parameters
 from .parsing import as_expr
 from .printing import model_latex, model_text
 from .classification import derivative_symbol, t
+
+if TYPE_CHECKING:
+    from .classification import Variables
+    from .tree import NormalTree
 
 __all__ = ["StateModel"]
 
@@ -65,37 +72,37 @@ class StateModel:
     """
 
     name: str
-    states: tuple
-    state_branches: tuple
-    inputs: tuple
-    parameters: tuple
-    rhs: tuple
-    outputs: tuple
-    output_exprs: tuple
-    observed: MappingProxyType
-    values: MappingProxyType
-    input_values: MappingProxyType
-    tree: object = field(repr=False)
-    variables: object = field(repr=False)
+    states: tuple[sp.Symbol, ...]
+    state_branches: tuple[str, ...]
+    inputs: tuple[sp.Symbol, ...]
+    parameters: tuple[sp.Symbol, ...]
+    rhs: tuple[sp.Expr, ...]
+    outputs: tuple[sp.Symbol, ...]
+    output_exprs: tuple[sp.Expr, ...]
+    observed: Mapping[sp.Symbol, sp.Expr]
+    values: Mapping[str, float]
+    input_values: Mapping[str, Any]
+    tree: NormalTree | None = field(repr=False)
+    variables: Variables | None = field(repr=False)
 
     # ------------------------------------------------------------- views
     @property
-    def order(self):
+    def order(self) -> int:
         """Number of states."""
         return len(self.states)
 
     @cached_property
-    def equations(self):
+    def equations(self) -> tuple[sp.Eq, ...]:
         """The state equations as ``Eq(dx/dt, f)``."""
         return tuple(sp.Eq(derivative_symbol(x), f, evaluate=False) for x, f in zip(self.states, self.rhs))
 
     @cached_property
-    def output_equations(self):
+    def output_equations(self) -> tuple[sp.Eq, ...]:
         """The output equations as ``Eq(y, g)``."""
         return tuple(sp.Eq(y, g, evaluate=False) for y, g in zip(self.outputs, self.output_exprs))
 
     @cached_property
-    def is_linear(self):
+    def is_linear(self) -> bool:
         """True when ``f`` and ``g`` are affine in the states and inputs with
         constant coefficients."""
         xu = set(self.states) | set(self.inputs)
@@ -138,35 +145,35 @@ class StateModel:
         return M
 
     @cached_property
-    def A(self):
+    def A(self) -> sp.Matrix:
         """State matrix ``df/dx`` (linear models)."""
         return self._linear(list(self.rhs), list(self.states))
 
     @cached_property
-    def B(self):
+    def B(self) -> sp.Matrix:
         """Input matrix ``df/du`` (linear models)."""
         return self._linear(list(self.rhs), list(self.inputs))
 
     @cached_property
-    def C(self):
+    def C(self) -> sp.Matrix:
         """Output matrix ``dg/dx`` (linear models)."""
         return self._linear(list(self.output_exprs), list(self.states))
 
     @cached_property
-    def D(self):
+    def D(self) -> sp.Matrix:
         """Feedthrough matrix ``dg/du`` (linear models)."""
         return self._linear(list(self.output_exprs), list(self.inputs))
 
     # ------------------------------------------------------------ queries
     @checked_arguments
-    def symbols(self):
+    def symbols(self) -> dict[str, sp.Symbol]:
         """Every name an output expression may use, mapped to its symbol."""
         table = {s.name: s for s in self.observed}
         table.update({s.name: s for s in self.states + self.inputs + self.parameters})
         return table
 
     @checked_arguments
-    def express(self, expr):
+    def express(self, expr: str | sp.Basic) -> sp.Expr:
         """``expr`` (a string or sympy expression of branch variables,
         states, inputs and parameters) as an expression of states and inputs.
 
@@ -197,7 +204,7 @@ class StateModel:
         return _tidy(e.xreplace({s: obs[s] for s in e.free_symbols if s in obs}))
 
     @checked_arguments
-    def with_outputs(self, outputs):
+    def with_outputs(self, outputs: Sequence[str | sp.Basic]) -> StateModel:
         """A copy of the model with ``outputs`` (names or expressions).
 
         Parameters
@@ -224,7 +231,8 @@ class StateModel:
         return StateModel(**d)
 
     @checked_arguments
-    def numeric_values(self, params=None, *, values=None):
+    def numeric_values(self, params: Params | None = None, *,
+                       values: Params | None = None) -> dict[str, float]:
         """Every parameter's numeric value (name to float).
 
         Parameters
@@ -342,7 +350,7 @@ def cancel_coefficient(e):
     return c
 
 
-_CANCELLED = {}
+_CANCELLED: dict[Any, Any] = {}
 
 #: Largest expression (in sympy operations) that the derivation cancels into
 #: one fraction; larger ones are kept unsimplified (still exact).

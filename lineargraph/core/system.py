@@ -47,12 +47,16 @@ Examples
 (-V_C/(C*R) + Vs/(C*R),)
 """
 
-from collections.abc import Mapping
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping, Sequence
 import functools
+import os
 import json
 import math
 import numbers
 from types import MappingProxyType
+from typing import TYPE_CHECKING, Any, NoReturn, TypeVar
 
 import networkx as nx
 import sympy as sp
@@ -69,7 +73,15 @@ from .reduction import state_model
 from .tree import normal_tree
 from .validation import branch_domains, validate
 from .views import resolve_view
-from .._api import check_kwargs, checked_arguments, suggest
+from .._api import Names, Node, Port, Value, check_kwargs, checked_arguments, suggest
+
+if TYPE_CHECKING:
+    from .classification import Variables
+    from .formulation import EquationSet
+    from .model import StateModel
+    from .tree import NormalTree
+
+T = TypeVar("T")
 
 __all__ = ["System", "ParameterValues"]
 
@@ -241,7 +253,7 @@ class ParameterValues(Mapping):
 
     __slots__ = ("_data",)
 
-    def __init__(self, data):
+    def __init__(self, data: Mapping[str, float]) -> None:
         self._data = data
 
     def __getitem__(self, key):
@@ -256,18 +268,87 @@ class ParameterValues(Mapping):
     def __repr__(self):
         return repr(self._data)
 
-    def _read_only(self, key=None, *args, **kwargs):
+    def _read_only(self, key: object = None, *args: Any, **kwargs: Any) -> NoReturn:
         name = key if isinstance(key, str) else "name"
         raise ParameterError(f"System.values is read-only: use set_values({name}=...), "
                              "which checks the value")
 
     __setitem__ = __delitem__ = pop = popitem = setdefault = _read_only
 
-    def update(self, *args, **kwargs):
+    def update(self, *args: Any, **kwargs: Any) -> NoReturn:
         self._read_only(next(iter(kwargs), None))
 
-    def clear(self):
+    def clear(self) -> NoReturn:
         self._read_only()
+
+
+def _one_port(kind: str) -> Callable[..., None]:
+    """The DSL method of the one-port element kind ``kind`` (``System.resistor`` ...)."""
+    k = KINDS[kind]
+
+    def method(self: System, name: str, n1: Node, n2: Node | None = None,
+               value: Value | None = None, *, symbol: str | None = None,
+               **kwargs: Any) -> None:
+        check_kwargs(method, kwargs)
+        self.add(kind, name, n1, n2, value, symbol=symbol)
+
+    method.__name__ = kind
+    method.__qualname__ = f"System.{kind}"
+    unit = k.param_unit
+    method.__doc__ = f"""Add a {kind.replace('_', ' ')} ({k.etype.name}-type, {k.domain}): {k.description}.
+
+    Parameters
+    ----------
+    name : str
+        Element name, branch key and default parameter symbol.
+    n1, n2 : str
+        Nodes; ``n2`` defaults to ``{DOMAINS[k.domain].ground}``.
+    value : float or str, optional
+        Parameter value in {unit}, or a string with a unit.
+    symbol : str, optional
+        Parameter symbol name (default ``name``).
+
+    Examples
+    --------
+    >>> import lineargraph as lg
+    >>> s = lg.System()
+    >>> s.{kind}("X", "n1", "{DOMAINS[k.domain].ground}")
+    >>> s.graph.edges["n1", "{DOMAINS[k.domain].ground}", "X"]["etype"]
+    '{k.etype.value}'
+    """
+    return method
+
+
+def _typed_source(method_name: str, kind: str, domain: str) -> Callable[..., None]:
+    """The DSL method ``method_name`` of a source of one domain (``System.voltage_source`` ...)."""
+    def method(self: System, name: str, n1: Node, n2: Node | None = None,
+               value: Value | None = None, **kwargs: Any) -> None:
+        check_kwargs(method, kwargs)
+        self._source(kind, name, n1, n2, value, domain, into=kind == "through_source")
+
+    d = DOMAINS[domain]
+    var = d.across if kind == "across_source" else d.through
+    method.__doc__ = f"""Add an ideal {var} source ({domain}); see :meth:`{kind}`.
+
+    Parameters
+    ----------
+    name : str
+        Element name, branch key and input symbol.
+    n1, n2 : str
+        Nodes; ``n2`` defaults to ``{d.ground}``.
+    value : float, str or callable, optional
+        The source's default value (a number, an expression of ``t``).
+
+    Examples
+    --------
+    >>> import lineargraph as lg
+    >>> s = lg.System(); s.{method_name}('u', 'n')
+    >>> s.branch('u')[2]['domain']
+    '{domain}'
+    """
+    method.__name__ = method_name
+    method.__qualname__ = f"System.{method_name}"
+    return method
 
 
 class System:
@@ -299,46 +380,46 @@ class System:
     (F/m - F_k/m - U_m*b/m, U_m*k)
     """
 
-    def __init__(self, name="system"):
+    def __init__(self, name: str = "system") -> None:
         if not isinstance(name, str):
             raise ElementError(f"system name must be a string, got {name!r}")
         self.graph = nx.MultiDiGraph(name=name)
         # an index of the graph (kept by _register and remove): element name ->
         # its branch keys in declaration order, and branch key -> its two nodes
-        self._branch_keys = {}
-        self._ends = {}
+        self._branch_keys: dict[str, tuple[str, ...]] = {}
+        self._ends: dict[str, tuple[Node, Node]] = {}
         # the name index (kept by _register, remove, set_values, set_friction): every
         # name the model uses -> {owner element: ((role, phrase), ...)}, parameter
         # symbols apart (name -> {owner: phrase}: they may be shared), and element ->
         # (kind, its claims ((name, role, phrase), ...)); see _check_claims
-        self._names = {}
-        self._params = {}
-        self._claims = {}
-        self._values = {}
-        self.grounds = set()
-        self.keep_in_tree = []
-        self.keep_in_links = []
-        self._cache = {}
+        self._names: dict[str, dict[str, list[tuple[str, str]]]] = {}
+        self._params: dict[str, dict[str, str]] = {}
+        self._claims: dict[str, tuple[str, list[tuple[str, str, str]]]] = {}
+        self._values: dict[str, float] = {}
+        self.grounds: set[Node] = set()
+        self.keep_in_tree: list[str] = []
+        self.keep_in_links: list[str] = []
+        self._cache: dict[Any, Any] = {}
 
     # ------------------------------------------------------------------ basics
     @property
-    def name(self):
+    def name(self) -> str:
         return self.graph.graph.get("name", "system")
 
     @property
-    def values(self):
+    def values(self) -> ParameterValues:
         """The numeric values of parameters and inputs by symbol name: a
         read-only :class:`ParameterValues` view (change them with
         :meth:`set_values`)."""
         return ParameterValues(self._values)
 
     @values.setter
-    def values(self, new):
+    def values(self, new: Any) -> None:
         raise ParameterError("System.values is read-only: use set_values(...), which checks "
                              "the values")
 
     @property
-    def elements(self):
+    def elements(self) -> Mapping[str, Element]:
         """The declared elements, in declaration order: a read-only mapping
         name -> :class:`~lineargraph.core.elements.Element`, derived from the
         graph.
@@ -352,7 +433,7 @@ class System:
             {name: self._element(name, keys) for name, keys in self._branch_keys.items()}))
 
     def _element(self, name, keys):
-        d = self.graph.edges[(*self._ends[keys[0]], keys[0])]
+        d = self._edge(keys[0])
         expr = (lambda f: None if d.get(f) is None else _parsed(d[f]))
         law = (d["law"], expr("law_expr")) if d.get("law") is not None else None
         fr = d.get("friction")
@@ -361,12 +442,12 @@ class System:
                        friction=None if fr is None else Friction.from_fields(name, **fr))
 
     @property
-    def branches(self):
+    def branches(self) -> list[str]:
         """Branch keys in declaration order."""
         return [b for keys in self._branch_keys.values() for b in keys]
 
     @checked_arguments
-    def branch(self, key):
+    def branch(self, key: str) -> tuple[Node, Node, dict[str, Any]]:
         """The edge ``(n1, n2, attrs)`` of branch ``key``.
 
         Parameters
@@ -384,17 +465,23 @@ class System:
         ends = self._ends.get(key) if isinstance(key, str) else None
         if ends is None:
             raise ElementError(f"no branch named {key!r}; branches: {', '.join(self.branches)}")
-        return (*ends, self.graph.edges[(*ends, key)])
+        u, v = ends
+        return (u, v, self.graph.edges[u, v, key])
 
     def __repr__(self):
         return (f"<System {self.name!r}: {len(self._branch_keys)} elements, "
                 f"{self.graph.number_of_edges()} branches, {self.graph.number_of_nodes()} nodes>")
 
+    def _edge(self, key: str) -> dict[str, Any]:
+        """The attributes of the branch ``key`` (a known branch)."""
+        u, v = self._ends[key]
+        return self.graph.edges[u, v, key]
+
     def _changed(self):
         self._cache.clear()
 
     @checked_arguments
-    def copy(self):
+    def copy(self) -> System:
         """An independent copy of the system (the same graph, values,
         reference nodes, tree requests and declared units), made in time
         linear in its size.
@@ -580,7 +667,7 @@ class System:
         of its data (``data`` overrides its stored element data); returns
         the checked claims for :meth:`_set_claims`."""
         keys = self._branch_keys[owner]
-        edges = [self.graph.edges[(*self._ends[k], k)] for k in keys]
+        edges = [self._edge(k) for k in keys]
         fields = {f: edges[0].get(f) for f in _DATA_FIELDS}
         fields.update(data)
         kind = fields.pop("kind", edges[0]["kind"])
@@ -590,7 +677,9 @@ class System:
         return kind, claims
 
     # ------------------------------------------------------------ one-ports
-    def add(self, kind, name, n1, n2=None, value=None, *, symbol=None, domain=None, **kwargs):
+    def add(self, kind: str, name: str, n1: Node, n2: Node | None = None,
+            value: Value | None = None, *, symbol: str | None = None,
+            domain: str | None = None, **kwargs: Any) -> None:
         """Add a linear one-port of kind ``kind`` (a key of
         :data:`lineargraph.core.elements.KINDS`).
 
@@ -654,7 +743,7 @@ class System:
         return node == dom.ground or node in self.grounds
 
     @checked_arguments
-    def ground(self, node, domain):
+    def ground(self, node: Node, domain: str) -> None:
         """Declare ``node`` a reference node of ``domain`` (besides the
         default ``gnd_*`` names).
 
@@ -677,38 +766,6 @@ class System:
         self.grounds.add(node)
         self._changed()
 
-    def _one_port(kind):
-        k = KINDS[kind]
-
-        def method(self, name, n1, n2=None, value=None, *, symbol=None, **kwargs):
-            check_kwargs(method, kwargs)
-            self.add(kind, name, n1, n2, value, symbol=symbol)
-
-        method.__name__ = kind
-        unit = k.param_unit
-        method.__doc__ = f"""Add a {kind.replace('_', ' ')} ({k.etype.name}-type, {k.domain}): {k.description}.
-
-        Parameters
-        ----------
-        name : str
-            Element name, branch key and default parameter symbol.
-        n1, n2 : str
-            Nodes; ``n2`` defaults to ``{DOMAINS[k.domain].ground}``.
-        value : float or str, optional
-            Parameter value in {unit}, or a string with a unit.
-        symbol : str, optional
-            Parameter symbol name (default ``name``).
-
-        Examples
-        --------
-        >>> import lineargraph as lg
-        >>> s = lg.System()
-        >>> s.{kind}("X", "n1", "{DOMAINS[k.domain].ground}")
-        >>> s.graph.edges["n1", "{DOMAINS[k.domain].ground}", "X"]["etype"]
-        '{k.etype.value}'
-        """
-        return method
-
     capacitor = _one_port("capacitor")
     mass = _one_port("mass")
     inertia = _one_port("inertia")
@@ -723,10 +780,11 @@ class System:
     rot_damper = _one_port("rot_damper")
     fluid_resistance = _one_port("fluid_resistance")
     thermal_resistance = _one_port("thermal_resistance")
-    del _one_port
 
-    def nonlinear(self, name, n1, n2=None, *, domain=None, through=None, across=None,
-                  values=None, **kwargs):
+    def nonlinear(self, name: str, n1: Node, n2: Node | None = None, *,
+                  domain: str | None = None, through: Value | None = None,
+                  across: Value | None = None, values: Mapping[str, Value] | None = None,
+                  **kwargs: Any) -> None:
         """Add a nonlinear dissipator (D-type) with a user-given law.
 
         Give exactly one of ``through`` (the through variable as a function
@@ -818,7 +876,9 @@ class System:
         self._register(name, kind, [(u, v, name, dom.name if dom else None)],
                        dict(data or {}, value=text))
 
-    def across_source(self, name, n1, n2=None, value=None, *, domain=None, **kwargs):
+    def across_source(self, name: str, n1: Node, n2: Node | None = None,
+                      value: Value | None = None, *, domain: str | None = None,
+                      **kwargs: Any) -> None:
         """Add an ideal across source: ``x(n1) - x(n2) = value``.
 
         Its input symbol is ``name``.  ``value`` (optional) is its default
@@ -846,7 +906,9 @@ class System:
         check_kwargs(self.across_source, kwargs)
         self._source("across_source", name, n1, n2, value, domain, into=False)
 
-    def through_source(self, name, n1, n2=None, value=None, *, domain=None, **kwargs):
+    def through_source(self, name: str, n1: Node, n2: Node | None = None,
+                       value: Value | None = None, *, domain: str | None = None,
+                       **kwargs: Any) -> None:
         """Add an ideal through source.
 
         With two nodes the source's value flows from ``n1`` to ``n2``
@@ -877,8 +939,10 @@ class System:
         check_kwargs(self.through_source, kwargs)
         self._source("through_source", name, n1, n2, value, domain, into=True)
 
-    def friction(self, name, n1, n2=None, value=None, *, Fs=None, Bv=0.0, vs=None, smooth=None,
-                 domain=None, **kwargs):
+    def friction(self, name: str, n1: Node, n2: Node | None = None, value: Value | None = None,
+                 *, Fs: float | None = None, Bv: float = 0.0, vs: float | None = None,
+                 smooth: float | None = None, domain: str | None = None,
+                 **kwargs: Any) -> None:
         """Add a friction element: a through source taking the friction force
         from ``n1`` (translational or rotational), with Coulomb level ``value``
         and the :class:`~lineargraph.core.elements.Friction` data ``Fs``,
@@ -920,7 +984,9 @@ class System:
             self.remove(name)
             raise
 
-    def set_friction(self, name, *, Fs=None, Bv=0.0, vs=None, smooth=None, **kwargs):
+    def set_friction(self, name: str, *, Fs: float | None = None, Bv: float = 0.0,
+                     vs: float | None = None, smooth: float | None = None,
+                     **kwargs: Any) -> None:
         """Make the through source ``name`` (translational or rotational) a
         friction element whose Coulomb level is its value, or give a
         friction element new data (see :meth:`friction`).
@@ -983,7 +1049,7 @@ class System:
         self._set_claims(name, *claims)
 
     @checked_arguments
-    def coulomb_level(self, name):
+    def coulomb_level(self, name: str) -> float | None:
         """The Coulomb level of friction element ``name``: its input value
         (:meth:`set_values`) or its numeric source value; None if neither.
 
@@ -1020,49 +1086,16 @@ class System:
         if fc is not None:
             self.elements[name].friction.static_limit(name, fc)
 
-    def _typed_source(kind, domain):
-        def method(self, name, n1, n2=None, value=None, **kwargs):
-            check_kwargs(method, kwargs)
-            self._source(kind, name, n1, n2, value, domain, into=kind == "through_source")
-
-        d = DOMAINS[domain]
-        var = d.across if kind == "across_source" else d.through
-        method.__doc__ = f"""Add an ideal {var} source ({domain}); see :meth:`{kind}`.
-
-        Parameters
-        ----------
-        name : str
-            Element name, branch key and input symbol.
-        n1, n2 : str
-            Nodes; ``n2`` defaults to ``{d.ground}``.
-        value : float, str or callable, optional
-            The source's default value (a number, an expression of ``t``).
-
-        Examples
-        --------
-        >>> import lineargraph as lg
-        >>> s = lg.System(); s.{{}}('u', 'n')
-        >>> s.branch('u')[2]['domain']
-        '{domain}'
-        """
-        return method
-
-    voltage_source = _typed_source("across_source", "electrical")
-    current_source = _typed_source("through_source", "electrical")
-    velocity_source = _typed_source("across_source", "translational")
-    force_source = _typed_source("through_source", "translational")
-    angular_velocity_source = _typed_source("across_source", "rotational")
-    torque_source = _typed_source("through_source", "rotational")
-    pressure_source = _typed_source("across_source", "fluid")
-    flow_source = _typed_source("through_source", "fluid")
-    temperature_source = _typed_source("across_source", "thermal")
-    heat_source = _typed_source("through_source", "thermal")
-    for _n in ("voltage_source", "current_source", "velocity_source", "force_source",
-               "angular_velocity_source", "torque_source", "pressure_source", "flow_source",
-               "temperature_source", "heat_source"):
-        locals()[_n].__name__ = _n
-        locals()[_n].__doc__ = locals()[_n].__doc__.replace("{}", _n)
-    del _typed_source, _n
+    voltage_source = _typed_source("voltage_source", "across_source", "electrical")
+    current_source = _typed_source("current_source", "through_source", "electrical")
+    velocity_source = _typed_source("velocity_source", "across_source", "translational")
+    force_source = _typed_source("force_source", "through_source", "translational")
+    angular_velocity_source = _typed_source("angular_velocity_source", "across_source", "rotational")
+    torque_source = _typed_source("torque_source", "through_source", "rotational")
+    pressure_source = _typed_source("pressure_source", "across_source", "fluid")
+    flow_source = _typed_source("flow_source", "through_source", "fluid")
+    temperature_source = _typed_source("temperature_source", "across_source", "thermal")
+    heat_source = _typed_source("heat_source", "through_source", "thermal")
 
     # ------------------------------------------------------------ two-ports
     def _two_port(self, kind, name, port1, port2, param, value, domains, data=None):
@@ -1112,7 +1145,9 @@ class System:
                 self.remove(name)
                 raise
 
-    def transformer(self, name, port1, port2, ratio=None, *, value=None, domains=None, **kwargs):
+    def transformer(self, name: str, port1: Port, port2: Port, ratio: str | None = None, *,
+                    value: Value | None = None, domains: Sequence[str] | None = None,
+                    **kwargs: Any) -> None:
         """Add an ideal transformer: ``a1 = N*a2`` and ``f2 = -N*f1``.
 
         Parameters
@@ -1142,7 +1177,9 @@ class System:
         check_kwargs(self.transformer, kwargs)
         self._two_port("transformer", name, port1, port2, ratio, value, domains)
 
-    def gyrator(self, name, port1, port2, modulus=None, *, value=None, domains=None, **kwargs):
+    def gyrator(self, name: str, port1: Port, port2: Port, modulus: str | None = None, *,
+                value: Value | None = None, domains: Sequence[str] | None = None,
+                **kwargs: Any) -> None:
         """Add an ideal gyrator: ``a1 = G*f2`` and ``a2 = -G*f1``.
 
         Parameters
@@ -1170,7 +1207,8 @@ class System:
         check_kwargs(self.gyrator, kwargs)
         self._two_port("gyrator", name, port1, port2, modulus, value, domains)
 
-    def piston(self, name, mech_port, fluid_port, area=None, *, value=None, **kwargs):
+    def piston(self, name: str, mech_port: Port, fluid_port: Port, area: str | None = None, *,
+               value: Value | None = None, **kwargs: Any) -> None:
         """Add a piston of area ``A`` between a translational and a fluid
         port: a gyrator of modulus ``1/A``, so ``Q = A*U`` and the force on
         the mechanical node is ``A*P`` (thesis eqs. 4.19-4.20 written
@@ -1210,7 +1248,7 @@ class System:
 
     # ------------------------------------------------------------- editing
     @checked_arguments
-    def remove(self, name):
+    def remove(self, name: str) -> None:
         """Remove element ``name`` (both branches of a two-port).
 
         Parameters
@@ -1236,10 +1274,10 @@ class System:
         # re-number declaration order
         for i, keys in enumerate(self._branch_keys.values()):
             for k in keys:
-                self.graph.edges[(*self._ends[k], k)]["order"] = i
+                self._edge(k)["order"] = i
         self._changed()
 
-    def set_values(self, values=None, **kwargs):
+    def set_values(self, values: Mapping[str, Value] | None = None, **kwargs: Value) -> None:
         """Set numeric values of parameters and of source inputs by symbol name.
 
         Every value is checked before any is set: a parameter must be a
@@ -1295,7 +1333,7 @@ class System:
         claims = {k: self._reclaim(k, value=text) for k, text in signals.items()}
         for k, text in signals.items():
             self._set_claims(k, *claims[k])
-            self.graph.edges[(*self._ends[k], k)]["value"] = text
+            self._edge(k)["value"] = text
             self._values.pop(k, None)
         self._values.update(numbers_)
         self._changed()
@@ -1317,7 +1355,7 @@ class System:
         return self.cached("owners", build)
 
     @checked_arguments
-    def owner_of(self, symbol):
+    def owner_of(self, symbol: str) -> str | None:
         """The name of the element that owns parameter or input ``symbol``, or None.
 
         Parameters
@@ -1336,7 +1374,7 @@ class System:
         return None if el is None else el.name
 
     @checked_arguments
-    def parameter_names(self):
+    def parameter_names(self) -> set[str]:
         """Names of all parameter symbols (not inputs), as a set.
 
         >>> import lineargraph as lg
@@ -1356,7 +1394,7 @@ class System:
         return names - self.input_names()
 
     @checked_arguments
-    def input_names(self):
+    def input_names(self) -> set[str]:
         """Names of the inputs (one per source), as a set.
 
         >>> import lineargraph as lg
@@ -1368,7 +1406,7 @@ class System:
 
     # ------------------------------------------------------------- pipeline
     @checked_arguments
-    def validate(self):
+    def validate(self) -> System:
         """Check the system; raise the package's own error naming what is
         wrong.  Returns the system itself.
 
@@ -1390,7 +1428,7 @@ class System:
         return self
 
     @checked_arguments
-    def cached(self, key, fn):
+    def cached(self, key: Any, fn: Callable[[], T]) -> T:
         """``fn()``, computed once per ``key`` until the system changes (for
         the package: the derived trees, equations, models and friction modes
         are cached on the system this way).
@@ -1414,7 +1452,8 @@ class System:
         return self._cache[key]
 
     @checked_arguments
-    def normal_tree(self, keep_in_tree=None, keep_in_links=None):
+    def normal_tree(self, keep_in_tree: Names | None = None,
+                    keep_in_links: Names | None = None) -> NormalTree:
         """The normal tree (see :func:`lineargraph.core.tree.normal_tree`).
 
         Parameters
@@ -1427,7 +1466,8 @@ class System:
         return self.cached(("tree", kt, kl), lambda: normal_tree(self, kt, kl))
 
     @checked_arguments
-    def variables(self, keep_in_tree=None, keep_in_links=None):
+    def variables(self, keep_in_tree: Names | None = None,
+                  keep_in_links: Names | None = None) -> Variables:
         """Primary, secondary and state variables (see :mod:`lineargraph.core.classification`).
 
         Parameters
@@ -1438,7 +1478,8 @@ class System:
         return variables(self, self.normal_tree(keep_in_tree, keep_in_links))
 
     @checked_arguments
-    def equations(self, keep_in_tree=None, keep_in_links=None):
+    def equations(self, keep_in_tree: Names | None = None,
+                  keep_in_links: Names | None = None) -> EquationSet:
         """Elemental, continuity and compatibility equations
         (see :func:`lineargraph.core.formulation.equations`).
 
@@ -1451,7 +1492,8 @@ class System:
         return self.cached(("eqs", tree.tree, tree.links), lambda: equations(self, tree))
 
     @checked_arguments
-    def state_model(self, outputs=None, keep_in_tree=None, keep_in_links=None):
+    def state_model(self, outputs: Names | None = None, keep_in_tree: Names | None = None,
+                    keep_in_links: Names | None = None) -> StateModel:
         """The symbolic state model (see :func:`lineargraph.core.reduction.state_model`).
 
         Parameters
@@ -1468,7 +1510,7 @@ class System:
             return state_model(self, tree, outputs=outputs)
         return self.cached(key, lambda: state_model(self, tree, outputs=outputs))
 
-    def draw(self, view="all", **kwargs):
+    def draw(self, view: str = "all", **kwargs: Any) -> Any:
         """Draw the linear graph, normal tree and links (see :func:`lineargraph.teaching.drawing.draw`);
         returns a matplotlib Figure.
 
@@ -1488,7 +1530,7 @@ class System:
 
     # ------------------------------------------------------------------ I/O
     @checked_arguments
-    def to_dict(self):
+    def to_dict(self) -> dict[str, Any]:
         """The system as a JSON-ready dict: networkx node-link data of the
         graph, with graph attributes ``format``, ``version``, ``name``,
         ``values``, ``grounds``, ``keep_in_tree``, ``keep_in_links`` and
@@ -1515,7 +1557,7 @@ class System:
 
     @classmethod
     @checked_arguments
-    def from_dict(cls, data):
+    def from_dict(cls, data: Mapping[str, Any]) -> System:
         """Rebuild a System from :meth:`to_dict` output, through the DSL, so
         every check a model file gets applies to a saved system too.
         Nothing is executed: expressions are read with
@@ -1550,7 +1592,7 @@ class System:
         return _Reader(cls, data).system
 
     @checked_arguments
-    def to_json(self, indent=1):
+    def to_json(self, indent: int | None = 1) -> str:
         """The system as a JSON string (see :meth:`to_dict`).
 
         Parameters
@@ -1573,7 +1615,7 @@ class System:
 
     @classmethod
     @checked_arguments
-    def from_json(cls, text):
+    def from_json(cls, text: str) -> System:
         """Read a system from a JSON string written by :meth:`to_json`.
 
         Parameters
@@ -1605,7 +1647,7 @@ class System:
         return cls.from_dict(data)
 
     @checked_arguments
-    def save(self, path):
+    def save(self, path: str | os.PathLike[str]) -> None:
         """Write the system to a JSON file (see :func:`lineargraph.core.io.load`).
 
         Parameters

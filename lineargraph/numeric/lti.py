@@ -19,20 +19,27 @@ Examples
 (array([[-1.]]), 2.0, ('C',))
 """
 
+from __future__ import annotations
+
+import numbers
+from collections.abc import Mapping, Sequence
 from dataclasses import KW_ONLY, dataclass, field, replace
 from types import MappingProxyType
-import numbers
+from typing import Any, Union
 
 import numpy as np
 import scipy.sparse as sps
 import sympy as sp
 
-from .._api import checked_arguments, params_alias
+from .._api import Names, Params, checked_arguments, params_alias
 from ..core.model import StateModel
 from ..core.parameters import resolve_parameters
 from ..exceptions import AnalysisError, ModelError
 
 __all__ = ["LTI", "parameter_values", "symbolic_matrices", "name_index"]
+
+#: A matrix of an LTI: dense (numpy) or sparse (scipy.sparse).
+Matrix = Union[np.ndarray, sps.spmatrix, sps.sparray]
 
 
 def model_name(model):
@@ -40,7 +47,8 @@ def model_name(model):
 
 
 @checked_arguments
-def name_index(names, which, what, where, error=AnalysisError):
+def name_index(names: Sequence[Any], which: Any, what: str, where: str,
+               error: type[Exception] = AnalysisError) -> int:
     """Index of ``which`` (a name, a symbol or an int) in ``names``.
 
     Parameters
@@ -77,7 +85,7 @@ def name_index(names, which, what, where, error=AnalysisError):
     """
     names = [str(n) for n in names]
     if isinstance(which, numbers.Integral) and not isinstance(which, bool):
-        if not 0 <= which < len(names):
+        if not 0 <= int(which) < len(names):
             raise error(f"{what} index {which} out of range for {where} ({len(names)} {what}s)")
         return int(which)
     if str(which) not in names:
@@ -91,7 +99,8 @@ def aslist(x):
 
 
 @checked_arguments
-def parameter_values(model, params=None, *, allow_missing=False, values=None):
+def parameter_values(model: Any, params: Params | None = None, *, allow_missing: bool = False,
+                     values: Params | None = None) -> dict[sp.Symbol, float]:
     """The numeric value of every parameter of ``model``: its own
     ``values`` updated with ``params``.
 
@@ -133,7 +142,8 @@ def parameter_values(model, params=None, *, allow_missing=False, values=None):
 
 
 @checked_arguments
-def symbolic_matrices(model):
+def symbolic_matrices(model: Any) -> tuple[sp.Matrix, sp.Matrix, sp.Matrix, sp.Matrix,
+                                          tuple[str, ...]]:
     """``(A, B, C, D)`` of a linear StateModel as sympy matrices (``C = I``,
     ``D = 0`` when it has no outputs) and the output names.
 
@@ -232,17 +242,17 @@ class LTI:
     (1, False)
     """
 
-    A: object
-    B: object
-    C: object
-    D: object
-    states: tuple
-    inputs: tuple
-    outputs: tuple
+    A: Matrix
+    B: Matrix
+    C: Matrix
+    D: Matrix
+    states: tuple[str, ...]
+    inputs: tuple[str, ...]
+    outputs: tuple[str, ...]
     _: KW_ONLY
-    state_branches: tuple = ()
-    values: object = field(default_factory=dict)
-    input_values: object = field(default_factory=dict)
+    state_branches: tuple[str, ...] = ()
+    values: Mapping[str, float] = field(default_factory=dict)
+    input_values: Mapping[str, Any] = field(default_factory=dict)
     name: str = "LTI"
 
     def __post_init__(self):
@@ -264,17 +274,17 @@ class LTI:
 
     # ------------------------------------------------------------ views
     @property
-    def order(self):
+    def order(self) -> int:
         """Number of states."""
         return len(self.states)
 
     @property
-    def is_sparse(self):
+    def is_sparse(self) -> bool:
         """Whether the matrices are scipy.sparse."""
         return sps.issparse(self.A)
 
     @checked_arguments
-    def dense(self):
+    def dense(self) -> LTI:
         """The same model with dense numpy arrays (itself when dense).
 
         >>> from lineargraph.core.generators import rlc_ladder
@@ -287,7 +297,8 @@ class LTI:
         return replace(self, **{k: getattr(self, k).toarray() for k in "ABCD"})
 
     @checked_arguments
-    def select(self, inputs=None, outputs=None):
+    def select(self, inputs: Names | str | None = None,
+               outputs: Names | str | None = None) -> LTI:
         """The sub-system from ``inputs`` to ``outputs`` (names or indices;
         default all).
 
@@ -337,7 +348,8 @@ class LTI:
     # ------------------------------------------------------- conversions
     @classmethod
     @checked_arguments
-    def from_model(cls, model, params=None, *, values=None):
+    def from_model(cls, model: StateModel, params: Params | None = None, *,
+                   values: Params | None = None) -> LTI:
         """The numbers of a linear StateModel: ``A, B, C, D`` at the model's
         parameter values, ``params`` overriding them.
 
@@ -394,7 +406,7 @@ class LTI:
                    input_values=dict(model.input_values), name=name)
 
     @checked_arguments
-    def to_state_model(self):
+    def to_state_model(self) -> StateModel:
         """A :class:`~lineargraph.StateModel` of these numbers (no
         parameters, no tree): ``x' = A x + B u`` with the outputs ``C x + D u``
         as observed variables, for the generic simulator.

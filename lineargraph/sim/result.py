@@ -23,11 +23,16 @@ Examples
 (array([1.    , 0.6065, 0.3679]), ('V_C',), ())
 """
 
+from __future__ import annotations
+
+import os
 import warnings
+from collections.abc import Mapping, Sequence
+from typing import Any
 
 import numpy as np
 
-from .._api import checked_arguments, require_extra
+from .._api import Names, checked_arguments, require_extra
 from ..exceptions import AnalysisError, SimulationError
 from ..numeric import metrics as _metrics
 from ..numeric.lti import name_index
@@ -42,7 +47,7 @@ for _d in DOMAINS.values():
 
 
 @checked_arguments
-def unit_of(name):
+def unit_of(name: str) -> str:
     """The SI unit of a branch variable from its name (``U_m`` -> ``m/s``),
     or ``""`` when the name is not a branch variable (an expression such as
     ``V_R*i_R`` included).
@@ -70,7 +75,7 @@ def unit_of(name):
 
 
 @checked_arguments
-def step_info(t, y, *, settling=0.02):
+def step_info(t: Any, y: Any, *, settling: float = 0.02) -> dict[str, float]:
     """Final value, overshoot (percent), rise time (10-90 %) and settling
     time (last exit from the ``settling`` band) of a step response.
 
@@ -169,10 +174,15 @@ class SimulationResult:
         Their values (name to float).
     """
 
-    def __init__(self, t, x, *, states, y=None, outputs=(), u=None, inputs=(), name="",
-                 kind="simulation", model=None, branch=None, method=None, method_info=None,
-                 status=None, message=None, nfev=None, njev=None, n_steps=None, events=(),
-                 wall_time=None, S=None, parameters=(), values=None):
+    def __init__(self, t: Any, x: Any, *, states: Sequence[str], y: Any = None,
+                 outputs: Sequence[str] = (), u: Any = None, inputs: Sequence[str] = (),
+                 name: str = "", kind: str = "simulation", model: Any = None,
+                 branch: Any = None, method: str | None = None, method_info: str | None = None,
+                 status: int | None = None, message: str | None = None,
+                 nfev: int | None = None, njev: int | None = None, n_steps: int | None = None,
+                 events: Sequence[tuple[float, str]] = (), wall_time: float | None = None,
+                 S: Any = None, parameters: Sequence[str] = (),
+                 values: Mapping[str, float] | None = None) -> None:
         """Made by the producers listed in the module docstring.  ``y`` and
         ``u`` may be zero-argument callables (computed on first use);
         ``branch`` is ``f(name) -> (nt,) array`` or None."""
@@ -224,17 +234,17 @@ class SimulationResult:
 
     # ---------------------------------------------------------- signals
     @property
-    def n_events(self):
+    def n_events(self) -> int:
         """Number of mode switches."""
         return len(self.events)
 
     @property
-    def sensitivity_names(self):
+    def sensitivity_names(self) -> tuple[str, ...]:
         """Names ``"d<output>/d<parameter>"`` of the sensitivity signals."""
         return tuple(f"d{o}/d{p}" for o in self.outputs for p in self.parameters)
 
     @property
-    def branch_names(self):
+    def branch_names(self) -> list[str]:
         """Names of every branch variable :meth:`branch` can give (none when
         the result does not know its model)."""
         if self._branch is None or self.model is None:
@@ -266,7 +276,7 @@ class SimulationResult:
         return name_index(names, which, what, f"the result of {self.name!r}", SimulationError)
 
     @checked_arguments
-    def sensitivity(self, output, parameter):
+    def sensitivity(self, output: str, parameter: str) -> np.ndarray:
         """``dy/dp`` of one output (name or index) to one parameter, (nt,).
 
         Parameters
@@ -301,19 +311,19 @@ class SimulationResult:
         return np.array([self.values[k] for k in self.parameters])
 
     @checked_arguments
-    def relative(self):
+    def relative(self) -> np.ndarray:
         """Relative sensitivities ``(p / y) dy/dp``, NaN where ``y = 0``."""
         p = self._pvalues()
         with np.errstate(divide="ignore", invalid="ignore"):
             return np.where(self.y[:, :, None] != 0, self.S * p / self.y[:, :, None], np.nan)
 
     @checked_arguments
-    def scaled(self):
+    def scaled(self) -> np.ndarray:
         """``p dy/dp``: the change of ``y`` per relative change of ``p``."""
         return self.S * self._pvalues()
 
     @checked_arguments
-    def branch(self, name):
+    def branch(self, name: str) -> np.ndarray:
         """Any branch variable (or expression of branch variables, states,
         inputs and parameters) at every time of the result, recomputed from
         the model's observed expressions.
@@ -359,7 +369,7 @@ class SimulationResult:
         return np.asarray(self._branch(name), dtype=float).reshape(self.t.size)
 
     @checked_arguments
-    def info(self, output=0, settling=0.02):
+    def info(self, output: int | str = 0, settling: float = 0.02) -> dict[str, float]:
         """Step characteristics of one output (name or index): see
         :func:`step_info`.
 
@@ -386,7 +396,7 @@ class SimulationResult:
         return cols + [str(v) for v in variables or ()]
 
     @checked_arguments
-    def to_dataframe(self, variables=None):
+    def to_dataframe(self, variables: Names | None = None) -> Any:
         """A pandas DataFrame indexed by ``t``: the states, the outputs, the
         sensitivities and the extra ``variables`` (names of branch
         variables).  Needs the ``dataframe`` extra (pandas).
@@ -421,7 +431,7 @@ class SimulationResult:
         return pd.DataFrame(cols, index=pd.Index(self.t, name="t"))
 
     @checked_arguments
-    def to_csv(self, path, variables=None):
+    def to_csv(self, path: str | os.PathLike[str], variables: Names | None = None) -> None:
         """Write ``t``, the states, the outputs, the sensitivities (and
         ``variables``) as CSV.
 
@@ -441,7 +451,7 @@ class SimulationResult:
 
     # -------------------------------------------------------------- plot
     @checked_arguments
-    def unit(self, name):
+    def unit(self, name: str) -> str:
         """The SI unit of a signal: from the domain of a branch variable
         (``U_m`` -> ``m/s``), of the source of an input (``Vs`` -> ``V``),
         ``unit(y)/unit(p)`` of a sensitivity; ``""`` when unknown (an
@@ -480,7 +490,7 @@ class SimulationResult:
         return ""
 
     @checked_arguments
-    def label(self, name):
+    def label(self, name: str) -> str:
         """``"name [unit]"`` (or the name when its unit is unknown).
 
         Parameters
@@ -502,7 +512,8 @@ class SimulationResult:
             return list(self.outputs)
         return list(self.states + self.outputs)
 
-    def plot(self, names=None, *, ax=None, title=None, path=None, **kwargs):
+    def plot(self, names: Names | str | None = None, *, ax: Any = None, title: str | None = None,
+             path: str | os.PathLike[str] | None = None, **kwargs: Any) -> Any:
         """Plot signals against time; returns the matplotlib Figure.
 
         Parameters
