@@ -259,6 +259,19 @@ class _Engine:
     def _value(self, name, default):
         return self.params.get(name, default)
 
+    def event_resolution(self, t_end, max_step=math.inf):
+        """The spacing at which the event functions are sampled (see
+        :func:`event_resolution`) for this engine's inputs, with their
+        parameter values folded in."""
+        subs = {sp.Symbol(k): v for k, v in dict(self.base.values).items()}
+        subs.update({sp.Symbol(k): v for k, v in self.params.items()})
+        us = []
+        for v in self.inputs.values():
+            if isinstance(v, sp.Basic):
+                v = v.xreplace({s: sp.Float(subs[s]) for s in v.free_symbols if s in subs})
+            us.append(v)
+        return event_resolution(us, t_end, max_step)
+
     def input_fault(self, t):
         """The message naming the first input that has no finite value at
         time ``t`` (or whose function raises there), or None."""
@@ -348,6 +361,147 @@ def _is_controlled(obj):
     return hasattr(obj, "transform") and hasattr(obj, "system") and not isinstance(obj, StateModel)
 
 
+# ------------------------------------------------- event sampling resolution
+#: event-function samples per period of the fastest sinusoidal input (per
+#: time constant of an exponential one)
+SAMPLES_PER_PERIOD = 16
+#: event-function samples over the horizon, at least, when an input varies
+#: (a polynomial of degree d: d times as many; a callable: this many)
+SAMPLES_PER_HORIZON = 64
+
+_PERIODIC = (sp.sin, sp.cos, sp.tan, sp.cot, sp.sec, sp.csc)
+_EXPONENTIAL = (sp.exp, sp.sinh, sp.cosh, sp.tanh, sp.coth)
+_KINKED = (sp.Heaviside, sp.sign, sp.Abs, sp.floor, sp.ceiling, sp.frac, sp.DiracDelta)
+
+
+def _max_rate(g, grid):
+    """max |dg/dt| over ``grid`` (0 if it cannot be evaluated there)."""
+    with np.errstate(all="ignore"):
+        try:
+            d = sp.lambdify(T_SYMBOL, sp.diff(g, T_SYMBOL), "numpy")(grid)
+            v = np.abs(np.broadcast_to(np.asarray(d, dtype=complex), grid.shape))
+        except Exception:  # a derivative numpy cannot evaluate: no time scale from it
+            return 0.0
+    v = v[np.isfinite(v)]
+    return float(v.max()) if v.size else 0.0
+
+
+def _zeros(g, grid):
+    """The zeros of ``g(t)`` on ``grid`` (sign changes between grid points
+    refined with brentq, exact zeros at grid points)."""
+    try:
+        f = sp.lambdify(T_SYMBOL, g, "numpy")
+        with np.errstate(all="ignore"):
+            v = np.real(np.broadcast_to(np.asarray(f(grid), dtype=complex), grid.shape))
+    except Exception:
+        return []
+    out = list(grid[v == 0])
+    for k in np.nonzero(v[:-1] * v[1:] < 0)[0]:
+        try:
+            out.append(optimize.brentq(lambda tt: float(np.real(f(tt))), grid[k], grid[k + 1]))
+        except (ValueError, ArithmeticError, TypeError):
+            out.append(0.5 * (grid[k] + grid[k + 1]))
+    return out
+
+
+def _features(e, t_end, grid):
+    """``(scale, breaks)`` of an input expression ``e`` of ``t``: the
+    shortest time over which it may rise and fall (period of the fastest
+    sinusoid, time constant of the fastest exponential, horizon over the
+    polynomial degree), and its breakpoints (where a step, a kink or a
+    Piecewise condition switches)."""
+    scale, breaks = math.inf, []
+    for node in sp.preorder_traversal(e):
+        if not getattr(node, "free_symbols", set()) & {T_SYMBOL}:
+            continue
+        if isinstance(node, _PERIODIC):
+            r = _max_rate(node.args[0], grid)
+            scale = min(scale, 2 * math.pi / r if r > 0 else math.inf)
+        elif isinstance(node, _EXPONENTIAL):
+            r = _max_rate(node.args[0], grid)
+            scale = min(scale, 1.0 / r if r > 0 else math.inf)
+        elif isinstance(node, sp.Pow) and node.exp.has(T_SYMBOL):
+            r = _max_rate(node.exp * sp.log(node.base), grid)
+            scale = min(scale, 1.0 / r if r > 0 else math.inf)
+        elif isinstance(node, _KINKED):
+            breaks += _zeros(node.args[0], grid)
+        elif isinstance(node, (sp.Max, sp.Min)):
+            for i, a in enumerate(node.args):
+                for b in node.args[i + 1:]:
+                    breaks += _zeros(a - b, grid)
+        elif isinstance(node, sp.Piecewise):
+            for _, cond in node.args:
+                for rel in getattr(cond, "atoms", lambda *a: ())(sp.core.relational.Relational):
+                    breaks += _zeros(rel.lhs - rel.rhs, grid)
+    try:
+        degree = sp.Poly(e, T_SYMBOL).degree() if e.is_polynomial(T_SYMBOL) else 1
+    except sp.PolynomialError:
+        degree = 1
+    scale = min(scale, t_end * SAMPLES_PER_PERIOD / (SAMPLES_PER_HORIZON * max(degree, 1)))
+    return scale, breaks
+
+
+def event_resolution(inputs, t_end, max_step=math.inf):
+    """The sampling of event functions that depend on the inputs: ``(dt,
+    breaks)``, the largest spacing between two samples and the input
+    breakpoints in ``[0, t_end]`` (always sampled).
+
+    :func:`simulate` samples the event functions of a hybrid (stick-slip)
+    model at least every ``dt`` in every mode (also one without states,
+    where it steps time by at most ``dt`` and ``max_step``) and locates a
+    sign change between two samples with ``brentq``; between two samples
+    where the function rises then falls (or falls then rises) without
+    reaching its level, the extremum is searched for, so an excursion
+    across the level and back between two samples is found too.  The
+    guarantee: ``dt`` is at most ``max_step``, 1/:data:`SAMPLES_PER_PERIOD`
+    of the period of the fastest sinusoid in an input (of the time
+    constant of the fastest exponential), ``t_end/SAMPLES_PER_HORIZON``
+    for any input that varies (a callable included: give ``max_step`` for
+    a callable with faster features), that over the degree for a
+    polynomial input, and every breakpoint (step, kink, Piecewise switch)
+    is a sample.  Constant inputs give ``dt = max_step``.
+
+    Parameters
+    ----------
+    inputs : sequence
+        The input values: numbers, sympy expressions of ``t`` (with
+        numbers for their parameters) or callables ``u(t)``.
+    t_end : float
+        The horizon, s.
+    max_step : float
+        The caller's bound on the step.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> t = sp.Symbol("t")
+    >>> dt, breaks = event_resolution([20 * sp.sin(2 * sp.pi * 50 * t)], 1.0)
+    >>> round(dt * 50 * SAMPLES_PER_PERIOD, 9), breaks
+    (1.0, [])
+    >>> event_resolution([sp.Heaviside(t - 0.25), 1.0], 1.0, max_step=0.1)
+    (0.015625, [0.25])
+    >>> event_resolution([1.0], 1.0, max_step=0.1)
+    (0.1, [])
+    """
+    t_end = float(t_end)
+    grid = np.linspace(0.0, t_end, 4097)
+    scale, breaks = math.inf, []
+    for u in inputs:
+        if isinstance(u, sp.Basic):
+            if not u.has(T_SYMBOL):
+                continue
+            sc, br = _features(u, t_end, grid)
+        elif callable(u):
+            sc, br = t_end * SAMPLES_PER_PERIOD / SAMPLES_PER_HORIZON, []
+        else:
+            continue
+        scale = min(scale, sc)
+        breaks += br
+    dt = min(float(max_step), scale / SAMPLES_PER_PERIOD)
+    breaks = sorted({float(b) for b in breaks if 0.0 < b < t_end})
+    return dt, breaks
+
+
 # ------------------------------------------------------------- stepping
 def _crossed(g_old, g_new, direction):
     if direction > 0:
@@ -358,12 +512,15 @@ def _crossed(g_old, g_new, direction):
 
 
 def _segment(fun, jac, evs, t0, x0, t_end, method, opts, budget, record, t_eval,
-             diagnose=None):
+             diagnose=None, sampling=(math.inf, ())):
     """Integrate ``x' = fun(t, x)`` (Jacobian ``jac``, a function or an
     array, for the implicit methods) from ``t0`` until ``t_end`` or the
     first of the events ``evs``, within ``budget``; ``record(sol, t_old,
     t_new, t_eval, x_new)`` takes each step.  Returns ``(t, x, event_index
-    or None, nfev, njev)``.
+    or None, nfev, njev)``.  ``sampling = (dt, breaks)`` (from
+    :func:`event_resolution`): the event functions are sampled at least
+    every ``dt`` and at each breakpoint inside a step; a model without
+    states steps by ``dt`` (and ``max_step``).
 
     An arithmetic error or a ``ValueError`` while evaluating (``1/t`` at
     ``t = 0``) is a :class:`SimulationError` giving the time, and the
@@ -391,7 +548,7 @@ def _segment(fun, jac, evs, t0, x0, t_end, method, opts, budget, record, t_eval,
             jacobian = jac
         kw["jac"] = jacobian
     try:
-        return _steps(rhs, evs, t0, x0, t_end, method, kw, budget, record, t_eval)
+        return _steps(rhs, evs, t0, x0, t_end, method, kw, budget, record, t_eval, sampling)
     except LineargraphError:
         raise
     except _EVALUATION_ERRORS as exc:
@@ -411,9 +568,99 @@ def _evaluation_error(exc, t, diagnose=None):
                                      f"({type(exc).__name__}: {exc})")
 
 
-def _steps(fun, evs, t0, x0, t_end, method, kw, budget, record, t_eval):
+class _Static:
+    """The stepping of a model without states (scipy's solvers jump to the
+    end in one step there, whatever ``max_step``): steps of ``max_step``
+    (the smaller of the caller's and the event sampling's), exact."""
+
+    def __init__(self, t0, t_end, max_step):
+        self.t = self.t_old = float(t0)
+        self.t_end = float(t_end)
+        self.h = float(max_step)
+        self.y = np.zeros(0)
+        self.status = "running"
+        self.nfev = self.njev = 0
+
+    def step(self):
+        self.t_old = self.t
+        remaining = self.t_end - self.t
+        n = math.ceil(remaining / self.h) if math.isfinite(self.h) else 1
+        # equal steps, none longer than h (and no sliver of a last step)
+        self.t = self.t_end if n <= 1 else self.t + remaining / n
+        if self.t >= self.t_end:
+            self.status = "finished"
+
+    def dense_output(self):
+        return lambda tt: np.zeros(0)
+
+
+def _excursion(f, a, b, ga, gb, direction):
+    """``(a, c)`` bracketing a crossing of ``f`` through 0 in ``direction``
+    inside ``[a, b]`` although ``f(a)`` and ``f(b)`` are on the same side:
+    when ``f`` heads towards 0 at ``a`` and away at ``b``, its extremum in
+    between is searched for; None when it stays on its side."""
+    for sign in ((1.0,) if direction > 0 else (-1.0,) if direction < 0 else (1.0, -1.0)):
+        # sign +1: looking for a maximum reaching 0 from below; -1: a minimum from above
+        if not (sign * ga < 0 and sign * gb < 0):
+            continue
+        d = (b - a) * 1e-6
+        if not (sign * f(a + d) > sign * ga and sign * f(b - d) > sign * gb):
+            continue  # not rising then falling towards the level: no extremum inside
+        res = optimize.minimize_scalar(lambda tt: -sign * f(tt), bounds=(a, b), method="bounded",
+                                       options=dict(xatol=1e-12 * max(b - a, abs(b))))
+        if -res.fun >= 0:
+            return a, float(res.x)
+    return None
+
+
+def _first_event(evs, sol, t_old, t_new, g_old, g_new, sampling):
+    """The earliest event of ``evs`` in the step ``[t_old, t_new]`` (dense
+    output ``sol``): ``(time, index)`` or None.  The event functions are
+    sampled every ``sampling[0]`` at least and at the breakpoints
+    ``sampling[1]`` inside the step; a sign change between two samples, or
+    an excursion across the level and back (:func:`_excursion`), is
+    located with brentq."""
+    dt, breaks = sampling
+    n = max(1, math.ceil((t_new - t_old) / dt)) if math.isfinite(dt) else 1
+    ts = set(np.linspace(t_old, t_new, n + 1)[1:-1].tolist())
+    ts |= {b for b in breaks if t_old < b < t_new}
+    ts = [t_old] + sorted(ts) + [t_new]
+    G = [g_old] + [[e[0](tt, sol(tt)) for e in evs] for tt in ts[1:-1]] + [g_new]
+    for k in range(len(ts) - 1):
+        a, b = ts[k], ts[k + 1]
+        best = None
+        for i, e in enumerate(evs):
+            def f(tt, fn=e[0]):
+                return fn(tt, sol(tt))
+            ga, gb = G[k][i], G[k + 1][i]
+            if _crossed(ga, gb, e[1]):
+                bracket = (a, b)
+            else:
+                bracket = _excursion(f, a, b, ga, gb, e[1])
+                if bracket is None:
+                    continue
+            lo, hi = bracket
+            if f(hi) == 0:
+                tr = hi
+            else:
+                tr = optimize.brentq(f, lo, hi,
+                                     xtol=4 * np.finfo(float).eps * max(abs(hi), 1e-300),
+                                     rtol=4 * np.finfo(float).eps)
+            if best is None or tr < best[0]:
+                best = (tr, i)
+        if best is not None:
+            return best
+    return None
+
+
+def _steps(fun, evs, t0, x0, t_end, method, kw, budget, record, t_eval,
+           sampling=(math.inf, ())):
     """The stepping of :func:`_segment`, with the solver options ``kw``."""
-    solver = _METHODS[method](fun, t0, np.array(x0, dtype=float), t_end, **kw)
+    x0 = np.array(x0, dtype=float)
+    if x0.size == 0:
+        solver = _Static(t0, t_end, min(kw["max_step"], sampling[0]))
+    else:
+        solver = _METHODS[method](fun, t0, x0, t_end, **kw)
     g_old = [e[0](t0, x0) for e in evs]
     while True:
         budget.check(solver.t)
@@ -426,28 +673,15 @@ def _steps(fun, evs, t0, x0, t_end, method, kw, budget, record, t_eval):
         if not np.all(np.isfinite(y_new)):
             raise SimulationError(f"the state became non-finite at t={t_new:.6g} s")
         g_new = [e[0](t_new, y_new) for e in evs]
-        hits = [i for i, e in enumerate(evs) if _crossed(g_old[i], g_new[i], e[1])]
-        if hits:
-            sol = solver.dense_output()
-            best = None
-            for i in hits:
-                f = evs[i][0]
-                if g_new[i] == 0:
-                    tr = t_new
-                else:
-                    tr = optimize.brentq(lambda tt: f(tt, sol(tt)), t_old, t_new,
-                                         xtol=4 * np.finfo(float).eps * max(abs(t_new), 1e-300),
-                                         rtol=4 * np.finfo(float).eps)
-                if best is None or tr < best[0]:
-                    best = (tr, i)
+        sol = solver.dense_output() if evs else None
+        best = _first_event(evs, sol, t_old, t_new, g_old, g_new, sampling) if evs else None
+        if best is not None:
             tr, i = best
             xr = sol(tr)
             record(sol, t_old, tr, t_eval, xr)
             return tr, xr, i, solver.nfev, solver.njev
-        if t_eval is not None:
+        if t_eval is not None and sol is None:
             sol = solver.dense_output()
-        else:
-            sol = None
         record(sol, t_old, t_new, t_eval, y_new)
         g_old = g_new
         if solver.status == "finished":
@@ -746,11 +980,17 @@ def simulate(model, t_end, x0=None, inputs=None, params=None, *, outputs=None, m
     events = []
     t = 0.0
     stall = 0
+    sampling, seg_opts = (math.inf, ()), opts
+    if eng.hybrid is not None and eng.hybrid.hybrid:
+        # events depend on the inputs: sample them at the inputs' time scale in every
+        # mode, and keep the solver's steps within a few samples (no step over a period)
+        sampling = eng.event_resolution(t_end, opts["max_step"])
+        seg_opts = dict(opts, max_step=min(opts["max_step"], 4 * sampling[0]))
     while True:
         t_new, x_new, ev, nf, nj = _segment(
             b.bound.rhs, b.bound.jac if b.bound.jac_matrix is None else b.bound.jac_matrix,
-            b.events, t, xm, t_end, method, opts, budget,
-            lambda *a, b=b: record(b, *a), t_eval, eng.input_fault)
+            b.events, t, xm, t_end, method, seg_opts, budget,
+            lambda *a, b=b: record(b, *a), t_eval, eng.input_fault, sampling)
         nfev += nf
         njev += nj
         if ev is None:
