@@ -613,6 +613,21 @@ def _excursion(f, a, b, ga, gb, direction):
     return None
 
 
+def _first_reached(f, lo, hi, direction):
+    """The first time in ``[lo, hi]`` where ``f`` reaches 0 from below
+    (``direction > 0``) or from above: bisection to rounding, for a
+    bracket whose end is exactly on the level (where brentq would return
+    that end)."""
+    while True:
+        mid = 0.5 * (lo + hi)
+        if not lo < mid < hi:
+            return hi
+        if (f(mid) >= 0) if direction > 0 else (f(mid) <= 0):
+            hi = mid
+        else:
+            lo = mid
+
+
 def _first_event(evs, sol, t_old, t_new, g_old, g_new, sampling):
     """The earliest event of ``evs`` in the step ``[t_old, t_new]`` (dense
     output ``sol``): ``(time, index)`` or None.  The event functions are
@@ -640,8 +655,8 @@ def _first_event(evs, sol, t_old, t_new, g_old, g_new, sampling):
                 if bracket is None:
                     continue
             lo, hi = bracket
-            if f(hi) == 0:
-                tr = hi
+            if f(hi) == 0:  # the level reached at hi, maybe earlier (a plateau on it)
+                tr = _first_reached(f, lo, hi, e[1] if e[1] else (1.0 if ga < 0 else -1.0))
             else:
                 tr = optimize.brentq(f, lo, hi,
                                      xtol=4 * np.finfo(float).eps * max(abs(hi), 1e-300),
@@ -868,6 +883,12 @@ def simulate(model, t_end, x0=None, inputs=None, params=None, *, outputs=None, m
     rtol, atol : float
         Tolerances.
     max_step, first_step : float, optional
+        Bounds on the solver's step and its first step.  ``max_step``
+        holds in every mode, also in a mode without states (a friction
+        element stuck on a massless node, or a purely resistive model),
+        where time is stepped by ``max_step``.  A hybrid model's events
+        are also sampled at the inputs' own time scale whatever the step
+        (see :func:`event_resolution`).
     t_eval : sequence, optional
         Report only these times (from the dense output); by default every
         accepted step and both sides of each event.

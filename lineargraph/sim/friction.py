@@ -27,7 +27,11 @@ Events switch between them: sliding -> stick when ``U`` reaches 0 and
 direction of ``F``); stick -> slide when ``|F|`` reaches ``Fs``.  Both
 models are derived from the same graph, so no hand-written equation is
 involved and the step count does not blow up near ``U = 0`` (no
-chattering, no ``DUm`` band as in the thesis' code).
+chattering, no ``DUm`` band as in the thesis' code).  The event functions
+depend on the inputs, so they are sampled at the inputs' time scale in
+every mode, also in a stuck mode without states, and a crossing (or a
+crossing and return) between two samples is located
+(:func:`lineargraph.sim.driver.event_resolution` states the resolution).
 
 ``smooth=eps`` replaces all of this by the smooth law
 ``F = Fc*tanh(U/eps) + Bv*U`` (+ Stribeck): an *approximation*, a plain

@@ -285,3 +285,15 @@ def test_two_masses_springs_ramp_against_a_scipy_reference():
     ref = at(r.t)
     np.testing.assert_allclose(r["U_m1"], ref[:, 0], atol=1e-7)
     np.testing.assert_allclose(r["U_m2"], ref[:, 1], atol=1e-7)
+
+
+def test_step_to_exactly_the_static_limit_breaks_away_at_the_step():
+    """F steps to exactly Fs at 0.01 s (|F| >= Fs breaks away): the event
+    is at the step, not at the next sample where F is on the level."""
+    s = free_mass(F="0.5*Heaviside(t - 0.01)", m=1.0, name="step to the limit")
+    lg.friction.attach(s, "Ffr", "v", Fc=0.1, Fs=0.5)
+    r = lg.simulate(s, 1.0, rtol=1e-10, atol=1e-12)
+    assert r.events[0][1] == "Ffr breaks away (+)"
+    assert r.events[0][0] == pytest.approx(0.01, abs=1e-12)
+    after = r.t > 0.01 + 1e-9
+    np.testing.assert_allclose(r["U_m"][after], 0.4 * (r.t[after] - 0.01), rtol=1e-7)
