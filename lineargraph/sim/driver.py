@@ -441,6 +441,7 @@ def _features(e, t_end, grid):
     return scale, breaks
 
 
+@checked_arguments
 def event_resolution(inputs, t_end, max_step=math.inf):
     """The sampling of event functions that depend on the inputs: ``(dt,
     breaks)``, the largest spacing between two samples and the input
