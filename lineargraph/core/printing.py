@@ -9,26 +9,92 @@ Examples
 State model of 'RC': order 1, states V_C, inputs Vs
   dV_C/dt = -V_C/(C*R) + Vs/(C*R)
 >>> model_latex(s.state_model())
-'\\\\begin{aligned}\\\\frac{d V_{C}}{dt} &= - \\\\frac{V_{C}}{C R} + \\\\frac{Vs}{C R}\\\\end{aligned}'
+'\\\\begin{aligned}\\\\frac{d V_{C}}{dt} &= - \\\\frac{V_{C}}{C R} + \\\\frac{\\\\mathit{Vs}}{C R}\\\\end{aligned}'
 """
 
+import re
+
 import sympy as sp
+from sympy.printing.latex import greek_letters_set, tex_greek_dictionary
 
 from .formulation import EquationSet
-from .parsing import parse_expr
+from .parsing import IDENTIFIER, parse_expr
 
-__all__ = ["latex", "model_text", "model_latex", "equations_text", "equations_latex"]
+__all__ = ["latex", "symbol_latex", "model_text", "model_latex", "equations_text", "equations_latex"]
+
+
+_GREEK = frozenset(greek_letters_set) | frozenset(tex_greek_dictionary)
+
+
+def _token_latex(token):
+    """One piece of a name: a Greek letter's command, one letter (or
+    digits) as it is, a multi-letter word as one italic symbol."""
+    out = []
+    for run in re.findall(r"[A-Za-z]+|[0-9]+", token):
+        if run in tex_greek_dictionary:
+            out.append(tex_greek_dictionary[run])
+        elif run in greek_letters_set:
+            out.append("\\" + run)
+        elif len(run) > 1 and not run.isdigit():
+            out.append(r"\mathit{" + run + "}")
+        else:
+            out.append(run)
+    return "".join(out)
+
+
+def symbol_latex(name):
+    r"""The LaTeX of a symbol's name, by one rule for every symbol.
+
+    The name is cut at its underscores: the first piece is the symbol, the
+    others its subscript, separated by commas; digits ending the first
+    piece go to the subscript (``B3`` is :math:`B_{3}`).  A Greek letter's
+    name is the letter, one letter is itself and a word of several letters
+    is one italic symbol (``\mathit{Kt}``, never the product
+    :math:`K t`), in the subscript too.  The derivative symbol ``dx/dt`` is
+    :math:`\frac{d x}{dt}`.  Unlike sympy's own rule, no name is read as
+    an accent (``xdot`` is the word, not :math:`\dot x`).
+
+    Parameters
+    ----------
+    name : str
+        A symbol's name.
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> [symbol_latex(n) for n in ("Kt", "Omega_J2", "m_ac", "B3", "U_m_ge", "dV_C/dt")]
+    ['\\mathit{Kt}', '\\Omega_{J2}', 'm_{\\mathit{ac}}', 'B_{3}', 'U_{m,\\mathit{ge}}', '\\frac{d V_{C}}{dt}']
+    """
+    if name.startswith("d") and name.endswith("/dt") and len(name) > 4:
+        return r"\frac{d " + symbol_latex(name[1:-3]) + "}{dt}"
+    pieces = [q for q in name.split("_") if q]
+    if not pieces or not IDENTIFIER.match(name):
+        return r"\mathit{" + name.replace("_", r"\_") + "}"
+    head, subs = pieces[0], pieces[1:]
+    m = re.match(r"^(.*?[A-Za-z])([0-9]+)$", head)
+    if m:
+        head, subs = m.group(1), [m.group(2)] + subs
+    text = _token_latex(head)
+    if subs:
+        text += "_{" + ",".join(_token_latex(q) for q in subs) + "}"
+    return text
 
 
 def _names(exprs):
-    """LaTeX names for derivative symbols ``dx/dt`` found in ``exprs``."""
+    """The LaTeX name (:func:`symbol_latex`) of every symbol in ``exprs``."""
     out = {}
     for e in exprs:
-        for s in e.free_symbols:
-            n = s.name
-            if n.startswith("d") and n.endswith("/dt"):
-                out[s] = r"\frac{d " + sp.latex(sp.Symbol(n[1:-3])) + "}{dt}"
+        for s in sp.sympify(e, strict=True).free_symbols:
+            if isinstance(s, sp.Symbol):
+                out[s] = symbol_latex(s.name)
     return out
+
+
+def _tex(expr, names):
+    return sp.latex(expr, symbol_names=names)
 
 
 def latex(obj):
@@ -47,7 +113,8 @@ def latex(obj):
         return model_latex(obj)
     if isinstance(obj, str):
         obj = parse_expr(obj, "latex()")
-    return sp.latex(obj, symbol_names=_names([sp.sympify(obj, strict=True)]))
+    obj = sp.sympify(obj, strict=True)
+    return _tex(obj, _names([obj]))
 
 
 def model_text(model):
@@ -62,11 +129,65 @@ def model_text(model):
     return "\n".join(lines)
 
 
-def model_latex(model):
-    """LaTeX (an ``aligned`` block) of the state and output equations."""
+def _rows(eqs, names, sources=False):
+    """``lhs &= rhs`` rows of sympy equations (``&& \text{source}`` after each)."""
+    rows = []
+    for e in eqs:
+        eq, src = (e.eq, e.source) if hasattr(e, "eq") else (e, None)
+        row = _tex(eq.lhs, names) + " &= " + _tex(eq.rhs, names)
+        if sources and src is not None:
+            row += r" && \text{" + _text_escape(src) + "}"
+        rows.append(row)
+    return rows
+
+
+def _text_escape(text):
+    """``text`` for ``\\text{...}``: LaTeX's special characters escaped."""
+    return re.sub(r"([_&%$#{}])", r"\\\1", str(text))
+
+
+def model_latex(model, equations=None):
+    r"""LaTeX (an ``aligned`` block) of the state and output equations.
+
+    Every symbol is written by :func:`symbol_latex`.
+
+    Parameters
+    ----------
+    model : StateModel
+        The model.
+    equations : EquationSet, optional
+        Its equation set (``system.equations()``): when given, the block
+        shows the whole derivation, the elemental, continuity and
+        compatibility equations (each with the element, tree branch or
+        link it comes from) and then the state and output equations, each
+        group under its title.
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> import lineargraph as lg
+    >>> s = lg.System("RC"); s.voltage_source("Vs", "a"); s.resistor("R", "a", "b")
+    >>> s.capacitor("C", "b")
+    >>> tex = model_latex(s.state_model(), s.equations())
+    >>> tex.count(r"\text{"), r"\text{State equations}" in tex
+    (8, True)
+    """
     eqs = model.equations + model.output_equations
-    names = _names([e.lhs for e in eqs])
-    rows = [sp.latex(e.lhs, symbol_names=names) + " &= " + sp.latex(e.rhs) for e in eqs]
+    groups = []
+    if equations is not None:
+        groups = [("Elemental equations", equations.elemental),
+                  ("Continuity equations", equations.continuity),
+                  ("Compatibility equations", equations.compatibility)]
+        names = _names([e.eq for _, g in groups for e in g] + [e for e in eqs])
+        rows = []
+        for title, group in groups + [("State equations", eqs)]:
+            rows.append(r"&\text{" + title + "}")
+            rows += _rows(group, names, sources=True)
+    else:
+        rows = _rows(eqs, _names(eqs))
     return r"\begin{aligned}" + r" \\ ".join(rows) + r"\end{aligned}"
 
 
@@ -84,11 +205,10 @@ def equations_text(eqset):
 
 
 def equations_latex(eqset):
-    """LaTeX of an equation set, one ``aligned`` block per group."""
+    """LaTeX of an equation set, one ``aligned`` block per group (every
+    symbol written by :func:`symbol_latex`)."""
     blocks = []
     for group in (eqset.elemental, eqset.continuity, eqset.compatibility):
-        names = _names([e.eq for e in group])
-        rows = [sp.latex(e.eq.lhs, symbol_names=names) + " &= "
-                + sp.latex(e.eq.rhs, symbol_names=names) for e in group]
+        rows = _rows(group, _names([e.eq for e in group]))
         blocks.append(r"\begin{aligned}" + r" \\ ".join(rows) + r"\end{aligned}")
     return "\n".join(blocks)

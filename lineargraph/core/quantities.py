@@ -137,6 +137,10 @@ def dimension(unit):
     if not isinstance(unit, str):
         raise UnitError(f"a unit must be a string, got {unit!r}")
     _guard_quantity_text(unit, "unit")
+    d = _si_dimension(unit)
+    if d is not None:  # the SI units the package writes itself: no pint needed
+        _DIM_CACHE[unit] = d
+        return d
     reg = ureg()
     try:
         dims = reg.get_dimensionality(unit.replace("^", "**"))
@@ -148,6 +152,75 @@ def dimension(unit):
     d = Dimension(tuple(Fraction(dims.get(b, 0)).limit_denominator(1000) for b in _BASE_NAMES))
     _DIM_CACHE[unit] = d
     return d
+
+
+#: The coherent SI units (no prefix) as exponents of (kg, m, s, A, K, mol, cd):
+#: every unit the package writes itself (domains, element kinds) is a
+#: product of powers of these, so reading it needs no pint.
+_SI_UNITS = {
+    "kg": (1,), "m": (0, 1), "s": (0, 0, 1), "A": (0, 0, 0, 1), "K": (0, 0, 0, 0, 1),
+    "mol": (0, 0, 0, 0, 0, 1), "cd": (0, 0, 0, 0, 0, 0, 1), "rad": (), "1": (),
+    "N": (1, 1, -2), "J": (1, 2, -2), "W": (1, 2, -3), "Pa": (1, -1, -2), "Hz": (0, 0, -1),
+    "C": (0, 0, 1, 1), "V": (1, 2, -3, -1), "ohm": (1, 2, -3, -2), "S": (-1, -2, 3, 2),
+    "F": (-1, -2, 4, 2), "H": (1, 2, -2, -2), "Wb": (1, 2, -2, -1), "T": (1, 0, -2, -1),
+}
+_SI_TOKEN = re.compile(r"\s*(\*\*|\^|[*/()]|[A-Za-z]+|-?[0-9]+(?:/[0-9]+)?)")
+
+
+def _si_dimension(unit):
+    """The Dimension of ``unit`` when it is a product, quotient and integer
+    powers of :data:`_SI_UNITS` (``"N*m*s/rad"``, ``"(V)/(rad/s)"``,
+    ``"kg*m^2"``), else None (pint reads it)."""
+    text = unit.replace("**", "^")
+    pos, toks = 0, []
+    while pos < len(text):
+        m = _SI_TOKEN.match(text, pos)
+        if m is None:
+            return None
+        toks.append(m.group(1))
+        pos = m.end()
+        if text[pos:].strip() == "":
+            break
+    toks.append(None)
+    at = [0]
+
+    def peek():
+        return toks[at[0]]
+
+    def take():
+        at[0] += 1
+        return toks[at[0] - 1]
+
+    def atom():
+        tok = take()
+        if tok == "(":
+            d = product()
+            if take() != ")":
+                raise ValueError
+        elif tok in _SI_UNITS:
+            e = _SI_UNITS[tok]
+            d = Dimension(tuple(Fraction(e[i] if i < len(e) else 0) for i in range(len(_BASE))))
+        else:
+            raise ValueError
+        if peek() == "^":
+            take()
+            k = take()
+            if k is None or not re.fullmatch(r"-?[0-9]+", k):
+                raise ValueError
+            d = d ** int(k)
+        return d
+
+    def product():
+        d = atom()
+        while peek() in ("*", "/"):
+            d = d * atom() if take() == "*" else d / atom()
+        return d
+
+    try:
+        d = product()
+    except (ValueError, IndexError):
+        return None
+    return d if peek() is None else None
 
 
 _ONE = Dimension((Fraction(0),) * len(_BASE))
