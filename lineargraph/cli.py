@@ -42,37 +42,91 @@ import sys
 from . import __version__
 from .exceptions import ArgumentError, LineargraphError, ParameterError, UnitError
 
-__all__ = ["build_parser", "main", "model_json"]
+__all__ = ["build_parser", "main", "model_json", "analysis_json"]
 
 _MODEL_HELP = ("model .py file, saved .json system, or the name of a built-in model "
                "(`lineargraph models` lists them)")
-_PARAMETER_SET_HELP = "named parameter set of a model file"
+_PARAMETER_SET_HELP = "named parameter set of a model file (default: the model's own)"
 
 
-def model_json(model):
+def model_json(model, equations=None):
     """The JSON document of ``lineargraph equations --format json``.
 
-    Fields: ``name``, ``states``, ``inputs``, ``parameters`` (name to value
-    or null), ``input_values``, ``rhs`` (state name to an expression
-    string), ``A`` and ``B`` (lists of lists of expression strings, null
-    for a nonlinear model), ``order``, ``tree``, ``links``,
-    ``dependent_storage`` and ``counts``.
+    Parameters
+    ----------
+    model : StateModel
+        The model (with its outputs, if any).
+    equations : EquationSet, optional
+        The equation set it was derived from (``system.equations()`` for
+        the same tree requests); without it ``equations`` is null.
+
+    Returns
+    -------
+    dict
+        Every key, its type and its meaning (every expression is a string,
+        see below):
+
+        ``name`` : str
+            The model's (system's) name.
+        ``states``, ``inputs``, ``outputs`` : list of str
+            The names in the model's order: the state variables, the
+            inputs (one per source, named after it) and the outputs (each
+            output's name: the expression as given, ``[]`` without outputs).
+        ``parameters`` : dict
+            Parameter name to its value (float) or null when it has none.
+        ``input_values`` : dict
+            Input name to its default signal: a float or an expression of ``t``.
+        ``rhs`` : dict
+            State name to ``f``, the right-hand side of its state equation.
+        ``output_exprs`` : dict
+            Output name to its expression of the states and inputs.
+        ``A``, ``B``, ``C``, ``D`` : list of list of str, or null
+            The state-space matrices of ``x' = A x + B u``, ``y = C x + D u``
+            (rows: states for A and B, outputs for C and D; columns:
+            states for A and C, inputs for B and D); null for a nonlinear model.
+        ``order`` : int
+            The number of states.
+        ``tree``, ``links`` : list of str
+            The branches of the normal tree and the links.
+        ``dependent_storage`` : list of str
+            The energy-storage branches whose variable is not a state.
+        ``counts`` : dict of str to int
+            ``n_branches``, ``n_nodes``, ``n_sources``,
+            ``n_across_sources``, ``n_through_sources``, ``n_graphs``
+            (separate graphs), ``n_domains``, ``order``, ``n_elemental``,
+            ``n_continuity``, ``n_compatibility``, ``n_tree``, ``n_links``:
+            the fields of :class:`~lineargraph.core.classification.Counts`.
+        ``equations`` : dict or null
+            ``{"elemental": [...], "continuity": [...], "compatibility": [...]}``,
+            each equation ``{"lhs": str, "rhs": str, "source": str}``:
+            its two sides and what produced it (the element of an
+            elemental equation, the tree branch whose cut-set gives a
+            continuity equation, the link whose loop gives a compatibility
+            equation).
 
     Every expression string is written by
     :func:`lineargraph.core.parsing.expr_text` and reads back exactly with
     :func:`lineargraph.core.parsing.parse_expr` (which runs no code); every
     name in it is a symbol, so ``I``, ``N``, ``S``, ``gamma`` or ``nan``
     mean the symbols of those names, Euler's number is ``exp(1)`` and
-    floats keep all their digits.  ``sympy.sympify`` reads some names as
+    floats keep all their digits (a derivative is the symbol ``dx/dt``,
+    which ``parse_expr`` reads as ``dx/dt`` only in ``lhs``; compare
+    names there).  ``sympy.sympify`` reads some names as
     its own objects (``I`` as the imaginary unit, ``gamma`` as a function):
     use ``parse_expr``.
 
+    Examples
+    --------
     >>> import lineargraph as lg
     >>> s = lg.System("RC"); s.voltage_source("Vs", "a"); s.resistor("R", "a", "b", 2.0)
     >>> s.capacitor("C", "b")
-    >>> d = model_json(s.state_model())
+    >>> d = model_json(s.state_model(outputs=["i_C"]), s.equations())
     >>> d["states"], d["rhs"], d["parameters"]
     (['V_C'], {'V_C': '-V_C/(C*R) + Vs/(C*R)'}, {'C': None, 'R': 2.0})
+    >>> d["outputs"], d["C"], d["counts"]["n_branches"]
+    (['i_C'], [['-1/R']], 3)
+    >>> d["equations"]["compatibility"]
+    [{'lhs': 'V_R', 'rhs': '-V_C + V_Vs', 'source': 'R'}]
     >>> from lineargraph.core.parsing import parse_expr
     >>> parse_expr(d["rhs"]["V_C"]) == s.state_model().rhs[0]
     True
@@ -82,23 +136,131 @@ def model_json(model):
     def mat(m):
         return [[expr_text(x) for x in row] for row in m.tolist()]
 
+    def eqs(group):
+        return [{"lhs": expr_text(e.eq.lhs), "rhs": expr_text(e.eq.rhs), "source": e.source}
+                for e in group]
+
+    c = model.variables.counts
     lin = model.is_linear
     return {
         "name": model.name,
         "states": [str(x) for x in model.states],
         "inputs": [str(u) for u in model.inputs],
+        "outputs": [str(y) for y in model.outputs],
         "parameters": {p.name: model.values.get(p.name) for p in model.parameters},
         "input_values": {k: (v if isinstance(v, float) else expr_text(v))
                          for k, v in model.input_values.items()},
         "rhs": {str(x): expr_text(f) for x, f in zip(model.states, model.rhs)},
+        "output_exprs": {str(y): expr_text(g) for y, g in zip(model.outputs, model.output_exprs)},
         "A": mat(model.A) if lin else None,
         "B": mat(model.B) if lin else None,
+        "C": mat(model.C) if lin else None,
+        "D": mat(model.D) if lin else None,
         "order": model.order,
         "tree": list(model.tree.tree),
         "links": list(model.tree.links),
         "dependent_storage": list(model.tree.dependent),
-        "counts": model.variables.counts.as_dict(),
+        "counts": {"n_branches": c.B, "n_nodes": c.N, "n_sources": c.S,
+                   "n_across_sources": c.S_A, "n_through_sources": c.S_T, "n_graphs": c.N_d,
+                   "n_domains": c.domains, "order": c.order, "n_elemental": c.n_elemental,
+                   "n_continuity": c.n_continuity, "n_compatibility": c.n_compatibility,
+                   "n_tree": c.n_tree, "n_links": c.n_links},
+        "equations": None if equations is None else {
+            "elemental": eqs(equations.elemental), "continuity": eqs(equations.continuity),
+            "compatibility": eqs(equations.compatibility)},
     }
+
+
+# ------------------------------------------------------- shared flag helpers
+def _pairs(items, option, example):
+    """``["x=1", ...]`` of a repeatable ``option`` to ``[("x", "1"), ...]``;
+    an :class:`ArgumentError` naming the option and the item when one is
+    not ``NAME=VALUE``, or a name is given twice."""
+    out = {}
+    for it in items or ():
+        name, sep, value = it.partition("=")
+        name, value = name.strip(), value.strip()
+        if not sep or not name or not value:
+            raise ArgumentError(f"{option} {it!r}: expected NAME=VALUE, e.g. {example}")
+        if name in out:
+            raise ArgumentError(f"{option} {name}: given twice ({out[name]!r} and {value!r})")
+        out[name] = value
+    return out
+
+
+def _number(option, name, text):
+    """``text`` of ``option NAME=TEXT`` as a finite float, or an
+    :class:`ArgumentError` naming the option, the name and the text."""
+    try:
+        v = float(text)
+    except ValueError:
+        raise ArgumentError(f"{option} {name}={text}: {text!r} is not a number") from None
+    if v != v or v in (float("inf"), float("-inf")):
+        raise ArgumentError(f"{option} {name}={text}: the value is not finite")
+    return v
+
+
+def _known(option, name, names, what):
+    """An :class:`ArgumentError` when ``name`` of ``option`` is not one of ``names``."""
+    if name not in names:
+        raise ArgumentError(f"{option} {name}: the model has no {what} {name!r}; its {what}s are "
+                            + (", ".join(names) or "(none)"))
+
+
+def _flagged(option, value, fn, *args, **kwargs):
+    """``fn(*args, **kwargs)``; an error of the package it raises is an
+    :class:`ArgumentError` naming ``option`` and ``value`` (the flag the
+    bad value came from)."""
+    try:
+        return fn(*args, **kwargs)
+    except ArgumentError:
+        raise
+    except LineargraphError as exc:
+        raise ArgumentError(f"{option} {value!r}: {exc}") from None
+
+
+def _with_outputs(model, outputs, option="--outputs"):
+    """``model`` with the ``--outputs`` expressions, each checked on its own
+    so that an error names the one at fault."""
+    if not outputs:
+        return model
+    for o in outputs:
+        _flagged(option, o, model.express, o)
+    return model.with_outputs(list(outputs))
+
+
+def _model_for(system, args):
+    """The state model of ``system`` with the ``--keep-in-tree`` /
+    ``--keep-in-links`` requests of ``args`` added to the system's own, and
+    its ``--outputs``; and the equation set of the same tree."""
+    kt, kl = list(args.keep_in_tree or ()), list(args.keep_in_links or ())
+    given = ", ".join([f"--keep-in-tree {n}" for n in kt] + [f"--keep-in-links {n}" for n in kl])
+    kt, kl = list(system.keep_in_tree) + kt, list(system.keep_in_links) + kl
+    try:
+        eqset = system.equations(kt, kl)
+    except LineargraphError as exc:
+        if not given:
+            raise
+        raise ArgumentError(f"{given}: {exc}") from None
+    model = system.state_model(keep_in_tree=kt, keep_in_links=kl)
+    return _with_outputs(model, args.outputs), eqset
+
+
+def _check_outputs(paths, option, formats):
+    """Check every ``-o`` file of ``paths`` (by extension: one of
+    ``formats``, a mapping of extension to what it writes); returns
+    ``[(path, what), ...]``."""
+    out = []
+    for path in paths or ():
+        ext = os.path.splitext(path)[1].lstrip(".").lower()
+        _check_output(path, option, sorted(formats))
+        out.append((path, formats[ext]))
+    return out
+
+
+def _write_text(path, text):
+    with open(path, "w", encoding="utf-8") as fh:
+        fh.write(text + "\n")
 
 
 # ---------------------------------------------------------------- equations
@@ -106,16 +268,20 @@ def _equations(args):
     from .core.io import load_model
     from .core.printing import equations_text, model_latex
 
+    if args.out:
+        _check_output(args.out, "--out")
     system = load_model(args.model, args.parameter_set)
-    model = system.state_model()
+    model, eqset = _model_for(system, args)
     if args.format == "json":
-        print(json.dumps(model_json(model), indent=1))
+        text = json.dumps(model_json(model, eqset), indent=1)
     elif args.format == "latex":
-        print(model_latex(model))
+        text = model_latex(model, eqset)
     else:
-        print(equations_text(system.equations()))
-        print()
-        print(model)
+        text = equations_text(eqset) + "\n\n" + str(model)
+    if args.out:
+        _write(args.out, "--out", "the equations", _write_text, args.out, text)
+    else:
+        print(text)
     return 0
 
 
@@ -166,14 +332,38 @@ def _check_output(path, option, formats=None):
         raise ArgumentError(f"{where}: not writable ({target!r})")
 
 
-def _write(out, option, what, fn, *args, **kwargs):
+def _write(out, option, what, fn, *args, note=None, **kwargs):
     """``fn(*args, **kwargs)`` writing the file ``out``; an error in writing is one
-    :class:`ArgumentError` naming the option and the file."""
+    :class:`ArgumentError` naming the option and the file.  ``wrote FILE``
+    is printed on ``note`` (default stdout; stderr when stdout carries a
+    JSON document)."""
     try:
         fn(*args, **kwargs)
     except (OSError, ValueError) as exc:
         raise ArgumentError(f"{option}: cannot write {what} to {out!r}: {exc}") from None
-    print(f"wrote {out}")
+    print(f"wrote {out}", file=note or sys.stdout)
+
+
+def _inputs(system, items):
+    """``--input NAME=EXPR`` items to ``{name: expression of t}``, parsed
+    safely (:func:`lineargraph.core.parsing.to_expr`), each name an input
+    of the model and each expression of ``t`` and the parameters only."""
+    from .core.parsing import to_expr
+    from .core.classification import t as time
+
+    model = system.state_model()
+    names = [str(u) for u in model.inputs]
+    allowed = {time} | set(model.parameters)
+    out = {}
+    for name, text in _pairs(items, "--input", "Vs=5*sin(2*pi*t)").items():
+        _known("--input", name, names, "input")
+        e = _flagged("--input", f"{name}={text}", to_expr, text, f"input {name!r}")
+        bad = sorted(str(x) for x in e.free_symbols - allowed)
+        if bad:
+            raise ArgumentError(f"--input {name}={text}: unknown name(s) {', '.join(bad)}; an "
+                                "input is an expression of t and the model's parameters")
+        out[name] = e
+    return out
 
 
 def _simulate(args):
@@ -186,13 +376,33 @@ def _simulate(args):
         _check_output(args.csv, "--csv")
     if args.plot:
         _check_output(args.plot, "--plot", _image_formats())
+    outs = []
+    if args.out:
+        formats = {f: "the plot" for f in _image_formats()}
+        formats["csv"] = "the CSV"
+        outs = _check_outputs(args.out, "--out", formats)
     system = load_model(args.model, args.parameter_set)
-    r = simulate(system, args.t_end, params=_parse_assignments(args.param),
-                 max_steps=args.max_steps, max_wall_time=args.max_wall_time)
+    params = _parse_assignments(args.param)
+    inputs = _inputs(system, args.input)
+    both = sorted(set(inputs) & set(params))
+    if both:
+        raise ArgumentError(f"--input {both[0]} and --param {both[0]}: the input is given twice")
+    names = [str(x) for x in system.state_model().states]
+    x0 = {}
+    for name, text in _pairs(args.x0, "--x0", f"{names[0] if names else 'x'}=1.5").items():
+        _known("--x0", name, names, "state")
+        x0[name] = _number("--x0", name, text)
+    if args.outputs:
+        _with_outputs(system.state_model(), args.outputs)  # each expression checked, named
+    r = simulate(system, args.t_end, x0=x0 or None, inputs=inputs or None, params=params,
+                 outputs=list(args.outputs) or None, max_steps=args.max_steps,
+                 max_wall_time=args.max_wall_time)
     print(r.message)
     print(f"method: {r.method} ({r.method_info})")
     for n in r.states:
         print(f"  {n}(t_end) = {r[n][-1]:.6g} {unit_of(n)}")
+    for n in r.outputs:
+        print(f"  {n}(t_end) = {r[n][-1]:.6g}")
     for tt, lab in r.events[:20]:
         print(f"  event t={tt:.6g} s: {lab}")
     if len(r.events) > 20:
@@ -201,6 +411,11 @@ def _simulate(args):
         _write(args.csv, "--csv", "the CSV", r.to_csv, args.csv)
     if args.plot:
         _write(args.plot, "--plot", "the plot", r.plot, path=args.plot)
+    for path, what in outs:
+        if what == "the CSV":
+            _write(path, "--out", what, r.to_csv, path)
+        else:
+            _write(path, "--out", what, r.plot, path=path)
     return 0
 
 
@@ -242,9 +457,180 @@ def _check(args):
         # a model that cannot be built is a finding of the check (exit 1), not a usage error
         print(CheckReport(str(args.model), (Finding("error", None, str(exc)),)))
         return 1
-    report = check(system, outputs=args.output or None, units=_parse_unit_args(args.unit))
+    report = check(system, outputs=args.outputs or None, units=_parse_unit_args(args.unit))
     print(report)
     return 0 if report.ok else 1
+
+
+# ------------------------------------------------------------------ analyze
+def analysis_json(report):
+    """The JSON document of ``lineargraph analyze --format json``.
+
+    Parameters
+    ----------
+    report : dict
+        What :func:`_analyze` computed (internal).
+
+    Returns
+    -------
+    dict
+        ``name`` (str): the model's name; ``linearized`` (bool): whether
+        the model is nonlinear and was linearized about the operating
+        point; ``operating_point``: ``{"states": {name: float}, "inputs":
+        {name: float}}``, the equilibrium at the model's (or ``--param``)
+        input values, or null when there is none (then
+        ``operating_point_error``, str, says why); ``modes``: a list, one
+        per eigenvalue (increasing ``|Re|``), of ``{"eigenvalue": [re,
+        im], "natural_frequency": float (rad/s), "damping_ratio": float,
+        "time_constant": float (s; null for a pole on the imaginary
+        axis)}``; ``transfer_functions``: a list of ``{"input": str,
+        "output": str, "expr": str}``, the rational function of ``s``
+        with numeric coefficients (written by
+        :func:`~lineargraph.core.parsing.expr_text`, read back by
+        :func:`~lineargraph.core.parsing.parse_expr`); ``dc_gains``:
+        ``{output: {input: float}}``, or null when ``A`` is singular (then
+        ``dc_gain_error``, str); ``files``: the image files written.
+
+    Examples
+    --------
+    >>> analysis_json({"name": "m", "linearized": False, "point": None, "point_error": "x",
+    ...                "modes": [], "tfs": [], "gains": None, "gain_error": "y", "files": []})["dc_gains"] is None
+    True
+    """
+    from .core.parsing import expr_text
+
+    def num(v):
+        v = float(v)
+        return v if v == v and abs(v) != float("inf") else None
+
+    point = report["point"]
+    return {
+        "name": report["name"],
+        "linearized": report["linearized"],
+        "operating_point": None if point is None else {
+            "states": {str(k): float(v) for k, v in point[0].items()},
+            "inputs": {str(k): float(v) for k, v in point[1].items()}},
+        "operating_point_error": report["point_error"],
+        "modes": [{"eigenvalue": [float(lam.real), float(lam.imag)],
+                   "natural_frequency": float(w), "damping_ratio": float(z),
+                   "time_constant": num(tau)} for lam, w, z, tau in report["modes"]],
+        "transfer_functions": [{"input": i, "output": o, "expr": expr_text(g)}
+                               for i, o, g in report["tfs"]],
+        "dc_gains": report["gains"],
+        "dc_gain_error": report["gain_error"],
+        "files": list(report["files"]),
+    }
+
+
+def _analyze(args):
+    from .analysis.linearization import linearize, operating_point
+    from .analysis.lti_analysis import (bode_plot, modes, step_response, steady_state_gain,
+                                        transfer_matrix)
+    from .core.io import load_model
+    from .exceptions import AnalysisError
+
+    formats = None
+    if args.step or args.bode:
+        formats = _image_formats()
+    if args.step:
+        _check_output(args.step, "--step", formats)
+    if args.bode:
+        _check_output(args.bode, "--bode", formats)
+    if args.out:
+        _check_output(args.out, "--out")
+    system = load_model(args.model, args.parameter_set)
+    model = system.state_model()
+    model = _with_outputs(model, args.outputs)
+    in_names = [str(u) for u in model.inputs]
+    for name in args.inputs or ():
+        _known("--inputs", name, in_names, "input")
+    ins = list(args.inputs) if args.inputs else in_names
+    assigned = _parse_assignments(args.param)
+    u0 = {k: assigned.pop(k) for k in list(assigned) if k in in_names}
+    pv = model.numeric_values(assigned) if model.parameters else {}
+
+    # the operating point at the model's input values (--param overrides)
+    point = point_error = None
+    try:
+        op = operating_point(model, dict(_constant_inputs(model), **u0), params=pv)
+        point = op.evalf(pv)
+    except AnalysisError as exc:
+        if not model.is_linear:
+            raise  # a nonlinear model is analysed about its operating point: none, no analysis
+        point_error = str(exc)
+    lin = model if model.is_linear else linearize(model, op, params=pv)
+    outs = [str(y) for y in lin.outputs] or [str(x) for x in lin.states]
+
+    md = modes(lin, pv)
+    G = transfer_matrix(lin, params=pv, inputs=ins, outputs=outs if lin.outputs else None)
+    tfs = [(i, o, G[r, c]) for c, i in enumerate(ins) for r, o in enumerate(outs)]
+    gains = gain_error = None
+    try:
+        K = steady_state_gain(lin, inputs=ins, params=pv)
+        gains = {o: {i: float(K[r, c]) for c, i in enumerate(ins)} for r, o in enumerate(outs)}
+    except AnalysisError as exc:
+        gain_error = str(exc)
+
+    files = []
+    note = sys.stderr if args.format == "json" and not args.out else None
+    if args.step:
+        import matplotlib.pyplot as plt
+
+        fig, axes = plt.subplots(len(outs), len(ins), squeeze=False, sharex="col",
+                                 figsize=(4.5 * len(ins), 1.8 * len(outs) + 1))
+        for c, i in enumerate(ins):
+            step_response(lin, i, params=pv).plot(ax=list(axes[:, c]), title=f"step of {i}")
+        fig.tight_layout()
+        _write(args.step, "--step", "the step response", fig.savefig, args.step, note=note)
+        plt.close(fig)
+        files.append(args.step)
+    if args.bode:
+        import matplotlib.pyplot as plt
+
+        pairs = [(i, o) for i in ins for o in outs]
+        fig, axes = plt.subplots(2, len(pairs), squeeze=False, sharex="col",
+                                 figsize=(4.5 * len(pairs), 5))
+        for c, (i, o) in enumerate(pairs):
+            bode_plot(lin, i, o, params=pv, axes=(axes[0, c], axes[1, c]), hz=args.hz)
+        fig.tight_layout()
+        _write(args.bode, "--bode", "the Bode plot", fig.savefig, args.bode, note=note)
+        plt.close(fig)
+        files.append(args.bode)
+
+    report = {"name": model.name, "linearized": not model.is_linear, "point": point,
+              "point_error": point_error, "tfs": tfs, "gains": gains, "gain_error": gain_error,
+              "files": files,
+              "modes": list(zip(md.eigenvalues, md.natural_frequencies, md.damping_ratios,
+                                md.time_constants))}
+    if args.format == "json":
+        text = json.dumps(analysis_json(report), indent=1)
+    else:
+        lines = [f"Analysis of {model.name!r}"
+                 + (" (linearized about its operating point)" if report["linearized"] else "")]
+        lines.append("Operating point:")
+        if point is None:
+            lines.append(f"  none: {point_error}")
+        else:
+            lines += [f"  {k} = {v:.6g}" for d in point for k, v in d.items()]
+        lines += ["Modes:"] + ["  " + ln for ln in md.table().splitlines()]
+        lines.append("Transfer functions:")
+        lines += [f"  {o}/{i} = {g}" for i, o, g in tfs]
+        lines.append("DC gains:")
+        if gains is None:
+            lines.append(f"  none: {gain_error}")
+        else:
+            lines += [f"  {o}/{i} = {v:.6g}" for o, row in gains.items() for i, v in row.items()]
+        text = "\n".join(lines)
+    if args.out:
+        _write(args.out, "--out", "the analysis", _write_text, args.out, text)
+    else:
+        print(text)
+    return 0
+
+
+def _constant_inputs(model):
+    """The model's default input values that are constants (name to value)."""
+    return {k: v for k, v in model.input_values.items() if isinstance(v, float)}
 
 
 # ------------------------------------------------------------------- parser
@@ -256,6 +642,22 @@ def _models(args):
     for name, summary in models.items():
         print(f"{name:<{width}}  {summary}")
     return 0
+
+
+class _Help(argparse.ArgumentDefaultsHelpFormatter):
+    """Every option's help ends with its default: ``(default: 5.0)``,
+    ``(default: none)`` for an unset or empty one, unless the help says
+    it already."""
+
+    def _get_help_string(self, action):
+        text = action.help or ""
+        if "(default" in text or action.default is argparse.SUPPRESS or not action.option_strings:
+            return text
+        if action.nargs == 0:  # a switch
+            value = "off" if action.default is False else "on"
+        else:
+            value = "none" if action.default in (None, []) else "%(default)s"
+        return f"{text} (default: {value})"
 
 
 def build_parser():
@@ -278,7 +680,8 @@ def build_parser():
     >>> p.parse_args(["check", "m.py", "--unit", "J1=g*m^2"]).unit
     ['J1=g*m^2']
     """
-    p = argparse.ArgumentParser(prog="lineargraph",
+    fmt = _Help
+    p = argparse.ArgumentParser(prog="lineargraph", formatter_class=fmt,
                                 description="Linear graphs to state equations and simulators.")
     p.add_argument("--debug", action="store_true",
                    help="on an error, show the traceback instead of one line")
@@ -289,45 +692,90 @@ def build_parser():
                        help="on an error, show the traceback instead of one line")
     sub = p.add_subparsers(dest="command", required=True)
 
-    e = sub.add_parser("equations", parents=[debug], help="derive and print the state equations")
-    e.add_argument("model", help=_MODEL_HELP)
-    e.add_argument("--format", choices=("text", "latex", "json"), default="text")
-    e.add_argument("--parameter-set", default=None, help=_PARAMETER_SET_HELP)
+    def command(name, help):
+        c = sub.add_parser(name, parents=[debug], help=help, description=help, formatter_class=fmt)
+        return c
+
+    def common(c):
+        c.add_argument("model", help=_MODEL_HELP)
+        c.add_argument("--parameter-set", default=None, help=_PARAMETER_SET_HELP)
+
+    def outputs(c, *aliases):
+        c.add_argument("--outputs", *aliases, dest="outputs", action="append", default=[],
+                       metavar="EXPR", help="an output: a branch variable, state or input, or an "
+                       "expression of them, e.g. 'i_L' or 'V_C*i_L' (repeatable)")
+
+    e = command("equations", "derive and print the state equations")
+    common(e)
+    e.add_argument("--format", choices=("text", "latex", "json"), default="text",
+                   help="text, LaTeX (the whole derivation) or JSON (documented in "
+                   "lineargraph.cli.model_json)")
+    outputs(e)
+    e.add_argument("--keep-in-tree", action="append", default=[], metavar="NAME",
+                   help="keep this branch or element in the normal tree (repeatable)")
+    e.add_argument("--keep-in-links", action="append", default=[], metavar="NAME",
+                   help="keep this branch or element in the links (repeatable)")
+    e.add_argument("-o", "--out", default=None, metavar="FILE",
+                   help="write the output to FILE instead of the standard output")
     e.set_defaults(func=_equations)
 
-    s = sub.add_parser("simulate", parents=[debug], help="simulate a model and write its plot / CSV")
-    s.add_argument("model", help=_MODEL_HELP)
-    s.add_argument("--t-end", type=float, default=5.0, help="end time in s (default 5)")
+    s = command("simulate", "simulate a model and write its plot / CSV")
+    common(s)
+    s.add_argument("--t-end", type=float, default=5.0, help="end time, s")
     s.add_argument("--param", action="append", metavar="NAME=VALUE",
                    help="override a parameter or constant input (repeatable)")
+    s.add_argument("--x0", action="append", default=[], metavar="NAME=VALUE",
+                   help="initial value of a state, by name; the others start at 0 (repeatable)")
+    s.add_argument("--input", action="append", default=[], metavar="NAME=EXPR",
+                   help="an input as an expression of t, e.g. 'Vs=5*sin(2*pi*t)' (repeatable)")
+    outputs(s)
+    s.add_argument("-o", "--out", action="append", default=[], metavar="FILE",
+                   help="write FILE by its extension: .csv the CSV, an image (.png, .svg, .pdf "
+                   "...) the plot (repeatable)")
     s.add_argument("--plot", default=None, metavar="FILE.png", help="write a plot")
     s.add_argument("--csv", default=None, metavar="FILE",
                    help="write t, the states (as `equations --format json` lists them) and outputs")
-    s.add_argument("--parameter-set", default=None, help=_PARAMETER_SET_HELP)
-    s.add_argument("--max-steps", type=int, default=200_000, help="step bound")
+    s.add_argument("--max-steps", type=int, default=200_000, help="bound on the solver steps")
     s.add_argument("--max-wall-time", type=float, default=120.0, help="wall-time bound, s")
     s.set_defaults(func=_simulate)
 
-    d = sub.add_parser("draw", parents=[debug], help="draw the linear graph, normal tree and links")
-    d.add_argument("model", help=_MODEL_HELP)
+    d = command("draw", "draw the linear graph, normal tree and links")
+    common(d)
     d.add_argument("--out", required=True, help="output image file (.png, .svg, .pdf)")
-    d.add_argument("--parameter-set", default=None, help=_PARAMETER_SET_HELP)
     d.add_argument("--view", choices=("graph", "tree", "links", "all"), default="all",
-                   help="what to draw (default all)")
-    d.add_argument("--dpi", type=int, default=120)
+                   help="what to draw")
+    d.add_argument("--dpi", type=int, default=120, help="resolution of a raster image, dots per inch")
     d.set_defaults(func=_draw)
 
-    c = sub.add_parser(
-        "check", parents=[debug], help="check units and dimensions of a model (exit 1 on an error)")
-    c.add_argument("model", help=_MODEL_HELP)
-    c.add_argument("--parameter-set", default=None, help=_PARAMETER_SET_HELP)
+    c = command("check", "check units and dimensions of a model (exit 1 on an error)")
+    common(c)
     c.add_argument("--unit", action="append", default=[], metavar="NAME=UNIT",
                    help="declare the unit a parameter's number is written in (repeatable)")
-    c.add_argument("--output", action="append", default=[], metavar="EXPR",
-                   help="an output expression to check as well (repeatable)")
+    outputs(c, "--output")
     c.set_defaults(func=_check)
 
-    m = sub.add_parser("models", parents=[debug], help="list the models that ship with the package")
+    a = command("analyze", "operating point, modes, transfer functions, DC gains; step and "
+                "Bode plots")
+    common(a)
+    a.add_argument("--param", action="append", metavar="NAME=VALUE",
+                   help="override a parameter or constant input (repeatable)")
+    a.add_argument("--inputs", nargs="+", default=None, metavar="NAME",
+                   help="the inputs of the transfer functions, gains and plots (default: all)")
+    a.add_argument("--outputs", action="extend", nargs="+", default=[], metavar="EXPR",
+                   help="the outputs: branch variables, states or expressions of them "
+                   "(default: the states)")
+    a.add_argument("--step", default=None, metavar="FILE.png",
+                   help="write the step responses (one column per input) to an image file")
+    a.add_argument("--bode", default=None, metavar="FILE.png",
+                   help="write the Bode plots (one column per input-output pair) to an image file")
+    a.add_argument("--hz", action="store_true", help="Bode frequency axis in Hz (not rad/s)")
+    a.add_argument("--format", choices=("text", "json"), default="text",
+                   help="text, or JSON (documented in lineargraph.cli.analysis_json)")
+    a.add_argument("-o", "--out", default=None, metavar="FILE",
+                   help="write the output to FILE instead of the standard output")
+    a.set_defaults(func=_analyze)
+
+    m = command("models", "list the models that ship with the package")
     m.set_defaults(func=_models)
     return p
 

@@ -505,7 +505,7 @@ class FrequencyResponse:
                       name_index(self.inputs, input, "input", "response")]
 
     @checked_arguments
-    def plot(self, output=0, input=0, axes=None):
+    def plot(self, output=0, input=0, axes=None, *, hz=False):
         """Bode plot (magnitude in dB and phase in degrees); returns the figure.
 
         Parameters
@@ -514,6 +514,8 @@ class FrequencyResponse:
             The output and input of the entry.
         axes : (Axes, Axes), optional
             Magnitude and phase axes to draw on (default: a new figure).
+        hz : bool
+            Frequency axis in Hz (``omega / 2 pi``) instead of rad/s.
         """
         import matplotlib.pyplot as plt
 
@@ -521,11 +523,12 @@ class FrequencyResponse:
             fig, axes = plt.subplots(2, 1, sharex=True)
         else:
             fig = axes[0].figure
-        axes[0].semilogx(self.omega, self.magnitude_db(output, input))
-        axes[1].semilogx(self.omega, self.phase_deg(output, input))
+        f = self.omega / (2 * np.pi) if hz else self.omega
+        axes[0].semilogx(f, self.magnitude_db(output, input))
+        axes[1].semilogx(f, self.phase_deg(output, input))
         axes[0].set_ylabel("|H| [dB]")
         axes[1].set_ylabel("phase [deg]")
-        axes[1].set_xlabel("omega [rad/s]")
+        axes[1].set_xlabel("f [Hz]" if hz else "omega [rad/s]")
         o = self.outputs[name_index(self.outputs, output, "output", "response")]
         i = self.inputs[name_index(self.inputs, input, "input", "response")]
         axes[0].set_title(f"Bode: {i} -> {o}")
@@ -571,7 +574,8 @@ def frequency_response(model, omega=None, *, input=None, output=None, params=Non
 
 
 @checked_arguments
-def bode_plot(model, input=0, output=0, omega=None, *, params=None, axes=None, values=None):
+def bode_plot(model, input=0, output=0, omega=None, *, params=None, axes=None, hz=False,
+              values=None):
     """Bode plot of one input-output pair; returns the matplotlib figure.
 
     Parameters
@@ -586,6 +590,8 @@ def bode_plot(model, input=0, output=0, omega=None, *, params=None, axes=None, v
         Parameter values overriding the model's.
     axes : (Axes, Axes), optional
         Magnitude and phase axes to draw on.
+    hz : bool
+        Frequency axis in Hz instead of rad/s (``omega`` is in rad/s either way).
     values : dict, optional
         Deprecated alias of ``params``.
 
@@ -598,10 +604,12 @@ def bode_plot(model, input=0, output=0, omega=None, *, params=None, axes=None, v
     >>> fig = bode_plot(s.state_model(), "Vs", "V_C")
     >>> len(fig.axes)
     2
+    >>> bode_plot(s.state_model(), "Vs", "V_C", hz=True).axes[1].get_xlabel()
+    'f [Hz]'
     """
     params = params_alias("bode_plot", params, values)
     fr = frequency_response(model, omega, input=input, output=output, params=params)
-    return fr.plot(axes=axes)
+    return fr.plot(axes=axes, hz=hz)
 
 
 # --------------------------------------------------- gains, controllability

@@ -38,7 +38,7 @@ def _roundtrip(system, tmp_path, capsys):
     system.save(str(path))
     assert main(["equations", str(path), "--format", "json"]) == 0
     doc = json.loads(capsys.readouterr().out)
-    assert doc == json.loads(json.dumps(model_json(model)))
+    assert doc == json.loads(json.dumps(model_json(model, system.equations())))
     for x, f in zip(model.states, model.rhs):
         back = parse_expr(doc["rhs"][str(x)])
         assert back == f, (x, doc["rhs"][str(x)])
