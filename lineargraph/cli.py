@@ -2,17 +2,42 @@
 
 Subcommands
 -----------
-``lineargraph equations MODEL [--format text|latex|json] [--parameter-set NAME]``
-    Derive and print the state equations.
-``lineargraph simulate MODEL [--t-end T] [--param NAME=VALUE ...] [--plot FILE.png] [--csv FILE] [--parameter-set NAME] [--max-steps N] [--max-wall-time S]``
-    Simulate a model (:func:`lineargraph.simulate`), print the final states
-    and the events, and write a CSV and/or a plot.
+``lineargraph equations MODEL [--format text|latex|json] [--parameter-set NAME] [--outputs EXPR ...] [--keep-in-tree NAME ...] [--keep-in-links NAME ...] [-o FILE]``
+    Derive and print the equations: the elemental, continuity and
+    compatibility equations and the state (and output) equations, as text,
+    LaTeX (:func:`lineargraph.core.printing.model_latex`) or JSON
+    (:func:`model_json` documents every key); ``--keep-in-tree`` and
+    ``--keep-in-links`` add tree requests to the model's own.
+``lineargraph simulate MODEL [--t-end T] [--param NAME=VALUE ...] [--x0 NAME=VALUE ...] [--input NAME=EXPR ...] [--outputs EXPR ...] [-o FILE ...] [--plot FILE.png] [--csv FILE] [--parameter-set NAME] [--max-steps N] [--max-wall-time S]``
+    Simulate a model (:func:`lineargraph.simulate`) from the initial
+    states ``--x0`` (by name, 0 for the others), with inputs given as
+    expressions of ``t`` (``--input Vs=5*sin(2*pi*t)``), print the final
+    states and outputs and the events, and write a CSV and/or a plot
+    (``-o`` by the file's extension: ``.csv`` or an image).
 ``lineargraph draw MODEL --out FILE.png [--parameter-set NAME] [--view graph|tree|links|all] [--dpi N]``
     Draw the linear graph, its normal tree and its links
     (:func:`lineargraph.teaching.draw`).
-``lineargraph check MODEL [--parameter-set NAME] [--unit NAME=UNIT ...] [--output EXPR ...]``
+``lineargraph check MODEL [--parameter-set NAME] [--unit NAME=UNIT ...] [--outputs EXPR ...]``
     Check units and dimensions (:func:`lineargraph.units.check`); exit
-    status 1 when there is an error, 0 otherwise.
+    status 1 when there is an error, 0 otherwise (``--output`` is an alias
+    of ``--outputs``).  pint is needed only where a value carries a unit.
+``lineargraph analyze MODEL [--parameter-set NAME] [--param NAME=VALUE ...] [--inputs NAME ...] [--outputs EXPR ...] [--step FILE] [--bode FILE] [--hz] [--format text|json] [-o FILE]``
+    The operating point at the model's input values (a nonlinear model is
+    linearized about it: :func:`lineargraph.analysis.linearize`), the
+    modes (:func:`lineargraph.analysis.modes`), the transfer functions
+    from the inputs to the outputs (default: every input, the states) with
+    numeric coefficients, the DC gains, and the step responses and Bode
+    plots (rad/s, or Hz with ``--hz``) as image files.  The JSON keys are
+    ``name``, ``linearized``, ``operating_point`` (``{"states": {name:
+    float}, "inputs": {name: float}}`` or null, then
+    ``operating_point_error`` says why), ``modes`` (one
+    ``{"eigenvalue": [re, im], "natural_frequency": rad/s,
+    "damping_ratio", "time_constant": s or null}`` per eigenvalue, by
+    increasing ``|Re|``), ``transfer_functions`` (``{"input", "output",
+    "expr"}``: a rational function of ``s``, read back by
+    :func:`lineargraph.core.parsing.parse_expr`), ``dc_gains``
+    (``{output: {input: float}}``, or null when ``A`` is singular, then
+    ``dc_gain_error``) and ``files`` (the images written).
 ``lineargraph models``
     List the models that ship with the package, one line each
     (:func:`lineargraph.builtin_models`).
@@ -24,8 +49,11 @@ MODEL is a model's Python file (code: it is run), a saved JSON system
 Every error of the package is printed as one line ``error: ...`` with exit
 status 2; ``lineargraph --debug ...`` (or
 ``--debug`` after the subcommand) raises it instead, showing the traceback.
-Output files (``--csv``, ``--plot``) are checked before a simulation
-starts, and an error in writing one is one line as well.
+Output files (``-o``, ``--csv``, ``--plot``, ``--step``, ``--bode``) are
+checked before any work starts, and an error in writing one is one line
+as well; so is every bad flag value (an :class:`ArgumentError` or
+:class:`ParameterError` naming the flag and the value).  Every option's
+help shows its default.
 
 The library modules only provide functions; this module turns command
 lines into calls of them.  Building the parser imports only argparse and
@@ -37,12 +65,13 @@ networkx to load a model, scipy to simulate, matplotlib to draw).
 import argparse
 import json
 import os
+import re
 import sys
 
 from . import __version__
-from .exceptions import ArgumentError, LineargraphError, ParameterError, UnitError
+from .exceptions import ArgumentError, LineargraphError, ModelError, ParameterError, UnitError
 
-__all__ = ["build_parser", "main", "model_json", "analysis_json"]
+__all__ = ["build_parser", "main", "model_json"]
 
 _MODEL_HELP = ("model .py file, saved .json system, or the name of a built-in model "
                "(`lineargraph models` lists them)")
@@ -98,20 +127,20 @@ def model_json(model, equations=None):
             the fields of :class:`~lineargraph.core.classification.Counts`.
         ``equations`` : dict or null
             ``{"elemental": [...], "continuity": [...], "compatibility": [...]}``,
-            each equation ``{"lhs": str, "rhs": str, "source": str}``:
-            its two sides and what produced it (the element of an
-            elemental equation, the tree branch whose cut-set gives a
-            continuity equation, the link whose loop gives a compatibility
-            equation).
+            each equation ``{"lhs": str, "derivative": bool, "rhs": str,
+            "source": str}``: its two sides, ``lhs = rhs``, or
+            ``d(lhs)/dt = rhs`` when ``derivative`` is true (the law of an
+            energy-storage element: ``lhs`` is then the name of its
+            variable), and what produced it (the element of an elemental
+            equation, the tree branch whose cut-set gives a continuity
+            equation, the link whose loop gives a compatibility equation).
 
     Every expression string is written by
     :func:`lineargraph.core.parsing.expr_text` and reads back exactly with
     :func:`lineargraph.core.parsing.parse_expr` (which runs no code); every
     name in it is a symbol, so ``I``, ``N``, ``S``, ``gamma`` or ``nan``
     mean the symbols of those names, Euler's number is ``exp(1)`` and
-    floats keep all their digits (a derivative is the symbol ``dx/dt``,
-    which ``parse_expr`` reads as ``dx/dt`` only in ``lhs``; compare
-    names there).  ``sympy.sympify`` reads some names as
+    floats keep all their digits.  ``sympy.sympify`` reads some names as
     its own objects (``I`` as the imaginary unit, ``gamma`` as a function):
     use ``parse_expr``.
 
@@ -126,19 +155,39 @@ def model_json(model, equations=None):
     >>> d["outputs"], d["C"], d["counts"]["n_branches"]
     (['i_C'], [['-1/R']], 3)
     >>> d["equations"]["compatibility"]
-    [{'lhs': 'V_R', 'rhs': '-V_C + V_Vs', 'source': 'R'}]
+    [{'lhs': 'V_R', 'derivative': False, 'rhs': '-V_C + V_Vs', 'source': 'R'}]
+    >>> d["equations"]["elemental"][1]
+    {'lhs': 'V_C', 'derivative': True, 'rhs': 'i_C/C', 'source': 'C'}
     >>> from lineargraph.core.parsing import parse_expr
     >>> parse_expr(d["rhs"]["V_C"]) == s.state_model().rhs[0]
     True
     """
+    import sympy as sp
+
+    from .core.classification import derivative_symbol
     from .core.parsing import expr_text
 
     def mat(m):
         return [[expr_text(x) for x in row] for row in m.tolist()]
 
+    def derivative_of(x):
+        m = re.fullmatch(r"d(.+)/dt", getattr(x, "name", ""))
+        return sp.Symbol(m.group(1)) if m and derivative_symbol(sp.Symbol(m.group(1))) == x \
+            else None
+
+    def eq(e):
+        lhs, rhs = e.eq.lhs, e.eq.rhs
+        var = derivative_of(lhs)
+        lhs = var if var is not None else lhs
+        if any(derivative_of(x) is not None for x in lhs.free_symbols | rhs.free_symbols):
+            # a derivative inside an expression: its text would read back as a division
+            raise ModelError(f"equation {e} of {e.source!r}: a time derivative inside an "
+                             "expression has no JSON form")
+        return {"lhs": expr_text(lhs), "derivative": var is not None, "rhs": expr_text(rhs),
+                "source": e.source}
+
     def eqs(group):
-        return [{"lhs": expr_text(e.eq.lhs), "rhs": expr_text(e.eq.rhs), "source": e.source}
-                for e in group]
+        return [eq(e) for e in group]
 
     c = model.variables.counts
     lin = model.is_linear
@@ -463,40 +512,9 @@ def _check(args):
 
 
 # ------------------------------------------------------------------ analyze
-def analysis_json(report):
-    """The JSON document of ``lineargraph analyze --format json``.
-
-    Parameters
-    ----------
-    report : dict
-        What :func:`_analyze` computed (internal).
-
-    Returns
-    -------
-    dict
-        ``name`` (str): the model's name; ``linearized`` (bool): whether
-        the model is nonlinear and was linearized about the operating
-        point; ``operating_point``: ``{"states": {name: float}, "inputs":
-        {name: float}}``, the equilibrium at the model's (or ``--param``)
-        input values, or null when there is none (then
-        ``operating_point_error``, str, says why); ``modes``: a list, one
-        per eigenvalue (increasing ``|Re|``), of ``{"eigenvalue": [re,
-        im], "natural_frequency": float (rad/s), "damping_ratio": float,
-        "time_constant": float (s; null for a pole on the imaginary
-        axis)}``; ``transfer_functions``: a list of ``{"input": str,
-        "output": str, "expr": str}``, the rational function of ``s``
-        with numeric coefficients (written by
-        :func:`~lineargraph.core.parsing.expr_text`, read back by
-        :func:`~lineargraph.core.parsing.parse_expr`); ``dc_gains``:
-        ``{output: {input: float}}``, or null when ``A`` is singular (then
-        ``dc_gain_error``, str); ``files``: the image files written.
-
-    Examples
-    --------
-    >>> analysis_json({"name": "m", "linearized": False, "point": None, "point_error": "x",
-    ...                "modes": [], "tfs": [], "gains": None, "gain_error": "y", "files": []})["dc_gains"] is None
-    True
-    """
+def _analysis_json(report):
+    """The JSON document of ``analyze --format json`` (its keys: see the
+    module docstring) from what :func:`_analyze` computed."""
     from .core.parsing import expr_text
 
     def num(v):
@@ -603,7 +621,7 @@ def _analyze(args):
               "modes": list(zip(md.eigenvalues, md.natural_frequencies, md.damping_ratios,
                                 md.time_constants))}
     if args.format == "json":
-        text = json.dumps(analysis_json(report), indent=1)
+        text = json.dumps(_analysis_json(report), indent=1)
     else:
         lines = [f"Analysis of {model.name!r}"
                  + (" (linearized about its operating point)" if report["linearized"] else "")]
@@ -770,7 +788,7 @@ def build_parser():
                    help="write the Bode plots (one column per input-output pair) to an image file")
     a.add_argument("--hz", action="store_true", help="Bode frequency axis in Hz (not rad/s)")
     a.add_argument("--format", choices=("text", "json"), default="text",
-                   help="text, or JSON (documented in lineargraph.cli.analysis_json)")
+                   help="text, or JSON (its keys: in the docstring of lineargraph.cli)")
     a.add_argument("-o", "--out", default=None, metavar="FILE",
                    help="write the output to FILE instead of the standard output")
     a.set_defaults(func=_analyze)
