@@ -65,11 +65,11 @@ networkx to load a model, scipy to simulate, matplotlib to draw).
 import argparse
 import json
 import os
-import re
 import sys
 
 from . import __version__
-from .exceptions import ArgumentError, LineargraphError, ModelError, ParameterError, UnitError
+from .exceptions import (AnalysisError, ArgumentError, LineargraphError, ModelError, ParameterError,
+                         UnitError)
 
 __all__ = ["build_parser", "main", "model_json"]
 
@@ -162,24 +162,21 @@ def model_json(model, equations=None):
     >>> parse_expr(d["rhs"]["V_C"]) == s.state_model().rhs[0]
     True
     """
-    import sympy as sp
-
     from .core.classification import derivative_symbol
     from .core.parsing import expr_text
+
+    # each derivative symbol dx/dt of a branch variable x, to x
+    v = model.variables
+    variable_of = {derivative_symbol(x): x for x in (*v.across.values(), *v.through.values())}
 
     def mat(m):
         return [[expr_text(x) for x in row] for row in m.tolist()]
 
-    def derivative_of(x):
-        m = re.fullmatch(r"d(.+)/dt", getattr(x, "name", ""))
-        return sp.Symbol(m.group(1)) if m and derivative_symbol(sp.Symbol(m.group(1))) == x \
-            else None
-
     def eq(e):
         lhs, rhs = e.eq.lhs, e.eq.rhs
-        var = derivative_of(lhs)
+        var = variable_of.get(lhs)
         lhs = var if var is not None else lhs
-        if any(derivative_of(x) is not None for x in lhs.free_symbols | rhs.free_symbols):
+        if any(x.name.endswith("/dt") for x in lhs.free_symbols | rhs.free_symbols):
             # a derivative inside an expression: its text would read back as a division
             raise ModelError(f"equation {e} of {e.source!r}: a time derivative inside an "
                              "expression has no JSON form")
@@ -545,7 +542,6 @@ def _analyze(args):
     from .analysis.lti_analysis import (bode_plot, modes, step_response, steady_state_gain,
                                         transfer_matrix)
     from .core.io import load_model
-    from .exceptions import AnalysisError
 
     formats = None
     if args.step or args.bode:
