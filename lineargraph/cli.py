@@ -397,6 +397,8 @@ def _inputs(system, items):
     from .core.parsing import to_expr
     from .core.classification import t as time
 
+    if not items:
+        return {}
     model = system.state_model()
     names = [str(u) for u in model.inputs]
     allowed = {time} | set(model.parameters)
@@ -433,11 +435,12 @@ def _simulate(args):
     both = sorted(set(inputs) & set(params))
     if both:
         raise ArgumentError(f"--input {both[0]} and --param {both[0]}: the input is given twice")
-    names = [str(x) for x in system.state_model().states]
     x0 = {}
-    for name, text in _pairs(args.x0, "--x0", f"{names[0] if names else 'x'}=1.5").items():
-        _known("--x0", name, names, "state")
-        x0[name] = _number("--x0", name, text)
+    if args.x0:  # the states by name (a derivation only when --x0 is given)
+        names = [str(x) for x in system.state_model().states]
+        for name, text in _pairs(args.x0, "--x0", f"{names[0] if names else 'x'}=1.5").items():
+            _known("--x0", name, names, "state")
+            x0[name] = _number("--x0", name, text)
     if args.outputs:
         _with_outputs(system.state_model(), args.outputs)  # each expression checked, named
     r = simulate(system, args.t_end, x0=x0 or None, inputs=inputs or None, params=params,
