@@ -157,6 +157,7 @@ def operating_point(model, inputs=None, *, params=None, method="auto", guess=Non
     """
     params = params_alias("operating_point", params, values)
     check_kwargs(operating_point, kwargs)
+    parameter_values(model, params, allow_missing=True)  # names, numbers and ranges checked
     if method not in ("auto", "symbolic", "numeric"):
         raise AnalysisError(f"operating_point: unknown method {method!r} "
                             "(use 'auto', 'symbolic' or 'numeric')")

@@ -45,6 +45,7 @@ import numpy as np
 import sympy as sp
 
 from .lti_analysis import eigenvalues, name_index, parameter_values, symbolic_matrices
+from ..core.parameters import check_not_singular, resolve_parameters
 from .._api import check_kwargs, checked_arguments, params_alias, require_extra
 from ..numeric import metrics as _metrics
 from ..exceptions import AnalysisError, MissingExtraError, ParameterError
@@ -55,6 +56,20 @@ __all__ = ["StudyResult", "evaluate", "sweep", "monte_carlo", "sensitivities", "
 METRICS = ("eigenvalues", "spectral_abscissa", "min_damping", "dc_gain", "frequency_response",
            "step", "final_value", "overshoot", "rise_time", "settling_time")
 _STEP_METRICS = {"step", "final_value", "overshoot", "rise_time", "settling_time"}
+
+
+def _sample_array(name, v, model_name):
+    """The samples of parameter ``name`` as a 1-D float array, or
+    :class:`ParameterError` (complex or non-numeric samples)."""
+    try:
+        arr = np.atleast_1d(np.asarray(v))
+        if arr.dtype.kind == "c":
+            raise ParameterError(f"model {model_name!r}: samples of parameter {str(name)!r} are "
+                                 "complex, not real numbers")
+        return arr.astype(float)
+    except (TypeError, ValueError, OverflowError):
+        raise ParameterError(f"model {model_name!r}: samples of parameter {str(name)!r} are not "
+                             "real numbers") from None
 
 
 # ----------------------------------------------------------- the evaluator
@@ -72,6 +87,7 @@ class _BatchEvaluator:
         self.inputs = tuple(str(u) for u in model.inputs)
         self.outputs = outs
         self.name = model.name
+        self.rules = dict(getattr(model, "rules", {}))
         self._f = None
 
     def __getstate__(self):
@@ -99,6 +115,15 @@ class _BatchEvaluator:
                     arr[:, i, j] = np.broadcast_to(np.asarray(vals[k], float), (N,))
                     k += 1
             out.append(arr)
+        bad = ~np.all([np.isfinite(M).reshape(N, -1).all(axis=1) for M in out], axis=0)
+        if bad.any():  # a sample that makes the model singular: name its parameters
+            i = int(np.flatnonzero(bad)[0])
+            sample = {n: float(np.broadcast_to(pv[n], (N,))[i]) for n in self.names}
+            where = f"model {self.name!r}, sample {i}"
+            check_not_singular([e for M in self.mats for e in M], sample, rules=self.rules,
+                               where=where)
+            raise ParameterError(f"{where}: the matrices are not finite for "
+                                 + ", ".join(f"{n} = {v}" for n, v in sample.items()))
         return out
 
     def evaluate(self, pv, metrics, opts):
@@ -301,7 +326,16 @@ def evaluate(model, samples, metrics=("eigenvalues",), *, params=None, input=Non
     check_kwargs(evaluate, kwargs)
     ev = _BatchEvaluator(model)
     base = parameter_values(model, params, allow_missing=True)
-    samples = {str(k): np.atleast_1d(np.asarray(v, float)) for k, v in samples.items()}
+    samples = {str(k): _sample_array(k, v, model.name) for k, v in samples.items()}
+    for k, v in samples.items():
+        if k in ev.names and v.size:
+            # the values a rule (finite, positive or nonzero) can refuse first: the least, the
+            # greatest, the smallest in magnitude, each through the one check of set_values
+            probe = {v[np.argmin(v)], v[np.argmax(v)], v[np.argmin(np.abs(v))],
+                     v[np.argmin(np.isfinite(v))]}
+            for x in probe:
+                resolve_parameters([k], None, {k: float(x)}, where=f"model {model.name!r}",
+                                   rules=ev.rules)
     unknown = sorted(set(samples) - set(ev.names))
     if unknown:
         raise ParameterError(f"model {model.name!r} has no parameter(s) {', '.join(unknown)}; its "

@@ -62,6 +62,10 @@ class StateModel:
         Default input signals (name to number or expression of ``t``).
     tree : NormalTree
     variables : Variables
+    rules : mapping
+        Parameter name to ``(element, rule)``, the range of its value
+        (:meth:`System.parameter_rules`): every ``params=`` is checked
+        against it as :meth:`System.set_values` checks values.
     """
 
     name: str
@@ -77,6 +81,7 @@ class StateModel:
     input_values: MappingProxyType
     tree: object = field(repr=False)
     variables: object = field(repr=False)
+    rules: MappingProxyType = field(default_factory=lambda: MappingProxyType({}), repr=False)
 
     # ------------------------------------------------------------- views
     @property
@@ -255,7 +260,7 @@ class StateModel:
         """
         params = params_alias("numeric_values", params, values)
         return resolve_parameters([p.name for p in self.parameters], self.values, params,
-                                  where=f"model {self.name!r}")
+                                  where=f"model {self.name!r}", rules=self.rules)
 
     def __str__(self):
         return model_text(self)

@@ -365,7 +365,8 @@ def _derive(system, eqs, outputs):
         output_exprs=(), observed=MappingProxyType(observed),
         values=MappingProxyType({k: val for k, val in system.values.items()
                                  if k not in {u.name for u in us}}),
-        input_values=MappingProxyType(input_values), tree=tree, variables=v)
+        input_values=MappingProxyType(input_values), tree=tree, variables=v,
+        rules=system.parameter_rules())
     if outputs:
         model = model.with_outputs(outputs)
     return model

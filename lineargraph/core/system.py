@@ -62,6 +62,7 @@ from .elements import KINDS, Element, EnergyType, Friction, friction_number
 from ..exceptions import (ElementError, LineargraphError, ParameterError, ParseError,
                           TopologyError, UnitError)
 from .parsing import FUNCTIONS, IDENTIFIER, REFUSED_NAMES, expr_text, parse_expr, to_expr
+from .parameters import checked_range
 from .quantities import dimension, parameter_unit, to_si
 from .classification import variables
 from .formulation import equations
@@ -397,12 +398,7 @@ class System:
             value = to_si(value, element=element, expected=expected)
         value = _finite(value, symbol, f"element {element!r}" if element is not None
                         else f"parameter {symbol!r}")
-        where = f"element {element!r}: parameter" if element is not None else "parameter"
-        if positive and value <= 0:
-            raise ParameterError(f"{where} {symbol} must be positive, got {value}")
-        if not positive and value == 0:
-            raise ParameterError(f"{where} {symbol} must not be zero")
-        return value
+        return checked_range(symbol, value, element, "positive" if positive else "nonzero")
 
     def _register(self, name, kind, edges, data):
         """Add element ``name`` of kind ``kind``: ``edges`` is a list of
@@ -1112,10 +1108,8 @@ class System:
                     el.friction.static_limit(k, friction_number(k, "Fc", v))
                 numbers_[k] = v  # an input may be zero or negative
             elif v is not None:
-                positive = el is not None and (el.area == sp.Symbol(k) or (
-                    el.etype in (EnergyType.A, EnergyType.T, EnergyType.D) and el.law is None))
-                numbers_[k] = self._checked_value(k, v, el.name if el is not None else None,
-                                                  positive)
+                element, rule = self.parameter_rules().get(k, (None, "nonzero"))
+                numbers_[k] = self._checked_value(k, v, element, rule == "positive")
         for k, text in signals.items():
             self.graph.edges[(*self._ends[k], k)]["value"] = text
             self._values.pop(k, None)
@@ -1137,6 +1131,42 @@ class System:
             return owners
 
         return self.cached("owners", build)
+
+    @checked_arguments
+    def parameter_rules(self):
+        """The range of every parameter: name to ``(element, rule)``, the
+        element owning it (or None) and ``"positive"`` (a linear one-port's
+        value, a piston's area) or ``"nonzero"`` (every other parameter).
+        :meth:`set_values` and every ``params=`` (through
+        :func:`lineargraph.core.parameters.resolve_parameters`) check values
+        against it.
+
+        Returns
+        -------
+        mapping
+            Read-only, name (str) to ``(element name or None, rule)``.
+
+        Examples
+        --------
+        >>> import lineargraph as lg
+        >>> s = lg.System(); s.voltage_source("Vs", "a"); s.resistor("R", "a", "b", 2.0)
+        >>> s.transformer("T", ("b", "gnd_e"), ("c", "gnd_e"), "N")
+        >>> dict(s.parameter_rules())
+        {'R': ('R', 'positive'), 'N': ('T', 'nonzero')}
+        """
+        def build():
+            owners = self._owners()
+            rules = {}
+            names = self.parameter_names()
+            for k in [k for k in owners if k in names] + sorted(names - owners.keys()):
+                el = owners.get(k)
+                positive = el is not None and (el.area == sp.Symbol(k) or (
+                    el.etype in (EnergyType.A, EnergyType.T, EnergyType.D) and el.law is None))
+                rules[k] = (el.name if el is not None else None,
+                            "positive" if positive else "nonzero")
+            return MappingProxyType(rules)
+
+        return self.cached("parameter_rules", build)
 
     @checked_arguments
     def owner_of(self, symbol):

@@ -41,7 +41,7 @@ import numpy as np
 import sympy as sp
 
 from .._api import checked_arguments, require_extra
-from ..core.parameters import resolve_parameters
+from ..core.parameters import check_not_singular, resolve_parameters
 from ..exceptions import ParameterError, SimulationError
 from ..core.classification import t as T_SYMBOL
 from ..core.parsing import as_expr
@@ -204,7 +204,8 @@ class GeneratedModel:
         self.parameter_names = tuple(str(p) for p in model.parameters)
         self.output_names = tuple(str(y) for y in model.outputs)
         self.defaults = resolve_parameters(self.parameter_names, model.values, params,
-                                           where=f"model {model.name!r}", allow_missing=True)
+                                           where=f"model {model.name!r}", allow_missing=True,
+                                           rules=model.rules)
         self._x = list(model.states)
         self._u = list(model.inputs)
         self._ps = list(model.parameters)
@@ -232,7 +233,7 @@ class GeneratedModel:
             Parameter values by name overriding the defaults.
         """
         vals = resolve_parameters(self.parameter_names, self.defaults, params,
-                                  where=f"model {self.model.name!r}")
+                                  where=f"model {self.model.name!r}", rules=self.model.rules)
         return np.array([vals[n] for n in self.parameter_names], dtype=float)
 
     def _pvec(self, p):
@@ -381,6 +382,8 @@ class BoundModel:
         self._cu = list(self.callables)
         xs = list(model.states)
         args = (T_SYMBOL, xs, self._cu)
+        check_not_singular(list(model.rhs) + list(model.output_exprs), self.param_values,
+                           rules=model.rules, where=f"model {model.name!r}")
         rhs = [e.xreplace(subs) for e in model.rhs]
         self._rhs = lambdify(args, rhs, "bound rhs")
         J = jacobian(rhs, xs) if xs else sp.zeros(0, 0)

@@ -37,6 +37,7 @@ array([[-1., -1.],
 (array([[0., 1.]]), array([[0.]]))
 """
 
+import math
 import warnings
 
 import numpy as np
@@ -49,7 +50,7 @@ from ..core.formulation import causal_equations
 from ..core.reduction import (dependency_blocks, higher_index_error, input_derivative_error,
                               loop_label, singular_error, source_values, storage_label)
 from .._api import checked_arguments, params_alias
-from ..core.parameters import resolve_parameters
+from ..core.parameters import check_not_singular, resolve_parameters
 from ..exceptions import ModelError, ParameterError
 from ..core.tree import gc_paused
 from .lti import LTI
@@ -146,7 +147,7 @@ def numeric_state_space(system, outputs=None, params=None, *, keep_in_tree=None,
 def _numeric_state_space(system, outputs, params, keep_in_tree, keep_in_links, sparse):
     vals = resolve_parameters(sorted(system.parameter_names()), system.values, params,
                               where=f"system {system.name!r}", also=system.input_names(),
-                              allow_missing=True)
+                              allow_missing=True, rules=system.parameter_rules())
     if sparse not in (None, True, False):
         raise ParameterError(f"sparse must be None, True or False, got {sparse!r}")
     tree = system.normal_tree(keep_in_tree, keep_in_links)
@@ -181,7 +182,11 @@ def _numeric_state_space(system, outputs, params, keep_in_tree, keep_in_links, s
                 f"element {el.name!r} is nonlinear; the numeric fast path handles linear systems "
                 "only (use System.state_model and linearize it)"
             )
-        return _param_value(el.param, vals, el.name)
+        v = _param_value(el.param, vals, el.name)
+        if v == 0 or not math.isfinite(v):  # a law divides by it for some placements
+            check_not_singular([1 / el.param], vals, rules=system.parameter_rules(),
+                               where=f"system {system.name!r}")
+        return v
 
     # one equation per unknown primary: z_b = sum(c * primary) + sum(c * D)
     eqs = {}

@@ -29,7 +29,7 @@ import sympy as sp
 
 from .._api import checked_arguments, params_alias
 from ..core.model import StateModel
-from ..core.parameters import resolve_parameters
+from ..core.parameters import check_not_singular, resolve_parameters
 from ..exceptions import AnalysisError, ModelError
 
 __all__ = ["LTI", "parameter_values", "symbolic_matrices", "name_index"]
@@ -128,7 +128,7 @@ def parameter_values(model, params=None, *, allow_missing=False, values=None):
     params = params_alias("parameter_values", params, values)
     syms = {p.name: p for p in model.parameters}
     vals = resolve_parameters(syms, model.values, params, where=f"model {model_name(model)!r}",
-                              allow_missing=allow_missing)
+                              allow_missing=allow_missing, rules=getattr(model, "rules", None))
     return {syms[n]: v for n, v in vals.items()}
 
 
@@ -379,6 +379,8 @@ class LTI:
         name = model_name(model)
 
         def num(M, what):
+            check_not_singular(M, pv, rules=getattr(model, "rules", None),
+                               where=f"model {name!r}")
             Mn = M.xreplace(pv)
             try:
                 return np.array(Mn.tolist(), dtype=float).reshape(M.shape)

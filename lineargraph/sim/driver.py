@@ -184,7 +184,8 @@ class _Engine:
         for k in [k for k in params if k in self.input_names]:
             inputs[k] = params.pop(k)  # a constant input given with the parameters
         p = resolve_parameters(sorted(self.param_names), None, params,
-                               where=f"model {self.base.name!r}", allow_missing=True)
+                               where=f"model {self.base.name!r}", allow_missing=True,
+                               rules=self.base.rules)
         vals = {}
         for name in self.input_names:
             v = inputs.get(name, self.base.input_values.get(name))

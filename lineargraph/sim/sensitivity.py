@@ -87,12 +87,12 @@ class SensitivitySystem:
         self._where = where = f"model {name!r}"
         fixed = resolve_parameters([p for p in params if p not in pnames], model.values,
                                    {k: v for k, v in vals.items() if k not in pnames},
-                                   where=where, also=list(in_syms) + pnames)
+                                   where=where, also=list(in_syms) + pnames, rules=model.rules)
         sub = {params[p]: sp.Float(v) for p, v in fixed.items()}
         own = {p: model.values.get(p) if p in params else model.input_values.get(p)
                for p in pnames}
         self.nominal = resolve_parameters(pnames, own, {k: vals[k] for k in pnames if k in vals},
-                                          where=where, allow_missing=True)
+                                          where=where, allow_missing=True, rules=model.rules)
         inputs = dict(inputs or {})
         bad = sorted(str(k) for k in inputs if str(k) not in in_syms)
         if bad:
