@@ -25,13 +25,15 @@ every branch variable both ways (solving the descriptor system, and
 
 Nothing here imports :mod:`lineargraph.core.tree`,
 :mod:`lineargraph.core.reduction`, :mod:`lineargraph.core.formulation` or
-:mod:`lineargraph.core.classification`.
+:mod:`lineargraph.core.classification` (the domains of undeclared branches
+come from :func:`lineargraph.core.validation.branch_domains`, for the names).
 """
 
 import numpy as np
 import sympy as sp
 
 from lineargraph.core.parsing import parse_expr
+from lineargraph.core.validation import branch_domains
 
 # own copy of the conventions (names only used to match the engine's symbols)
 LETTERS = {"electrical": ("V", "i"), "translational": ("U", "F"), "rotational": ("Omega", "T"),
@@ -62,7 +64,13 @@ def descriptor(system):
     parameter symbols; ``xnames`` names every unknown, ``inputs`` the
     source names."""
     g = system.graph
-    edges = sorted(g.edges(keys=True, data=True), key=lambda e: (e[3]["order"], e[3]["port"]))
+    # a source or two-port declared before the element that fixes its nodes'
+    # domain has none stored: its domain (only used for the variable names) is
+    # told from its neighbours, as the declaration states them
+    domains, _ = branch_domains(system)
+    edges = sorted(((u, v, k, dict(d, domain=d["domain"] or domains[k]))
+                    for u, v, k, d in g.edges(keys=True, data=True)),
+                   key=lambda e: (e[3]["order"], e[3]["port"]))
     nodes = sorted({n for e in edges for n in e[:2]}, key=str)
     keys = [e[2] for e in edges]
     idx = {}

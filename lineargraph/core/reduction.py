@@ -328,6 +328,11 @@ def _derive(system, eqs, outputs):
         cons = []
         for D, energy, name in dsym.values():
             g = sub(value(energy))
+            for Dk in sorted(g.free_symbols & set(Ds), key=lambda d: d.name):
+                # a derivative may appear only in terms that cancel (two parallel
+                # ports of a transformer and a gyrator): then g does not depend on it
+                if cancel_coefficient(sp.diff(g, Dk)) == 0:
+                    g = g.xreplace({Dk: sp.Integer(0)})
             if g.free_symbols & set(Ds):
                 raise higher_index_error(name)
             dg = sp.Add(*[sp.diff(g, x) * h[x] for x in xs]) + sp.Add(

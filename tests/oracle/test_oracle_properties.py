@@ -46,6 +46,7 @@ import time
 
 import numpy as np
 import pytest
+import sympy as sp
 from hypothesis import HealthCheck, Phase, given, settings
 from hypothesis import strategies as st
 
@@ -418,12 +419,81 @@ def _wild(b):
     STATS["wild_derived"] += 1
 
 
+def counts_sentence():
+    """The figures of a run as README.md states them (for the full run)."""
+    return (f"{STATS['valid_derived']} of the {N_VALID} valid networks derived and "
+            f"cross-checked, {STATS['valid_refused']} refused and confirmed ill-posed by the "
+            f"cross-check; {STATS['wild_derived']} of the {N_WILD} wild networks derived and "
+            f"cross-checked, {STATS['wild_refused']} refused with the package's own errors")
+
+
 def test_report_counts(capsys):
-    """Print what the property tests did (visible with ``-s``)."""
+    """Print what the property tests did (visible with ``-s``); after a
+    complete full run, README.md must state the figures it printed."""
     with capsys.disabled():
         print(f"\nproperty tests ({'full' if FULL else 'quick'} run): {STATS}; "
-              f"wild refusals by error: {REFUSALS}")
+              f"wild refusals by error: {REFUSALS}\nfigures: {counts_sentence()}")
     assert math.isfinite(STATS["tf_entries"])
+    complete = (STATS["valid_derived"] + STATS["valid_refused"] == N_VALID
+                and STATS["wild_derived"] + STATS["wild_refused"] == N_WILD)
+    if FULL and complete:
+        readme = os.path.join(os.path.dirname(__file__), "..", "..", "README.md")
+        with open(readme, encoding="utf-8") as fh:
+            text = " ".join(fh.read().split())
+        assert counts_sentence() in text, (
+            f"README.md does not state the figures of this full run; put them there: "
+            f"{counts_sentence()}")
+
+
+def _dependent_pair_beside_two_ports():
+    """Issue 12 item 15, reduced by hand from the wild network the full run
+    found: a fluid inertance If and an inertia J coupled by a gyrator and a
+    transformer whose fluid ports are in parallel; J's velocity is
+    ``-Gy*Q_If`` (the two storage elements are a dependent pair)."""
+    s = lg.System("pair")
+    s.gyrator("Gy", ("ro2", "gnd_r"), ("fl2", "fl1"))
+    s.fluid_inertance("If", "gnd_f", "fl1")
+    s.transformer("Tn", ("fl2", "fl1"), ("ro2", "ro1"))
+    s.fluid_resistance("Rf", "gnd_f", "fl2")
+    s.inertia("J", "ro1", "gnd_r")
+    s.through_source("Ts", "ro1", "gnd_r", domain="rotational")
+    return s
+
+
+def test_dependent_pair_beside_a_gyrator_and_a_transformer_is_derived():
+    s = _dependent_pair_beside_two_ports()
+    assert cc.classify(s, np.random.default_rng(SEED)) == "regular"
+    m = s.state_model()
+    # by hand: Omega_J = -Gy*Q_If, P_fluid = Tn*Omega_Tn = -Gy*Tn*Q_Tn,
+    # J*Omega_J' = -Tn*Q_Tn - Ts  =>  (Gy**2*J + If)*Omega_J' = -Rf*Omega_J - Gy**2*Ts
+    Gy, If, Rf, J = (sp.Symbol(n) for n in ("Gy", "If", "Rf", "J"))
+    assert m.states == (sp.Symbol("Omega_J"),) and s.normal_tree().dependent == ("If",)
+    assert sp.simplify(m.A[0, 0] + Rf / (Gy**2 * J + If)) == 0
+    assert sp.simplify(m.B[0, 0] + Gy**2 / (Gy**2 * J + If)) == 0
+    assert sp.simplify(m.observed[sp.Symbol("Q_If")] + m.states[0] / Gy) == 0
+    assert cc.compare(s, m, np.random.default_rng(SEED)) > 0
+    # the numeric fast path derives the same model
+    vals = dict(Gy=2.0, If=0.5, Rf=1.5, J=0.7, Tn=1.3)
+    ss = lg.numeric_state_space(s, params=vals)
+    np.testing.assert_allclose(ss.A, [[-1.5 / (4 * 0.7 + 0.5)]], rtol=1e-12)
+    np.testing.assert_allclose(ss.B, [[-4.0 / (4 * 0.7 + 0.5)]], rtol=1e-12)
+
+
+def test_the_wild_network_of_the_full_run_is_derived_and_cross_checked():
+    s = lg.System("wild")
+    s.gyrator("tp2", ("ro2", "gnd_r"), ("fl2", "fl1"))
+    s.fluid_inertance("x3", "gnd_f", "fl1")
+    s.transformer("tp4", ("fl2", "fl1"), ("ro2", "ro1"))
+    s.fluid_resistance("x5", "gnd_f", "fl2")
+    s.fluid_inertance("x6", "gnd_f", "fl2")
+    s.inertia("x7", "ro1", "gnd_r")
+    s.fluid_inertance("x9", "fl1", "gnd_f")
+    s.through_source("ut10", "ro1", "gnd_r", domain="rotational")
+    m = s.state_model()
+    # four storage elements; the parallel inertances x3, x9 and the inertia x7
+    # (tied to them by the two-ports) leave three states
+    assert m.order == 3
+    assert cc.compare(s, m, np.random.default_rng(SEED)) > 0
 
 
 def test_random_networks_have_consistent_state_equations():
