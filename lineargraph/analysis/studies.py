@@ -105,7 +105,8 @@ class _BatchEvaluator:
         """Batched ``A, B, C, D`` (N, r, c) from ``pv`` (name -> array (N,))."""
         N = len(next(iter(pv.values()))) if pv else 1
         f = self._compiled()
-        vals = f(*[np.asarray(pv[n], float) for n in self.names]) if f else []
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):  # checked below
+            vals = f(*[np.asarray(pv[n], float) for n in self.names]) if f else []
         out, k = [], 0
         for M in self.mats:
             r, c = M.shape

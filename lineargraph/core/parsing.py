@@ -27,12 +27,13 @@ it back exactly.
 
 import ast
 import math
+import numbers
 import re
 
 import sympy as sp
 from sympy.printing.str import StrPrinter
 
-from ..exceptions import ParseError
+from ..exceptions import ParameterError, ParseError
 
 __all__ = ["parse_expr", "to_expr", "as_expr", "expr_text", "FUNCTIONS", "IDENTIFIER",
            "REFUSED_NAMES"]
@@ -186,10 +187,12 @@ def to_expr(value, field="expression", symbols=None):
         return value
     if isinstance(value, bool):
         raise ParseError(f"{field}: a boolean is not an expression")
-    if isinstance(value, int):
-        return sp.Integer(value)
-    if isinstance(value, float):
-        return sp.Float(value)
+    if isinstance(value, numbers.Integral):  # also numpy integers
+        return sp.Integer(int(value))
+    if isinstance(value, numbers.Real):  # also numpy floats
+        return sp.Float(float(value))
+    if isinstance(value, numbers.Complex):
+        raise ParameterError(f"{field}: value {value!r} is complex, not a real number")
     if isinstance(value, str):
         return parse_expr(value, field, symbols)
     raise ParseError(f"{field}: cannot use a {type(value).__name__} as an expression")

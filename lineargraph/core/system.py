@@ -113,6 +113,14 @@ def _parsed(text):
     return parse_expr(text, "stored expression")
 
 
+def _float_finite(number):
+    """Whether the real sympy ``number`` is a finite float."""
+    try:
+        return math.isfinite(float(number))
+    except (OverflowError, TypeError):
+        return False
+
+
 def _stored(expr, element, what):
     """The string that stores ``expr`` in the graph; refuses an expression
     that its string would not give back (so a system holds nothing it
@@ -120,6 +128,9 @@ def _stored(expr, element, what):
     if expr.has(sp.I, sp.oo, sp.zoo, sp.nan) or (
             expr.is_number and (expr.is_real is not True or expr.is_finite is not True)):
         raise ParameterError(f"element {element!r}: {what} {expr} is not a finite real number")
+    if expr.is_number and not _float_finite(expr):  # exact but beyond a float: 10**400
+        raise ParameterError(f"element {element!r}: {what} is not a finite number (too large "
+                             "for a float)")
     text = expr_text(expr)
     try:
         back = _parsed(text)
@@ -911,7 +922,7 @@ class System:
         if expr.free_symbols & {sp.Symbol("t")}:
             raise ElementError(f"element {name!r}: a two-port parameter must not depend on time")
         text = _stored(expr, name, "parameter")
-        if expr.is_number and expr == 0:
+        if expr.is_number and expr.is_zero:  # also 0.0 (sympy: Float(0.0) != 0)
             raise ParameterError(f"element {name!r}: parameter {expr} must not be zero")
         branches = (f"{name}_1", f"{name}_2")
         edges = []
