@@ -121,6 +121,15 @@ def _float_finite(number):
         return False
 
 
+def _rule(symbol, el):
+    """``(element name or None, rule)`` of parameter ``symbol`` owned by
+    element ``el``: positive for a linear one-port's value and a piston's
+    area, nonzero otherwise (:meth:`System.parameter_rules`)."""
+    positive = el is not None and (el.area == sp.Symbol(symbol) or (
+        el.etype in (EnergyType.A, EnergyType.T, EnergyType.D) and el.law is None))
+    return (el.name if el is not None else None, "positive" if positive else "nonzero")
+
+
 def _stored(expr, element, what):
     """The string that stores ``expr`` in the graph; refuses an expression
     that its string would not give back (so a system holds nothing it
@@ -1119,7 +1128,7 @@ class System:
                     el.friction.static_limit(k, friction_number(k, "Fc", v))
                 numbers_[k] = v  # an input may be zero or negative
             elif v is not None:
-                element, rule = self.parameter_rules().get(k, (None, "nonzero"))
+                element, rule = _rule(k, el)
                 numbers_[k] = self._checked_value(k, v, element, rule == "positive")
         for k, text in signals.items():
             self.graph.edges[(*self._ends[k], k)]["value"] = text
@@ -1170,11 +1179,7 @@ class System:
             rules = {}
             names = self.parameter_names()
             for k in [k for k in owners if k in names] + sorted(names - owners.keys()):
-                el = owners.get(k)
-                positive = el is not None and (el.area == sp.Symbol(k) or (
-                    el.etype in (EnergyType.A, EnergyType.T, EnergyType.D) and el.law is None))
-                rules[k] = (el.name if el is not None else None,
-                            "positive" if positive else "nonzero")
+                rules[k] = _rule(k, owners.get(k))
             return MappingProxyType(rules)
 
         return self.cached("parameter_rules", build)
