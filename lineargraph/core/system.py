@@ -66,6 +66,7 @@ from .elements import KINDS, Element, EnergyType, Friction, friction_number
 from ..exceptions import (ElementError, LineargraphError, ParameterError, ParseError,
                           TopologyError, UnitError)
 from .parsing import FUNCTIONS, IDENTIFIER, REFUSED_NAMES, expr_text, parse_expr, to_expr
+from .parameters import checked_range
 from .quantities import dimension, parameter_unit, to_si
 from .classification import variables
 from .formulation import equations
@@ -146,6 +147,23 @@ def _parsed(text):
     return parse_expr(text, "stored expression")
 
 
+def _float_finite(number):
+    """Whether the real sympy ``number`` is a finite float."""
+    try:
+        return math.isfinite(float(number))
+    except (OverflowError, TypeError):
+        return False
+
+
+def _rule(symbol, el):
+    """``(element name or None, rule)`` of parameter ``symbol`` owned by
+    element ``el``: positive for a linear one-port's value and a piston's
+    area, nonzero otherwise (:meth:`System.parameter_rules`)."""
+    positive = el is not None and (el.area == sp.Symbol(symbol) or (
+        el.etype in (EnergyType.A, EnergyType.T, EnergyType.D) and el.law is None))
+    return (el.name if el is not None else None, "positive" if positive else "nonzero")
+
+
 def _stored(expr, element, what):
     """The string that stores ``expr`` in the graph; refuses an expression
     that its string would not give back (so a system holds nothing it
@@ -153,6 +171,9 @@ def _stored(expr, element, what):
     if expr.has(sp.I, sp.oo, sp.zoo, sp.nan) or (
             expr.is_number and (expr.is_real is not True or expr.is_finite is not True)):
         raise ParameterError(f"element {element!r}: {what} {expr} is not a finite real number")
+    if expr.is_number and not _float_finite(expr):  # exact but beyond a float: 10**400
+        raise ParameterError(f"element {element!r}: {what} is not a finite number (too large "
+                             "for a float)")
     text = expr_text(expr)
     try:
         back = _parsed(text)
@@ -565,12 +586,7 @@ class System:
             value = to_si(value, element=element, expected=expected)
         value = _finite(value, symbol, f"element {element!r}" if element is not None
                         else f"parameter {symbol!r}")
-        where = f"element {element!r}: parameter" if element is not None else "parameter"
-        if positive and value <= 0:
-            raise ParameterError(f"{where} {symbol} must be positive, got {value}")
-        if not positive and value == 0:
-            raise ParameterError(f"{where} {symbol} must not be zero")
-        return value
+        return checked_range(symbol, value, element, "positive" if positive else "nonzero")
 
     def _register(self, name, kind, edges, data):
         """Add element ``name`` of kind ``kind``: ``edges`` is a list of
@@ -1123,7 +1139,7 @@ class System:
         if expr.free_symbols & {sp.Symbol("t")}:
             raise ElementError(f"element {name!r}: a two-port parameter must not depend on time")
         text = _stored(expr, name, "parameter")
-        if expr.is_number and expr == 0:
+        if expr.is_number and expr.is_zero:  # also 0.0 (sympy: Float(0.0) != 0)
             raise ParameterError(f"element {name!r}: parameter {expr} must not be zero")
         branches = (f"{name}_1", f"{name}_2")
         edges = []
@@ -1326,10 +1342,8 @@ class System:
                     el.friction.static_limit(k, friction_number(k, "Fc", v))
                 numbers_[k] = v  # an input may be zero or negative
             elif v is not None:
-                positive = el is not None and (el.area == sp.Symbol(k) or (
-                    el.etype in (EnergyType.A, EnergyType.T, EnergyType.D) and el.law is None))
-                numbers_[k] = self._checked_value(k, v, el.name if el is not None else None,
-                                                  positive)
+                element, rule = _rule(k, el)
+                numbers_[k] = self._checked_value(k, v, element, rule == "positive")
         claims = {k: self._reclaim(k, value=text) for k, text in signals.items()}
         for k, text in signals.items():
             self._set_claims(k, *claims[k])
@@ -1353,6 +1367,38 @@ class System:
             return owners
 
         return self.cached("owners", build)
+
+    @checked_arguments
+    def parameter_rules(self) -> Mapping[str, tuple[str | None, str]]:
+        """The range of every parameter: name to ``(element, rule)``, the
+        element owning it (or None) and ``"positive"`` (a linear one-port's
+        value, a piston's area) or ``"nonzero"`` (every other parameter).
+        :meth:`set_values` and every ``params=`` (through
+        :func:`lineargraph.core.parameters.resolve_parameters`) check values
+        against it.
+
+        Returns
+        -------
+        mapping
+            Read-only, name (str) to ``(element name or None, rule)``.
+
+        Examples
+        --------
+        >>> import lineargraph as lg
+        >>> s = lg.System(); s.voltage_source("Vs", "a"); s.resistor("R", "a", "b", 2.0)
+        >>> s.transformer("T", ("b", "gnd_e"), ("c", "gnd_e"), "N")
+        >>> dict(s.parameter_rules())
+        {'R': ('R', 'positive'), 'N': ('T', 'nonzero')}
+        """
+        def build():
+            owners = self._owners()
+            rules = {}
+            names = self.parameter_names()
+            for k in [k for k in owners if k in names] + sorted(names - owners.keys()):
+                rules[k] = _rule(k, owners.get(k))
+            return MappingProxyType(rules)
+
+        return self.cached("parameter_rules", build)
 
     @checked_arguments
     def owner_of(self, symbol: str) -> str | None:
