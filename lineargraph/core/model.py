@@ -25,7 +25,7 @@ import sympy as sp
 from .._api import checked_arguments, params_alias
 from ..exceptions import ModelError
 from .parameters import resolve_parameters
-from .parsing import as_expr
+from .parsing import as_expr, expandable
 from .printing import model_latex, model_text
 from .classification import derivative_symbol, t
 
@@ -334,7 +334,7 @@ def cancel_coefficient(e):
     if c is None:
         # cancelling is for display; on a large multivariate expression sympy's
         # GCD can take minutes, so a large coefficient is kept as it is
-        c = sp.cancel(e) if sp.count_ops(e) <= CANCEL_LIMIT else e
+        c = sp.cancel(e) if sp.count_ops(e) <= CANCEL_LIMIT and expandable(e) else e
         if len(_CANCELLED) > 100_000:
             _CANCELLED.clear()
         _CANCELLED[e] = c
@@ -383,6 +383,6 @@ def affine_terms(e, xset):
 def _tidy(e):
     """Light simplification: one fraction per coefficient."""
     try:
-        return sp.cancel(e) if e.count_ops() <= CANCEL_LIMIT else e
+        return sp.cancel(e) if e.count_ops() <= CANCEL_LIMIT and expandable(e) else e
     except (sp.PolynomialError, TypeError, ValueError):
         return e

@@ -34,8 +34,9 @@ from sympy.printing.str import StrPrinter
 
 from ..exceptions import ParseError
 
-__all__ = ["parse_expr", "to_expr", "as_expr", "expr_text", "FUNCTIONS", "IDENTIFIER",
-           "REFUSED_NAMES"]
+__all__ = ["parse_expr", "to_expr", "as_expr", "expr_text", "expanded_terms", "expandable",
+           "check_size",
+           "FUNCTIONS", "IDENTIFIER", "REFUSED_NAMES", "MAX_EXPONENT", "MAX_EXPANDED_TERMS"]
 
 #: Functions an expression string may call.
 FUNCTIONS = {
@@ -83,6 +84,13 @@ def parse_expr(text, field="expression", symbols=None):
     Returns
     -------
     sympy.Expr
+
+    Raises
+    ------
+    ParseError
+        Naming ``field``, for anything but the whitelist, an exponent above
+        :data:`MAX_EXPONENT` or an expression that would expand to more
+        than :data:`MAX_EXPANDED_TERMS` terms (:func:`check_size`).
 
     Examples
     --------
@@ -150,11 +158,12 @@ def parse_expr(text, field="expression", symbols=None):
         )
 
     try:
-        return build(tree)
+        expr = build(tree)
     except ParseError:
         raise
     except (TypeError, ValueError, ZeroDivisionError, RecursionError) as exc:
         raise ParseError(f"{field}: cannot build {text!r}: {exc}") from None
+    return check_size(expr, field, text=text)
 
 
 #: Largest absolute value of a numeric exponent in an expression string.
@@ -174,6 +183,212 @@ def _check_power(base, exp, field, text):
             raise ParseError(f"{field}: the number {base}**{exp} is too large in {text!r}")
 
 
+#: Largest number of terms an expression may expand to (numerator and
+#: denominator over a common denominator, :func:`expanded_terms`): a law,
+#: ratio or value above it is refused, since expanding or cancelling it (as
+#: the derivation does) would take minutes and gigabytes.
+MAX_EXPANDED_TERMS = 2000
+
+
+def expanded_terms(expr, cap=None):
+    """An upper bound on the number of terms of ``expr`` written as one
+    expanded fraction, computed from its tree without expanding anything.
+
+    Every node is bounded as a fraction: the terms of its numerator, and
+    its denominator as factors (bases with exponents).  A symbol, number
+    or function call is one term (a call's arguments are bounded on their
+    own, and the largest bound met anywhere in the tree is returned); a
+    product multiplies the numerators' counts and adds the factors'
+    exponents; a sum puts its terms over the least common multiple ``L``
+    of their factors, the numerator being ``sum_i N_i * terms(L / D_i)``;
+    an integer power ``b**n`` of a base of ``k`` terms expands to at most
+    ``C(n + k - 1, k - 1)`` terms (the multinomial count), and a negative
+    power puts the base into the denominator.  The result is the sum of the
+    two counts (the numerator's alone when the denominator is one term), so it bounds what :func:`sympy.expand`,
+    :func:`sympy.together` and :func:`sympy.cancel` build.
+
+    Parameters
+    ----------
+    expr : sympy.Basic
+        The expression.
+    cap : int, optional
+        Stop counting above this (the bound returned is then ``cap + 1``);
+        default :data:`MAX_EXPANDED_TERMS` times 1000.
+
+    Returns
+    -------
+    int
+
+    Examples
+    --------
+    >>> expanded_terms(parse_expr("(a + b)**3"))
+    4
+    >>> import sympy as sp
+    >>> expanded_terms(sp.sympify("(a + b + c + d)**1000")) > MAX_EXPANDED_TERMS
+    True
+    >>> expanded_terms(parse_expr("1/R1 + 1/R2"))
+    2
+    """
+    cap = MAX_EXPANDED_TERMS * 1000 if cap is None else int(cap)
+    over = cap + 1
+    worst = 0
+    memo = {}
+
+    def clip(n):
+        return n if n <= cap else over
+
+    def den_terms(den):
+        out = 1
+        for tk, ek in den.values():
+            out = clip(out * _multinomial(tk, ek, cap))
+        return out
+
+    def pair(e):
+        # (terms of the numerator, {denominator factor: (its terms, exponent)})
+        nonlocal worst
+        got = memo.get(e)
+        if got is not None:
+            return got
+        if e.is_Atom or not e.args:
+            out = (1, {})
+        elif e.is_Mul:
+            num, den = 1, {}
+            for a in e.args:
+                n, d = pair(a)
+                num = clip(num * n)
+                for k, (tk, ek) in d.items():
+                    den[k] = (tk, den.get(k, (tk, 0))[1] + ek)
+            out = (num, den)
+        elif e.is_Add:
+            ps = [pair(a) for a in e.args]
+            lcm = {}
+            for _, d in ps:
+                for k, (tk, ek) in d.items():
+                    if ek > lcm.get(k, (tk, 0))[1]:
+                        lcm[k] = (tk, ek)
+            num = 0
+            for n, d in ps:
+                rest = n
+                for k, (tk, ek) in lcm.items():
+                    rest = clip(rest * _multinomial(tk, ek - d.get(k, (tk, 0))[1], cap))
+                num = clip(num + rest)
+            out = (num, lcm)
+        elif e.is_Pow and e.exp.is_Integer:
+            n, d = pair(e.base)
+            k = abs(int(e.exp))
+            if e.exp > 0:
+                out = (_multinomial(n, k, cap), {b: (tb, eb * k) for b, (tb, eb) in d.items()})
+            else:
+                dn = den_terms(d)
+                out = (_multinomial(dn, k, cap), {e.base: (n, k)})
+        else:
+            # a function call, a symbolic or fractional power: one term (a
+            # generator of the polynomial ring), its arguments bounded apart
+            for a in e.args:
+                pair(a)
+            out = (1, {})
+        dt = den_terms(out[1])
+        worst = max(worst, clip(out[0] + dt if dt > 1 else out[0]))
+        memo[e] = out
+        return out
+
+    pair(expr if isinstance(expr, sp.Basic) else sp.sympify(expr, strict=True))
+    return worst
+
+
+def _multinomial(k, n, cap):
+    """Terms of ``(sum of k terms)**n`` expanded, ``C(n + k - 1, k - 1)``,
+    or ``cap + 1`` when that is above ``cap``."""
+    if k <= 1 or n <= 1:
+        return k if n == 1 else 1
+    if k > cap or n > cap:
+        return cap + 1
+    r = 1
+    # C(n + k - 1, m) with m = min(n, k - 1), computed stepwise so it stops at the cap
+    m = min(n, k - 1)
+    top = n + k - 1
+    for i in range(1, m + 1):
+        r = r * (top - m + i) // i
+        if r > cap:
+            return cap + 1
+    return r
+
+
+def expandable(*exprs):
+    """True when each of ``exprs`` expands to at most
+    :data:`MAX_EXPANDED_TERMS` terms (:func:`expanded_terms`).
+
+    The guard before every ``cancel``, polynomial domain or ``solve`` of
+    the derivation (:mod:`lineargraph.core.reduction`,
+    :mod:`lineargraph.core.model`): an expression built there from laws and
+    ratios that passed :func:`check_size` one by one can still be large,
+    and it is then kept as it is (exact, not cancelled) or refused.
+
+    Parameters
+    ----------
+    *exprs : sympy.Basic
+        The expressions.
+
+    Returns
+    -------
+    bool
+
+    Examples
+    --------
+    >>> expandable(parse_expr("(x + y)**3"), parse_expr("1/(a + b)"))
+    True
+    >>> expandable(parse_expr("(x + y)**999") * parse_expr("(x + z)**999"))
+    False
+    """
+    return all(expanded_terms(e, cap=MAX_EXPANDED_TERMS) <= MAX_EXPANDED_TERMS for e in exprs)
+
+
+def check_size(expr, field, limit=None, text=None):
+    """Refuse ``expr`` when it would expand to more than ``limit`` terms.
+
+    Parameters
+    ----------
+    expr : sympy.Basic
+        The expression.
+    field : str
+        What is being read, for the error message (the element and its
+        field).
+    limit : int, optional
+        Default :data:`MAX_EXPANDED_TERMS`.
+    text : str, optional
+        The text it was read from, quoted in the message.
+
+    Returns
+    -------
+    sympy.Basic
+        ``expr``.
+
+    Raises
+    ------
+    ParseError
+        Naming ``field``, the bound and the limit.
+
+    Examples
+    --------
+    >>> check_size(parse_expr("(a + b)**2"), "element 'R1', value")
+    (a + b)**2
+    >>> import sympy as sp
+    >>> check_size(sp.sympify("(a + b + c)**500"), "element 'R1', value")
+    Traceback (most recent call last):
+    ...
+    lineargraph.exceptions.ParseError: element 'R1', value: the expression expands to too many terms (more than 2000, the limit) in '(a + b + c)**500'
+    """
+    limit = MAX_EXPANDED_TERMS if limit is None else limit
+    n = expanded_terms(expr, cap=limit)
+    if n > limit:
+        shown = text if text is not None else str(expr)
+        if len(shown) > 80:
+            shown = shown[:77] + "..."
+        raise ParseError(f"{field}: the expression expands to too many terms (more than "
+                         f"{limit}, the limit) in {shown!r}")
+    return expr
+
+
 def to_expr(value, field="expression", symbols=None):
     """Turn a number, a string or a sympy object into a sympy expression.
 
@@ -183,7 +398,7 @@ def to_expr(value, field="expression", symbols=None):
     if value is None:
         return None
     if isinstance(value, sp.Basic):
-        return value
+        return check_size(value, field)
     if isinstance(value, bool):
         raise ParseError(f"{field}: a boolean is not an expression")
     if isinstance(value, int):

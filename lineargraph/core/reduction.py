@@ -57,6 +57,7 @@ from ..exceptions import ModelError
 from .tree import gc_paused
 from .classification import derivative_symbol, t
 from .model import StateModel, TidyOnRead, affine_terms, cancel_coefficient, CANCEL_LIMIT
+from .parsing import MAX_EXPANDED_TERMS, expandable
 
 __all__ = ["state_model", "dependency_blocks"]
 
@@ -179,7 +180,7 @@ def _collect(e, xs):
     fast = _collect_affine(e, xs)
     if fast is not None:
         return fast
-    if sp.count_ops(e) > CANCEL_LIMIT:
+    if sp.count_ops(e) > CANCEL_LIMIT or not expandable(e):
         return e
     try:
         num, den = sp.fraction(sp.cancel(e))
@@ -408,7 +409,13 @@ def _solve_block(exprs, unknowns, what, system):
         if len(unknowns) == 1:
             if M[0, 0] == 0:
                 raise singular_error(what, detail=False)
-            return {unknowns[0]: sp.cancel(rhs[0] / M[0, 0])}
+            x = rhs[0] / M[0, 0]
+            return {unknowns[0]: sp.cancel(x) if expandable(x) else x}
+        if not expandable(*M, *rhs):
+            # too large for exact rational-function arithmetic: the same
+            # solution unexpanded (and the regularity checked numerically)
+            _check_regular(M, what, system)
+            return dict(zip(unknowns, M.LUsolve(rhs)))
         try:
             Md = DomainMatrix.from_Matrix(M)
             bd = DomainMatrix.from_Matrix(rhs)
@@ -421,6 +428,11 @@ def _solve_block(exprs, unknowns, what, system):
             _check_regular(M, what, system)
             x = M.LUsolve(rhs)
         return {z: xi for z, xi in zip(unknowns, x)}
+    if not expandable(*exprs):
+        raise ModelError(
+            f"{what}: the nonlinear equations are too large to solve symbolically (they expand "
+            f"to more than {MAX_EXPANDED_TERMS} terms); give the law in the other causal form "
+            "or a smaller expression")
     try:
         sols = sp.solve(exprs, unknowns, dict=True)
     except (NotImplementedError, ValueError, TypeError) as exc:

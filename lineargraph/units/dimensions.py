@@ -67,7 +67,7 @@ import sympy as sp
 from ..core.domains import DOMAINS
 from ..core.elements import EnergyType
 from .._api import checked_arguments, suggest
-from ..core.parsing import to_expr
+from ..core.parsing import expandable, to_expr
 from ..exceptions import LineargraphError, ParameterError, UnitError
 
 __all__ = ["declare", "declared_units", "Finding", "unit_table",
@@ -406,7 +406,7 @@ def check_dimensions(system, model=None, outputs=None):
         except UnknownDimension:
             continue
         where = f"element {el!r}: state equation d{x}/dt = {sp.sstr(f)}"
-        for term in sp.Add.make_args(sp.expand(f) if sp.count_ops(f) < 2000 else f):
+        for term in sp.Add.make_args(sp.expand(f) if sp.count_ops(f) < 2000 and expandable(f) else f):
             notes = []
             try:
                 d = expression_dimension(term, full, where, notes)
@@ -438,7 +438,7 @@ def check_dimensions(system, model=None, outputs=None):
         except LineargraphError as exc:
             findings.append(Finding("error", f"output {o}", str(exc)))
             continue
-        for term in sp.Add.make_args(sp.expand(y)):
+        for term in sp.Add.make_args(sp.expand(y) if expandable(y) else y):
             try:
                 d = expression_dimension(term, full, where, [])
             except (UnknownDimension, UnitError):
