@@ -334,7 +334,8 @@ def cancel_coefficient(e):
     if c is None:
         # cancelling is for display; on a large multivariate expression sympy's
         # GCD can take minutes, so a large coefficient is kept as it is
-        c = sp.cancel(e) if sp.count_ops(e) <= CANCEL_LIMIT and expandable(e) else e
+        small = sp.count_ops(e) <= CANCEL_LIMIT and expandable(e, limit=CANCEL_TERMS)
+        c = sp.cancel(e) if small else e
         if len(_CANCELLED) > 100_000:
             _CANCELLED.clear()
         _CANCELLED[e] = c
@@ -347,6 +348,11 @@ _CANCELLED = {}
 #: Largest expression (in sympy operations) that the derivation cancels into
 #: one fraction; larger ones are kept unsimplified (still exact).
 CANCEL_LIMIT = 400
+
+#: Largest expanded size (:func:`lineargraph.core.parsing.expanded_terms`)
+#: that the derivation cancels, expands or solves; larger expressions (a
+#: high power of a sum in a law or ratio) are kept as they are (exact).
+CANCEL_TERMS = 400
 
 
 def affine_terms(e, xset):
@@ -383,6 +389,7 @@ def affine_terms(e, xset):
 def _tidy(e):
     """Light simplification: one fraction per coefficient."""
     try:
-        return sp.cancel(e) if e.count_ops() <= CANCEL_LIMIT and expandable(e) else e
+        small = e.count_ops() <= CANCEL_LIMIT and expandable(e, limit=CANCEL_TERMS)
+        return sp.cancel(e) if small else e
     except (sp.PolynomialError, TypeError, ValueError):
         return e

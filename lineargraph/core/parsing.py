@@ -314,7 +314,7 @@ def _multinomial(k, n, cap):
     return r
 
 
-def expandable(*exprs):
+def expandable(*exprs, limit=None):
     """True when each of ``exprs`` expands to at most
     :data:`MAX_EXPANDED_TERMS` terms (:func:`expanded_terms`).
 
@@ -328,6 +328,8 @@ def expandable(*exprs):
     ----------
     *exprs : sympy.Basic
         The expressions.
+    limit : int, optional
+        Default :data:`MAX_EXPANDED_TERMS`.
 
     Returns
     -------
@@ -340,7 +342,8 @@ def expandable(*exprs):
     >>> expandable(parse_expr("(x + y)**999") * parse_expr("(x + z)**999"))
     False
     """
-    return all(expanded_terms(e, cap=MAX_EXPANDED_TERMS) <= MAX_EXPANDED_TERMS for e in exprs)
+    limit = MAX_EXPANDED_TERMS if limit is None else limit
+    return all(expanded_terms(e, cap=limit) <= limit for e in exprs)
 
 
 def check_size(expr, field, limit=None, text=None):

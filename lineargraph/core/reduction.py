@@ -56,8 +56,9 @@ from .formulation import equations
 from ..exceptions import ModelError
 from .tree import gc_paused
 from .classification import derivative_symbol, t
-from .model import StateModel, TidyOnRead, affine_terms, cancel_coefficient, CANCEL_LIMIT
-from .parsing import MAX_EXPANDED_TERMS, expandable
+from .model import (StateModel, TidyOnRead, affine_terms, cancel_coefficient, CANCEL_LIMIT,
+                    CANCEL_TERMS)
+from .parsing import expandable
 
 __all__ = ["state_model", "dependency_blocks"]
 
@@ -180,7 +181,7 @@ def _collect(e, xs):
     fast = _collect_affine(e, xs)
     if fast is not None:
         return fast
-    if sp.count_ops(e) > CANCEL_LIMIT or not expandable(e):
+    if sp.count_ops(e) > CANCEL_LIMIT or not expandable(e, limit=CANCEL_TERMS):
         return e
     try:
         num, den = sp.fraction(sp.cancel(e))
@@ -384,13 +385,80 @@ def _solve_algebraic(eqs, known, system):
             if form == "x":
                 sol[z] = e.xreplace(sol).xreplace(known)
                 continue
-        exprs = []
+        local = {}
         for z in block:
             form, e, _ = eqs[z]
-            e = e.xreplace(sol).xreplace(known)
+            local[z] = (form, e.xreplace(sol).xreplace(known))
+        what = loop_label(eqs[z][2] for z in block)
+        torn = _tear(local, block) if len(block) > TEAR_MIN else None
+        if torn is None:
+            exprs = [z - e if form == "x" else e for z, (form, e) in local.items()]
+            sol.update(_solve_block(exprs, block, what, system))
+            continue
+        tears, order = torn
+        val = {}
+        for z in order:  # each torn-off unknown, affine in the tear variables
+            val[z] = local[z][1].xreplace(val)
+        exprs = []
+        for z in tears:
+            form, e = local[z]
+            e = e.xreplace(val)
             exprs.append(z - e if form == "x" else e)
-        sol.update(_solve_block(exprs, block, loop_label(eqs[z][2] for z in block), system))
+        tsol = _solve_block(exprs, tears, what, system)
+        sol.update(tsol)
+        for z in order:
+            sol[z] = val[z].xreplace(tsol)
     return sol
+
+
+#: Coupled blocks of more unknowns than this are torn (:func:`_tear`)
+#: before they are solved; smaller ones are solved whole.
+TEAR_MIN = 8
+
+
+def _tear(local, block):
+    """Tear a linear coupled block: ``(tears, order)`` such that every
+    unknown of ``order`` is given explicitly (``z = e``) by the unknowns
+    before it and the tear variables, so only the ``tears`` are solved as
+    a system; None when the block is not structurally linear.
+
+    The tear variables are the implicit unknowns, those whose equation
+    holds themselves, and, while a cycle is left, the member of a strongly
+    connected component with the most dependencies in and out (ties by
+    name), a Markowitz-like choice: a loop through a chain of ``n``
+    resistors tears at the one link, leaving one equation instead of an
+    ``n x n`` exact solve over the rational functions.  The explicit
+    equations have the unit coefficient on their unknown, so the torn
+    system is singular exactly when the block is (its Schur complement)."""
+    bset = set(block)
+    deps = {}
+    tears = []
+    for z in block:
+        form, e = local[z]
+        if affine_terms(e, bset) is None:
+            return None
+        d = e.free_symbols & bset
+        if form != "x" or z in d:
+            tears.append(z)
+        deps[z] = d
+    g = nx.DiGraph()
+    rest = [z for z in block if z not in set(tears)]
+    g.add_nodes_from(rest)
+    for z in rest:
+        g.add_edges_from((s_, z) for s_ in deps[z] if s_ in g)
+    while True:
+        cyclic = [c for c in nx.strongly_connected_components(g) if len(c) > 1]
+        if not cyclic:
+            break
+        for c in cyclic:
+            sub = g.subgraph(c)
+            z = max(sorted(c, key=lambda s_: s_.name),
+                    key=lambda s_: sub.in_degree(s_) * sub.out_degree(s_))
+            tears.append(z)
+            g.remove_node(z)
+    order = list(nx.lexicographical_topological_sort(g, key=lambda s_: s_.name))
+    tears.sort(key=block.index)
+    return tears, order
 
 
 def _solve_block(exprs, unknowns, what, system):
@@ -410,8 +478,8 @@ def _solve_block(exprs, unknowns, what, system):
             if M[0, 0] == 0:
                 raise singular_error(what, detail=False)
             x = rhs[0] / M[0, 0]
-            return {unknowns[0]: sp.cancel(x) if expandable(x) else x}
-        if not expandable(*M, *rhs):
+            return {unknowns[0]: sp.cancel(x) if expandable(x, limit=CANCEL_TERMS) else x}
+        if not expandable(*M, *rhs, limit=CANCEL_TERMS):
             # too large for exact rational-function arithmetic: the same
             # solution unexpanded (and the regularity checked numerically)
             _check_regular(M, what, system)
@@ -428,10 +496,10 @@ def _solve_block(exprs, unknowns, what, system):
             _check_regular(M, what, system)
             x = M.LUsolve(rhs)
         return {z: xi for z, xi in zip(unknowns, x)}
-    if not expandable(*exprs):
+    if not expandable(*exprs, limit=CANCEL_TERMS):
         raise ModelError(
             f"{what}: the nonlinear equations are too large to solve symbolically (they expand "
-            f"to more than {MAX_EXPANDED_TERMS} terms); give the law in the other causal form "
+            f"to more than {CANCEL_TERMS} terms); give the law in the other causal form "
             "or a smaller expression")
     try:
         sols = sp.solve(exprs, unknowns, dict=True)

@@ -12,7 +12,9 @@ system follow from the normal tree by sparse linear algebra alone:
   ordered by their dependencies (strongly connected components,
   :func:`lineargraph.core.reduction.dependency_blocks`) and
   substituted in order, so only the coupled blocks (algebraic loops among
-  D-type elements and two-ports) are solved, as small linear systems;
+  D-type elements and two-ports) are solved: dense up to
+  :data:`DENSE_BLOCK` unknowns, sparse LU above (a chain of 100,000
+  resistors closed by a capacitor is one such loop);
 * dependent storage is handled as in :mod:`lineargraph.core.reduction` (with
   the same checks and error messages): the
   derivative ``D`` of each dependent energy variable ``g(x, u)`` satisfies
@@ -41,6 +43,7 @@ import warnings
 
 import numpy as np
 import scipy.sparse as sps
+import scipy.sparse.linalg as spla
 import sympy as sp
 
 from ..core.domains import DOMAINS
@@ -54,7 +57,7 @@ from ..exceptions import ModelError, ParameterError
 from ..core.tree import gc_paused
 from .lti import LTI
 
-__all__ = ["numeric_state_space", "DENSE_LIMIT"]
+__all__ = ["numeric_state_space", "DENSE_LIMIT", "DENSE_BLOCK"]
 
 #: Largest order for which ``sparse=None`` returns dense numpy arrays.
 DENSE_LIMIT = 200
@@ -229,25 +232,28 @@ def _numeric_state_space(system, outputs, params, keep_in_tree, keep_in_links, s
         bset = set(block)
         pos = {b: i for i, b in enumerate(block)}
         m = len(block)
-        M = np.eye(m)
+        rows, cols, vals_ = list(range(m)), list(range(m)), [1.0] * m
         rhs_rows = []
         for i, b in enumerate(block):
             for x, c in eqs[b]:
                 if not isinstance(x, tuple) and x in bset:
-                    M[i, pos[x]] -= c
+                    rows.append(i)
+                    cols.append(pos[x])
+                    vals_.append(-c)
             rhs_rows.append(resolve(eqs[b], skip=bset))
         used = sorted({k for r in rhs_rows for k in r})
         cidx = {k: j for j, k in enumerate(used)}
-        Rhs = np.zeros((m, len(used)))
+        M = sps.csc_matrix((vals_, (rows, cols)), shape=(m, m))  # duplicates summed
+        what = loop_label(owner[b] for b in block)
+        Rr, Rc, Rv = [], [], []
         for i, r in enumerate(rhs_rows):
             for k, v in r.items():
-                Rhs[i, cidx[k]] = v
-        if not np.all(np.isfinite(M)) or np.linalg.matrix_rank(M) < m:
-            raise singular_error(loop_label(owner[b] for b in block))
-        Xs = np.linalg.solve(M, Rhs) if used else np.zeros((m, 0))
-        scale = np.abs(Xs).max() if Xs.size else 0.0
-        for i, b in enumerate(block):
-            R[b] = {k: Xs[i, j] for j, k in enumerate(used) if abs(Xs[i, j]) > _TOL * scale}
+                Rr.append(i)
+                Rc.append(cidx[k])
+                Rv.append(v)
+        Rhs = sps.csc_matrix((Rv, (Rr, Rc)), shape=(m, len(used)))
+        for b, row in zip(block, _solve_loop(M, Rhs, what)):
+            R[b] = {used[j]: v for j, v in row.items()}
 
     # assemble: h = Hx x + Hu u + HD D
     def to_matrix(row_dicts, ncols, offset=0):
@@ -334,6 +340,56 @@ def _numeric_state_space(system, outputs, params, keep_in_tree, keep_in_links, s
                state_branches=states, values=used,
                input_values=source_values(system, inputs, {**system.values, **dict(params or {})}),
                name=system.name)
+
+
+#: Largest coupled block (algebraic loop) solved as a dense matrix; larger
+#: ones are factorised sparse (scipy's SuperLU), so a loop through 100,000
+#: resistors costs memory and time proportional to its entries.
+DENSE_BLOCK = 64
+
+# columns of the right-hand side solved at once by a sparse factorisation
+_CHUNK = 256
+
+
+def _solve_loop(M, Rhs, what):
+    """Solve the coupled block ``M X = Rhs`` (both scipy.sparse, ``M``
+    square); the rows of ``X`` as ``{column: value}`` without the entries
+    below :data:`_TOL` relative to the largest.
+
+    Dense (``numpy.linalg``, with a rank test for singularity) up to
+    :data:`DENSE_BLOCK` unknowns; above, a sparse LU factorisation
+    (``scipy.sparse.linalg.splu``), singular when it fails or when a pivot
+    of ``U`` is below machine precision relative to the largest entry of
+    ``M``.  Raises the :func:`singular_error` of ``what``."""
+    m, k = M.shape[0], Rhs.shape[1]
+    if not np.all(np.isfinite(M.data)):
+        raise singular_error(what)
+    if m <= DENSE_BLOCK:
+        Md = M.toarray()
+        if np.linalg.matrix_rank(Md) < m:
+            raise singular_error(what)
+        X = np.linalg.solve(Md, Rhs.toarray()) if k else np.zeros((m, 0))
+        chunks = [(0, X)]
+    else:
+        try:
+            lu = spla.splu(M)
+        except RuntimeError:  # "Factor is exactly singular"
+            raise singular_error(what) from None
+        piv = np.abs(lu.U.diagonal())
+        big = np.abs(M.data).max() if M.nnz else 0.0
+        if piv.size < m or not np.all(np.isfinite(piv)) or piv.min() <= m * np.finfo(float).eps * big:
+            raise singular_error(what)
+        Rc = Rhs.tocsc()
+        chunks = [(j, lu.solve(Rc[:, j:j + _CHUNK].toarray())) for j in range(0, k, _CHUNK)]
+    scale = max((np.abs(X).max() for _, X in chunks if X.size), default=0.0)
+    if not np.isfinite(scale):
+        raise singular_error(what)
+    out = [dict() for _ in range(m)]
+    for j0, X in chunks:
+        ii, jj = np.nonzero(np.abs(X) > _TOL * scale)
+        for i, j in zip(ii.tolist(), jj.tolist()):
+            out[i][j0 + j] = float(X[i, j])
+    return out
 
 
 def _solve_push_through(HD, Gx, Hx, Hu, HDGu, dep, owner):
