@@ -28,7 +28,7 @@ import sympy as sp
 from .._api import Params, checked_arguments, params_alias
 from ..exceptions import ModelError
 from .parameters import resolve_parameters
-from .parsing import as_expr
+from .parsing import as_expr, expandable
 from .printing import model_latex, model_text
 from .classification import derivative_symbol, t
 
@@ -347,7 +347,8 @@ def cancel_coefficient(e):
     if c is None:
         # cancelling is for display; on a large multivariate expression sympy's
         # GCD can take minutes, so a large coefficient is kept as it is
-        c = sp.cancel(e) if sp.count_ops(e) <= CANCEL_LIMIT else e
+        small = sp.count_ops(e) <= CANCEL_LIMIT and expandable(e, limit=CANCEL_TERMS)
+        c = sp.cancel(e) if small else e
         if len(_CANCELLED) > 100_000:
             _CANCELLED.clear()
         _CANCELLED[e] = c
@@ -360,6 +361,11 @@ _CANCELLED: dict[Any, Any] = {}
 #: Largest expression (in sympy operations) that the derivation cancels into
 #: one fraction; larger ones are kept unsimplified (still exact).
 CANCEL_LIMIT = 400
+
+#: Largest expanded size (:func:`lineargraph.core.parsing.expanded_terms`)
+#: that the derivation cancels, expands or solves; larger expressions (a
+#: high power of a sum in a law or ratio) are kept as they are (exact).
+CANCEL_TERMS = 400
 
 
 def affine_terms(e, xset):
@@ -396,6 +402,7 @@ def affine_terms(e, xset):
 def _tidy(e):
     """Light simplification: one fraction per coefficient."""
     try:
-        return sp.cancel(e) if e.count_ops() <= CANCEL_LIMIT else e
+        small = e.count_ops() <= CANCEL_LIMIT and expandable(e, limit=CANCEL_TERMS)
+        return sp.cancel(e) if small else e
     except (sp.PolynomialError, TypeError, ValueError):
         return e
