@@ -166,6 +166,11 @@ class _Engine:
             self.param_names |= set(self.hybrid.parameter_values())
             self.param_names -= {f"{n}_dir" for n in self.hybrid.specs}
         self.input_names = [str(u) for u in base.inputs]
+        # the parameters only the sources' expressions use (``V0*sin(w*t)``): set like the rest
+        self.signal_params = {s.name for v in base.input_values.values()
+                              if isinstance(v, sp.Basic) for s in v.free_symbols} \
+            - {T_SYMBOL.name} - self.param_names - set(self.input_names)
+        self.param_names |= self.signal_params
         self.params, self.inputs = self._split(params, inputs)
         self._bindings = {}
         self._maps = {}
@@ -196,10 +201,21 @@ class _Engine:
             if isinstance(v, str):
                 v = to_expr(v, f"input {name!r}")
             if isinstance(v, sp.Basic):
+                known = {**self.base.values, **p}
+                sub = {s: known[s.name] for s in v.free_symbols
+                       if s.name in self.signal_params and s.name in known}
+                if sub:
+                    v = v.xreplace(sub)
                 if v.is_number:
                     v = float(v)
                 else:
                     bad = v.free_symbols - {T_SYMBOL} - set(self.base.parameters)
+                    unset = sorted(x.name for x in bad if x.name in self.signal_params)
+                    if unset:
+                        raise ParameterError(
+                            f"input {name!r}: no value for parameter(s) {', '.join(unset)} of "
+                            f"its expression {v}; set them on the system or pass params="
+                            f"{{{unset[0]!r}: ...}}")
                     if bad:
                         raise SimulationError(
                             f"input {name!r}: expression {v} uses unknown name(s) "

@@ -231,3 +231,4 @@ def test_a_law_uses_only_its_own_variable_and_a_refused_value_keeps_nothing():
         s.nonlinear("d2", "v", domain="translational", through="k*a + c*a**3",
                     values={"c": 5.0, "k": 0})
     assert "d2" not in s.elements and s.values["c"] == 2.0  # nothing of it was kept
+

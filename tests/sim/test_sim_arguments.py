@@ -71,3 +71,25 @@ def test_good_numeric_arguments_still_accepted(rc):
     assert abs(r["V_C"][-1] - (1 - 0.5 * np.exp(-2.0))) < 1e-6
     r = lg.simulate(rc, 1.0, x0={"V_C": np.float64(0.25)}, t_eval=[1.0])
     assert abs(r["V_C"][0] - (1 - 0.75 * np.exp(-1.0))) < 1e-6
+
+
+@pytest.mark.parametrize("name", ["w", "I", "N", "nan"])
+def test_a_parameter_only_a_source_expression_uses_is_set_and_overridden(name):
+    # V' = A sin(t) - V, V(0) = 0 (R = C = 1): V(1) = A/2 (sin 1 - cos 1 + e^-1)
+    s = lg.System()
+    s.voltage_source("Vs", "a", value=f"{name}*sin(t)")
+    s.resistor("R", "a", "b", 1.0); s.capacitor("C", "b", value=1.0)
+    with pytest.raises(lg.ParameterError, match=rf"input 'Vs': no value for parameter\(s\) "
+                                                rf"{name} of its expression"):
+        lg.simulate(s, 1.0)
+    s.set_values(**{name: 2.0})
+
+    def exact(a):
+        return a / 2 * (np.sin(1) - np.cos(1) + np.exp(-1))
+
+    r = lg.simulate(s, 1.0, t_eval=[1.0], rtol=1e-10, atol=1e-12)
+    assert r["V_C"][-1] == pytest.approx(exact(2.0), rel=1e-7)
+    r = lg.simulate(s, 1.0, params={name: 3.0}, t_eval=[1.0], rtol=1e-10, atol=1e-12)
+    assert r["V_C"][-1] == pytest.approx(exact(3.0), rel=1e-7)
+    with pytest.raises(lg.ParameterError, match=f"parameter {name} must not be zero"):
+        lg.simulate(s, 1.0, params={name: 0.0})
