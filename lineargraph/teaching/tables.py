@@ -31,6 +31,7 @@ from ..core.elements import EnergyType
 from .._api import check_kwargs, require_extra
 from ..core.quantities import parameter_unit
 from ..core.model import StateModel
+from ..core.printing import latex
 from ..exceptions import ArgumentError
 
 __all__ = ["Table", "variables_table", "counts_table", "element_table", "ENERGY_TYPE_NAMES"]
@@ -204,9 +205,9 @@ def variables_table(system, keep_in_tree=None, keep_in_links=None, **kwargs):
         elem = _element_of(system, tree, b)
         et = ENERGY_TYPE_NAMES[tree.etypes[b]]
         rows.append((b, elem, et, "tree" if tb else "link", str(prim), str(sec), stcell))
-        lst = ("$" + sp.latex(st) + "$") if st is not None else stcell
+        lst = ("$" + latex(st) + "$") if st is not None else stcell
         lrows.append((_latex_escape(b), _latex_escape(elem), et, "tree" if tb else "link",
-                      "$" + sp.latex(prim) + "$", "$" + sp.latex(sec) + "$", lst))
+                      "$" + latex(prim) + "$", "$" + latex(sec) + "$", lst))
     name = getattr(system, "name", "system")
     return Table(f"Variables of {name!r}",
                  ("branch", "element", "type", "tree/link", "primary", "secondary", "state"),
