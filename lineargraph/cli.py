@@ -65,6 +65,7 @@ networkx to load a model, scipy to simulate, matplotlib to draw).
 import argparse
 import json
 import os
+import re
 import sys
 
 from . import __version__
@@ -332,19 +333,42 @@ def _equations(args):
 
 
 # ----------------------------------------------------------------- simulate
+#: A number followed by a unit, as ``--param`` takes it (``100 mohm``, ``8130 rpm``).
+_NUMBER_WITH_UNIT = re.compile(r"^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?\s*[A-Za-z(]")
+
+
 def _parse_assignments(items):
-    """``["R=2", ...]`` of ``--param`` to ``{"R": 2.0, ...}``."""
+    """``["R=2", "L=0.1 mH", ...]`` of ``--param`` to ``{"R": 2.0, "L": "0.1 mH", ...}``:
+    a number, or a string with a unit (read by :meth:`System.set_values`)."""
     out = {}
     for it in items or ():
         if "=" not in it:
             raise ParameterError(f"--param {it!r}: expected NAME=VALUE")
         k, v = it.split("=", 1)
-        k = k.strip()
+        k, v = k.strip(), v.strip()
+        if not v:
+            raise ParameterError(f"--param {k}: no value (expected NAME=VALUE)")
         try:
             out[k] = float(v)
         except ValueError:
-            raise ParameterError(f"--param {k}: value {v!r} is not a number") from None
+            if not _NUMBER_WITH_UNIT.match(v):
+                raise ParameterError(f"--param {k}: value {v!r} is not a number (nor a number "
+                                     "with a unit, such as '100 mohm')") from None
+            out[k] = v  # a number with a unit ('100 mohm'); set_values reads and checks it
     return out
+
+
+def _apply_params(system, items):
+    """Set the ``--param`` values on ``system`` (loaded for this command) with
+    :meth:`System.set_values`: the checks and units of the API, each error
+    naming the flag; returns the names set."""
+    assigned = _parse_assignments(items)
+    for name, value in assigned.items():
+        try:
+            system.set_values(**{name: value})
+        except (ParameterError, UnitError) as exc:
+            raise type(exc)(f"--param {name}={value}: {exc}") from None
+    return set(assigned)
 
 
 def _image_formats():
@@ -430,9 +454,9 @@ def _simulate(args):
         formats["csv"] = "the CSV"
         outs = _check_outputs(args.out, "--out", formats)
     system = load_model(args.model, args.parameter_set)
-    params = _parse_assignments(args.param)
+    params = _apply_params(system, args.param)
     inputs = _inputs(system, args.input)
-    both = sorted(set(inputs) & set(params))
+    both = sorted(set(inputs) & params)
     if both:
         raise ArgumentError(f"--input {both[0]} and --param {both[0]}: the input is given twice")
     x0 = {}
@@ -443,7 +467,7 @@ def _simulate(args):
             x0[name] = _number("--x0", name, text)
     if args.outputs:
         _with_outputs(system.state_model(), args.outputs)  # each expression checked, named
-    r = simulate(system, args.t_end, x0=x0 or None, inputs=inputs or None, params=params,
+    r = simulate(system, args.t_end, x0=x0 or None, inputs=inputs or None,
                  outputs=list(args.outputs) or None, max_steps=args.max_steps,
                  max_wall_time=args.max_wall_time)
     print(r.message)
@@ -556,20 +580,19 @@ def _analyze(args):
     if args.out:
         _check_output(args.out, "--out")
     system = load_model(args.model, args.parameter_set)
+    _apply_params(system, args.param)
     model = system.state_model()
     model = _with_outputs(model, args.outputs)
     in_names = [str(u) for u in model.inputs]
     for name in args.inputs or ():
         _known("--inputs", name, in_names, "input")
     ins = list(args.inputs) if args.inputs else in_names
-    assigned = _parse_assignments(args.param)
-    u0 = {k: assigned.pop(k) for k in list(assigned) if k in in_names}
-    pv = model.numeric_values(assigned) if model.parameters else {}
+    pv = model.numeric_values() if model.parameters else {}
 
     # the operating point at the model's input values (--param overrides)
     point = point_error = None
     try:
-        op = operating_point(model, dict(_constant_inputs(model), **u0), params=pv)
+        op = operating_point(model, _constant_inputs(model), params=pv)
         point = op.evalf(pv)
     except AnalysisError as exc:
         if not model.is_linear:
@@ -740,7 +763,7 @@ def build_parser():
     common(s)
     s.add_argument("--t-end", type=float, default=5.0, help="end time, s")
     s.add_argument("--param", action="append", metavar="NAME=VALUE",
-                   help="override a parameter or constant input (repeatable)")
+                   help="override a parameter or constant input: a number (SI) or a number with a unit, R='100 mohm' (repeatable)")
     s.add_argument("--x0", action="append", default=[], metavar="NAME=VALUE",
                    help="initial value of a state, by name; the others start at 0 (repeatable)")
     s.add_argument("--input", action="append", default=[], metavar="NAME=EXPR",
@@ -775,7 +798,7 @@ def build_parser():
                 "Bode plots")
     common(a)
     a.add_argument("--param", action="append", metavar="NAME=VALUE",
-                   help="override a parameter or constant input (repeatable)")
+                   help="override a parameter or constant input: a number (SI) or a number with a unit, R='100 mohm' (repeatable)")
     a.add_argument("--inputs", nargs="+", default=None, metavar="NAME",
                    help="the inputs of the transfer functions, gains and plots (default: all)")
     a.add_argument("--outputs", action="extend", nargs="+", default=[], metavar="EXPR",

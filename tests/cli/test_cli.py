@@ -86,3 +86,17 @@ def test_a_builtin_model_by_name_through_every_subcommand(tmp_path, capsys):
     capsys.readouterr()
     assert main(["equations", "no_such_builtin"]) == 2
     assert "built-in models: dc_motor_rack_pinion" in capsys.readouterr().err
+
+
+def test_param_takes_a_value_with_a_unit_like_set_values(tmp_path, capsys):
+    # R = 100 mohm in the series RLC: the CSV equals the run with R = 0.1 given in ohm
+    a, b = tmp_path / "a.csv", tmp_path / "b.csv"
+    assert main(["simulate", "rlc_series", "--t-end", "0.02", "--param", "R=100 mohm",
+                 "--csv", str(a)]) == 0
+    assert main(["simulate", "rlc_series", "--t-end", "0.02", "--param", "R=0.1",
+                 "--csv", str(b)]) == 0
+    capsys.readouterr()
+    assert a.read_text() == b.read_text()
+    assert main(["simulate", "rlc_series", "--param", "R=100 mH"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("error: --param R=100 mH: ") and "'R'" in err

@@ -138,8 +138,8 @@ def test_check_not_singular_and_checked_range_directly():
 
 @pytest.mark.parametrize("value, why", [("0", "must be positive, got 0.0"),
                                         ("-1", "must be positive, got -1.0"),
-                                        ("inf", "value inf is not a finite number"),
-                                        ("1e400", "value inf is not a finite number")])
+                                        ("inf", "value of R is not finite (inf)"),
+                                        ("1e400", "value of R is not finite (inf)")])
 def test_cli_param_is_checked_in_one_line(tmp_path, capsys, value, why):
     f = tmp_path / "rc.json"
     lg.save(_rc(), str(f))
