@@ -81,3 +81,7 @@ def test_the_readme_commands_run_from_the_wheel_outside_the_checkout(installed_w
     run("equations", "eversion_velocity_control", "--format", "json")
     run("draw", "gear_train", "--out", "gear.png")
     run("check", "heated_room")
+    for name in lg.builtin_models():  # every built-in model by name, from the wheel
+        assert "State model of" in run("equations", name)
+    analysis = run("analyze", "rlc_series", "--format", "json")
+    assert '"modes"' in analysis
