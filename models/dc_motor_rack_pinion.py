@@ -9,7 +9,14 @@ speed), the pinion ``J2``, ``B2``, and through a rack and pinion of radius
 damping ``B``.
 
 This file is Python code: loading it runs it.  ``build(parameter_set)``
-returns the System with one of the named parameter sets:
+returns the System with one of the named parameter sets.  As in the thesis
+(eq. 3.87), the states are the coil current and the rack velocity,
+``i_L, U_m``: the System asks the normal tree to keep the rack mass ``m``
+(``keep_in_tree = ["m"]``), so the motor and pinion inertias ``J1``, ``J2``
+are the dependent storage.  ``state_model(keep_in_tree=[])`` gives the
+equivalent model with the pinion speed ``Omega_J2`` as the state.
+
+Parameter sets:
 
 ``thesis``
     The values exactly as the thesis' MATLAB file ``maxon_parameters_DCX_35.m``
@@ -57,6 +64,7 @@ def build(parameter_set="thesis"):
     s.mass("m", "v")
     s.damper("B", "v")
     s.set_values(values)
+    s.keep_in_tree = ["m"]  # the thesis' state U_m (eq. 3.87), not the pinion speed
     return s
 
 

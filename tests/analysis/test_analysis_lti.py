@@ -22,7 +22,9 @@ S = sp.Symbol
 
 @pytest.fixture(scope="module")
 def motor():
-    return lg.load_model(os.path.join(MODELS, "dc_motor_rack_pinion.py")).state_model()
+    # the package's default tree (state Omega_J2); the model file asks for U_m (thesis)
+    return lg.load_model(os.path.join(MODELS, "dc_motor_rack_pinion.py")).state_model(
+        keep_in_tree=[])
 
 
 @pytest.fixture(scope="module")

@@ -17,8 +17,9 @@ from systems import free_mass
 
 @pytest.fixture(scope="module")
 def motor():
+    # the package's default tree (state Omega_J2; the file asks for the thesis' U_m)
     return lg.load_model(os.path.join(MODELS, "dc_motor_rack_pinion.py")).state_model(
-        outputs=["i_L", "U_m"])
+        outputs=["i_L", "U_m"], keep_in_tree=[])
 
 
 def test_sweep_matches_per_set_analysis(motor):

@@ -40,8 +40,13 @@ def test_chapter3_with_mass_in_tree_equals_thesis_383_384():
 
 def test_chapter3_default_tree_is_equivalent():
     s = chapter3()
-    default = s.state_model(outputs=["U_m"])
+    # the model file asks for the thesis' tree (keep_in_tree=["m"]); an empty
+    # request gives the package's default tree, with the pinion speed as state
+    assert s.keep_in_tree == ["m"]
+    default = s.state_model(outputs=["U_m"], keep_in_tree=[])
     thesis = s.state_model(outputs=["U_m"], keep_in_tree=["m"])
+    assert s.state_model().states == thesis.states == (i_L, U_m)
+    assert [str(x) for x in default.states] == ["i_L", "Omega_J2"]
     assert default.states != thesis.states
     assert (charpoly(default) - charpoly(thesis)).is_zero
     G1, G2 = transfer_function(default), transfer_function(thesis)

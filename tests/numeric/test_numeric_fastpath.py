@@ -14,7 +14,8 @@ from lineargraph.numeric import LTI, numeric_state_space
 from systems import gear_two_inertias, rc
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-MODELS = sorted(glob.glob(os.path.join(ROOT, "models", "*.py")))
+MODELS = sorted(p for p in glob.glob(os.path.join(ROOT, "models", "*.py"))
+                if not os.path.basename(p).startswith("_"))  # not the package's __init__.py
 
 
 def symbolic_numbers(system, outputs=None):
