@@ -11,7 +11,11 @@ piston of area ``A`` (a gyrator of modulus ``1/A``: ``Q = A*U``,
 
 This file is Python code: loading it runs it.  ``build(parameter_set)``
 returns the System; the normal tree keeps ``m_ac`` in the tree so that the
-states are the thesis' ``i_L, F_K, U_m_ac, U_m_ge`` (eq. 4.94).
+states are the thesis' state variables (the active channel's velocity, not
+the pinion speed), in the derived order ``i_L, U_m_ac, F_K, U_m_ge``: the
+order of the thesis' list in section 4.2.3.  Eq. 4.94 and the MATLAB code
+(``y(:,1..4)``) order them ``i_L, F_K, U_m_ac, U_m_ge``; the package does
+not reorder states, so compare by name (``result["F_K"]``), not position.
 
 Friction: the ``Fc`` through source carries friction metadata
 (:func:`lineargraph.sim.friction.mark`): ``lineargraph simulate`` treats it as
