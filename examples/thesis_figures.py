@@ -18,6 +18,7 @@ import os
 import sys
 
 import numpy as np
+import sympy as sp
 from scipy.integrate import solve_ivp
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -34,9 +35,111 @@ import dc_motor_rack_pinion as ch3  # noqa: E402
 import eversion_robot as ch4  # noqa: E402
 import eversion_velocity_control as ch6  # noqa: E402
 
-# the thesis' ode45 options (parameters_integration.m)
-ODE45_3 = dict(method="RK45", rtol=1e-3, atol=[1e-2, 1e-2], max_step=1e-2, first_step=1e-3)
-ODE45_4 = dict(method="RK45", rtol=1e-3, atol=1e-5, max_step=1e-2, first_step=1e-3)
+# the thesis' ode45 options, as its parameters_integration.m files set them
+ODE45_3 = dict(reltol=1e-3, abstol=[1e-2, 1e-2], maxstep=1e-2, initstep=1e-3)  # chapter 3
+ODE45_4 = dict(reltol=1e-3, abstol=[1e-5] * 4, maxstep=1e-2, initstep=1e-3)  # chapters 4, 6
+
+
+class ODEResult:
+    """What ``[t, y] = ode45(...)`` returns: ``t`` (k,), ``y`` (n, k)
+    (transposed from MATLAB's k x n, as scipy's ``solve_ivp``)."""
+
+    def __init__(self, t, y, n_steps, n_failed):
+        self.t, self.y, self.n_steps, self.n_failed = t, y, n_steps, n_failed
+
+
+# Dormand-Prince 5(4) tableau, error weights and the 4th-order continuous
+# extension, as MATLAB's ode45.m and ntrp45.m tabulate them
+_DP_C = np.array([1 / 5, 3 / 10, 4 / 5, 8 / 9, 1.0, 1.0])
+_DP_A = [[1 / 5], [3 / 40, 9 / 40], [44 / 45, -56 / 15, 32 / 9],
+         [19372 / 6561, -25360 / 2187, 64448 / 6561, -212 / 729],
+         [9017 / 3168, -355 / 33, 46732 / 5247, 49 / 176, -5103 / 18656],
+         [35 / 384, 0.0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84]]
+_DP_E = np.array([71 / 57600, 0.0, -71 / 16695, 71 / 1920, -17253 / 339200, 22 / 525, -1 / 40])
+_DP_BI = np.array([[1, -183 / 64, 37 / 12, -145 / 128], [0, 0, 0, 0],
+                   [0, 1500 / 371, -1000 / 159, 1000 / 371], [0, -125 / 32, 125 / 12, -375 / 64],
+                   [0, 9477 / 3392, -729 / 106, 25515 / 6784], [0, -11 / 7, 11 / 3, -55 / 28],
+                   [0, 3 / 2, -4, 5 / 2]])
+
+
+def ode45(f, tspan, y0, reltol=1e-3, abstol=1e-6, maxstep=None, initstep=None, refine=4):
+    """MATLAB's ``ode45`` as ode45.m implements it, for the thesis' calls.
+
+    Dormand-Prince 5(4) with MATLAB's error control, which is not scipy's:
+    the error is the *maximum* over the components of
+    ``|err_i| / max(|y_i|, |ynew_i|, abstol_i/reltol)``, compared with
+    ``reltol`` (scipy's RK45 takes the root mean square of
+    ``err_i / (atol + rtol*|y_i|)``, looser by up to sqrt(n)); a rejected
+    step shrinks by ``max(0.1, 0.8*(reltol/err)^(1/5))`` (then halves), an
+    accepted one grows by ``1/(1.25*(err/reltol)^(1/5))``, at most 5x, and
+    not after a rejection; the last step is stretched when within 10% of
+    the end.  ``t, y`` hold every step and, as MATLAB's default
+    ``Refine = 4``, three interpolated points inside each step.
+
+    Examples
+    --------
+    >>> r = ode45(lambda t, y: [-y[0]], [0.0, 1.0], [1.0])
+    >>> bool(abs(r.y[0, -1] - np.exp(-1.0)) < 1e-3), float(r.t[-1])
+    (True, 1.0)
+    """
+    t0, tf = float(tspan[0]), float(tspan[-1])
+    y = np.array(y0, dtype=float)
+    thr = np.broadcast_to(np.asarray(abstol, dtype=float) / reltol, y.shape)
+    hmax = 0.1 * abs(tf - t0) if maxstep is None else float(maxstep)
+    if initstep is None:  # ode45's ntrp-free initial step guess (odearguments / ode45.m)
+        f0 = np.asarray(f(t0, y), dtype=float)
+        rh = np.max(np.abs(f0) / np.maximum(np.abs(y), thr)) / (0.8 * reltol ** 0.2)
+        absh = min(hmax, abs(tf - t0))
+        if absh * rh > 1:
+            absh = 1 / rh
+    else:
+        absh = min(hmax, float(initstep))
+    t = t0
+    K = np.zeros((7, y.size))
+    K[0] = f(t, y)
+    ts, ys = [t], [y.copy()]
+    n_steps = n_failed = 0
+    done = False
+    while not done:
+        hmin = 16 * np.spacing(t)
+        absh = min(hmax, max(hmin, absh))
+        h = absh
+        if 1.1 * absh >= abs(tf - t):
+            h = tf - t
+            absh = abs(h)
+            done = True
+        nofailed = True
+        while True:
+            for i, (c, a) in enumerate(zip(_DP_C[:5], _DP_A[:5])):
+                K[i + 1] = f(t + c * h, y + h * np.dot(a, K[:i + 1]))
+            tnew = tf if done else t + h
+            h = tnew - t
+            ynew = y + h * np.dot(_DP_A[5], K[:6])
+            K[6] = f(tnew, ynew)
+            err = absh * np.max(np.abs(_DP_E @ K) / np.maximum(np.maximum(np.abs(y), np.abs(ynew)),
+                                                             thr))
+            if err <= reltol:
+                break
+            n_failed += 1
+            if absh <= hmin:
+                raise RuntimeError(f"ode45: step size below {hmin:g} at t={t:g}")
+            absh = max(hmin, absh * max(0.1, 0.8 * (reltol / err) ** 0.2) if nofailed
+                       else 0.5 * absh)
+            nofailed = False
+            h = absh
+            done = False
+        n_steps += 1
+        for s_ in np.arange(1, refine) / refine:  # ntrp45 at t + h*[1/4 1/2 3/4]
+            ts.append(t + s_ * h)
+            ys.append(y + h * (K.T @ (_DP_BI @ (s_ ** np.arange(1, 5)))))
+        ts.append(tnew)
+        ys.append(ynew.copy())
+        if nofailed:
+            temp = 1.25 * (err / reltol) ** 0.2
+            absh = absh / temp if temp > 0.2 else 5.0 * absh
+        t, y = tnew, ynew
+        K[0] = K[6]
+    return ODEResult(np.array(ts), np.array(ys).T, n_steps, n_failed)
 
 
 # ----------------------------------------------------- thesis transcriptions
@@ -100,8 +203,17 @@ def thesis_whole_rhs(n, control=None, fix_dydt3=False, fix_B3=False, fix_frictio
     return f
 
 
+def _fmt_eigs(system):
+    """The eigenvalues of the linear state model, 4 digits, upper half plane only."""
+    m = system.state_model()
+    A = np.array(m.A.subs({sp.Symbol(k): v for k, v in m.values.items()}), dtype=float)
+    lam = [z for z in np.linalg.eigvals(A) if z.imag >= 0]
+    return ", ".join(f"{z.real:.4g}" + (f" +- {z.imag:.4g}j" if z.imag else "") for z in lam)
+
+
 def run_thesis(f, t_end, n_states, opts):
-    return solve_ivp(f, [0, t_end], [0.0] * n_states, **opts)
+    """``ode45(f, [0 t_end], zeros, odeset(opts))`` as the thesis' scripts call it."""
+    return ode45(f, [0.0, t_end], [0.0] * n_states, **opts)
 
 
 # ------------------------------------------------------------------ figures
@@ -233,6 +345,10 @@ def chapter6(outdir):
                     ODE45_4)
     fx = run_thesis(thesis_whole_rhs(50.0, control=(ch6.KP_THESIS, ch6.SETPOINT),
                                      fix_dydt3=True), 1.0, 4, ODE45_4)
+    # the same program under scipy's RK45 (RMS error norm), as this script ran it before
+    th_scipy = solve_ivp(thesis_whole_rhs(50.0, control=(ch6.KP_THESIS, ch6.SETPOINT)), [0, 1.0],
+                         [0.0] * 4, method="RK45", rtol=1e-3, atol=1e-5, max_step=1e-2,
+                         first_step=1e-3).y[0, -1]
     err_th = ch6.SETPOINT - th.y[2]
     late_th = th.t > 0.8
     fig, axes = plt.subplots(3, 1, sharex=True, figsize=(7, 6.5))
@@ -281,19 +397,36 @@ def chapter6(outdir):
     fig.suptitle("PI velocity control with actuator saturation")
     files.append(_save(fig, outdir, "pi_saturated_loops.png"))
     V, i = ch6.required_voltage(ch6.CHAPTER6)
+    t_stop = [t for t, lab in r.events if "stops" in lab][0]
+    net_stop = ch4.THESIS["A"] * ch4.THESIS["Ps"] + np.interp(t_stop, r.t, r["F_K"])
     rows = [
         ("6.2", "current", "2.4 A", f"i_L = {r['i_L'][-1]:.4g} A",
-         f"thesis code at 1 s: {th.y[0, -1]:.4g} A, but it wanders between "
-         f"{th.y[0][late_th].min():.3g} and {th.y[0][late_th].max():.3g} A (mean "
-         f"{np.mean(th.y[0][late_th]):.3g} A): ode45 at reltol 1e-3 on the stiff Kp = 5e6 loop "
-         "(the derived model is integrated with Radau and its analytic Jacobian); dydt3's "
-         "`/m_ac*rd^2*(J1*n^2+J2)` (eq. 4.88 divides by m_ac*rho^2+J1*n^2+J2) changes the "
-         f"transient, not the steady state (fixed: mean {np.mean(fx.y[0][fx.t > 0.8]):.3g} A)"),
+         f"thesis code (ode45 as MATLAB runs it) at 1 s: {th.y[0, -1]:.4g} A, but it wanders "
+         f"between {th.y[0][late_th].min():.3g} and {th.y[0][late_th].max():.3g} A after 0.8 s "
+         f"(mean {np.mean(th.y[0][late_th]):.3g} A): at reltol 1e-3 ode45 does not resolve the "
+         "loop's lightly damped modes (eigenvalues "
+         f"{_fmt_eigs(ch6.thesis_loop())} 1/s; scipy's RK45, whose error norm is the RMS and "
+         f"not the maximum, ends the same program at {th_scipy:.4g} A); the loop is fast but "
+         f"not stiff: the derived model runs {r.method} ({r.n_steps} steps, the package's "
+         "default tolerances); dydt3's `/m_ac*rd^2*(J1*n^2+J2)` (eq. 4.88 divides by "
+         "m_ac*rho^2+J1*n^2+J2) changes the transient, not the steady state (fixed: mean "
+         f"{np.mean(fx.y[0][fx.t > 0.8]):.3g} A)"),
         ("6.1", "error of U_m_ac", "2.2425e-5 m/s", f"e = {r['e_Vs'][-1]:.4g} m/s",
          f"thesis code {err_th[-1]:.4g} m/s; both are Vs/Kp = {r['Vs'][-1]:.4g} V / 5e6 = "
          f"{r['Vs'][-1] / 5e6:.4g}: "
          f"the back-EMF constant n*Kt/rho = {ch6.back_emf_constant(ch6.CHAPTER6):.4g} V/(m/s) "
          "needs 113 V for 3 mm/s"),
+        ("6.1", "error of U_m_ge", "2.243e-5 m/s",
+         f"e_ge = {ch6.SETPOINT - r['U_m_ge'][-1]:.4g} m/s: the growing element stays stuck "
+         f"(U_m_ge = {r['U_m_ge'][-1]:.3g} m/s)",
+         f"thesis code {ch6.SETPOINT - th.y[3, -1]:.4g} m/s: in the program the growing element "
+         "never sticks (its friction pushes forward while ForceE > fr_static and ode45 steps "
+         "over the band), so it slides with the active channel. Here it stops at "
+         f"t = {t_stop * 1e3:.3g} ms with A*Ps + F_K = {net_stop:.3g} N, which grows at "
+         f"K*U_m_ac = {ch4.THESIS['K'] * ch6.SETPOINT:.3g} N/s and would reach the breakaway "
+         f"limit Fs = {ch4.FR_STATIC:.5g} N only at t = "
+         f"{t_stop + (ch4.FR_STATIC - net_stop) / (ch4.THESIS['K'] * ch6.SETPOINT):.3g} s: the "
+         "loop, which controls only U_m_ac, leaves it at rest for the whole run"),
         ("6.1", "control signal", "(not stated)", f"Vs = {r['Vs'][-1]:.4g} V",
          "ten times the motor's 12 V: unrealisable; with a 12 V limit the PI loop "
          f"saturates and the channel reaches only {pis['thesis']['U_m_ac'][-1]:.3g} m/s"),
