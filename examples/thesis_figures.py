@@ -216,6 +216,14 @@ def run_thesis(f, t_end, n_states, opts):
     return ode45(f, [0.0, t_end], [0.0] * n_states, **opts)
 
 
+def run_scipy_rk45(f, t_end, n_states, opts):
+    """The same call under scipy's RK45 with the same tolerances (its RMS error
+    norm is looser than ode45's maximum norm): how this script ran the
+    programs before, kept to show that their end values depend on the solver."""
+    return solve_ivp(f, [0, t_end], [0.0] * n_states, method="RK45", rtol=opts["reltol"],
+                     atol=opts["abstol"], max_step=opts["maxstep"], first_step=opts["initstep"])
+
+
 # ------------------------------------------------------------------ figures
 def _fig_number(fname):
     """'fig4_9_complete_system.png' -> '4.9'."""
@@ -346,9 +354,8 @@ def chapter6(outdir):
     fx = run_thesis(thesis_whole_rhs(50.0, control=(ch6.KP_THESIS, ch6.SETPOINT),
                                      fix_dydt3=True), 1.0, 4, ODE45_4)
     # the same program under scipy's RK45 (RMS error norm), as this script ran it before
-    th_scipy = solve_ivp(thesis_whole_rhs(50.0, control=(ch6.KP_THESIS, ch6.SETPOINT)), [0, 1.0],
-                         [0.0] * 4, method="RK45", rtol=1e-3, atol=1e-5, max_step=1e-2,
-                         first_step=1e-3).y[0, -1]
+    th_scipy = run_scipy_rk45(thesis_whole_rhs(50.0, control=(ch6.KP_THESIS, ch6.SETPOINT)), 1.0,
+                              4, ODE45_4).y[0, -1]
     err_th = ch6.SETPOINT - th.y[2]
     late_th = th.t > 0.8
     fig, axes = plt.subplots(3, 1, sharex=True, figsize=(7, 6.5))

@@ -105,5 +105,13 @@ def test_thesis_control_code_reproduces_figure_6_1_error():
     th = tf.run_thesis(tf.thesis_whole_rhs(50.0, control=(ch6.KP_THESIS, ch6.SETPOINT)), 1.0, 4,
                        tf.ODE45_4)
     assert ch6.SETPOINT - th.y[2, -1] == pytest.approx(2.2425e-5, rel=2e-3)  # fig. 6.1
+    # run_thesis is MATLAB's ode45 (max-norm error control): the current still wanders,
+    # between about 2.46 and 2.51 A after 0.8 s, and ends at about 2.50 A
+    late = th.t > 0.8
+    assert 2.44 < th.y[0][late].min() < 2.47 < 2.5 < th.y[0][late].max() < 2.52
+    assert th.y[0, -1] == pytest.approx(2.50, abs=0.005)
+    # under scipy's RK45 with the same tolerances (looser RMS norm) it wanders further
+    th = tf.run_scipy_rk45(tf.thesis_whole_rhs(50.0, control=(ch6.KP_THESIS, ch6.SETPOINT)), 1.0,
+                           4, tf.ODE45_4)
     late = th.t > 0.8
     assert 2.3 < th.y[0][late].min() < 2.45 < 2.5 < th.y[0][late].max()  # "2.4 A": ode45 noise
