@@ -372,3 +372,18 @@ def test_claim_thesis_code_column_comes_from_ode45():
     assert tf.run_scipy_rk45(f, 1.0, 4, tf.ODE45_4).y[0, -1] == pytest.approx(2.423, abs=1e-3)
     th3 = tf.run_thesis(tf.thesis_motor_rhs(), 1.0, 2, tf.ODE45_3)
     assert th3.y[:, -1] == pytest.approx([152.26, 1.038], abs=5e-3)
+
+
+def test_claim_eversion_robot_docstring_names_the_derived_order(robot):
+    order = ", ".join(str(x) for x in robot.states)
+    assert order == "i_L, U_m_ac, F_K, U_m_ge"
+    assert f"``{order}``" in " ".join(ch4.__doc__.split())
+
+
+def test_claim_chapter3_cli_prints_the_thesis_state(capsys):
+    from lineargraph.cli import main
+    assert main(["equations", model_path("dc_motor_rack_pinion.py")]) == 0
+    out = capsys.readouterr().out
+    assert "order 2, states i_L, U_m, inputs Vs" in out
+    model = out[out.index("State model"):]
+    assert "dU_m/dt = " in model and "Omega_J2" not in model
