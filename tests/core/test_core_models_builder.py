@@ -20,7 +20,11 @@ this module from the model files as they were before the builder (commit
 kinds, had the growing element's ``Fc`` as a ``through_source`` and the
 piston as a ``gyrator``; regenerated as above it differs from it in those
 two kind names and the added element data only: the same derived state
-models, printed identically.)  State equations are compared symbolically,
+models, printed identically.)  The chapter-3 file has since asked for the
+thesis' tree (``keep_in_tree = ["m"]``, state ``U_m`` as in eq. 3.87, issue
+11): its two entries record that request and the state model it gives; their
+elements, nodes, values and friction data are those of the first reference.
+State equations are compared symbolically,
 so that a different (equal) printed form of an expression is not a change.
 """
 
