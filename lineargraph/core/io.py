@@ -37,7 +37,7 @@ from collections.abc import Mapping
 from typing import Any
 
 from .._api import checked_arguments, suggest
-from ..exceptions import LineargraphError, ParseError
+from ..exceptions import ArgumentError, LineargraphError, ParseError
 from .system import System
 
 __all__ = [
@@ -258,6 +258,10 @@ def load_model(path: str | os.PathLike[str], parameter_set: str | None = None) -
     ...
     lineargraph.exceptions.ParseError: no model file 'eversion_robo' and no built-in model of that name; did you mean 'eversion_robot'? (built-in models: ...)
     """
+    if parameter_set is not None and not isinstance(parameter_set, str):
+        raise ArgumentError(f"load_model(): parameter_set must be the name of a parameter set "
+                            f"(a str), got {type(parameter_set).__name__}; change values "
+                            "afterwards with System.set_values(...)")
     path = str(os.fspath(path))
     if not path.endswith((".py", ".json")) and os.sep not in path and "/" not in path \
             and not os.path.exists(path):

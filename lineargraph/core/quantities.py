@@ -425,11 +425,23 @@ def parameter_unit(system, element):
 _POW_NUMBER = re.compile(r"(\*\*|\^)\s*\(?\s*[-+]?\s*(\d+(\.\d*)?|\.\d+)([eE][-+]?\d+)?")
 
 
+#: Two numbers with only spaces between them (``"10 6"``).
+_SIDE_BY_SIDE = re.compile(r"(\d|\d\.)\s+[+-]?(\d|\.\d)")
+
+
 def _guard_quantity_text(text, where):
     """Refuse quantity strings that could make pint compute for ever
     (``9**9**9``) or are absurdly long; ``where`` prefixes the message."""
     if len(text) > 200:
         raise UnitError(f"{where}: {text[:40]!r}... is too long to be a quantity")
+    odd = next((c for c in text if ord(c) > 127), None)
+    if odd is not None:  # a typographic minus or times sign would be read as something else
+        hint = " (write '-' for the minus sign)" if odd in "\u2212\u2012\u2013\u2014" else ""
+        raise UnitError(f"{where}: character {odd!r} (U+{ord(odd):04X}) in {text!r} is not "
+                        f"allowed in a quantity{hint}")
+    if _SIDE_BY_SIDE.search(text):  # pint multiplies them: '10 6' would be 60
+        raise UnitError(f"{where}: two numbers side by side in {text!r} (pint would multiply "
+                        "them): write one number, such as 10e-6, or an explicit '*'")
     for m in _POW_NUMBER.finditer(text):
         try:
             big = abs(float(m.group(0).lstrip("*^ (").replace(" ", ""))) > 64

@@ -54,7 +54,8 @@ from ..core.reduction import (dependency_blocks, higher_index_error, input_deriv
                               loop_label, singular_error, source_values, storage_label)
 from .._api import checked_arguments, params_alias
 from ..core.parameters import check_not_singular, resolve_parameters
-from ..exceptions import ModelError, ParameterError
+from ..core.system import System
+from ..exceptions import ArgumentError, ModelError, ParameterError
 from ..core.tree import gc_paused
 from .lti import LTI
 
@@ -143,6 +144,11 @@ def numeric_state_space(system, outputs=None, params=None, *, keep_in_tree=None,
     (('Omega_J2',), array([[-0.1]]), array([[0.4]]))
     """
     params = params_alias("numeric_state_space", params, values)
+    if not isinstance(system, System):
+        raise ArgumentError(
+            f"numeric_state_space() reads the graph of a System, got {type(system).__name__}"
+            "; for a StateModel or a closed loop use LTI.from_model(model.state_model() "
+            "or model)")
     with gc_paused():
         return _numeric_state_space(system, outputs, params, keep_in_tree, keep_in_links, sparse)
 
