@@ -277,17 +277,18 @@ class StateModel:
         return "$\\displaystyle " + model_latex(self) + "$"
 
 
-class TidyOnRead(Mapping):
-    """The observed expressions, each passed through :func:`_tidy` the first
-    time it is read (cancelling every branch variable of a large network up
-    front costs more than the rest of the derivation).  For the package:
-    :func:`lineargraph.core.reduction.state_model` wraps its observed
-    expressions in it."""
+class ComputedOnRead(Mapping):
+    """A read-only mapping whose value for a key is ``fn(raw[key])``,
+    computed the first time it is read and kept.  For the package: the
+    observed expressions of a model (:class:`TidyOnRead`) and of a friction
+    mode (:mod:`lineargraph.sim.friction`), so that a caller reading a few
+    branch variables does not pay for all of them."""
 
-    __slots__ = ("_raw", "_done")
+    __slots__ = ("_raw", "_done", "_fn")
 
-    def __init__(self, raw):
+    def __init__(self, raw, fn):
         self._raw = raw
+        self._fn = fn
         self._done = {}
 
     def __getitem__(self, key):
@@ -295,7 +296,7 @@ class TidyOnRead(Mapping):
             return self._done[key]
         except KeyError:
             pass
-        e = _tidy(self._raw[key])  # KeyError for an unknown key, as a dict
+        e = self._fn(self._raw[key])  # KeyError for an unknown key, as a dict
         self._done[key] = e
         return e
 
@@ -310,6 +311,19 @@ class TidyOnRead(Mapping):
 
     def __repr__(self):
         return repr(dict(self))
+
+
+class TidyOnRead(ComputedOnRead):
+    """The observed expressions, each passed through :func:`_tidy` the first
+    time it is read (cancelling every branch variable of a large network up
+    front costs more than the rest of the derivation).  For the package:
+    :func:`lineargraph.core.reduction.state_model` wraps its observed
+    expressions in it."""
+
+    __slots__ = ()
+
+    def __init__(self, raw):
+        super().__init__(raw, _tidy)
 
     def add_free_symbols(self, known, skip):
         """``known`` plus the free symbols of every tidied expression.

@@ -60,6 +60,7 @@ import sympy as sp
 
 from .._api import check_kwargs, checked_arguments
 from ..exceptions import ModelError, ParameterError, TreeError
+from ..core.model import ComputedOnRead
 from ..core.reduction import StateModel
 from ..core.classification import derivative_symbol
 
@@ -316,7 +317,7 @@ class HybridModel:
                              lambda: self._stuck_model(stuck))
         else:
             base = s.state_model()
-        obs = dict(base.observed)
+        obs = base.observed  # lazy: only the variables read here are simplified
         sub = {}
         vel = {}
         for name in self.specs:
@@ -338,14 +339,12 @@ class HybridModel:
             return e.xreplace(sub)
 
         rhs = tuple(r(e) for e in base.rhs)
-        observed = {k: r(e) for k, e in obs.items()}
+        observed = ComputedOnRead(obs, r)
         values = dict(base.values)
-        params = set(base.parameters)
         for name, spec in self.specs.items():
             for k, v in spec.parameter_values().items():
                 values[k] = v
-        for e in rhs + tuple(observed.values()):
-            params |= {x for x in e.free_symbols}
+        params = self._mode_parameters(base, rhs, sub, observed)
         fr = {sp.Symbol(n) for n in self.specs}
         inputs = tuple(u for u in base.inputs if u not in fr)
         params -= set(base.states) | set(inputs) | {sp.Symbol("t")}
@@ -370,6 +369,35 @@ class HybridModel:
         if self.transform is not None:
             m = self.transform(m)
         return Mode(stuck, m, vel, force)
+
+    def _mode_parameters(self, base, rhs, sub, observed):
+        """The free symbols of the mode's right-hand side and observed
+        expressions (before the states, inputs and derivatives are taken
+        out), reading as few observed expressions as possible.
+
+        ``base.parameters`` already holds every symbol of the base model's
+        observed expressions but its states, inputs, ``t`` and input
+        derivatives; the substitution ``sub`` maps only friction inputs (and
+        their derivatives) to expressions, so the mode's observed expressions
+        add exactly the symbols of the law of each friction input that occurs
+        in them.  A friction input occurs in its own through variable (the
+        source's value); only when it does not is every observed expression
+        read.
+        """
+        params = set(base.parameters)
+        for e in rhs:
+            params |= e.free_symbols
+        for s, law in sub.items():
+            if not law.free_symbols:
+                continue  # a stuck element's input (and its derivative): 0
+            own = sp.Symbol(f"{self._through_prefix(s.name)}_{s.name}")
+            if own in base.observed and s in base.observed[own].free_symbols:
+                params |= law.free_symbols
+            else:  # not met here: read them all (exact, slower)
+                for e in observed.values():
+                    params |= e.free_symbols
+                break
+        return params
 
     def _across_prefix(self, name):
         d = self.system.branch(name)[2]["domain"]
