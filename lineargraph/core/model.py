@@ -112,17 +112,31 @@ class StateModel:
         constant coefficients."""
         xu = set(self.states) | set(self.inputs)
         xut = xu | {t}
+        structure = self._structure
         for e in self.rhs + self.output_exprs:
             fs = e.free_symbols
             if t in fs:
                 return False
-            if affine_terms(e, xu) is not None:
+            if structure[e] is not None:
                 continue  # affine by structure: every coefficient is free of xu (and of t)
             # d e / d v is zero for every v that does not occur in e
             for v in fs & xu:
                 if sp.diff(e, v).free_symbols & xut:
                     return False
         return True
+
+    @cached_property
+    def _structure(self):
+        """The structural pass, done once for :attr:`is_linear` and the
+        matrices: each expression of ``rhs`` and ``output_exprs`` to
+        :func:`affine_terms` of it in the states and inputs (None where it
+        is not affine by structure)."""
+        xu = set(self.states) | set(self.inputs)
+        out = {}
+        for e in self.rhs + self.output_exprs:
+            if e not in out:
+                out[e] = known_affine_terms(e, xu)
+        return out
 
     def _linear(self, exprs, wrt):
         if not self.is_linear:
@@ -135,12 +149,17 @@ class StateModel:
             return sp.zeros(len(exprs), 0)
         # the Jacobian, cancelled entry by entry, differentiating each
         # expression only by the variables it contains (the rest are zero)
+        # (for a v of wrt, the coefficient terms in the states and inputs
+        # are those in wrt alone: one structural pass serves A, B, C and D)
         col = {v: j for j, v in enumerate(wrt)}
+        structure = self._structure
         M = sp.zeros(len(exprs), len(wrt))
         for i, e in enumerate(exprs):
             fs = e.free_symbols
-            present = [v for v in wrt if v in fs]
-            coeffs = affine_terms(e, set(present)) if present else None
+            present = sorted((v for v in fs if v in col), key=col.__getitem__)
+            coeffs = structure.get(e)
+            if coeffs is None and present:
+                coeffs = affine_terms(e, set(present))
             for v in present:
                 if coeffs is not None:
                     d = sp.Add(*coeffs[v]) if v in coeffs else sp.S.Zero
@@ -230,7 +249,7 @@ class StateModel:
             exprs.append(self.express(o))
             names.append(o if isinstance(o, sp.Symbol) else sp.Symbol(str(o)))
         d = dict(self.__dict__)
-        for k in ("equations", "output_equations", "is_linear", "A", "B", "C", "D"):
+        for k in ("equations", "output_equations", "is_linear", "_structure", "A", "B", "C", "D"):
             d.pop(k, None)
         d.update(outputs=tuple(names), output_exprs=tuple(exprs))
         return StateModel(**d)
@@ -387,11 +406,10 @@ def affine_terms(e, xset):
     of ``xset``, when ``e`` is affine in ``xset`` by its structure (sums and
     products, no expansion); None otherwise.  Shared with
     :mod:`lineargraph.core.reduction`."""
-    fs = e.free_symbols
-    if not fs & xset:
-        return {1: [e]}
     if e in xset:
         return {e: [sp.S.One]}
+    if not e.free_symbols & xset:
+        return {1: [e]}
     if e.is_Add:
         out = {}
         for a in e.args:
@@ -408,9 +426,37 @@ def affine_terms(e, xset):
         d = affine_terms(e.args[dep[0]], xset)
         if d is None:
             return None
-        rest = sp.Mul(*[a for i, a in enumerate(e.args) if i != dep[0]])
-        return {k: [rest * c for c in v] for k, v in d.items()}
+        others = [a for i, a in enumerate(e.args) if i != dep[0]]
+        rest = others[0] if len(others) == 1 else sp.Mul(*others)
+        one = sp.S.One
+        return {k: [rest if c is one else rest * c for c in v] for k, v in d.items()}
     return None
+
+
+def known_affine_terms(e, xset):
+    """:func:`affine_terms` of ``e``, read from what the elimination already
+    found (:func:`remember_affine_terms`) when it can.  The result depends
+    only on the symbols of ``xset`` that are in ``e``, which key the memo.
+    Shared with :mod:`lineargraph.core.reduction`."""
+    key = (e, frozenset(e.free_symbols & xset))
+    d = _AFFINE.get(key)
+    if d is None:
+        d = affine_terms(e, xset)
+    return d
+
+
+def remember_affine_terms(e, coeffs):
+    """Record that ``e`` is ``sum(c * x for x, c in coeffs.items())``, the
+    sum :func:`lineargraph.core.reduction._collect_affine` builds from its
+    cancelled coefficients (each free of the ``x``): its affine terms in any
+    set holding those ``x`` are ``{x: [c]}``, so the structural pass over a
+    state equation is not done a second time for ``is_linear`` and ``A``."""
+    if len(_AFFINE) > 100_000:
+        _AFFINE.clear()
+    _AFFINE[(e, frozenset(coeffs))] = {x: [c] for x, c in coeffs.items()}
+
+
+_AFFINE: dict[Any, Any] = {}
 
 
 def _tidy(e):

@@ -56,8 +56,8 @@ from .formulation import equations
 from ..exceptions import ModelError
 from .tree import gc_paused
 from .classification import derivative_symbol, t
-from .model import (StateModel, TidyOnRead, affine_terms, cancel_coefficient, CANCEL_LIMIT,
-                    CANCEL_TERMS)
+from .model import (StateModel, TidyOnRead, _is_monomial, affine_terms, cancel_coefficient,
+                    remember_affine_terms, CANCEL_LIMIT, CANCEL_TERMS)
 from .parsing import expandable
 
 __all__ = ["state_model", "dependency_blocks"]
@@ -206,6 +206,50 @@ def _collect(e, xs):
     return sp.Add(*terms)
 
 
+class _Ordered(tuple):
+    """A tuple of symbols with their positions, so that picking the few of
+    them in an expression costs the expression's size, not the tuple's
+    (the state equations of an N-section network are each met with all 2N
+    states and inputs)."""
+
+    def __new__(cls, items):
+        self = super().__new__(cls, items)
+        self.position = {x: i for i, x in enumerate(self)}
+        return self
+
+
+def _in_order(fs, xs):
+    """The symbols of ``xs`` that are in the set ``fs``, in the order of ``xs``."""
+    position = getattr(xs, "position", None)
+    if position is None:
+        return [x for x in xs if x in fs]
+    return sorted((x for x in fs if x in position), key=position.__getitem__)
+
+
+def _is_collected(e, xset):
+    """True when ``e`` is already what :func:`_collect_affine` returns: a
+    sum of monomials (:func:`~lineargraph.core.model._is_monomial`) each of
+    which is one distinct ``x`` of ``xset`` (to the first power) times a
+    coefficient free of ``xset``, no constant term.  The coefficients of
+    such a sum are monomials (which cancelling leaves as they are), so
+    collecting would rebuild ``e`` as it is."""
+    seen = set()
+    for term in (e.args if e.is_Add else (e,)):
+        if term in xset:
+            x = term
+        elif term.is_Mul and _is_monomial(term):
+            xs = [a for a in term.args if a in xset]
+            if len(xs) != 1 or any(a.is_Pow and a.base in xset for a in term.args):
+                return False
+            x = xs[0]
+        else:
+            return False
+        if x in seen:
+            return False
+        seen.add(x)
+    return True
+
+
 def _collect_affine(e, xs):
     """:func:`_collect` without cancelling or expanding all of ``e``: when
     ``e`` is affine in ``xs`` with no constant term, the coefficient of
@@ -214,9 +258,11 @@ def _collect_affine(e, xs):
     if not xs:
         return None
     fs = e.free_symbols
-    present = [x for x in xs if x in fs]
+    present = _in_order(fs, xs)
     if not present:
         return None
+    if _is_collected(e, set(present)):
+        return e
     coeffs = _affine_coeffs(e, present)
     if coeffs is None:
         if e.xreplace({x: 0 for x in present}) != 0:
@@ -230,7 +276,10 @@ def _collect_affine(e, xs):
             d = cancel_coefficient(d)
             if d != 0:
                 coeffs[x] = d
-    return sp.Add(*[c * x for x, c in coeffs.items()])
+    out = sp.Add(*[c * x for x, c in coeffs.items()])
+    if coeffs and set(coeffs) == out.free_symbols & set(present):
+        remember_affine_terms(out, coeffs)
+    return out
 
 
 @checked_arguments
@@ -349,7 +398,8 @@ def _derive(system, eqs, outputs):
                 raise input_derivative_error(x, u, owners)
         sol = {k: e.xreplace(Dsol) for k, e in sol.items()}
         sol.update(Dsol)
-    rhs = tuple(_collect(h[x], xs + us) for x in xs)
+    xus = _Ordered(xs + us)
+    rhs = tuple(_collect(h[x], xus) for x in xs)
 
     observed = {}
     for b in et:
