@@ -39,6 +39,7 @@ F_ref - U_m
 """
 
 from dataclasses import dataclass, fields
+from types import MappingProxyType
 import math
 import numbers
 
@@ -177,7 +178,7 @@ class Controller:
                      f"controller {n}" for _ in new_rhs),
                  inputs=inputs, parameters=tuple(sorted(params, key=lambda s: s.name)), rhs=rhs,
                  output_exprs=tuple(g.xreplace(sub) for g in model.output_exprs),
-                 observed=type(model.observed)(observed), values=type(model.values)(values),
+                 observed=MappingProxyType(observed), values=type(model.values)(values),
                  input_values=type(model.input_values)(input_values))
         return StateModel(**d)
 

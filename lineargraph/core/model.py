@@ -356,9 +356,14 @@ class TidyOnRead(ComputedOnRead):
         return known
 
 
-def _is_monomial(e):
+def is_monomial(e):
     """A rational number times symbols to integer powers (which
-    :func:`sympy.cancel` returns unchanged)."""
+    :func:`sympy.cancel` returns unchanged).
+
+    >>> x, y = sp.symbols("x y")
+    >>> is_monomial(-2 * x / y), is_monomial(x + y)
+    (True, False)
+    """
     if e.is_Symbol or e.is_Rational:
         return True
     if e.is_Pow:
@@ -374,7 +379,7 @@ def cancel_coefficient(e):
     memoised (sympy expressions are immutable and hash by structure; a
     cancelled coefficient of a state equation is met again in ``A``).
     Shared with :mod:`lineargraph.core.reduction`."""
-    if _is_monomial(e):
+    if is_monomial(e):
         return e
     c = _CANCELLED.get(e)
     if c is None:

@@ -56,7 +56,7 @@ from .formulation import equations
 from ..exceptions import ModelError
 from .tree import gc_paused
 from .classification import derivative_symbol, t
-from .model import (StateModel, TidyOnRead, _is_monomial, affine_terms, cancel_coefficient,
+from .model import (StateModel, TidyOnRead, is_monomial, affine_terms, cancel_coefficient,
                     remember_affine_terms, CANCEL_LIMIT, CANCEL_TERMS)
 from .parsing import expandable
 
@@ -228,7 +228,7 @@ def _in_order(fs, xs):
 
 def _is_collected(e, xset):
     """True when ``e`` is already what :func:`_collect_affine` returns: a
-    sum of monomials (:func:`~lineargraph.core.model._is_monomial`) each of
+    sum of monomials (:func:`~lineargraph.core.model.is_monomial`) each of
     which is one distinct ``x`` of ``xset`` (to the first power) times a
     coefficient free of ``xset``, no constant term.  The coefficients of
     such a sum are monomials (which cancelling leaves as they are), so
@@ -237,7 +237,7 @@ def _is_collected(e, xset):
     for term in (e.args if e.is_Add else (e,)):
         if term in xset:
             x = term
-        elif term.is_Mul and _is_monomial(term):
+        elif term.is_Mul and is_monomial(term):
             xs = [a for a in term.args if a in xset]
             if len(xs) != 1 or any(a.is_Pow and a.base in xset for a in term.args):
                 return False
@@ -419,7 +419,7 @@ def _derive(system, eqs, outputs):
     model = StateModel(
         name=system.name, states=tuple(xs), state_branches=tuple(tree.states), inputs=tuple(us),
         parameters=tuple(sorted(params, key=lambda s: s.name)), rhs=rhs, outputs=(),
-        output_exprs=(), observed=MappingProxyType(observed),
+        output_exprs=(), observed=observed,
         values=MappingProxyType({k: val for k, val in system.values.items()
                                  if k not in {u.name for u in us}}),
         input_values=MappingProxyType(input_values), tree=tree, variables=v,

@@ -55,12 +55,15 @@ Examples
 
 from dataclasses import dataclass, fields
 import numbers
+from types import MappingProxyType
 
 import sympy as sp
 
 from .._api import check_kwargs, checked_arguments
 from ..exceptions import ModelError, ParameterError, TreeError
-from ..core.model import ComputedOnRead
+from ..core.model import ComputedOnRead, TidyOnRead
+from ..core.classification import variables
+from ..numeric import cache
 from ..core.reduction import StateModel
 from ..core.classification import derivative_symbol
 
@@ -250,6 +253,17 @@ def _replace(model, **changes):
     return StateModel(**d)
 
 
+class _Substituted(ComputedOnRead):
+    """A mode's observed expressions: the base model's (tidied on read)
+    with the friction substitution applied, each when first read."""
+
+    __slots__ = ("substitution",)
+
+    def __init__(self, raw, substitution):
+        super().__init__(raw, lambda e: e.xreplace(substitution))
+        self.substitution = substitution
+
+
 @dataclass
 class Mode:
     """One mode of a hybrid model: which elements stick, its state model."""
@@ -288,12 +302,38 @@ class HybridModel:
     def mode(self, stuck=frozenset()):
         stuck = frozenset(stuck)
         if stuck not in self._modes:
-            self._modes[stuck] = self._derive(stuck)
+            self._modes[stuck] = self._cached_derive(stuck)
         return self._modes[stuck]
 
-    def _stuck_model(self, stuck):
-        """The state model with the elements in ``stuck`` stuck (cached on
-        the system, so dropped when it changes)."""
+    def _cache_key(self, stuck):
+        """The persistent cache key of a mode (None: not cached, as for a
+        ``transform``, a Python function)."""
+        if self.transform is not None or not cache.enabled():
+            return None
+        return cache.key(self.system, {"what": "friction mode", "stuck": sorted(stuck),
+                                       "outputs": [str(o) for o in self.outputs]})
+
+    def _cached_derive(self, stuck):
+        """The mode from the persistent cache (:mod:`lineargraph.numeric.cache`)
+        or derived (and stored)."""
+        k = self._cache_key(stuck)
+        if k is None:
+            return self._derive(stuck)
+        data = cache.load(k)
+        if data is not None:
+            try:
+                return self._load_mode(stuck, data)
+            except Exception:  # a damaged entry of any kind: derive again
+                pass
+        mode = self._derive(stuck)
+        data = self._dump_mode(mode)
+        if data is not None:
+            cache.store(k, data)
+        return mode
+
+    def _stuck_system(self, stuck):
+        """The system with the elements in ``stuck`` replaced by across
+        sources of value 0, and its normal tree."""
         s = self.system.copy()
         for name in self.hybrid:
             if name in stuck:
@@ -301,14 +341,85 @@ class HybridModel:
                 s.remove(name)
                 s.across_source(name, u, v, 0.0, domain=d["domain"])
         try:
-            return s.state_model()
+            return s, s.normal_tree()
         except TreeError:
             s.keep_in_tree = []
             try:
-                return s.state_model()
+                return s, s.normal_tree()
             except TreeError as exc:
                 raise ModelError(f"friction: the stuck model ({', '.join(sorted(stuck))}) "
                                  f"cannot be derived: {exc}") from None
+
+    def _stuck_model(self, stuck):
+        """The state model with the elements in ``stuck`` stuck (cached on
+        the system, so dropped when it changes)."""
+        s, _ = self._stuck_system(stuck)
+        try:
+            return s.state_model()
+        except TreeError as exc:
+            raise ModelError(f"friction: the stuck model ({', '.join(sorted(stuck))}) "
+                             f"cannot be derived: {exc}") from None
+
+    # ----------------------------------------------- persistent cache entries
+    def _dump_mode(self, mode):
+        """A mode as JSON data (expressions as text), or None when it holds
+        something that is not plain data (a Python function as an input)."""
+        m = mode.model
+        obs = m.observed
+        if not (isinstance(obs, _Substituted) and isinstance(obs._raw, TidyOnRead)):
+            return None
+        d = cache.dump_expr
+        ivals = {}
+        for k, v in m.input_values.items():
+            if isinstance(v, sp.Basic):
+                ivals[k] = ["expr", d(v)]
+            elif isinstance(v, numbers.Real) and not isinstance(v, bool):
+                ivals[k] = ["number", float(v)]
+            else:
+                return None
+        values = {}
+        for k, v in m.values.items():
+            if not isinstance(v, numbers.Real) or isinstance(v, bool):
+                return None
+            values[k] = float(v)
+        return {
+            "stuck": sorted(mode.stuck), "name": m.name,
+            "states": [d(x) for x in m.states], "state_branches": list(m.state_branches),
+            "inputs": [d(u) for u in m.inputs], "parameters": [d(p) for p in m.parameters],
+            "rhs": [d(e) for e in m.rhs], "outputs": [d(y) for y in m.outputs],
+            "output_exprs": [d(e) for e in m.output_exprs],
+            "values": values, "input_values": ivals,
+            "base_observed": [[d(k), d(e)] for k, e in obs._raw._raw.items()],
+            "substitution": [[d(k), d(e)] for k, e in obs.substitution.items()],
+            "velocity": {n: d(e) for n, e in mode.velocity.items()},
+            "force": {n: d(e) for n, e in mode.force.items()},
+        }
+
+    def _load_mode(self, stuck, data):
+        """The :class:`Mode` of a cache entry (the tree and variables from
+        the graph, which costs no algebra)."""
+        ld = cache.load_expr
+        if sorted(stuck) != data["stuck"]:
+            raise ValueError("another mode")
+        if stuck:
+            system, tree = self._stuck_system(stuck)
+        else:
+            system, tree = self.system, self.system.normal_tree()
+        sub = {ld(k): ld(e) for k, e in data["substitution"]}
+        base_obs = TidyOnRead({ld(k): ld(e) for k, e in data["base_observed"]})
+        observed = _Substituted(base_obs, sub)
+        ivals = {k: (ld(v) if kind == "expr" else v) for k, (kind, v) in data["input_values"].items()}
+        m = StateModel(
+            name=data["name"], states=tuple(ld(x) for x in data["states"]),
+            state_branches=tuple(data["state_branches"]),
+            inputs=tuple(ld(u) for u in data["inputs"]),
+            parameters=tuple(ld(p) for p in data["parameters"]),
+            rhs=tuple(ld(e) for e in data["rhs"]), outputs=tuple(ld(y) for y in data["outputs"]),
+            output_exprs=tuple(ld(e) for e in data["output_exprs"]), observed=observed,
+            values=MappingProxyType(dict(data["values"])), input_values=MappingProxyType(ivals),
+            tree=tree, variables=variables(system, tree), rules=system.parameter_rules())
+        return Mode(stuck, m, {n: ld(e) for n, e in data["velocity"].items()},
+                    {n: ld(e) for n, e in data["force"].items()})
 
     def _derive(self, stuck):
         s = self.system
@@ -339,7 +450,7 @@ class HybridModel:
             return e.xreplace(sub)
 
         rhs = tuple(r(e) for e in base.rhs)
-        observed = ComputedOnRead(obs, r)
+        observed = _Substituted(obs, sub)
         values = dict(base.values)
         for name, spec in self.specs.items():
             for k, v in spec.parameter_values().items():
@@ -357,7 +468,7 @@ class HybridModel:
             force[name] = observed[sp.Symbol(f"{self._through_prefix(name)}_{name}")]
         m = _replace(base, rhs=rhs, inputs=inputs,
                      parameters=tuple(sorted(params, key=lambda x: x.name)),
-                     observed=type(base.observed)(observed),
+                     observed=observed,
                      values=type(base.values)({k: v for k, v in values.items()
                                                if sp.Symbol(k) in params}),
                      input_values=type(base.input_values)(

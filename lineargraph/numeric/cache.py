@@ -1,0 +1,291 @@
+"""A persistent cache of derived models, in the user's cache directory.
+
+A second process that simulates the same system reads what the first one
+derived (the friction modes of :mod:`lineargraph.sim.friction`) instead of
+deriving it again.  An entry is keyed by a SHA-256 hash of everything the
+derivation reads: the system as saved (:meth:`System.to_json`), its tree
+requests, the package version, the Python and sympy versions, and the
+request itself (what is derived: outputs, friction mode).  A changed value,
+element or tree request is another key, so it misses.
+
+Where: ``$LINEARGRAPH_CACHE_DIR``, else ``$XDG_CACHE_HOME/lineargraph``,
+else ``~/.cache/lineargraph``.  Off: ``LINEARGRAPH_CACHE=0`` in the
+environment, or inside ``with lineargraph.numeric.cache.disabled():``.
+:func:`clear` removes every entry.
+
+Safety: an entry is plain JSON (expressions as sympy ``srepr`` text, read
+back with sympy's own constructors only) behind a SHA-256 checksum of its
+text; it is written to a temporary file in the same directory and moved
+into place with :func:`os.replace`, so a concurrent reader sees the old
+entry, the new one or none, never half of one.  A damaged, unreadable or
+mismatching entry of any kind is a miss: it is removed and rebuilt, never
+trusted.  A cache that cannot be written (a read-only directory) is
+skipped silently: the result is derived as without a cache.
+
+Examples
+--------
+>>> import os, tempfile
+>>> from lineargraph.numeric import cache
+>>> saved = dict(os.environ)
+>>> os.environ.update(LINEARGRAPH_CACHE_DIR=tempfile.mkdtemp(), LINEARGRAPH_CACHE="1")
+>>> cache.store("0" * 64, {"answer": 42})
+True
+>>> cache.load("0" * 64)
+{'answer': 42}
+>>> cache.clear(), cache.load("0" * 64)
+(1, None)
+>>> os.environ.clear(); os.environ.update(saved)
+"""
+
+from __future__ import annotations
+
+import contextlib
+import hashlib
+import json
+import os
+import reprlib
+import sys
+import tempfile
+import threading
+from pathlib import Path
+from typing import Any, Iterator
+
+import sympy
+
+from .. import __version__
+from .._api import checked_arguments
+from ..exceptions import ArgumentError
+
+__all__ = ["cache_dir", "enabled", "disabled", "key", "load", "store", "clear", "dump_expr",
+           "load_expr"]
+
+#: Format of an entry; part of every key, so a new format never reads an old entry.
+FORMAT = 1
+_SUFFIX = ".lgcache"
+_state = threading.local()
+
+
+@checked_arguments
+def cache_dir() -> Path:
+    """The cache directory (not created here).
+
+    Examples
+    --------
+    >>> import os
+    >>> os.environ["LINEARGRAPH_CACHE_DIR"] = "/tmp/lg-doc"
+    >>> str(cache_dir())
+    '/tmp/lg-doc'
+    >>> del os.environ["LINEARGRAPH_CACHE_DIR"]
+    """
+    d = os.environ.get("LINEARGRAPH_CACHE_DIR")
+    if d:
+        return Path(d)
+    xdg = os.environ.get("XDG_CACHE_HOME")
+    if xdg:
+        return Path(xdg) / "lineargraph"
+    return Path.home() / ".cache" / "lineargraph"
+
+
+@checked_arguments
+def enabled() -> bool:
+    """False when ``LINEARGRAPH_CACHE=0`` (or ``false``, ``no``, ``off``) or
+    inside :func:`disabled`.
+
+    Examples
+    --------
+    >>> with disabled():
+    ...     enabled()
+    False
+    """
+    if getattr(_state, "off", 0):
+        return False
+    return os.environ.get("LINEARGRAPH_CACHE", "1").strip().lower() not in ("0", "false", "no",
+                                                                            "off")
+
+
+@contextlib.contextmanager
+def disabled() -> Iterator[None]:
+    """A context in which the persistent cache is neither read nor written
+    (in this thread).
+
+    Examples
+    --------
+    >>> with disabled():
+    ...     enabled()
+    False
+    """
+    _state.off = getattr(_state, "off", 0) + 1
+    try:
+        yield
+    finally:
+        _state.off -= 1
+
+
+@checked_arguments
+def key(system: Any, request: Any) -> str:
+    """The key of ``request`` (JSON data: what is derived) for ``system``:
+    a SHA-256 hex digest of the system as saved, its tree requests, the
+    package, Python and sympy versions and the request.
+
+    Parameters
+    ----------
+    system : System
+        The system the entry derives from.
+    request : JSON data
+        What is derived (e.g. outputs and a friction mode).
+
+    Examples
+    --------
+    >>> import lineargraph as lg
+    >>> s = lg.System(); s.force_source("F", "v", value=1.0); s.mass("m", "v", value=2.0)
+    >>> k = key(s, {"what": "test"})
+    >>> len(k), k == key(s, {"what": "test"}), k == key(s, {"what": "other"})
+    (64, True, False)
+    >>> s.set_values(m=3.0); k == key(s, {"what": "test"})
+    False
+    """
+    text = json.dumps({
+        "format": FORMAT,
+        "system": system.to_json(indent=None),
+        "keep_in_tree": [str(b) for b in system.keep_in_tree],
+        "keep_in_links": [str(b) for b in system.keep_in_links],
+        "lineargraph": __version__,
+        "python": sys.version,
+        "sympy": sympy.__version__,
+        "request": request,
+    }, sort_keys=True, default=str)
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+
+def _path(k: str, where: str) -> Path:
+    if not (isinstance(k, str) and len(k) == 64 and all(c in "0123456789abcdef" for c in k)):
+        raise ArgumentError(f"{where}(): k must be a key from cache.key() (64 hex digits), "
+                            f"got {reprlib.repr(k)}")
+    return cache_dir() / (k + _SUFFIX)
+
+
+@checked_arguments
+def load(k: str) -> Any:
+    """The data stored under key ``k``, or None (no entry, the cache off,
+    or an entry that is damaged in any way: it is removed).
+
+    Parameters
+    ----------
+    k : str
+        A key from :func:`key`.
+    """
+    path = _path(k, "load")
+    if not enabled():
+        return None
+    try:
+        raw = path.read_bytes()
+    except OSError:
+        return None
+    try:
+        head, _, body = raw.partition(b"\n")
+        if hashlib.sha256(body).hexdigest().encode("ascii") != head.strip():
+            raise ValueError("checksum mismatch")
+        entry = json.loads(body.decode("utf-8"))
+        if entry.get("format") != FORMAT or entry.get("key") != k:
+            raise ValueError("not this entry")
+        return entry["data"]
+    except Exception:  # any damage: a miss, and the entry goes
+        with contextlib.suppress(OSError):
+            path.unlink()
+        return None
+
+
+@checked_arguments
+def store(k: str, data: Any) -> bool:
+    """Store the JSON data ``data`` under key ``k`` (atomically); True when
+    written, False when the cache is off or cannot be written.
+
+    Parameters
+    ----------
+    k : str
+        A key from :func:`key`.
+    data : JSON data
+        What to store.
+    """
+    path = _path(k, "store")
+    if not enabled():
+        return False
+    body = json.dumps({"format": FORMAT, "key": k, "data": data}, sort_keys=True).encode("utf-8")
+    blob = hashlib.sha256(body).hexdigest().encode("ascii") + b"\n" + body
+    tmp = None
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=".tmp-", suffix=_SUFFIX)
+        with os.fdopen(fd, "wb") as fh:
+            fh.write(blob)
+        os.replace(tmp, path)
+        return True
+    except OSError:
+        if tmp is not None:
+            with contextlib.suppress(OSError):
+                os.unlink(tmp)
+        return False
+
+
+@checked_arguments
+def clear() -> int:
+    """Remove every entry of the cache directory; the number removed.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> os.environ["LINEARGRAPH_CACHE_DIR"] = tempfile.mkdtemp()
+    >>> clear()
+    0
+    >>> del os.environ["LINEARGRAPH_CACHE_DIR"]
+    """
+    n = 0
+    d = cache_dir()
+    if not d.is_dir():
+        return 0
+    for p in d.iterdir():
+        if p.name.endswith(_SUFFIX):
+            with contextlib.suppress(OSError):
+                p.unlink()
+                n += 0 if p.name.startswith(".tmp-") else 1
+    return n
+
+
+@checked_arguments
+def dump_expr(e: Any) -> str:
+    """A sympy expression as text for an entry (:func:`sympy.srepr`).
+
+    Parameters
+    ----------
+    e : sympy expression
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> x = sp.Symbol("dx/dt")
+    >>> load_expr(dump_expr(2 * x + 1)) == 2 * x + 1
+    True
+    """
+    return sympy.srepr(e)
+
+
+_NAMESPACE: dict[str, Any] = {}
+
+
+@checked_arguments
+def load_expr(text: str) -> Any:
+    """The expression of :func:`dump_expr` text: evaluated with sympy's
+    constructors only (no builtins).  Raises on anything else (read as a
+    damaged entry).
+
+    Parameters
+    ----------
+    text : str
+        Text written by :func:`dump_expr`.
+    """
+    if not _NAMESPACE:
+        _NAMESPACE.update({k: v for k, v in vars(sympy).items() if not k.startswith("_")})
+        _NAMESPACE["__builtins__"] = {}
+    if not isinstance(text, str) or "__" in text:
+        raise ValueError("not an expression entry")
+    return eval(text, _NAMESPACE)  # sympy constructors only; the entry is checksummed
