@@ -5,7 +5,8 @@ derived (the friction modes of :mod:`lineargraph.sim.friction`) instead of
 deriving it again.  An entry is keyed by a SHA-256 hash of everything the
 derivation reads: the system as saved (:meth:`System.to_json`), its tree
 requests, the package version, the Python and sympy versions, and the
-request itself (what is derived: outputs, friction mode).  A changed value,
+request itself (what is derived: outputs, friction mode), and a hash of the
+package's own source (an edited derivation never reads an old entry).  A changed value,
 element or tree request is another key, so it misses.
 
 Where: ``$LINEARGRAPH_CACHE_DIR``, else ``$XDG_CACHE_HOME/lineargraph``,
@@ -150,11 +151,32 @@ def key(system: Any, request: Any) -> str:
         "keep_in_tree": [str(b) for b in system.keep_in_tree],
         "keep_in_links": [str(b) for b in system.keep_in_links],
         "lineargraph": __version__,
+        "code": _code_fingerprint(),
         "python": sys.version,
         "sympy": sympy.__version__,
         "request": request,
     }, sort_keys=True, default=str)
     return hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+
+_FINGERPRINT: list[str] = []
+
+
+def _code_fingerprint() -> str:
+    """A SHA-256 of the package's source files (read once per process), so
+    that an edited derivation never reads an entry of the old code even
+    when the version number is the same."""
+    if not _FINGERPRINT:
+        h = hashlib.sha256()
+        pkg = Path(__file__).resolve().parent.parent
+        for f in sorted(pkg.rglob("*.py")):
+            h.update(str(f.relative_to(pkg)).encode("utf-8") + b"\0")
+            try:
+                h.update(f.read_bytes())
+            except OSError:
+                h.update(b"?")
+        _FINGERPRINT.append(h.hexdigest())
+    return _FINGERPRINT[0]
 
 
 def _path(k: str, where: str) -> Path:

@@ -243,3 +243,10 @@ def test_second_process_reads_the_modes_without_deriving(on):
                             text=True, timeout=300, cwd=ROOT)
     assert second.returncode == 0, second.stderr
     assert second.stdout == first.stdout
+
+
+def test_key_changes_with_the_package_source(monkeypatch):
+    s = block()
+    k = cache.key(s, {})
+    monkeypatch.setattr(cache, "_FINGERPRINT", ["edited"])
+    assert cache.key(s, {}) != k
