@@ -55,11 +55,15 @@ Examples
 
 from dataclasses import dataclass, fields
 import numbers
+from types import MappingProxyType
 
 import sympy as sp
 
 from .._api import check_kwargs, checked_arguments
 from ..exceptions import ModelError, ParameterError, TreeError
+from ..core.model import ComputedOnRead, TidyOnRead
+from ..core.classification import variables
+from ..numeric import cache
 from ..core.reduction import StateModel
 from ..core.classification import derivative_symbol
 
@@ -249,6 +253,17 @@ def _replace(model, **changes):
     return StateModel(**d)
 
 
+class _Substituted(ComputedOnRead):
+    """A mode's observed expressions: the base model's (tidied on read)
+    with the friction substitution applied, each when first read."""
+
+    __slots__ = ("substitution",)
+
+    def __init__(self, raw, substitution):
+        super().__init__(raw, lambda e: e.xreplace(substitution))
+        self.substitution = substitution
+
+
 @dataclass
 class Mode:
     """One mode of a hybrid model: which elements stick, its state model."""
@@ -287,12 +302,38 @@ class HybridModel:
     def mode(self, stuck=frozenset()):
         stuck = frozenset(stuck)
         if stuck not in self._modes:
-            self._modes[stuck] = self._derive(stuck)
+            self._modes[stuck] = self._cached_derive(stuck)
         return self._modes[stuck]
 
-    def _stuck_model(self, stuck):
-        """The state model with the elements in ``stuck`` stuck (cached on
-        the system, so dropped when it changes)."""
+    def _cache_key(self, stuck):
+        """The persistent cache key of a mode (None: not cached, as for a
+        ``transform``, a Python function)."""
+        if self.transform is not None or not cache.enabled():
+            return None
+        return cache.key(self.system, {"what": "friction mode", "stuck": sorted(stuck),
+                                       "outputs": [str(o) for o in self.outputs]})
+
+    def _cached_derive(self, stuck):
+        """The mode from the persistent cache (:mod:`lineargraph.numeric.cache`)
+        or derived (and stored)."""
+        k = self._cache_key(stuck)
+        if k is None:
+            return self._derive(stuck)
+        data = cache.load(k)
+        if data is not None:
+            try:
+                return self._load_mode(stuck, data)
+            except Exception:  # a damaged entry of any kind: derive again
+                pass
+        mode = self._derive(stuck)
+        data = self._dump_mode(mode)
+        if data is not None:
+            cache.store(k, data)
+        return mode
+
+    def _stuck_system(self, stuck):
+        """The system with the elements in ``stuck`` replaced by across
+        sources of value 0, and its normal tree."""
         s = self.system.copy()
         for name in self.hybrid:
             if name in stuck:
@@ -300,14 +341,85 @@ class HybridModel:
                 s.remove(name)
                 s.across_source(name, u, v, 0.0, domain=d["domain"])
         try:
-            return s.state_model()
+            return s, s.normal_tree()
         except TreeError:
             s.keep_in_tree = []
             try:
-                return s.state_model()
+                return s, s.normal_tree()
             except TreeError as exc:
                 raise ModelError(f"friction: the stuck model ({', '.join(sorted(stuck))}) "
                                  f"cannot be derived: {exc}") from None
+
+    def _stuck_model(self, stuck):
+        """The state model with the elements in ``stuck`` stuck (cached on
+        the system, so dropped when it changes)."""
+        s, _ = self._stuck_system(stuck)
+        try:
+            return s.state_model()
+        except TreeError as exc:
+            raise ModelError(f"friction: the stuck model ({', '.join(sorted(stuck))}) "
+                             f"cannot be derived: {exc}") from None
+
+    # ----------------------------------------------- persistent cache entries
+    def _dump_mode(self, mode):
+        """A mode as JSON data (expressions as text), or None when it holds
+        something that is not plain data (a Python function as an input)."""
+        m = mode.model
+        obs = m.observed
+        if not (isinstance(obs, _Substituted) and isinstance(obs._raw, TidyOnRead)):
+            return None
+        d = cache.dump_expr
+        ivals = {}
+        for k, v in m.input_values.items():
+            if isinstance(v, sp.Basic):
+                ivals[k] = ["expr", d(v)]
+            elif isinstance(v, numbers.Real) and not isinstance(v, bool):
+                ivals[k] = ["number", float(v)]
+            else:
+                return None
+        values = {}
+        for k, v in m.values.items():
+            if not isinstance(v, numbers.Real) or isinstance(v, bool):
+                return None
+            values[k] = float(v)
+        return {
+            "stuck": sorted(mode.stuck), "name": m.name,
+            "states": [d(x) for x in m.states], "state_branches": list(m.state_branches),
+            "inputs": [d(u) for u in m.inputs], "parameters": [d(p) for p in m.parameters],
+            "rhs": [d(e) for e in m.rhs], "outputs": [d(y) for y in m.outputs],
+            "output_exprs": [d(e) for e in m.output_exprs],
+            "values": values, "input_values": ivals,
+            "base_observed": [[d(k), d(e)] for k, e in obs._raw._raw.items()],
+            "substitution": [[d(k), d(e)] for k, e in obs.substitution.items()],
+            "velocity": {n: d(e) for n, e in mode.velocity.items()},
+            "force": {n: d(e) for n, e in mode.force.items()},
+        }
+
+    def _load_mode(self, stuck, data):
+        """The :class:`Mode` of a cache entry (the tree and variables from
+        the graph, which costs no algebra)."""
+        ld = cache.load_expr
+        if sorted(stuck) != data["stuck"]:
+            raise ValueError("another mode")
+        if stuck:
+            system, tree = self._stuck_system(stuck)
+        else:
+            system, tree = self.system, self.system.normal_tree()
+        sub = {ld(k): ld(e) for k, e in data["substitution"]}
+        base_obs = TidyOnRead({ld(k): ld(e) for k, e in data["base_observed"]})
+        observed = _Substituted(base_obs, sub)
+        ivals = {k: (ld(v) if kind == "expr" else v) for k, (kind, v) in data["input_values"].items()}
+        m = StateModel(
+            name=data["name"], states=tuple(ld(x) for x in data["states"]),
+            state_branches=tuple(data["state_branches"]),
+            inputs=tuple(ld(u) for u in data["inputs"]),
+            parameters=tuple(ld(p) for p in data["parameters"]),
+            rhs=tuple(ld(e) for e in data["rhs"]), outputs=tuple(ld(y) for y in data["outputs"]),
+            output_exprs=tuple(ld(e) for e in data["output_exprs"]), observed=observed,
+            values=MappingProxyType(dict(data["values"])), input_values=MappingProxyType(ivals),
+            tree=tree, variables=variables(system, tree), rules=system.parameter_rules())
+        return Mode(stuck, m, {n: ld(e) for n, e in data["velocity"].items()},
+                    {n: ld(e) for n, e in data["force"].items()})
 
     def _derive(self, stuck):
         s = self.system
@@ -316,7 +428,7 @@ class HybridModel:
                              lambda: self._stuck_model(stuck))
         else:
             base = s.state_model()
-        obs = dict(base.observed)
+        obs = base.observed  # lazy: only the variables read here are simplified
         sub = {}
         vel = {}
         for name in self.specs:
@@ -338,14 +450,12 @@ class HybridModel:
             return e.xreplace(sub)
 
         rhs = tuple(r(e) for e in base.rhs)
-        observed = {k: r(e) for k, e in obs.items()}
+        observed = _Substituted(obs, sub)
         values = dict(base.values)
-        params = set(base.parameters)
         for name, spec in self.specs.items():
             for k, v in spec.parameter_values().items():
                 values[k] = v
-        for e in rhs + tuple(observed.values()):
-            params |= {x for x in e.free_symbols}
+        params = self._mode_parameters(base, rhs, sub, observed)
         fr = {sp.Symbol(n) for n in self.specs}
         inputs = tuple(u for u in base.inputs if u not in fr)
         params -= set(base.states) | set(inputs) | {sp.Symbol("t")}
@@ -358,7 +468,7 @@ class HybridModel:
             force[name] = observed[sp.Symbol(f"{self._through_prefix(name)}_{name}")]
         m = _replace(base, rhs=rhs, inputs=inputs,
                      parameters=tuple(sorted(params, key=lambda x: x.name)),
-                     observed=type(base.observed)(observed),
+                     observed=observed,
                      values=type(base.values)({k: v for k, v in values.items()
                                                if sp.Symbol(k) in params}),
                      input_values=type(base.input_values)(
@@ -370,6 +480,35 @@ class HybridModel:
         if self.transform is not None:
             m = self.transform(m)
         return Mode(stuck, m, vel, force)
+
+    def _mode_parameters(self, base, rhs, sub, observed):
+        """The free symbols of the mode's right-hand side and observed
+        expressions (before the states, inputs and derivatives are taken
+        out), reading as few observed expressions as possible.
+
+        ``base.parameters`` already holds every symbol of the base model's
+        observed expressions but its states, inputs, ``t`` and input
+        derivatives; the substitution ``sub`` maps only friction inputs (and
+        their derivatives) to expressions, so the mode's observed expressions
+        add exactly the symbols of the law of each friction input that occurs
+        in them.  A friction input occurs in its own through variable (the
+        source's value); only when it does not is every observed expression
+        read.
+        """
+        params = set(base.parameters)
+        for e in rhs:
+            params |= e.free_symbols
+        for s, law in sub.items():
+            if not law.free_symbols:
+                continue  # a stuck element's input (and its derivative): 0
+            own = sp.Symbol(f"{self._through_prefix(s.name)}_{s.name}")
+            if own in base.observed and s in base.observed[own].free_symbols:
+                params |= law.free_symbols
+            else:  # not met here: read them all (exact, slower)
+                for e in observed.values():
+                    params |= e.free_symbols
+                break
+        return params
 
     def _across_prefix(self, name):
         d = self.system.branch(name)[2]["domain"]
