@@ -11,11 +11,18 @@ and in wall time and switches modes at events.
   with the parameter values folded in.
 * Inputs are numbers, sympy expressions of ``t`` (or strings of them) or
   Python callables ``u(t)``; by default the model's own source values.
-* The method is chosen from the stiffness at ``x0``: if the eigenvalues
-  of the Jacobian span more than two decades (largest modulus over
-  smallest non-zero real part) and the fastest one is more than a
-  thousand times faster than the horizon (``|l|max * t_end > 1e3``), the implicit ``Radau`` method with the analytic Jacobian is
-  used, otherwise ``RK45``.
+* The method is chosen from the stiffness at ``x0`` (:func:`choose_method`:
+  the implicit ``Radau`` with the analytic Jacobian when the Jacobian's
+  eigenvalues span more than two decades and the fastest is more than a
+  thousand times faster than the horizon, otherwise ``RK45``) and judged
+  again along the run: at each mode switch (the new mode's Jacobian at the
+  switch state, over the time left) and every
+  :data:`STIFFNESS_CHECK_STEPS` explicit steps, where steps held by
+  stability (step times the fastest decay rate above
+  :data:`STABILITY_HELD`, with at least :data:`STEPS_LEFT_TO_SWITCH` such
+  steps to go) switch the run to ``Radau`` for the rest of it.
+  ``method_info`` says which method and why in words, ``method_choices``
+  holds the numbers.
 * The result gives every state and output by name, every branch variable
   on request (from the model's observed expressions), ``to_dataframe()``
   and ``plot()``.
@@ -60,10 +67,60 @@ _METHODS = {"RK45": integrate.RK45, "RK23": integrate.RK23, "DOP853": integrate.
             "Radau": integrate.Radau, "BDF": integrate.BDF, "LSODA": integrate.LSODA}
 _IMPLICIT = {"Radau", "BDF", "LSODA"}
 
+def _duration(s):
+    """A time span in plain units: ``0.3 s``, ``2 ms``, ``80 us``, ``2.5 h``."""
+    s = float(s)
+    if not math.isfinite(s):
+        return "infinite"
+    for unit, f in (("h", 3600.0), ("min", 60.0), ("s", 1.0), ("ms", 1e-3), ("us", 1e-6),
+                    ("ns", 1e-9)):
+        if abs(s) >= f or unit == "ns":
+            return f"{s / f:.3g} {unit}"
+    return f"{s:.3g} s"  # pragma: no cover
+
+
+def _stiffness(jac, horizon):
+    """The stiffness estimate from a Jacobian over a horizon: a dict of
+    ``fastest_rate`` (largest decay rate ``|Re l|``, 1/s), ``slowest_rate``
+    (smallest non-zero ``|l|``), ``spread`` (their ratio), ``horizon`` (s)
+    and ``stiff`` (spread above 1e2 and the fastest rate times the horizon
+    above 1e3); None without a finite Jacobian."""
+    jac = np.asarray(jac, dtype=float)
+    if jac.size == 0 or not np.all(np.isfinite(jac)):
+        return None
+    lam = np.linalg.eigvals(jac)
+    # fastest decay against the slowest mode (by magnitude, so that a slow
+    # oscillation with a tiny real part still counts as slow)
+    fast = float(np.abs(lam.real).max()) if lam.size else 0.0
+    mag = np.abs(lam)
+    nz = mag[mag > 0]
+    slow = float(nz.min()) if nz.size else 0.0
+    spread = fast / slow if slow > 0 else (math.inf if fast > 0 else 1.0)
+    return dict(fastest_rate=fast, slowest_rate=slow, spread=spread, horizon=float(horizon),
+                stiff=bool(spread > 1e2 and fast * horizon > 1e3))
+
+
+def _scales(est):
+    """The time scales of a stiffness estimate, in words."""
+    fast, slow = est["fastest_rate"], est["slowest_rate"]
+    if fast <= 0 and slow <= 0:
+        return f"no dynamics that decay or oscillate over a {_duration(est['horizon'])} run"
+    lo = _duration(1.0 / fast) if fast > 0 else _duration(1.0 / slow)
+    hi = _duration(1.0 / slow) if slow > 0 else "infinite"
+    return f"time scales from {lo} to {hi} over a {_duration(est['horizon'])} run"
+
+
 @checked_arguments
 def choose_method(jac, t_end):
     """``(method, info)`` from the eigenvalues of the Jacobian ``jac``
-    (an array) at the initial state.
+    (an array) at the initial state: ``Radau`` when the model is stiff
+    there (the eigenvalues span more than two decades, largest decay rate
+    over smallest modulus, and the fastest is more than a thousand times
+    faster than the horizon), else ``RK45``; ``info`` says why in words.
+
+    :func:`simulate` judges again along the run (at each mode switch and
+    when the explicit method's steps are held by stability), see its
+    ``method`` parameter.
 
     Parameters
     ----------
@@ -75,26 +132,26 @@ def choose_method(jac, t_end):
     Examples
     --------
     >>> import numpy as np
-    >>> choose_method(np.array([[-1e4, 0], [0, -1.0]]), 10.0)[0]
-    'Radau'
-    >>> choose_method(np.array([[-2.0, 0], [0, -1.0]]), 10.0)[0]
-    'RK45'
+    >>> choose_method(np.array([[-1e4, 0], [0, -1.0]]), 10.0)
+    ('Radau', 'Radau: stiff (time scales from 100 us to 1 s over a 10 s run)')
+    >>> choose_method(np.array([[-2.0, 0], [0, -1.0]]), 10.0)
+    ('RK45', 'RK45: not stiff (time scales from 500 ms to 1 s over a 10 s run)')
     """
-    jac = np.asarray(jac, dtype=float)
-    if jac.size == 0 or not np.all(np.isfinite(jac)):
-        return "RK45", "no finite Jacobian at x0"
-    lam = np.linalg.eigvals(jac)
-    # fastest decay against the slowest mode (by magnitude, so that a slow
-    # oscillation with a tiny real part still counts as slow)
-    fast = float(np.abs(lam.real).max()) if lam.size else 0.0
-    mag = np.abs(lam)
-    nz = mag[mag > 0]
-    slow = float(nz.min()) if nz.size else 0.0
-    spread = fast / slow if slow > 0 else (math.inf if fast > 0 else 1.0)
-    stiff = spread > 1e2 and fast * t_end > 1e3
-    info = (f"Jacobian eigenvalues at x0: smallest |l| {slow:.3g} 1/s, largest |Re l| {fast:.3g} 1/s "
-            f"(spread {spread:.3g}; fastest x horizon {fast * t_end:.3g})")
-    return ("Radau" if stiff else "RK45"), info
+    est = _stiffness(jac, t_end)
+    if est is None:
+        return "RK45", "RK45: no finite Jacobian at the initial state to judge stiffness by"
+    method = "Radau" if est["stiff"] else "RK45"
+    return method, f"{method}: {'stiff' if est['stiff'] else 'not stiff'} ({_scales(est)})"
+
+
+#: the explicit method's steps are checked for stiffness every this many steps
+STIFFNESS_CHECK_STEPS = 32
+#: a step is held by stability when it times the fastest decay rate exceeds this
+#: (the stability boundary of RK45 on the negative real axis is about 3.3; steps
+#: limited by accuracy on an active mode stay well below 1 at the usual tolerances)
+STABILITY_HELD = 1.5
+#: switching pays when at least this many steps of that size remain
+STEPS_LEFT_TO_SWITCH = 100
 
 
 # ----------------------------------------------------------------- engine
@@ -513,7 +570,7 @@ def _crossed(g_old, g_new, direction):
 
 
 def _segment(fun, jac, evs, t0, x0, t_end, method, opts, budget, record, t_eval,
-             diagnose=None, sampling=(math.inf, ())):
+             diagnose=None, sampling=(math.inf, ()), stiff_check=None):
     """Integrate ``x' = fun(t, x)`` (Jacobian ``jac``, a function or an
     array, for the implicit methods) from ``t0`` until ``t_end`` or the
     first of the events ``evs``, within ``budget``; ``record(sol, t_old,
@@ -521,7 +578,10 @@ def _segment(fun, jac, evs, t0, x0, t_end, method, opts, budget, record, t_eval,
     or None, nfev, njev)``.  ``sampling = (dt, breaks)`` (from
     :func:`event_resolution`): the event functions are sampled at least
     every ``dt`` and at each breakpoint inside a step; a model without
-    states steps by ``dt`` (and ``max_step``).
+    states steps by ``dt`` (and ``max_step``).  ``stiff_check(t, x, h)``
+    (an explicit method only): called every :data:`STIFFNESS_CHECK_STEPS`
+    steps with the latest step ``h``; when it returns true the segment ends
+    there with the event index :data:`_STIFF`.
 
     An arithmetic error or a ``ValueError`` while evaluating (``1/t`` at
     ``t = 0``) is a :class:`SimulationError` giving the time, and the
@@ -549,7 +609,8 @@ def _segment(fun, jac, evs, t0, x0, t_end, method, opts, budget, record, t_eval,
             jacobian = jac
         kw["jac"] = jacobian
     try:
-        return _steps(rhs, evs, t0, x0, t_end, method, kw, budget, record, t_eval, sampling)
+        return _steps(rhs, evs, t0, x0, t_end, method, kw, budget, record, t_eval, sampling,
+                      stiff_check if method not in _IMPLICIT else None)
     except LineargraphError:
         raise
     except _EVALUATION_ERRORS as exc:
@@ -669,8 +730,12 @@ def _first_event(evs, sol, t_old, t_new, g_old, g_new, sampling):
     return None
 
 
+#: the "event" index of a segment ended because the explicit method's steps are held by stiffness
+_STIFF = -1
+
+
 def _steps(fun, evs, t0, x0, t_end, method, kw, budget, record, t_eval,
-           sampling=(math.inf, ())):
+           sampling=(math.inf, ()), stiff_check=None):
     """The stepping of :func:`_segment`, with the solver options ``kw``."""
     x0 = np.array(x0, dtype=float)
     if x0.size == 0:
@@ -678,6 +743,7 @@ def _steps(fun, evs, t0, x0, t_end, method, kw, budget, record, t_eval,
     else:
         solver = _METHODS[method](fun, t0, x0, t_end, **kw)
     g_old = [e[0](t0, x0) for e in evs]
+    n_taken = 0
     while True:
         budget.check(solver.t)
         msg = solver.step()
@@ -702,6 +768,10 @@ def _steps(fun, evs, t0, x0, t_end, method, kw, budget, record, t_eval,
         g_old = g_new
         if solver.status == "finished":
             return t_new, y_new, None, solver.nfev, solver.njev
+        n_taken += 1
+        if (stiff_check is not None and n_taken % STIFFNESS_CHECK_STEPS == 0
+                and stiff_check(t_new, y_new, t_new - t_old)):
+            return t_new, y_new, _STIFF, solver.nfev, solver.njev
 
 
 def _branch_values(eng, t, x, modes, name):
@@ -732,7 +802,7 @@ def _branch_values(eng, t, x, modes, name):
     return out
 
 
-def _result(eng, T, X, modes, method, info, nfev, njev, nsteps, events, wall):
+def _result(eng, T, X, modes, method, info, nfev, njev, nsteps, events, wall, choices=()):
     """The :class:`SimulationResult` of a run of ``eng``."""
     t = np.asarray(T, dtype=float)
     x = np.asarray(X, dtype=float).reshape(len(t), eng.base.order)
@@ -753,7 +823,7 @@ def _result(eng, T, X, modes, method, info, nfev, njev, nsteps, events, wall):
     return SimulationResult(
         t, x, states=model.states, y=y, outputs=outputs, u=inputs, inputs=model.inputs,
         name=model.name, kind="simulation", model=model, branch=branch, method=method,
-        method_info=info, status="finished", nfev=nfev, njev=njev, n_steps=nsteps, events=events,
+        method_info=info, method_choices=choices, status="finished", nfev=nfev, njev=njev, n_steps=nsteps, events=events,
         wall_time=wall, message=(f"reached t_end={t[-1]:.6g} s in {nsteps} steps, {len(events)} "
                                  f"events, {nfev} rhs evaluations ({method})"))
 
@@ -879,8 +949,13 @@ def simulate(model, t_end, x0=None, inputs=None, params=None, *, outputs=None, m
     outputs : sequence of str, optional
         Output expressions of branch variables.
     method : str, optional
-        ``RK45``, ``RK23``, ``DOP853``, ``Radau``, ``BDF`` or ``LSODA``;
-        default from the stiffness at ``x0`` (see :func:`choose_method`).
+        ``RK45``, ``RK23``, ``DOP853``, ``Radau``, ``BDF`` or ``LSODA``
+        (kept for the whole run); default: chosen from the stiffness at
+        ``x0`` (see :func:`choose_method`) and judged again along the run
+        (at each mode switch, and when the explicit steps are held by
+        stability: then ``Radau`` from there on).  The result's
+        ``method`` is the last method used, ``method_info`` and
+        ``method_choices`` every choice.
     rtol, atol : float
         Tolerances.
     max_step, first_step : float, optional
@@ -964,10 +1039,14 @@ def simulate(model, t_end, x0=None, inputs=None, params=None, *, outputs=None, m
             b = eng.binding()
             xm = x
 
-        if method is None:
-            method, info = choose_method(b.bound.jac(0.0, xm), t_end)
+        auto = method is None
+        if auto:
+            est = _stiffness(_jacobian_at(b, 0.0, xm), t_end)
+            method, info = choose_method(_jacobian_at(b, 0.0, xm), t_end)
+            choices = [dict(t=0.0, method=method, reason="initial state", **(est or {}))]
         else:
-            info = "method given by the caller"
+            info = f"{method}: given by the caller"
+            choices = [dict(t=0.0, method=method, reason="given by the caller")]
     except LineargraphError:
         raise
     except _EVALUATION_ERRORS as exc:
@@ -1008,15 +1087,44 @@ def simulate(model, t_end, x0=None, inputs=None, params=None, *, outputs=None, m
         # mode, and keep the solver's steps within a few samples (no step over a period)
         sampling = eng.event_resolution(t_end, opts["max_step"])
         seg_opts = dict(opts, max_step=min(opts["max_step"], 4 * sampling[0]))
+
+    def held(bb, tt, xx, h):
+        """The explicit steps (last one ``h``) are held by stability: the
+        stiffness estimate of mode ``bb`` at ``(tt, xx)``, or None."""
+        if not h < 0.5 * seg_opts["max_step"] or (t_end - tt) / h < STEPS_LEFT_TO_SWITCH:
+            return None
+        est = _stiffness(_jacobian_at(bb, tt, xx), t_end - tt)
+        if est is None or est["fastest_rate"] * h < STABILITY_HELD:
+            return None
+        return dict(est, step=float(h))
+
+    def switch(tt, why, est):
+        nonlocal method, info
+        method = "Radau"
+        choices.append(dict(t=float(tt), method=method, reason=why, **est))
+        info += f"; switched to Radau at t = {tt:.3g} s: {why}"
+
     while True:
+        found = []
         t_new, x_new, ev, nf, nj = _segment(
             b.bound.rhs, b.bound.jac if b.bound.jac_matrix is None else b.bound.jac_matrix,
             b.events, t, xm, t_end, method, seg_opts, budget,
-            lambda *a, b=b: record(b, *a), t_eval, eng.input_fault, sampling)
+            lambda *a, b=b: record(b, *a), t_eval, eng.input_fault, sampling,
+            (lambda tt, xx, h, b=b: bool(found.append(held(b, tt, xx, h)) or found[-1]))
+            if auto else None)
         nfev += nf
         njev += nj
         if ev is None:
             break
+        if ev == _STIFF:
+            est = found[-1]
+            switch(t_new, f"stiff (the explicit steps were held at {_duration(est['step'])} by "
+                          f"a time constant of {_duration(1 / est['fastest_rate'])}, with "
+                          f"{_duration(t_end - t_new)} to go)", est)
+            t, xm = t_new, x_new
+            if t >= t_end:
+                break
+            continue
         _, _, label, name, kind = b.events[ev]
         events.append((float(t_new), label))
         stall = stall + 1 if t_new - t <= 1e-12 * max(1.0, abs(t_end)) else 0
@@ -1037,6 +1145,10 @@ def simulate(model, t_end, x0=None, inputs=None, params=None, *, outputs=None, m
         # a slipping element reaching zero velocity sticks if its constraint force is
         # within the static limit (else it slides on in the direction of that force)
         b, xm = eng.settle(t_new, x_base, stuck, dirs)
+        if auto and method not in _IMPLICIT:  # the new mode judged at the switch state
+            est = _stiffness(_jacobian_at(b, t_new, xm), t_end - t_new)
+            if est is not None and est["stiff"]:
+                switch(t_new, f"stiff after {label!r} ({_scales(est)})", est)
         if t_eval is None:
             T.append(float(t_new))
             X.append(to_base(b, t_new, xm))
@@ -1045,5 +1157,12 @@ def simulate(model, t_end, x0=None, inputs=None, params=None, *, outputs=None, m
         if t >= t_end:
             break
     wall = time.perf_counter() - budget.start
-    return _result(eng, T, X, M, method, info, nfev, njev, budget.steps, events, wall)
+    return _result(eng, T, X, M, method, info, nfev, njev, budget.steps, events, wall, choices)
+
+
+def _jacobian_at(b, t, x):
+    """The Jacobian of binding ``b`` at ``(t, x)`` (an array)."""
+    if b.bound.jac_matrix is not None:
+        return b.bound.jac_matrix
+    return b.bound.jac(t, x)
 

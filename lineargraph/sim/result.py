@@ -155,7 +155,17 @@ class SimulationResult:
         The integration method (``"RK45"`` ...) or how the result was
         computed exactly (``"zoh-dense"``, ``"zoh-sparse"``, ``"expm"``).
     method_info : str or None
-        Why that method (the stiffness estimate).
+        Which method and why, in words (``"RK45: not stiff (time scales
+        from 2 ms to 0.3 s over a 5 s run)"``, and each later switch:
+        ``"; switched to Radau at t = 0.12 s: stiff after ..."``).
+    method_choices : tuple of dict
+        The same decisions as numbers, one dict per choice in time order:
+        ``t`` (s), ``method``, ``reason`` and, for an automatic choice, the
+        stiffness estimate it was made from: ``fastest_rate`` (largest
+        decay rate of the Jacobian's eigenvalues, 1/s), ``slowest_rate``
+        (smallest non-zero modulus, 1/s), ``spread`` (their ratio),
+        ``horizon`` (the time left, s), ``stiff``, and ``step`` (s, the
+        explicit method's step when it was found held by stability).
     status, message : str or None
         The solver's report (``"finished"``); None without a solver.
     nfev, njev, n_steps : int or None
@@ -178,6 +188,7 @@ class SimulationResult:
                  outputs: Sequence[str] = (), u: Any = None, inputs: Sequence[str] = (),
                  name: str = "", kind: str = "simulation", model: Any = None,
                  branch: Any = None, method: str | None = None, method_info: str | None = None,
+                 method_choices: Sequence[Mapping[str, Any]] = (),
                  status: int | None = None, message: str | None = None,
                  nfev: int | None = None, njev: int | None = None, n_steps: int | None = None,
                  events: Sequence[tuple[float, str]] = (), wall_time: float | None = None,
@@ -200,7 +211,8 @@ class SimulationResult:
             else:
                 d[key] = _frozen(np.zeros((nt, n)) if val is None else val, (nt, n))
         d.update(name=str(name), kind=kind, model=model, _branch=branch, method=method,
-                 method_info=method_info, status=status, message=message, nfev=nfev, njev=njev,
+                 method_info=method_info,
+                 method_choices=tuple(dict(c) for c in method_choices), status=status, message=message, nfev=nfev, njev=njev,
                  n_steps=n_steps, events=tuple(events), wall_time=wall_time,
                  S=None if S is None else _frozen(S, (nt, len(d["outputs"]), len(parameters))),
                  parameters=tuple(str(p) for p in parameters), values=dict(values or {}))
