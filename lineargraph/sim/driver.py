@@ -18,7 +18,7 @@ and in wall time and switches modes at events.
   again along the run: at each mode switch (the new mode's Jacobian at the
   switch state, over the time left) and every
   :data:`STIFFNESS_CHECK_STEPS` explicit steps, where steps held by
-  stability (step times the fastest decay rate above
+  stability (step times the largest modulus of a decaying mode above
   :data:`STABILITY_HELD`, with at least :data:`STEPS_LEFT_TO_SWITCH` such
   steps to go) switch the run to ``Radau`` for the rest of it.
   ``method_info`` says which method and why in words, ``method_choices``
@@ -61,7 +61,7 @@ from ..core.classification import t as T_SYMBOL
 from . import friction
 from .result import SimulationResult, unit_of
 
-__all__ = ["simulate", "SimulationResult", "choose_method", "unit_of"]
+__all__ = ["simulate", "SimulationResult", "choose_method", "unit_of", "budget_error"]
 
 _METHODS = {"RK45": integrate.RK45, "RK23": integrate.RK23, "DOP853": integrate.DOP853,
             "Radau": integrate.Radau, "BDF": integrate.BDF, "LSODA": integrate.LSODA}
@@ -82,7 +82,9 @@ def _duration(s):
 def _stiffness(jac, horizon):
     """The stiffness estimate from a Jacobian over a horizon: a dict of
     ``fastest_rate`` (largest decay rate ``|Re l|``, 1/s), ``slowest_rate``
-    (smallest non-zero ``|l|``), ``spread`` (their ratio), ``horizon`` (s)
+    (smallest non-zero ``|l|``), ``spread`` (their ratio),
+    ``fastest_modulus`` (largest ``|l|`` of a decaying mode, 1/s, which
+    bounds an explicit method's stable step), ``horizon`` (s)
     and ``stiff`` (spread above 1e2 and the fastest rate times the horizon
     above 1e3); None without a finite Jacobian."""
     jac = np.asarray(jac, dtype=float)
@@ -96,7 +98,10 @@ def _stiffness(jac, horizon):
     nz = mag[mag > 0]
     slow = float(nz.min()) if nz.size else 0.0
     spread = fast / slow if slow > 0 else (math.inf if fast > 0 else 1.0)
-    return dict(fastest_rate=fast, slowest_rate=slow, spread=spread, horizon=float(horizon),
+    decaying = mag[lam.real < 0]
+    return dict(fastest_rate=fast, slowest_rate=slow, spread=spread,
+                fastest_modulus=float(decaying.max()) if decaying.size else 0.0,
+                horizon=float(horizon),
                 stiff=bool(spread > 1e2 and fast * horizon > 1e3))
 
 
@@ -146,7 +151,7 @@ def choose_method(jac, t_end):
 
 #: the explicit method's steps are checked for stiffness every this many steps
 STIFFNESS_CHECK_STEPS = 32
-#: a step is held by stability when it times the fastest decay rate exceeds this
+#: a step is held by stability when it times the largest modulus of a decaying mode exceeds this
 #: (the stability boundary of RK45 on the negative real axis is about 3.3; steps
 #: limited by accuracy on an active mode stay well below 1 at the usual tolerances)
 STABILITY_HELD = 1.5
@@ -155,23 +160,78 @@ STEPS_LEFT_TO_SWITCH = 100
 
 
 # ----------------------------------------------------------------- engine
+@checked_arguments
+def budget_error(budget, limit, t, steps, name=None):
+    """The :class:`SimulationError` of a reached budget of :func:`simulate`.
+
+    Its message names the budget as the caller set it: ``name`` (a
+    command-line flag such as ``"--max-wall-time"``), by default the
+    keyword ``budget``; the exception carries ``budget`` (the keyword),
+    ``limit``, ``t`` and ``steps``, so that a caller that exposes the
+    budgets under other names can reword it with this function.
+
+    Parameters
+    ----------
+    budget : str
+        ``"max_steps"`` or ``"max_wall_time"``.
+    limit : float
+        The bound that was reached.
+    t : float
+        The simulated time reached, s.
+    steps : int
+        The solver steps taken.
+    name : str, optional
+        How the caller named the budget (default ``budget + "="``).
+
+    Returns
+    -------
+    SimulationError
+
+    Examples
+    --------
+    >>> e = budget_error("max_wall_time", 1.0, 0.25, 310, name="--max-wall-time")
+    >>> str(e)
+    'wall-time bound reached: --max-wall-time 1.0 s of integration elapsed by t=0.25 s after 310 steps (raise --max-wall-time)'
+    >>> e.budget, e.limit, e.steps
+    ('max_wall_time', 1.0, 310)
+    """
+    if budget not in ("max_steps", "max_wall_time"):
+        raise ArgumentError(f"budget_error(): budget must be 'max_steps' or 'max_wall_time', "
+                            f"got {budget!r}")
+    shown, raise_ = (f"{name} ", name) if name else (f"{budget}=", f"{budget}=")
+    if budget == "max_steps":
+        exc = SimulationError(
+            f"step bound reached: {shown}{limit} steps taken by t={t:.6g} s (raise {raise_}, or "
+            "look for chattering or a stiff model on an explicit method)")
+    else:
+        exc = SimulationError(
+            f"wall-time bound reached: {shown}{limit} s of integration elapsed by t={t:.6g} s "
+            f"after {steps} steps (raise {raise_})")
+    exc.budget, exc.limit, exc.t, exc.steps = budget, limit, float(t), int(steps)
+    return exc
+
+
 class _Budget:
-    def __init__(self, max_steps, max_wall_time):
+    """The step and wall-time bounds of a run.  The wall time counts the
+    integration only: the time spent deriving a mode and generating its
+    code (``excluded()``, the engine's count) is left out."""
+
+    def __init__(self, max_steps, max_wall_time, excluded=None):
         self.max_steps = max_steps
         self.max_wall_time = max_wall_time
         self.steps = 0
         self.start = time.perf_counter()
+        self.excluded = excluded or (lambda: 0.0)  # seconds not counted, so far
+
+    def elapsed(self):
+        """Seconds of integration so far."""
+        return time.perf_counter() - self.start - self.excluded()
 
     def check(self, t):
         if self.steps >= self.max_steps:
-            raise SimulationError(
-                f"step bound reached: max_steps={self.max_steps} steps taken by t={t:.6g} s "
-                "(raise max_steps=, or look for chattering or a stiff model on an explicit method)")
-        el = time.perf_counter() - self.start
-        if el > self.max_wall_time:
-            raise SimulationError(
-                f"wall-time bound reached: max_wall_time={self.max_wall_time} s elapsed by "
-                f"t={t:.6g} s after {self.steps} steps (raise max_wall_time=)")
+            raise budget_error("max_steps", self.max_steps, t, self.steps)
+        if self.elapsed() > self.max_wall_time:
+            raise budget_error("max_wall_time", self.max_wall_time, t, self.steps)
 
 
 class _Binding:
@@ -226,6 +286,7 @@ class _Engine:
         self.params, self.inputs = self._split(params, inputs)
         self._bindings = {}
         self._maps = {}
+        self.setup_time = 0.0  # seconds spent deriving modes and generating code
 
     def _split(self, params, inputs):
         if params is not None and not hasattr(params, "items"):
@@ -281,6 +342,13 @@ class _Engine:
         key = (frozenset(stuck), tuple(sorted(dirs)))
         if key in self._bindings:
             return self._bindings[key]
+        start = time.perf_counter()
+        try:
+            return self._new_binding(key)
+        finally:  # deriving a mode and generating its code is not integration time
+            self.setup_time += time.perf_counter() - start
+
+    def _new_binding(self, key):
         if self.hybrid is None:
             mode = None
             model = self.base
@@ -371,7 +439,9 @@ class _Engine:
                     else:
                         raise ModelError(f"state {s} of a stick-slip mode has no value in another "
                                          "mode")
+                start = time.perf_counter()
                 self._maps[k] = src.bound.function(exprs, "mode map")
+                self.setup_time += time.perf_counter() - start
         return self._maps[k]
 
     def model_of(self, b):
@@ -971,7 +1041,13 @@ def simulate(model, t_end, x0=None, inputs=None, params=None, *, outputs=None, m
     max_steps : int
         Bound on the number of solver steps (all modes together).
     max_wall_time : float
-        Bound on the wall time, s.
+        Bound on the wall time of the integration, s: deriving the model
+        (and each friction mode) and generating its code are not counted.
+        A reached budget is a :class:`SimulationError` made by
+        :func:`budget_error` (it carries ``budget``, ``limit``, ``t`` and
+        ``steps``; a caller that exposes the budgets under other names,
+        such as the command line's ``--max-wall-time``, rewords it with
+        ``budget_error(e.budget, e.limit, e.t, e.steps, name=...)``).
     backend : str
         ``"numpy"`` (default, always available) or ``"numba"`` (compiled
         right-hand side and Jacobian; optional extra ``lineargraph[numba]``;
@@ -1020,7 +1096,7 @@ def simulate(model, t_end, x0=None, inputs=None, params=None, *, outputs=None, m
     eng = _Engine(model, outputs, params, inputs, backend)
     names = [str(s) for s in eng.base.states]
     x = _as_x0(x0, names)
-    budget = _Budget(opts["max_steps"], opts["max_wall_time"])
+    budget = _Budget(opts["max_steps"], opts["max_wall_time"], lambda: eng.setup_time)
 
     # initial mode (at t = 0: an input without a value there is named)
     try:
@@ -1094,7 +1170,7 @@ def simulate(model, t_end, x0=None, inputs=None, params=None, *, outputs=None, m
         if not h < 0.5 * seg_opts["max_step"] or (t_end - tt) / h < STEPS_LEFT_TO_SWITCH:
             return None
         est = _stiffness(_jacobian_at(bb, tt, xx), t_end - tt)
-        if est is None or est["fastest_rate"] * h < STABILITY_HELD:
+        if est is None or est["fastest_modulus"] * h < STABILITY_HELD:
             return None
         return dict(est, step=float(h))
 
@@ -1119,7 +1195,7 @@ def simulate(model, t_end, x0=None, inputs=None, params=None, *, outputs=None, m
         if ev == _STIFF:
             est = found[-1]
             switch(t_new, f"stiff (the explicit steps were held at {_duration(est['step'])} by "
-                          f"a time constant of {_duration(1 / est['fastest_rate'])}, with "
+                          f"a mode of time scale {_duration(1 / est['fastest_modulus'])}, with "
                           f"{_duration(t_end - t_new)} to go)", est)
             t, xm = t_new, x_new
             if t >= t_end:
@@ -1156,7 +1232,7 @@ def simulate(model, t_end, x0=None, inputs=None, params=None, *, outputs=None, m
         t = t_new
         if t >= t_end:
             break
-    wall = time.perf_counter() - budget.start
+    wall = budget.elapsed()
     return _result(eng, T, X, M, method, info, nfev, njev, budget.steps, events, wall, choices)
 
 

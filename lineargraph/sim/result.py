@@ -164,6 +164,7 @@ class SimulationResult:
         stiffness estimate it was made from: ``fastest_rate`` (largest
         decay rate of the Jacobian's eigenvalues, 1/s), ``slowest_rate``
         (smallest non-zero modulus, 1/s), ``spread`` (their ratio),
+        ``fastest_modulus`` (largest modulus of a decaying mode, 1/s),
         ``horizon`` (the time left, s), ``stiff``, and ``step`` (s, the
         explicit method's step when it was found held by stability).
     status, message : str or None
