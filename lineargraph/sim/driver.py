@@ -61,7 +61,8 @@ from ..core.classification import t as T_SYMBOL
 from . import friction
 from .result import SimulationResult, unit_of
 
-__all__ = ["simulate", "SimulationResult", "choose_method", "unit_of", "budget_error"]
+__all__ = ["simulate", "SimulationResult", "choose_method", "unit_of", "budget_error",
+           "output_grid"]
 
 _METHODS = {"RK45": integrate.RK45, "RK23": integrate.RK23, "DOP853": integrate.DOP853,
             "Radau": integrate.Radau, "BDF": integrate.BDF, "LSODA": integrate.LSODA}
@@ -630,6 +631,82 @@ def event_resolution(inputs, t_end, max_step=math.inf):
     return dt, breaks
 
 
+# ------------------------------------------------------------ output grid
+#: the most output times :func:`simulate` reports on a ``dt`` or ``n_points`` grid
+MAX_POINTS = 10_000_000
+
+
+@checked_arguments
+def output_grid(t_end, *, dt=None, n_points=None, t_eval=None):
+    """The output times of :func:`simulate` for ``dt=`` or ``n_points=``:
+    from 0 to ``t_end``, ``t_end`` always included; None when neither is
+    given (``t_eval``, if any, is the caller's).
+
+    Parameters
+    ----------
+    t_end : float
+        The horizon, s (checked by the caller).
+    dt : float, optional
+        Spacing: ``0, dt, 2 dt, ...`` and ``t_end`` (a last point closer
+        than ``1e-9 dt`` to ``t_end`` is ``t_end`` itself).
+    n_points : int, optional
+        Number of equally spaced times, ``>= 2``.
+    t_eval : sequence, optional
+        Only checked to be absent when ``dt`` or ``n_points`` is given.
+
+    Returns
+    -------
+    ndarray or None
+
+    Raises
+    ------
+    ArgumentError
+        Naming the keyword: not finite, not positive, ``n_points`` below 2
+        or not an integer, more than :data:`MAX_POINTS` points, or two of
+        ``t_eval``, ``dt``, ``n_points`` given together.
+
+    Examples
+    --------
+    >>> output_grid(1.0, dt=0.25).tolist()
+    [0.0, 0.25, 0.5, 0.75, 1.0]
+    >>> output_grid(1.0, dt=0.4).tolist()
+    [0.0, 0.4, 0.8, 1.0]
+    >>> output_grid(1.0, n_points=3).tolist()
+    [0.0, 0.5, 1.0]
+    >>> output_grid(1.0, dt=0.0)
+    Traceback (most recent call last):
+    ...
+    lineargraph.exceptions.ArgumentError: simulate(): dt must be a positive finite number of seconds, got 0.0
+    """
+    given = [k for k, v in (("t_eval", t_eval), ("dt", dt), ("n_points", n_points))
+             if v is not None]
+    if len(given) > 1:
+        raise ArgumentError(f"simulate(): give one of t_eval, dt and n_points, not "
+                            f"{' and '.join(given)}")
+    if dt is not None:
+        if (isinstance(dt, bool) or not isinstance(dt, numbers.Real) or not math.isfinite(dt)
+                or dt <= 0):
+            raise ArgumentError(f"simulate(): dt must be a positive finite number of seconds, "
+                                f"got {reprlib.repr(dt)}")
+        n = t_end / float(dt)
+        if n + 1 > MAX_POINTS:
+            raise ArgumentError(f"simulate(): dt={dt!r} gives {n:.3g} points over t_end={t_end:g}"
+                                f" s, more than MAX_POINTS={MAX_POINTS}; give a larger dt")
+        k = np.arange(math.floor(n * (1 + 1e-12)) + 1)
+        grid = k * float(dt)
+        grid = grid[grid < t_end * (1 - 1e-12) - 1e-9 * float(dt)] if grid.size else grid
+        return np.append(grid, t_end)
+    if n_points is not None:
+        if (isinstance(n_points, bool) or not isinstance(n_points, numbers.Integral)
+                or n_points < 2 or n_points > MAX_POINTS):
+            raise ArgumentError(f"simulate(): n_points must be an integer from 2 to "
+                                f"MAX_POINTS={MAX_POINTS}, got {reprlib.repr(n_points)}")
+        grid = np.linspace(0.0, t_end, int(n_points))
+        grid[-1] = t_end
+        return grid
+    return None
+
+
 # ------------------------------------------------------------- stepping
 def _crossed(g_old, g_new, direction):
     if direction > 0:
@@ -996,8 +1073,8 @@ def integrate_ode(fun, x0, t, *, t0=0.0, jac=None, method="RK45", rtol=1e-6, ato
 
 
 def simulate(model, t_end, x0=None, inputs=None, params=None, *, outputs=None, method=None,
-             rtol=1e-6, atol=1e-9, max_step=None, first_step=None, t_eval=None,
-             max_steps=200_000, max_wall_time=120.0, backend="numpy", **kwargs):
+             rtol=1e-6, atol=1e-9, max_step=None, first_step=None, t_eval=None, dt=None,
+             n_points=None, max_steps=200_000, max_wall_time=120.0, backend="numpy", **kwargs):
     """Simulate a model from ``t = 0`` to ``t_end``.
 
     Parameters
@@ -1038,6 +1115,16 @@ def simulate(model, t_end, x0=None, inputs=None, params=None, *, outputs=None, m
     t_eval : sequence, optional
         Report only these times (from the dense output); by default every
         accepted step and both sides of each event.
+    dt : float, optional
+        Report on the grid ``0, dt, 2 dt, ...`` and ``t_end`` (always
+        included), and both sides of each event (the state just before
+        and just after a mode switch, at the same time), interpolated from
+        the solver's dense output in every mode.  Exclusive with
+        ``t_eval`` and ``n_points``; at most :data:`MAX_POINTS` points.
+    n_points : int, optional
+        Report on ``n_points`` equally spaced times from 0 to ``t_end``
+        (both included; ``n_points >= 2``), and both sides of each event,
+        as for ``dt``.
     max_steps : int
         Bound on the number of solver steps (all modes together).
     max_wall_time : float
@@ -1066,7 +1153,10 @@ def simulate(model, t_end, x0=None, inputs=None, params=None, *, outputs=None, m
     ParameterError
         For an unknown parameter name or a non-finite value.
     ArgumentError
-        For an unknown keyword argument or ``params`` that is not a dict.
+        For an unknown keyword argument, ``params`` that is not a dict, or
+        a bad ``dt`` or ``n_points`` (not finite, not positive, fewer than
+        two points, more than :data:`MAX_POINTS`, or given with
+        ``t_eval`` or each other); the message names the keyword.
 
     Examples
     --------
@@ -1090,6 +1180,10 @@ def simulate(model, t_end, x0=None, inputs=None, params=None, *, outputs=None, m
                                   f"{', '.join(map(str, t_eval[~np.isfinite(t_eval)]))}")
         if t_eval.size == 0 or np.any(np.diff(t_eval) <= 0) or t_eval[0] < 0 or t_eval[-1] > t_end:
             raise SimulationError("t_eval must be increasing times within [0, t_end]")
+    grid = output_grid(t_end, dt=dt, n_points=n_points, t_eval=t_eval)
+    sides = grid is not None  # a requested grid also gets both sides of each event
+    if sides:
+        t_eval = grid
 
     if isinstance(model, LTI):  # a numeric LTI: simulated as the linear model of its numbers
         model = model.to_state_model()
@@ -1220,7 +1314,16 @@ def simulate(model, t_end, x0=None, inputs=None, params=None, *, outputs=None, m
             dirs[name] = 1.0 if kind == "break+" else -1.0
         # a slipping element reaching zero velocity sticks if its constraint force is
         # within the static limit (else it slides on in the direction of that force)
+        b_before = b
         b, xm = eng.settle(t_new, x_base, stuck, dirs)
+        if sides:  # the grid with the state just before and just after the switch
+            if not (T and T[-1] == t_new and M[-1] == b_before.key):
+                T.append(float(t_new))
+                X.append(x_base)
+                M.append(b_before.key)
+            T.append(float(t_new))
+            X.append(to_base(b, t_new, xm))
+            M.append(b.key)
         if auto and method not in _IMPLICIT:  # the new mode judged at the switch state
             est = _stiffness(_jacobian_at(b, t_new, xm), t_end - t_new)
             if est is not None and est["stiff"]:

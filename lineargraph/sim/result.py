@@ -452,15 +452,26 @@ class SimulationResult:
         ----------
         path : str, path or file
             Where to write (as :func:`numpy.savetxt`); a header row names
-            the columns.
+            the columns with their units, as :meth:`label` writes them
+            (``t [s]``, ``U_m_ge [m/s]``; a name alone when its unit is
+            unknown).
         variables : sequence of str, optional
             Extra columns: branch variables or expressions (anything
             ``r[name]`` gives).
+
+        Examples
+        --------
+        >>> import io
+        >>> r = SimulationResult([0.0, 1.0], [[0.0], [0.5]], states=("U_m",))
+        >>> buf = io.StringIO(); r.to_csv(buf); print(buf.getvalue().strip())
+        t [s],U_m [m/s]
+        0,0
+        1,0.5
         """
         cols = self._columns(variables)
         data = np.column_stack([self.t] + [self[c] for c in cols])
-        np.savetxt(path, data, delimiter=",", header=",".join(["t"] + cols), comments="",
-                   fmt="%.12g")
+        header = ",".join(["t [s]"] + [self.label(c) for c in cols])
+        np.savetxt(path, data, delimiter=",", header=header, comments="", fmt="%.12g")
 
     # -------------------------------------------------------------- plot
     @checked_arguments

@@ -22,7 +22,10 @@ def test_csv_header_matches_equations_json_and_plot(tmp_path, capsys):
     assert "events" in text and "wrote" in text
     with open(out_csv) as fh:
         rows = list(csv.reader(fh))
-    assert rows[0] == ["t"] + states
+    # the header names the columns as the equations do, each with its unit
+    assert [h.split(" [")[0] for h in rows[0]] == ["t"] + states
+    assert rows[0][0] == "t [s]" and rows[0][1 + states.index("U_m_ge")] == "U_m_ge [m/s]"
+    assert rows[0][1 + states.index("i_L")] == "i_L [A]"
     data = np.array(rows[1:], dtype=float)
     assert data[0, 0] == 0.0 and data[-1, 0] == 0.5
     # every stick and slip shows: rows where the growing element is exactly at rest and moving
@@ -81,7 +84,7 @@ def test_a_builtin_model_by_name_through_every_subcommand(tmp_path, capsys):
                  str(tmp_path / "rlc.csv")]) == 0
     with open(tmp_path / "rlc.csv") as fh:
         rows = list(csv.reader(fh))
-    assert rows[0][:3] == ["t", "i_L", "V_C"]
+    assert rows[0][:3] == ["t [s]", "i_L [A]", "V_C [V]"]
     assert main(["check", "two_tanks"]) == 0
     capsys.readouterr()
     assert main(["equations", "no_such_builtin"]) == 2

@@ -163,9 +163,12 @@ def test_to_dataframe_and_csv(results, tmp_path):
     assert list(sdf.columns) == ["V_C", "V_R", "dV_R/dR", "dV_R/dC"]
     assert isinstance(results["step_response"].to_dataframe(), pd.DataFrame)
     results["simulate_linear"].to_csv(tmp_path / "r.csv", variables=["i_R"])
-    data = np.genfromtxt(tmp_path / "r.csv", delimiter=",", names=True)
-    assert data.dtype.names == ("t", "V_C", "V_R", "i_R")
-    np.testing.assert_allclose(data["i_R"], np.exp(-T) / 2, atol=1e-7)
+    with open(tmp_path / "r.csv") as fh:
+        header = fh.readline().strip().split(",")
+    assert [h.split(" [")[0] for h in header] == ["t", "V_C", "V_R", "i_R"]
+    assert header == ["t [s]", "V_C [V]", "V_R [V]", "i_R [A]"]  # units in the header
+    data = np.genfromtxt(tmp_path / "r.csv", delimiter=",", skip_header=1)
+    np.testing.assert_allclose(data[:, 3], np.exp(-T) / 2, atol=1e-7)
 
 
 def test_to_dataframe_without_pandas_names_the_extra(results, monkeypatch):
