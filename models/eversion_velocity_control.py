@@ -28,7 +28,10 @@ on which the PI loop reaches 3 mm/s.  ``corrected`` is ``thesis`` with the
 J1, J2 unit fix of chapter 4 (it does not change the back-EMF argument).
 
 ``build(parameter_set)`` returns the plant System (so ``lineargraph
-equations`` / ``simulate`` work on this file as on any model).
+equations`` works on this file as on any model).  ``SIMULATE =
+"thesis_loop"``: what this file says to simulate is the chapter-6 loop as
+the thesis ran it (``lineargraph.core.io.load_simulation(this file,
+parameter_set)`` returns ``thesis_loop(parameter_set)``).
 """
 
 import os
@@ -54,6 +57,9 @@ KP_THESIS = 5e6  # V/(m/s), 'Kp1=5000000'
 SETPOINT = 3e-3  # m/s, 'y4_des = 3*10^(-3)'
 V_MAX = 12.0  # V, the motor's nominal voltage
 PI_GAINS = {"Kp": 1000.0, "Ki": 1e5, "Tt": 0.01}  # V/(m/s), V/m, s
+
+# the system `lineargraph simulate` integrates for this file (lineargraph.core.io.load_simulation)
+SIMULATE = "thesis_loop"
 
 
 def build(parameter_set="thesis"):

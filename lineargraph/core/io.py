@@ -12,7 +12,15 @@ anything: expressions are read with
 
 A model file is Python (code, run when loaded): it defines
 ``build(parameter_set=...)`` returning a System, or a module-level
-``system``; :func:`load_model` imports it by path.  The model files that
+``system``; :func:`load_model` imports it by path.  A model file may also
+say which system ``lineargraph simulate`` integrates, when that is not the
+plain System (a closed loop around it, say): a module-level ``SIMULATE``,
+either a callable or the name of a function of the file, called like
+``build`` (with the parameter set when one is asked for) and returning a
+System, a StateModel or a controlled system
+(:mod:`lineargraph.analysis.controllers`); :func:`load_simulation` returns
+it (and :func:`load_model`'s System for a file without one).  For
+example the chapter-6 file sets ``SIMULATE = "thesis_loop"``.  The model files that
 ship with the package (the folder ``models/`` of the repository, installed
 as ``lineargraph.models``) are reached by name: :func:`builtin_models`
 lists them, ``load_model("eversion_robot")`` loads one.
@@ -46,6 +54,7 @@ __all__ = [
     "from_json",
     "load",
     "load_model",
+    "load_simulation",
     "save",
     "to_dict",
     "to_json",
@@ -258,6 +267,15 @@ def load_model(path: str | os.PathLike[str], parameter_set: str | None = None) -
     ...
     lineargraph.exceptions.ParseError: no model file 'eversion_robo' and no built-in model of that name; did you mean 'eversion_robot'? (built-in models: ...)
     """
+    path, mod = _import_model(path, parameter_set)
+    if mod is None:
+        return load(path)
+    return _system_of(path, mod, parameter_set)
+
+
+def _import_model(path, parameter_set):
+    """``(path, module)`` of a model file (the module None for a saved JSON
+    system), the name of a built-in model resolved to its file."""
     path = str(os.fspath(path))
     if not path.endswith((".py", ".json")) and os.sep not in path and "/" not in path \
             and not os.path.exists(path):
@@ -265,7 +283,7 @@ def load_model(path: str | os.PathLike[str], parameter_set: str | None = None) -
     if path.endswith(".json"):
         if parameter_set is not None:
             raise ParseError("a saved JSON system has no named parameter sets")
-        return load(path)
+        return path, None
     if not os.path.exists(path):
         raise ParseError(f"no model file {path!r}")
     name = "lineargraph_model_" + os.path.splitext(os.path.basename(path))[0]
@@ -274,13 +292,21 @@ def load_model(path: str | os.PathLike[str], parameter_set: str | None = None) -
         raise ParseError(f"cannot load model file {path!r} (expected a .py or .json file)")
     mod = importlib.util.module_from_spec(spec)
     _run_model_code(path, "running it", spec.loader.exec_module, mod)
+    return path, mod
+
+
+def _check_parameter_set(path, mod, parameter_set):
+    sets = getattr(mod, "PARAMETER_SETS", None)
+    if parameter_set is not None and sets is not None and parameter_set not in sets:
+        raise ParseError(f"model {path!r} has no parameter set {parameter_set!r}; "
+                         f"it has: {', '.join(sets)}")
+
+
+def _system_of(path, mod, parameter_set):
+    """The System of an imported model file: ``build()`` or ``system``."""
     if hasattr(mod, "build"):
-        sets = getattr(mod, "PARAMETER_SETS", None)
+        _check_parameter_set(path, mod, parameter_set)
         if parameter_set is not None:
-            if sets is not None and parameter_set not in sets:
-                raise ParseError(
-                    f"model {path!r} has no parameter set {parameter_set!r}; "
-                    f"it has: {', '.join(sets)}")
             system = _run_model_code(path, "build()", mod.build, parameter_set)
         else:
             system = _run_model_code(path, "build()", mod.build)
@@ -293,3 +319,93 @@ def load_model(path: str | os.PathLike[str], parameter_set: str | None = None) -
     if not isinstance(system, System):
         raise ParseError(f"model file {path!r}: build() did not return a System")
     return system
+
+
+def _is_simulable(obj):
+    """A System, a StateModel or a controlled system (duck-typed: a
+    ``system`` that is a System and a ``transform``; the controllers live
+    in a layer above this one)."""
+    from .model import StateModel
+    return isinstance(obj, (System, StateModel)) or (
+        isinstance(getattr(obj, "system", None), System) and callable(getattr(obj, "transform",
+                                                                              None)))
+
+
+@checked_arguments
+def load_simulation(path: str | os.PathLike[str], parameter_set: str | None = None) -> Any:
+    """What a model file says to simulate: its ``SIMULATE`` entry, or the
+    System of :func:`load_model` when it has none.
+
+    ``SIMULATE`` is a callable of the file or the name of one of its
+    functions (``SIMULATE = "thesis_loop"``), called with ``parameter_set``
+    when one is given (checked against the file's ``PARAMETER_SETS``) and
+    without arguments otherwise, and returning a System, a StateModel or a
+    controlled system (a closed loop of
+    :mod:`lineargraph.analysis.controllers`); ``lineargraph simulate``
+    integrates it.
+
+    Parameters
+    ----------
+    path : str
+        As for :func:`load_model`: a ``.py`` model file, a ``.json`` saved
+        system (which has no ``SIMULATE``) or a built-in model's name.
+    parameter_set : str, optional
+        The parameter set, as for :func:`load_model`.
+
+    Returns
+    -------
+    System, StateModel or controlled system
+
+    Raises
+    ------
+    ParseError
+        As :func:`load_model`; and naming the file and ``SIMULATE`` when the
+        entry is not a callable or a function name of the file, when the
+        named function does not exist, when calling it raises (the file's
+        line and the exception), or when it returns something that cannot
+        be simulated.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> path = os.path.join(tempfile.mkdtemp(), "rc.py")
+    >>> with open(path, "w") as fh:
+    ...     _ = fh.write(
+    ...         "import lineargraph as lg\\n"
+    ...         "def build():\\n"
+    ...         "    s = lg.System('RC'); s.voltage_source('Vs', 'a', value=1.0)\\n"
+    ...         "    s.resistor('R', 'a', 'b', 1.0); s.capacitor('C', 'b', value=1.0)\\n"
+    ...         "    return s\\n"
+    ...         "def as_model():\\n"
+    ...         "    return build().state_model()\\n"
+    ...         "SIMULATE = 'as_model'\\n")
+    >>> type(load_simulation(path)).__name__, type(load_model(path)).__name__
+    ('StateModel', 'System')
+    """
+    path, mod = _import_model(path, parameter_set)
+    if mod is None:
+        return load(path)
+    if not hasattr(mod, "SIMULATE"):
+        return _system_of(path, mod, parameter_set)
+    entry = mod.SIMULATE
+    what = "SIMULATE"
+    if isinstance(entry, str):
+        fn = getattr(mod, entry, None)
+        if not callable(fn):
+            funcs = [k for k, v in vars(mod).items() if callable(v) and not k.startswith("_")
+                     and getattr(v, "__module__", None) == mod.__name__]
+            raise ParseError(f"model file {path!r}: SIMULATE = {entry!r} names no function of the "
+                             f"file{suggest(entry, funcs)}")
+        what = f"SIMULATE ({entry}())"
+    elif callable(entry):
+        fn = entry
+    else:
+        raise ParseError(f"model file {path!r}: SIMULATE must be a function of the file or its "
+                         f"name, got {type(entry).__name__}")
+    _check_parameter_set(path, mod, parameter_set)
+    args = () if parameter_set is None else (parameter_set,)
+    obj = _run_model_code(path, what, fn, *args)
+    if not _is_simulable(obj):
+        raise ParseError(f"model file {path!r}: {what} returned {type(obj).__name__}, not a "
+                         "System, a StateModel or a controlled system")
+    return obj
