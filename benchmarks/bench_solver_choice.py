@@ -9,7 +9,8 @@ its parameter sets, and for the closed loops of
 ``models/eversion_velocity_control.py`` (``thesis_loop`` on each parameter
 set, ``pi_loop`` on ``feasible``), the default run (``method=None``) and
 each of RK45, Radau, BDF and LSODA with the same tolerances (the defaults,
-``rtol=1e-6, atol=1e-9``) over the CLI's default horizon (5 s).  Columns:
+``rtol=1e-6, atol=1e-9``) over the CLI's default horizon (5 s), and the
+48-hour run of ``heated_room`` (a thermal model's own horizon).  Columns:
 solver steps (all modes), events, and for the default run the method it
 ended with, its steps over the best method's, and whether its events and
 final state agree with the best method's (``rtol=1e-3`` relative to the
@@ -34,19 +35,21 @@ METHODS = ("RK45", "Radau", "BDF", "LSODA")
 RTOL, ATOL = 1e-6, 1e-9
 
 
-def cases():
-    """``(label, model)`` of every built-in model and parameter set, and the
-    chapter-6 closed loops."""
+def cases(t_end):
+    """``(label, model, horizon)`` of every built-in model and parameter
+    set, the chapter-6 closed loops, and the 48-hour thermal run."""
     import importlib
     out = []
     for name in lg.builtin_models():
         mod = importlib.import_module(name)
         for ps in getattr(mod, "PARAMETER_SETS", {None: None}):
-            out.append((f"{name} [{ps}]" if ps else name, lg.load_model(name, parameter_set=ps)))
+            out.append((f"{name} [{ps}]" if ps else name, lg.load_model(name, parameter_set=ps),
+                        t_end))
     ev = importlib.import_module("eversion_velocity_control")
     for ps in ev.PARAMETER_SETS:
-        out.append((f"thesis_loop({ps!r})", ev.thesis_loop(ps)))
-    out.append(("pi_loop('feasible')", ev.pi_loop("feasible")))
+        out.append((f"thesis_loop({ps!r})", ev.thesis_loop(ps), t_end))
+    out.append(("pi_loop('feasible')", ev.pi_loop("feasible"), t_end))
+    out.append(("heated_room, 48 h", lg.load_model("heated_room"), 48 * 3600.0))
     return out
 
 
@@ -72,14 +75,17 @@ def same(a, b, t_end=5.0):
 def main(argv=None):
     ap = argparse.ArgumentParser()
     ap.add_argument("--t-end", type=float, default=5.0)
+    ap.add_argument("--case", default="", help="only the systems whose label contains this")
     args = ap.parse_args(argv)
     print(f"| system | default (method) | {' | '.join(METHODS)} | events | default / best | "
           "same events, final state |")
     print("| --- | --- |" + " ---: |" * len(METHODS) + " ---: | ---: | --- |")
     worst = 0.0
-    for label, model in cases():
-        res = {m: run(model, m, args.t_end) for m in METHODS}
-        d = run(model, None, args.t_end)
+    for label, model, t_end in cases(args.t_end):
+        if args.case not in label:
+            continue
+        res = {m: run(model, m, t_end) for m in METHODS}
+        d = run(model, None, t_end)
         ok = {m: r for m, r in res.items() if not isinstance(r, Exception)}
         best = min(ok, key=lambda m: ok[m].n_steps)
         cells = [f"{r.n_steps}" if m in ok else "fails" for m, r in res.items()]
@@ -90,7 +96,7 @@ def main(argv=None):
         ratio = d.n_steps / ok[best].n_steps
         worst = max(worst, ratio)
         print(f"| {label} | {d.n_steps} ({d.method}) | {' | '.join(cells)} | {d.n_events} | "
-              f"{ratio:.2f} (best {best}) | {'yes' if same(d, ok[best], args.t_end) else 'NO'} |")
+              f"{ratio:.2f} (best {best}) | {'yes' if same(d, ok[best], t_end) else 'NO'} |")
     print(f"\nworst default / best: {worst:.2f}")
 
 
