@@ -12,6 +12,13 @@ def model_path(name):
     return os.path.join(ROOT, "models", name)
 
 
+def model_files():
+    """Every model file of ``models/`` (its ``__init__.py`` is no model), sorted."""
+    folder = os.path.join(ROOT, "models")
+    return sorted(os.path.join(folder, f) for f in os.listdir(folder)
+                  if f.endswith(".py") and not f.startswith("_"))
+
+
 def S(names):
     """Symbols by name, plain (no assumptions) like the engine's."""
     return sp.symbols(names)

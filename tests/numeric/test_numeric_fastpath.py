@@ -1,6 +1,5 @@
 """The numeric fast path (lineargraph.numeric.fastpath) against the symbolic path."""
 
-import glob
 import os
 import random
 
@@ -11,10 +10,11 @@ import sympy as sp
 import lineargraph as lg
 from lineargraph.core.generators import msd_chain, rlc_ladder
 from lineargraph.numeric import LTI, numeric_state_space
+from helpers import model_files
 from systems import gear_two_inertias, rc
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-MODELS = sorted(glob.glob(os.path.join(ROOT, "models", "*.py")))
+MODELS = model_files()
 
 
 def symbolic_numbers(system, outputs=None):

@@ -2,7 +2,6 @@
 (lineargraph.numeric.metrics): every way of making an LTI gives the same
 numbers, and every consumer takes every one of them."""
 
-import glob
 import os
 import warnings
 
@@ -19,10 +18,11 @@ from lineargraph.numeric import LTI, metrics, numeric_state_space
 from lineargraph.sim.driver import SimulationResult
 from lineargraph.sim.linear import simulate_linear
 import systems
+from helpers import model_files
 from systems import rlc_series
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-MODELS = sorted(glob.glob(os.path.join(ROOT, "models", "*.py")))
+MODELS = model_files()
 
 
 def rc(R=2.0, C=0.5):

@@ -3,7 +3,6 @@ give, and the numeric fast path stays near-linear (a 2000-section ladder is
 derived in the default run, so a regression to quadratic shows as a slow
 suite; no timing is asserted)."""
 
-import glob
 import os
 
 import numpy as np
@@ -16,6 +15,7 @@ smod = importlib.import_module("lineargraph.core.reduction")  # the module, not 
 mmod = importlib.import_module("lineargraph.core.model")  # StateModel and its views
 from lineargraph.core.generators import msd_chain, rlc_ladder
 from lineargraph.numeric.fastpath import numeric_state_space
+from helpers import model_files
 from systems import gear_two_inertias, rc
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
@@ -23,7 +23,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 
 def _small_systems():
     out = {os.path.basename(p): lg.load_model(p)
-           for p in sorted(glob.glob(os.path.join(ROOT, "models", "*.py")))}
+           for p in model_files()}
     out["rlc4"] = rlc_ladder(4)
     out["rlc3-symbolic"] = rlc_ladder(3, values=None)
     out["msd4"] = msd_chain(4)
