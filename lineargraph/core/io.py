@@ -46,6 +46,7 @@ from typing import Any
 
 from .._api import checked_arguments, suggest
 from ..exceptions import LineargraphError, ParseError
+from .model import StateModel
 from .system import System
 
 __all__ = [
@@ -325,7 +326,6 @@ def _is_simulable(obj):
     """A System, a StateModel or a controlled system (duck-typed: a
     ``system`` that is a System and a ``transform``; the controllers live
     in a layer above this one)."""
-    from .model import StateModel
     return isinstance(obj, (System, StateModel)) or (
         isinstance(getattr(obj, "system", None), System) and callable(getattr(obj, "transform",
                                                                               None)))
