@@ -344,8 +344,9 @@ def test_decorated_functions_keep_signature_docstring_and_doctests():
     assert _checked(fn) and not _checked(fn.__wrapped__)
     assert inspect.signature(fn) == inspect.signature(fn.__wrapped__)
     assert str(inspect.signature(lg.analysis.modes)) == "(model, params=None, *, values=None)"
-    assert str(inspect.signature(System.branch)) == "(self, key)"
-    assert str(inspect.signature(System.from_dict)) == "(data)"
+    assert str(inspect.signature(System.branch)) == "(self, key: 'str') -> 'tuple[Node, Node, dict[str, Any]]'"
+    assert inspect.signature(System.branch) == inspect.signature(System.branch.__wrapped__)
+    assert str(inspect.signature(System.from_dict)) == "(data: 'Mapping[str, Any]') -> 'System'"
     assert (fn.__name__, fn.__module__, fn.__doc__) == \
         ("natural_frequencies", "lineargraph.numeric.metrics", fn.__wrapped__.__doc__)
     found = {t.name for t in doctest.DocTestFinder().find(metrics) if t.examples}
