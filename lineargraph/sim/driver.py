@@ -11,11 +11,18 @@ and in wall time and switches modes at events.
   with the parameter values folded in.
 * Inputs are numbers, sympy expressions of ``t`` (or strings of them) or
   Python callables ``u(t)``; by default the model's own source values.
-* The method is chosen from the stiffness at ``x0``: if the eigenvalues
-  of the Jacobian span more than two decades (largest modulus over
-  smallest non-zero real part) and the fastest one is more than a
-  thousand times faster than the horizon (``|l|max * t_end > 1e3``), the implicit ``Radau`` method with the analytic Jacobian is
-  used, otherwise ``RK45``.
+* The method is chosen from the stiffness at ``x0`` (:func:`choose_method`:
+  the implicit ``Radau`` with the analytic Jacobian when the Jacobian's
+  eigenvalues span more than two decades and the fastest is more than a
+  thousand times faster than the horizon, otherwise ``RK45``) and judged
+  again along the run: at each mode switch (the new mode's Jacobian at the
+  switch state, over the time left) and every
+  :data:`STIFFNESS_CHECK_STEPS` explicit steps, where steps held by
+  stability (step times the largest modulus of a decaying mode above
+  :data:`STABILITY_HELD`, with at least :data:`STEPS_LEFT_TO_SWITCH` such
+  steps to go) switch the run to ``Radau`` for the rest of it.
+  ``method_info`` says which method and why in words, ``method_choices``
+  holds the numbers.
 * The result gives every state and output by name, every branch variable
   on request (from the model's observed expressions), ``to_dataframe()``
   and ``plot()``.
@@ -54,16 +61,72 @@ from ..core.classification import t as T_SYMBOL
 from . import friction
 from .result import SimulationResult, unit_of
 
-__all__ = ["simulate", "SimulationResult", "choose_method", "unit_of"]
+__all__ = ["simulate", "SimulationResult", "choose_method", "unit_of", "budget_error",
+           "output_grid"]
 
 _METHODS = {"RK45": integrate.RK45, "RK23": integrate.RK23, "DOP853": integrate.DOP853,
             "Radau": integrate.Radau, "BDF": integrate.BDF, "LSODA": integrate.LSODA}
 _IMPLICIT = {"Radau", "BDF", "LSODA"}
 
+def _duration(s):
+    """A time span in plain units: ``0.3 s``, ``2 ms``, ``80 us``, ``2.5 h``."""
+    s = float(s)
+    if not math.isfinite(s):
+        return "infinite"
+    for unit, f in (("h", 3600.0), ("min", 60.0), ("s", 1.0), ("ms", 1e-3), ("us", 1e-6),
+                    ("ns", 1e-9)):
+        if abs(s) >= f or unit == "ns":
+            return f"{s / f:.3g} {unit}"
+    return f"{s:.3g} s"  # pragma: no cover
+
+
+def _stiffness(jac, horizon):
+    """The stiffness estimate from a Jacobian over a horizon: a dict of
+    ``fastest_rate`` (largest decay rate ``|Re l|``, 1/s), ``slowest_rate``
+    (smallest non-zero ``|l|``), ``spread`` (their ratio),
+    ``fastest_modulus`` (largest ``|l|`` of a decaying mode, 1/s, which
+    bounds an explicit method's stable step), ``horizon`` (s)
+    and ``stiff`` (spread above 1e2 and the fastest rate times the horizon
+    above 1e3); None without a finite Jacobian."""
+    jac = np.asarray(jac, dtype=float)
+    if jac.size == 0 or not np.all(np.isfinite(jac)):
+        return None
+    lam = np.linalg.eigvals(jac)
+    # fastest decay against the slowest mode (by magnitude, so that a slow
+    # oscillation with a tiny real part still counts as slow)
+    fast = float(np.abs(lam.real).max()) if lam.size else 0.0
+    mag = np.abs(lam)
+    nz = mag[mag > 0]
+    slow = float(nz.min()) if nz.size else 0.0
+    spread = fast / slow if slow > 0 else (math.inf if fast > 0 else 1.0)
+    decaying = mag[lam.real < 0]
+    return dict(fastest_rate=fast, slowest_rate=slow, spread=spread,
+                fastest_modulus=float(decaying.max()) if decaying.size else 0.0,
+                horizon=float(horizon),
+                stiff=bool(spread > 1e2 and fast * horizon > 1e3))
+
+
+def _scales(est):
+    """The time scales of a stiffness estimate, in words."""
+    fast, slow = est["fastest_rate"], est["slowest_rate"]
+    if fast <= 0 and slow <= 0:
+        return f"no dynamics that decay or oscillate over a {_duration(est['horizon'])} run"
+    lo = _duration(1.0 / fast) if fast > 0 else _duration(1.0 / slow)
+    hi = _duration(1.0 / slow) if slow > 0 else "infinite"
+    return f"time scales from {lo} to {hi} over a {_duration(est['horizon'])} run"
+
+
 @checked_arguments
 def choose_method(jac, t_end):
     """``(method, info)`` from the eigenvalues of the Jacobian ``jac``
-    (an array) at the initial state.
+    (an array) at the initial state: ``Radau`` when the model is stiff
+    there (the eigenvalues span more than two decades, largest decay rate
+    over smallest modulus, and the fastest is more than a thousand times
+    faster than the horizon), else ``RK45``; ``info`` says why in words.
+
+    :func:`simulate` judges again along the run (at each mode switch and
+    when the explicit method's steps are held by stability), see its
+    ``method`` parameter.
 
     Parameters
     ----------
@@ -75,46 +138,101 @@ def choose_method(jac, t_end):
     Examples
     --------
     >>> import numpy as np
-    >>> choose_method(np.array([[-1e4, 0], [0, -1.0]]), 10.0)[0]
-    'Radau'
-    >>> choose_method(np.array([[-2.0, 0], [0, -1.0]]), 10.0)[0]
-    'RK45'
+    >>> choose_method(np.array([[-1e4, 0], [0, -1.0]]), 10.0)
+    ('Radau', 'Radau: stiff (time scales from 100 us to 1 s over a 10 s run)')
+    >>> choose_method(np.array([[-2.0, 0], [0, -1.0]]), 10.0)
+    ('RK45', 'RK45: not stiff (time scales from 500 ms to 1 s over a 10 s run)')
     """
-    jac = np.asarray(jac, dtype=float)
-    if jac.size == 0 or not np.all(np.isfinite(jac)):
-        return "RK45", "no finite Jacobian at x0"
-    lam = np.linalg.eigvals(jac)
-    # fastest decay against the slowest mode (by magnitude, so that a slow
-    # oscillation with a tiny real part still counts as slow)
-    fast = float(np.abs(lam.real).max()) if lam.size else 0.0
-    mag = np.abs(lam)
-    nz = mag[mag > 0]
-    slow = float(nz.min()) if nz.size else 0.0
-    spread = fast / slow if slow > 0 else (math.inf if fast > 0 else 1.0)
-    stiff = spread > 1e2 and fast * t_end > 1e3
-    info = (f"Jacobian eigenvalues at x0: smallest |l| {slow:.3g} 1/s, largest |Re l| {fast:.3g} 1/s "
-            f"(spread {spread:.3g}; fastest x horizon {fast * t_end:.3g})")
-    return ("Radau" if stiff else "RK45"), info
+    est = _stiffness(jac, t_end)
+    if est is None:
+        return "RK45", "RK45: no finite Jacobian at the initial state to judge stiffness by"
+    method = "Radau" if est["stiff"] else "RK45"
+    return method, f"{method}: {'stiff' if est['stiff'] else 'not stiff'} ({_scales(est)})"
+
+
+#: the explicit method's steps are checked for stiffness every this many steps
+STIFFNESS_CHECK_STEPS = 32
+#: a step is held by stability when it times the largest modulus of a decaying mode exceeds this
+#: (the stability boundary of RK45 on the negative real axis is about 3.3; steps
+#: limited by accuracy on an active mode stay well below 1 at the usual tolerances)
+STABILITY_HELD = 1.5
+#: switching pays when at least this many steps of that size remain
+STEPS_LEFT_TO_SWITCH = 100
 
 
 # ----------------------------------------------------------------- engine
+@checked_arguments
+def budget_error(budget, limit, t, steps, name=None):
+    """The :class:`SimulationError` of a reached budget of :func:`simulate`.
+
+    Its message names the budget as the caller set it: ``name`` (a
+    command-line flag such as ``"--max-wall-time"``), by default the
+    keyword ``budget``; the exception carries ``budget`` (the keyword),
+    ``limit``, ``t`` and ``steps``, so that a caller that exposes the
+    budgets under other names can reword it with this function.
+
+    Parameters
+    ----------
+    budget : str
+        ``"max_steps"`` or ``"max_wall_time"``.
+    limit : float
+        The bound that was reached.
+    t : float
+        The simulated time reached, s.
+    steps : int
+        The solver steps taken.
+    name : str, optional
+        How the caller named the budget (default ``budget + "="``).
+
+    Returns
+    -------
+    SimulationError
+
+    Examples
+    --------
+    >>> e = budget_error("max_wall_time", 1.0, 0.25, 310, name="--max-wall-time")
+    >>> str(e)
+    'wall-time bound reached: --max-wall-time 1.0 s of integration elapsed by t=0.25 s after 310 steps (raise --max-wall-time)'
+    >>> e.budget, e.limit, e.steps
+    ('max_wall_time', 1.0, 310)
+    """
+    if budget not in ("max_steps", "max_wall_time"):
+        raise ArgumentError(f"budget_error(): budget must be 'max_steps' or 'max_wall_time', "
+                            f"got {budget!r}")
+    shown, raise_ = (f"{name} ", name) if name else (f"{budget}=", f"{budget}=")
+    if budget == "max_steps":
+        exc = SimulationError(
+            f"step bound reached: {shown}{limit} steps taken by t={t:.6g} s (raise {raise_}, or "
+            "look for chattering or a stiff model on an explicit method)")
+    else:
+        exc = SimulationError(
+            f"wall-time bound reached: {shown}{limit} s of integration elapsed by t={t:.6g} s "
+            f"after {steps} steps (raise {raise_})")
+    exc.budget, exc.limit, exc.t, exc.steps = budget, limit, float(t), int(steps)
+    return exc
+
+
 class _Budget:
-    def __init__(self, max_steps, max_wall_time):
+    """The step and wall-time bounds of a run.  The wall time counts the
+    integration only: the time spent deriving a mode and generating its
+    code (``excluded()``, the engine's count) is left out."""
+
+    def __init__(self, max_steps, max_wall_time, excluded=None):
         self.max_steps = max_steps
         self.max_wall_time = max_wall_time
         self.steps = 0
         self.start = time.perf_counter()
+        self.excluded = excluded or (lambda: 0.0)  # seconds not counted, so far
+
+    def elapsed(self):
+        """Seconds of integration so far."""
+        return time.perf_counter() - self.start - self.excluded()
 
     def check(self, t):
         if self.steps >= self.max_steps:
-            raise SimulationError(
-                f"step bound reached: max_steps={self.max_steps} steps taken by t={t:.6g} s "
-                "(raise max_steps=, or look for chattering or a stiff model on an explicit method)")
-        el = time.perf_counter() - self.start
-        if el > self.max_wall_time:
-            raise SimulationError(
-                f"wall-time bound reached: max_wall_time={self.max_wall_time} s elapsed by "
-                f"t={t:.6g} s after {self.steps} steps (raise max_wall_time=)")
+            raise budget_error("max_steps", self.max_steps, t, self.steps)
+        if self.elapsed() > self.max_wall_time:
+            raise budget_error("max_wall_time", self.max_wall_time, t, self.steps)
 
 
 class _Binding:
@@ -174,6 +292,7 @@ class _Engine:
         self.params, self.inputs = self._split(params, inputs)
         self._bindings = {}
         self._maps = {}
+        self.setup_time = 0.0  # seconds spent deriving modes and generating code
 
     def _split(self, params, inputs):
         if params is not None and not hasattr(params, "items"):
@@ -241,6 +360,13 @@ class _Engine:
         key = (frozenset(stuck), tuple(sorted(dirs)))
         if key in self._bindings:
             return self._bindings[key]
+        start = time.perf_counter()
+        try:
+            return self._new_binding(key)
+        finally:  # deriving a mode and generating its code is not integration time
+            self.setup_time += time.perf_counter() - start
+
+    def _new_binding(self, key):
         if self.hybrid is None:
             mode = None
             model = self.base
@@ -331,7 +457,9 @@ class _Engine:
                     else:
                         raise ModelError(f"state {s} of a stick-slip mode has no value in another "
                                          "mode")
+                start = time.perf_counter()
                 self._maps[k] = src.bound.function(exprs, "mode map")
+                self.setup_time += time.perf_counter() - start
         return self._maps[k]
 
     def model_of(self, b):
@@ -520,6 +648,82 @@ def event_resolution(inputs, t_end, max_step=math.inf):
     return dt, breaks
 
 
+# ------------------------------------------------------------ output grid
+#: the most output times :func:`simulate` reports on a ``dt`` or ``n_points`` grid
+MAX_POINTS = 10_000_000
+
+
+@checked_arguments
+def output_grid(t_end, *, dt=None, n_points=None, t_eval=None):
+    """The output times of :func:`simulate` for ``dt=`` or ``n_points=``:
+    from 0 to ``t_end``, ``t_end`` always included; None when neither is
+    given (``t_eval``, if any, is the caller's).
+
+    Parameters
+    ----------
+    t_end : float
+        The horizon, s (checked by the caller).
+    dt : float, optional
+        Spacing: ``0, dt, 2 dt, ...`` and ``t_end`` (a last point closer
+        than ``1e-9 dt`` to ``t_end`` is ``t_end`` itself).
+    n_points : int, optional
+        Number of equally spaced times, ``>= 2``.
+    t_eval : sequence, optional
+        Only checked to be absent when ``dt`` or ``n_points`` is given.
+
+    Returns
+    -------
+    ndarray or None
+
+    Raises
+    ------
+    ArgumentError
+        Naming the keyword: not finite, not positive, ``n_points`` below 2
+        or not an integer, more than :data:`MAX_POINTS` points, or two of
+        ``t_eval``, ``dt``, ``n_points`` given together.
+
+    Examples
+    --------
+    >>> output_grid(1.0, dt=0.25).tolist()
+    [0.0, 0.25, 0.5, 0.75, 1.0]
+    >>> output_grid(1.0, dt=0.4).tolist()
+    [0.0, 0.4, 0.8, 1.0]
+    >>> output_grid(1.0, n_points=3).tolist()
+    [0.0, 0.5, 1.0]
+    >>> output_grid(1.0, dt=0.0)
+    Traceback (most recent call last):
+    ...
+    lineargraph.exceptions.ArgumentError: simulate(): dt must be a positive finite number of seconds, got 0.0
+    """
+    given = [k for k, v in (("t_eval", t_eval), ("dt", dt), ("n_points", n_points))
+             if v is not None]
+    if len(given) > 1:
+        raise ArgumentError(f"simulate(): give one of t_eval, dt and n_points, not "
+                            f"{' and '.join(given)}")
+    if dt is not None:
+        if (isinstance(dt, bool) or not isinstance(dt, numbers.Real) or not math.isfinite(dt)
+                or dt <= 0):
+            raise ArgumentError(f"simulate(): dt must be a positive finite number of seconds, "
+                                f"got {reprlib.repr(dt)}")
+        n = t_end / float(dt)
+        if n + 1 > MAX_POINTS:
+            raise ArgumentError(f"simulate(): dt={dt!r} gives {n:.3g} points over t_end={t_end:g}"
+                                f" s, more than MAX_POINTS={MAX_POINTS}; give a larger dt")
+        k = np.arange(math.floor(n * (1 + 1e-12)) + 1)
+        grid = k * float(dt)
+        grid = grid[grid < t_end * (1 - 1e-12) - 1e-9 * float(dt)] if grid.size else grid
+        return np.append(grid, t_end)
+    if n_points is not None:
+        if (isinstance(n_points, bool) or not isinstance(n_points, numbers.Integral)
+                or n_points < 2 or n_points > MAX_POINTS):
+            raise ArgumentError(f"simulate(): n_points must be an integer from 2 to "
+                                f"MAX_POINTS={MAX_POINTS}, got {reprlib.repr(n_points)}")
+        grid = np.linspace(0.0, t_end, int(n_points))
+        grid[-1] = t_end
+        return grid
+    return None
+
+
 # ------------------------------------------------------------- stepping
 def _crossed(g_old, g_new, direction):
     if direction > 0:
@@ -530,7 +734,7 @@ def _crossed(g_old, g_new, direction):
 
 
 def _segment(fun, jac, evs, t0, x0, t_end, method, opts, budget, record, t_eval,
-             diagnose=None, sampling=(math.inf, ())):
+             diagnose=None, sampling=(math.inf, ()), stiff_check=None):
     """Integrate ``x' = fun(t, x)`` (Jacobian ``jac``, a function or an
     array, for the implicit methods) from ``t0`` until ``t_end`` or the
     first of the events ``evs``, within ``budget``; ``record(sol, t_old,
@@ -538,7 +742,10 @@ def _segment(fun, jac, evs, t0, x0, t_end, method, opts, budget, record, t_eval,
     or None, nfev, njev)``.  ``sampling = (dt, breaks)`` (from
     :func:`event_resolution`): the event functions are sampled at least
     every ``dt`` and at each breakpoint inside a step; a model without
-    states steps by ``dt`` (and ``max_step``).
+    states steps by ``dt`` (and ``max_step``).  ``stiff_check(t, x, h)``
+    (an explicit method only): called every :data:`STIFFNESS_CHECK_STEPS`
+    steps with the latest step ``h``; when it returns true the segment ends
+    there with the event index :data:`_STIFF`.
 
     An arithmetic error or a ``ValueError`` while evaluating (``1/t`` at
     ``t = 0``) is a :class:`SimulationError` giving the time, and the
@@ -566,7 +773,8 @@ def _segment(fun, jac, evs, t0, x0, t_end, method, opts, budget, record, t_eval,
             jacobian = jac
         kw["jac"] = jacobian
     try:
-        return _steps(rhs, evs, t0, x0, t_end, method, kw, budget, record, t_eval, sampling)
+        return _steps(rhs, evs, t0, x0, t_end, method, kw, budget, record, t_eval, sampling,
+                      stiff_check if method not in _IMPLICIT else None)
     except LineargraphError:
         raise
     except _EVALUATION_ERRORS as exc:
@@ -686,8 +894,12 @@ def _first_event(evs, sol, t_old, t_new, g_old, g_new, sampling):
     return None
 
 
+#: the "event" index of a segment ended because the explicit method's steps are held by stiffness
+_STIFF = -1
+
+
 def _steps(fun, evs, t0, x0, t_end, method, kw, budget, record, t_eval,
-           sampling=(math.inf, ())):
+           sampling=(math.inf, ()), stiff_check=None):
     """The stepping of :func:`_segment`, with the solver options ``kw``."""
     x0 = np.array(x0, dtype=float)
     if x0.size == 0:
@@ -695,6 +907,7 @@ def _steps(fun, evs, t0, x0, t_end, method, kw, budget, record, t_eval,
     else:
         solver = _METHODS[method](fun, t0, x0, t_end, **kw)
     g_old = [e[0](t0, x0) for e in evs]
+    n_taken = 0
     while True:
         budget.check(solver.t)
         msg = solver.step()
@@ -719,6 +932,10 @@ def _steps(fun, evs, t0, x0, t_end, method, kw, budget, record, t_eval,
         g_old = g_new
         if solver.status == "finished":
             return t_new, y_new, None, solver.nfev, solver.njev
+        n_taken += 1
+        if (stiff_check is not None and n_taken % STIFFNESS_CHECK_STEPS == 0
+                and stiff_check(t_new, y_new, t_new - t_old)):
+            return t_new, y_new, _STIFF, solver.nfev, solver.njev
 
 
 def _branch_values(eng, t, x, modes, name):
@@ -749,7 +966,7 @@ def _branch_values(eng, t, x, modes, name):
     return out
 
 
-def _result(eng, T, X, modes, method, info, nfev, njev, nsteps, events, wall):
+def _result(eng, T, X, modes, method, info, nfev, njev, nsteps, events, wall, choices=()):
     """The :class:`SimulationResult` of a run of ``eng``."""
     t = np.asarray(T, dtype=float)
     x = np.asarray(X, dtype=float).reshape(len(t), eng.base.order)
@@ -770,7 +987,7 @@ def _result(eng, T, X, modes, method, info, nfev, njev, nsteps, events, wall):
     return SimulationResult(
         t, x, states=model.states, y=y, outputs=outputs, u=inputs, inputs=model.inputs,
         name=model.name, kind="simulation", model=model, branch=branch, method=method,
-        method_info=info, status="finished", nfev=nfev, njev=njev, n_steps=nsteps, events=events,
+        method_info=info, method_choices=choices, status="finished", nfev=nfev, njev=njev, n_steps=nsteps, events=events,
         wall_time=wall, message=(f"reached t_end={t[-1]:.6g} s in {nsteps} steps, {len(events)} "
                                  f"events, {nfev} rhs evaluations ({method})"))
 
@@ -873,8 +1090,8 @@ def integrate_ode(fun, x0, t, *, t0=0.0, jac=None, method="RK45", rtol=1e-6, ato
 
 
 def simulate(model, t_end, x0=None, inputs=None, params=None, *, outputs=None, method=None,
-             rtol=1e-6, atol=1e-9, max_step=None, first_step=None, t_eval=None,
-             max_steps=200_000, max_wall_time=120.0, backend="numpy", **kwargs):
+             rtol=1e-6, atol=1e-9, max_step=None, first_step=None, t_eval=None, dt=None,
+             n_points=None, max_steps=200_000, max_wall_time=120.0, backend="numpy", **kwargs):
     """Simulate a model from ``t = 0`` to ``t_end``.
 
     Parameters
@@ -896,8 +1113,13 @@ def simulate(model, t_end, x0=None, inputs=None, params=None, *, outputs=None, m
     outputs : sequence of str, optional
         Output expressions of branch variables.
     method : str, optional
-        ``RK45``, ``RK23``, ``DOP853``, ``Radau``, ``BDF`` or ``LSODA``;
-        default from the stiffness at ``x0`` (see :func:`choose_method`).
+        ``RK45``, ``RK23``, ``DOP853``, ``Radau``, ``BDF`` or ``LSODA``
+        (kept for the whole run); default: chosen from the stiffness at
+        ``x0`` (see :func:`choose_method`) and judged again along the run
+        (at each mode switch, and when the explicit steps are held by
+        stability: then ``Radau`` from there on).  The result's
+        ``method`` is the last method used, ``method_info`` and
+        ``method_choices`` every choice.
     rtol, atol : float
         Tolerances.
     max_step, first_step : float, optional
@@ -910,10 +1132,26 @@ def simulate(model, t_end, x0=None, inputs=None, params=None, *, outputs=None, m
     t_eval : sequence, optional
         Report only these times (from the dense output); by default every
         accepted step and both sides of each event.
+    dt : float, optional
+        Report on the grid ``0, dt, 2 dt, ...`` and ``t_end`` (always
+        included), and both sides of each event (the state just before
+        and just after a mode switch, at the same time), interpolated from
+        the solver's dense output in every mode.  Exclusive with
+        ``t_eval`` and ``n_points``; at most :data:`MAX_POINTS` points.
+    n_points : int, optional
+        Report on ``n_points`` equally spaced times from 0 to ``t_end``
+        (both included; ``n_points >= 2``), and both sides of each event,
+        as for ``dt``.
     max_steps : int
         Bound on the number of solver steps (all modes together).
     max_wall_time : float
-        Bound on the wall time, s.
+        Bound on the wall time of the integration, s: deriving the model
+        (and each friction mode) and generating its code are not counted.
+        A reached budget is a :class:`SimulationError` made by
+        :func:`budget_error` (it carries ``budget``, ``limit``, ``t`` and
+        ``steps``; a caller that exposes the budgets under other names,
+        such as the command line's ``--max-wall-time``, rewords it with
+        ``budget_error(e.budget, e.limit, e.t, e.steps, name=...)``).
     backend : str
         ``"numpy"`` (default, always available) or ``"numba"`` (compiled
         right-hand side and Jacobian; optional extra ``lineargraph[numba]``;
@@ -932,7 +1170,10 @@ def simulate(model, t_end, x0=None, inputs=None, params=None, *, outputs=None, m
     ParameterError
         For an unknown parameter name or a non-finite value.
     ArgumentError
-        For an unknown keyword argument or ``params`` that is not a dict.
+        For an unknown keyword argument, ``params`` that is not a dict, or
+        a bad ``dt`` or ``n_points`` (not finite, not positive, fewer than
+        two points, more than :data:`MAX_POINTS`, or given with
+        ``t_eval`` or each other); the message names the keyword.
 
     Examples
     --------
@@ -956,13 +1197,17 @@ def simulate(model, t_end, x0=None, inputs=None, params=None, *, outputs=None, m
                                   f"{', '.join(map(str, t_eval[~np.isfinite(t_eval)]))}")
         if t_eval.size == 0 or np.any(np.diff(t_eval) <= 0) or t_eval[0] < 0 or t_eval[-1] > t_end:
             raise SimulationError("t_eval must be increasing times within [0, t_end]")
+    grid = output_grid(t_end, dt=dt, n_points=n_points, t_eval=t_eval)
+    sides = grid is not None  # a requested grid also gets both sides of each event
+    if sides:
+        t_eval = grid
 
     if isinstance(model, LTI):  # a numeric LTI: simulated as the linear model of its numbers
         model = model.to_state_model()
     eng = _Engine(model, outputs, params, inputs, backend)
     names = [str(s) for s in eng.base.states]
     x = _as_x0(x0, names)
-    budget = _Budget(opts["max_steps"], opts["max_wall_time"])
+    budget = _Budget(opts["max_steps"], opts["max_wall_time"], lambda: eng.setup_time)
 
     # initial mode (at t = 0: an input without a value there is named)
     try:
@@ -981,10 +1226,14 @@ def simulate(model, t_end, x0=None, inputs=None, params=None, *, outputs=None, m
             b = eng.binding()
             xm = x
 
-        if method is None:
-            method, info = choose_method(b.bound.jac(0.0, xm), t_end)
+        auto = method is None
+        if auto:
+            est = _stiffness(_jacobian_at(b, 0.0, xm), t_end)
+            method, info = choose_method(_jacobian_at(b, 0.0, xm), t_end)
+            choices = [dict(t=0.0, method=method, reason="initial state", **(est or {}))]
         else:
-            info = "method given by the caller"
+            info = f"{method}: given by the caller"
+            choices = [dict(t=0.0, method=method, reason="given by the caller")]
     except LineargraphError:
         raise
     except _EVALUATION_ERRORS as exc:
@@ -1025,15 +1274,44 @@ def simulate(model, t_end, x0=None, inputs=None, params=None, *, outputs=None, m
         # mode, and keep the solver's steps within a few samples (no step over a period)
         sampling = eng.event_resolution(t_end, opts["max_step"])
         seg_opts = dict(opts, max_step=min(opts["max_step"], 4 * sampling[0]))
+
+    def held(bb, tt, xx, h):
+        """The explicit steps (last one ``h``) are held by stability: the
+        stiffness estimate of mode ``bb`` at ``(tt, xx)``, or None."""
+        if not h < 0.5 * seg_opts["max_step"] or (t_end - tt) / h < STEPS_LEFT_TO_SWITCH:
+            return None
+        est = _stiffness(_jacobian_at(bb, tt, xx), t_end - tt)
+        if est is None or est["fastest_modulus"] * h < STABILITY_HELD:
+            return None
+        return dict(est, step=float(h))
+
+    def switch(tt, why, est):
+        nonlocal method, info
+        method = "Radau"
+        choices.append(dict(t=float(tt), method=method, reason=why, **est))
+        info += f"; switched to Radau at t = {tt:.3g} s: {why}"
+
     while True:
+        found = []
         t_new, x_new, ev, nf, nj = _segment(
             b.bound.rhs, b.bound.jac if b.bound.jac_matrix is None else b.bound.jac_matrix,
             b.events, t, xm, t_end, method, seg_opts, budget,
-            lambda *a, b=b: record(b, *a), t_eval, eng.input_fault, sampling)
+            lambda *a, b=b: record(b, *a), t_eval, eng.input_fault, sampling,
+            (lambda tt, xx, h, b=b: bool(found.append(held(b, tt, xx, h)) or found[-1]))
+            if auto else None)
         nfev += nf
         njev += nj
         if ev is None:
             break
+        if ev == _STIFF:
+            est = found[-1]
+            switch(t_new, f"stiff (the explicit steps were held at {_duration(est['step'])} by "
+                          f"a mode of time scale {_duration(1 / est['fastest_modulus'])}, with "
+                          f"{_duration(t_end - t_new)} to go)", est)
+            t, xm = t_new, x_new
+            if t >= t_end:
+                break
+            continue
         _, _, label, name, kind = b.events[ev]
         events.append((float(t_new), label))
         stall = stall + 1 if t_new - t <= 1e-12 * max(1.0, abs(t_end)) else 0
@@ -1053,7 +1331,20 @@ def simulate(model, t_end, x0=None, inputs=None, params=None, *, outputs=None, m
             dirs[name] = 1.0 if kind == "break+" else -1.0
         # a slipping element reaching zero velocity sticks if its constraint force is
         # within the static limit (else it slides on in the direction of that force)
+        b_before = b
         b, xm = eng.settle(t_new, x_base, stuck, dirs)
+        if sides:  # the grid with the state just before and just after the switch
+            if not (T and T[-1] == t_new and M[-1] == b_before.key):
+                T.append(float(t_new))
+                X.append(x_base)
+                M.append(b_before.key)
+            T.append(float(t_new))
+            X.append(to_base(b, t_new, xm))
+            M.append(b.key)
+        if auto and method not in _IMPLICIT:  # the new mode judged at the switch state
+            est = _stiffness(_jacobian_at(b, t_new, xm), t_end - t_new)
+            if est is not None and est["stiff"]:
+                switch(t_new, f"stiff after {label!r} ({_scales(est)})", est)
         if t_eval is None:
             T.append(float(t_new))
             X.append(to_base(b, t_new, xm))
@@ -1061,6 +1352,13 @@ def simulate(model, t_end, x0=None, inputs=None, params=None, *, outputs=None, m
         t = t_new
         if t >= t_end:
             break
-    wall = time.perf_counter() - budget.start
-    return _result(eng, T, X, M, method, info, nfev, njev, budget.steps, events, wall)
+    wall = budget.elapsed()
+    return _result(eng, T, X, M, method, info, nfev, njev, budget.steps, events, wall, choices)
+
+
+def _jacobian_at(b, t, x):
+    """The Jacobian of binding ``b`` at ``(t, x)`` (an array)."""
+    if b.bound.jac_matrix is not None:
+        return b.bound.jac_matrix
+    return b.bound.jac(t, x)
 
