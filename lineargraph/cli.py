@@ -70,7 +70,7 @@ import sys
 
 from . import __version__
 from .exceptions import (AnalysisError, ArgumentError, LineargraphError, ModelError, ParameterError,
-                         UnitError)
+                         SimulationError, UnitError)
 
 __all__ = ["build_parser", "main", "model_json"]
 
@@ -438,10 +438,15 @@ def _inputs(system, items):
     return out
 
 
+#: The budgets of simulate() and the flags that set them.
+_BUDGET_FLAGS = {"max_steps": "--max-steps", "max_wall_time": "--max-wall-time"}
+
+
 def _simulate(args):
     # the driver imports scipy: loaded when a simulation runs, not to build the parser
-    from .core.io import load_model
-    from .sim.driver import simulate, unit_of
+    from .core.io import load_simulation
+    from .core.system import System
+    from .sim.driver import budget_error, simulate, unit_of
 
     # output files are checked before the model is loaded and simulated
     if args.csv:
@@ -453,8 +458,17 @@ def _simulate(args):
         formats = {f: "the plot" for f in _image_formats()}
         formats["csv"] = "the CSV"
         outs = _check_outputs(args.out, "--out", formats)
-    system = load_model(args.model, args.parameter_set)
-    params = _apply_params(system, args.param)
+    # what the model file says to simulate (its SIMULATE entry: a closed loop ...), else its system
+    system = load_simulation(args.model, args.parameter_set)
+    if isinstance(system, System):
+        params, sim_params = _apply_params(system, args.param), None
+    else:  # a closed loop or a model: the values (numbers) go to simulate(params=)
+        sim_params = _parse_assignments(args.param)
+        bad = sorted(k for k, v in sim_params.items() if isinstance(v, str))
+        if bad:
+            raise ParameterError(f"--param {bad[0]}: {type(system).__name__} {system.name!r} "
+                                 "takes numbers in SI units only")
+        params = set(sim_params)
     inputs = _inputs(system, args.input)
     both = sorted(set(inputs) & params)
     if both:
@@ -467,9 +481,16 @@ def _simulate(args):
             x0[name] = _number("--x0", name, text)
     if args.outputs:
         _with_outputs(system.state_model(), args.outputs)  # each expression checked, named
-    r = simulate(system, args.t_end, x0=x0 or None, inputs=inputs or None,
-                 outputs=list(args.outputs) or None, max_steps=args.max_steps,
-                 max_wall_time=args.max_wall_time)
+    try:
+        r = simulate(system, args.t_end, x0=x0 or None, inputs=inputs or None, params=sim_params,
+                     outputs=list(args.outputs) or None, max_steps=args.max_steps,
+                     max_wall_time=args.max_wall_time, dt=args.dt, n_points=args.n_points)
+    except SimulationError as exc:
+        budget = getattr(exc, "budget", None)
+        if budget in _BUDGET_FLAGS:  # the message names the flag, not the Python keyword
+            raise budget_error(budget, exc.limit, exc.t, exc.steps,
+                               name=_BUDGET_FLAGS[budget]) from exc
+        raise
     print(r.message)
     print(f"method: {r.method} ({r.method_info})")
     for n in r.states:
@@ -775,6 +796,13 @@ def build_parser():
     s.add_argument("--plot", default=None, metavar="FILE.png", help="write a plot")
     s.add_argument("--csv", default=None, metavar="FILE",
                    help="write t, the states (as `equations --format json` lists them) and outputs")
+    grid = s.add_mutually_exclusive_group()
+    grid.add_argument("--dt", type=float, default=None, metavar="DT",
+                      help="report on a grid of step DT s from 0 to the end time (with t_end "
+                           "and both sides of each event); default: the solver's steps")
+    grid.add_argument("--n-points", type=int, default=None, metavar="N",
+                      help="report on N evenly spaced times from 0 to the end time (with both "
+                           "sides of each event)")
     s.add_argument("--max-steps", type=int, default=200_000, help="bound on the solver steps")
     s.add_argument("--max-wall-time", type=float, default=120.0, help="wall-time bound, s")
     s.set_defaults(func=_simulate)

@@ -39,9 +39,12 @@ def run_json(capsys, *argv):
 
 
 def read_csv(path):
+    """The names of the CSV's columns (its header gives each with its unit,
+    ``V_C [V]``) and its data."""
     with open(path) as fh:
         rows = list(csv.reader(fh))
-    return rows[0], np.array(rows[1:], dtype=float)
+    assert rows[0][0] == "t [s]"
+    return [h.split(" [")[0] for h in rows[0]], np.array(rows[1:], dtype=float)
 
 
 # ---------------------------------------------------------------- equations
@@ -88,15 +91,22 @@ def test_equations_json_nonlinear_output_gives_null_c_d(capsys):
 
 
 def test_equations_keep_in_tree_and_links_change_the_tree(capsys):
-    plain = run_json(capsys, "equations", "dc_motor_rack_pinion", "--format", "json")
-    kept = run_json(capsys, "equations", "dc_motor_rack_pinion", "--format", "json",
-                    "--keep-in-tree", "m")
-    ref = lg.load_model("dc_motor_rack_pinion").state_model(keep_in_tree=["m"])
-    assert "m" not in plain["tree"] and "m" in kept["tree"]
-    assert kept["states"] == [str(x) for x in ref.states] and "U_m" in kept["states"]
-    links = run_json(capsys, "equations", "dc_motor_rack_pinion", "--format", "json",
-                     "--keep-in-tree", "m", "--keep-in-links", "J2")
+    # two inertias through a gear: the default tree holds J2 (state Omega_J2), J1 is
+    # dependent storage; asking for J1 in the tree makes Omega_J1 the state
+    plain = run_json(capsys, "equations", "gear_train", "--format", "json")
+    kept = run_json(capsys, "equations", "gear_train", "--format", "json",
+                    "--keep-in-tree", "J1")
+    ref = lg.load_model("gear_train").state_model(keep_in_tree=["J1"])
+    assert "J1" not in plain["tree"] and "J1" in kept["tree"]
+    assert plain["states"] == ["Omega_J2"] and "J1" in plain["dependent_storage"]
+    assert kept["states"] == [str(x) for x in ref.states] == ["Omega_J1"]
+    assert "J2" in kept["dependent_storage"]
+    links = run_json(capsys, "equations", "gear_train", "--format", "json",
+                     "--keep-in-links", "J2")
     assert "J2" in links["links"] and "J2" in links["dependent_storage"]
+    # the chapter-3 model keeps the thesis' request (m in the tree: U_m a state)
+    motor = run_json(capsys, "equations", "dc_motor_rack_pinion", "--format", "json")
+    assert "m" in motor["tree"] and "U_m" in motor["states"]
 
 
 @pytest.mark.parametrize("argv, names", [
@@ -339,12 +349,12 @@ def test_analyze_dc_motor_against_the_independent_descriptor(tmp_path, capsys):
     assert np.allclose(ours, lam, rtol=1e-8)
     # DC gains: 0 = A x + B u
     x = np.linalg.solve(An, -Bn[:, [inputs.index("Vs")]])
-    for state in ("i_L", "Omega_J2"):
+    for state in ("i_L", "U_m"):  # the thesis' states (the model keeps m in the tree)
         assert doc["dc_gains"][state]["Vs"] == pytest.approx(x[xnames.index(state), 0], rel=1e-8)
     # step and Bode plots, in Hz, written
     step, bode = tmp_path / "step.png", tmp_path / "bode.png"
     assert main(["analyze", "dc_motor_rack_pinion", "--step", str(step), "--bode", str(bode),
-                 "--hz", "--inputs", "Vs", "--outputs", "Omega_J2"]) == 0
+                 "--hz", "--inputs", "Vs", "--outputs", "U_m"]) == 0
     assert step.stat().st_size > 1000 and bode.stat().st_size > 1000
 
 

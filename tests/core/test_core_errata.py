@@ -336,15 +336,19 @@ def test_e33_chapter6_gear_ratio_needs_113_volt():
     assert ch6.required_voltage(ch6.FEASIBLE)[0] == pytest.approx(3.49, abs=0.01)  # n = 1/200
 
 
-def test_claim_chapter6_loop_is_not_stiff_and_runs_rk45(loop_run):
+def test_claim_chapter6_loop_starts_rk45_and_switches_to_radau(loop_run):
     loop = ch6.thesis_loop().state_model()
     Am = numeric(loop, loop.A)
     lam = np.linalg.eigvals(Am)
     assert np.all(lam.real < 0) and np.abs(lam.imag).max() == pytest.approx(2.016e4, rel=1e-3)
-    # fastest decay / slowest mode = 778 / 3162: far from stiff
+    # fastest decay / slowest mode = 778 / 3162: not stiff by the spread of decay rates
     assert np.abs(lam.real).max() / np.abs(lam).min() < 1
     assert choose_method(Am, 1.0)[0] == "RK45"
-    assert loop_run.method == "RK45"
+    # ... but RK45's steps are held by the 2e4 rad/s oscillation: the run switches
+    first, then = loop_run.method_choices[0], loop_run.method_choices[-1]
+    assert first["method"] == "RK45" and first["t"] == 0.0
+    assert then["method"] == "Radau" and 0.0 < then["t"] < 0.1
+    assert loop_run.method == "Radau"
 
 
 def _thesis_figures():
