@@ -147,6 +147,16 @@ def _parsed(text):
     return parse_expr(text, "stored expression")
 
 
+def _symbol_names(text):
+    """The names of the free symbols of the stored expression string
+    ``text``, sorted: ``text`` itself when it is a plain symbol (no sympy
+    object is made; the per-element cost of :meth:`System.add` at scale),
+    else those of :func:`_parsed`."""
+    if IDENTIFIER.match(text) and text not in _NOT_SYMBOLS:
+        return (text,)
+    return tuple(sorted(s.name for s in _parsed(text).free_symbols))
+
+
 def _float_finite(number):
     """Whether the real sympy ``number`` is a finite float."""
     try:
@@ -234,9 +244,8 @@ def _claims(name, kind, branches, data):
     for field, skip in (("param", ()), ("law_expr", _LAW_VARIABLES), ("value", ("t",))):
         text = data.get(field)
         if text is not None:
-            out += [(sym.name, "parameter", "parameter symbol")
-                    for sym in sorted(_parsed(text).free_symbols, key=str)
-                    if sym.name not in skip]
+            out += [(sym, "parameter", "parameter symbol") for sym in _symbol_names(text)
+                    if sym not in skip]
     if kind == "friction":
         out += [(n, "friction", "friction parameter") for n in Friction.symbol_names(name)]
     return out
@@ -636,6 +645,8 @@ class System:
         for name, role, phrase in claims:
             mine.setdefault(name, []).append((role, phrase))
         for name, new in mine.items():
+            if len(new) == 1 and name not in self._names and name not in self._params:
+                continue  # one claim and no other holder: nothing to clash with
             new.sort(key=lambda c: c[0] == "name")  # report the symbol before the name
             sharing = self._params.get(name, {})
             others = [(o, r) for o, rs in self._names.get(name, {}).items() if o != owner
