@@ -72,7 +72,7 @@ from .classification import variables
 from .formulation import equations
 from .reduction import state_model
 from .tree import normal_tree
-from .validation import branch_domains, validate
+from .validation import branch_domains, check_nodes
 from .views import resolve_view
 from .._api import Names, Node, Port, Value, check_kwargs, checked_arguments, suggest
 
@@ -169,7 +169,7 @@ def _rule(symbol, el):
     """``(element name or None, rule)`` of parameter ``symbol`` owned by
     element ``el``: positive for a linear one-port's value and a piston's
     area, nonzero otherwise (:meth:`System.parameter_rules`)."""
-    positive = el is not None and (el.area == sp.Symbol(symbol) or (
+    positive = el is not None and ((el.area is not None and el.area == sp.Symbol(symbol)) or (
         el.etype in (EnergyType.A, EnergyType.T, EnergyType.D) and el.law is None))
     return (el.name if el is not None else None, "positive" if positive else "nonzero")
 
@@ -1440,15 +1440,18 @@ class System:
         >>> sorted(s.parameter_names())
         ['A', 'V0', 'w']
         """
-        names = set()
-        for e in self.elements.values():
-            if e.param is not None:
-                names |= {s.name for s in e.param.free_symbols}
-            if e.law is not None:
-                names |= {s.name for s in e.law[1].free_symbols} - {"a", "f"}
-            if e.value is not None:
-                names |= {s.name for s in e.value.free_symbols} - {"t"}
-        return names - self.input_names()
+        def build():
+            names = set()
+            for e in self.elements.values():
+                if e.param is not None:
+                    names |= {s.name for s in e.param.free_symbols}
+                if e.law is not None:
+                    names |= {s.name for s in e.law[1].free_symbols} - {"a", "f"}
+                if e.value is not None:
+                    names |= {s.name for s in e.value.free_symbols} - {"t"}
+            return frozenset(names - self.input_names())
+
+        return set(self.cached("parameter_names", build))
 
     @checked_arguments
     def input_names(self) -> set[str]:
@@ -1481,7 +1484,9 @@ class System:
                 d["domain"] = branches[k]
             for n, dom in nodes.items():
                 self.graph.nodes[n]["domain"] = dom
-        validate(self)
+        else:
+            raise TopologyError(f"system {self.name!r} has no elements")
+        check_nodes(self)  # the rest of core.validation.validate (its domain part is done)
         return self
 
     @checked_arguments

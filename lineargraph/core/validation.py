@@ -13,7 +13,7 @@ from .._api import checked_arguments
 from .domains import DOMAINS
 from ..exceptions import TopologyError
 
-__all__ = ["validate", "branch_domains"]
+__all__ = ["validate", "branch_domains", "check_nodes"]
 
 
 def branch_domains(system):
@@ -48,12 +48,13 @@ def branch_domains(system):
     ('electrical', 'electrical', True)
     """
     g = system.graph
-    node_dom = {n: g.nodes[n].get("domain") for n in g.nodes}
-    edge_dom = {k: d.get("domain") for u, v, k, d in g.edges(keys=True, data=True)}
+    node_dom = {n: d.get("domain") for n, d in g.nodes(data=True)}
+    edges = list(g.edges(keys=True, data=True))  # one walk of the graph's views, not one a pass
+    edge_dom = {k: d.get("domain") for u, v, k, d in edges}
     changed = True
     while changed:
         changed = False
-        for u, v, k, d in g.edges(keys=True, data=True):
+        for u, v, k, d in edges:
             nd = {node_dom[u], node_dom[v]} - {None}
             if len(nd) > 1:
                 raise TopologyError(
@@ -74,7 +75,7 @@ def branch_domains(system):
                             f"element {d['element']!r} ({edge_dom[k]}) is joined to node {n!r}, "
                             f"which belongs to the {have} domain"
                         )
-    for u, v, k, d in g.edges(keys=True, data=True):
+    for u, v, k, d in edges:
         if edge_dom[k] is None:
             raise TopologyError(
                 f"element {d['element']!r}: cannot tell its domain from nodes {u!r} and {v!r}; "
@@ -113,10 +114,23 @@ def validate(system):
     >>> validate(s) is None
     True
     """
-    g = system.graph
-    if g.number_of_edges() == 0:
+    if system.graph.number_of_edges() == 0:
         raise TopologyError(f"system {system.name!r} has no elements")
     branch_domains(system)
+    check_nodes(system)
+
+
+def check_nodes(system):
+    """The node part of :func:`validate` (its domain part is
+    :func:`branch_domains`): a :class:`TopologyError` naming the node
+    touched by one branch only (with a guess at the name meant).
+
+    >>> import lineargraph as lg
+    >>> s = lg.System(); s.voltage_source("Vs", "a"); s.resistor("R", "a", "gnd_e")
+    >>> check_nodes(s) is None
+    True
+    """
+    g = system.graph
     names = sorted(g.nodes, key=str)
     for n in names:
         deg = g.degree(n)
