@@ -22,6 +22,7 @@ import random
 from .._api import checked_arguments
 from ..exceptions import ParameterError
 from .system import System
+from .tree import gc_paused
 
 __all__ = ["rlc_ladder", "msd_chain", "dc_motor_drive"]
 
@@ -62,6 +63,11 @@ def rlc_ladder(n, *, values="random", seed=0):
     [  1/C1,     0]])
     """
     rng = _check(n, values, seed)
+    with gc_paused():  # many small long-lived objects: the collector's passes would grow as N^2
+        return _rlc_ladder(n, values, rng)
+
+
+def _rlc_ladder(n, values, rng):
     s = System(f"RLC ladder ({n} sections)")
     s.voltage_source("Vs", "n0", value=1.0 if values is not None else None)
     for k in range(1, n + 1):
@@ -96,6 +102,11 @@ def msd_chain(n, *, values="random", seed=0):
     (-F_k1/m1 + Fs/m1 - U_m1*b1/m1, U_m1*k1)
     """
     rng = _check(n, values, seed)
+    with gc_paused():
+        return _msd_chain(n, values, rng)
+
+
+def _msd_chain(n, values, rng):
     s = System(f"mass-spring-damper chain ({n} masses)")
     s.force_source("Fs", "v1", value=1.0 if values is not None else None)
     for k in range(1, n + 1):

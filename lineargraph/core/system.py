@@ -1477,7 +1477,7 @@ class System:
         ...
         lineargraph.exceptions.TopologyError: node 'b' is touched only by branch 'R'; did you mean 'a'?
         """
-        if self.graph.number_of_edges():
+        if self._ends:  # (not graph.number_of_edges(), which sums every node's degree)
             # the check is pure; the system records the domains it tells (unknown ones resolved)
             branches, nodes = branch_domains(self)
             for u, v, k, d in self.graph.edges(keys=True, data=True):

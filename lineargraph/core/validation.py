@@ -131,9 +131,12 @@ def check_nodes(system):
     True
     """
     g = system.graph
+    degree = dict(g.degree)  # one walk of the graph, not one degree view a node
+    if 1 not in degree.values():
+        return
     names = sorted(g.nodes, key=str)
     for n in names:
-        deg = g.degree(n)
+        deg = degree[n]
         if deg == 1:
             (edge,) = list(g.in_edges(n, keys=True)) + list(g.out_edges(n, keys=True))
             # a mistyped name leaves two dangling nodes: suggest the other one first
