@@ -110,6 +110,7 @@ def main():
     ap.add_argument("--baseline")
     ap.add_argument("--timeout", type=float, default=3600)
     ap.add_argument("--write", action="store_true")
+    ap.add_argument("--stages", default=",".join(STAGES))
     a = ap.parse_args()
     if a.worker:
         return worker(a.worker[0], int(a.worker[1]))
@@ -120,7 +121,7 @@ def main():
         for label, path in trees:
             if label == "before" and n > 100_000:
                 continue  # the old code's 1M run is not attempted
-            for stage in STAGES:
+            for stage in a.stages.split(","):
                 res = [r for r in (run(stage, n, path, a.timeout) for _ in range(a.runs)) if r]
                 if not res:
                     rows.append((label, n, stage, None, None, None))

@@ -55,6 +55,9 @@ def branch_domains(system):
     while changed:
         changed = False
         for u, v, k, d in edges:
+            dom = edge_dom[k]
+            if dom is not None and node_dom[u] == dom and node_dom[v] == dom:
+                continue  # settled: nothing to tell, nothing to refuse
             nd = {node_dom[u], node_dom[v]} - {None}
             if len(nd) > 1:
                 raise TopologyError(
