@@ -123,11 +123,25 @@ def validate(system):
     check_nodes(system)
 
 
+@checked_arguments
 def check_nodes(system):
     """The node part of :func:`validate` (its domain part is
     :func:`branch_domains`): a :class:`TopologyError` naming the node
-    touched by one branch only (with a guess at the name meant).
+    touched by one branch only (with a guess at the name meant).  A pure
+    check, one walk of the graph.
 
+    Parameters
+    ----------
+    system : lineargraph.System
+        The system to check.
+
+    Raises
+    ------
+    TopologyError
+        Naming the node touched by one branch only, and the branch.
+
+    Examples
+    --------
     >>> import lineargraph as lg
     >>> s = lg.System(); s.voltage_source("Vs", "a"); s.resistor("R", "a", "gnd_e")
     >>> check_nodes(s) is None
