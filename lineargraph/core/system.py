@@ -72,7 +72,7 @@ from .classification import variables
 from .formulation import equations
 from .reduction import state_model
 from .tree import normal_tree
-from .validation import branch_domains, validate
+from .validation import branch_domains, check_nodes
 from .views import resolve_view
 from .._api import Names, Node, Port, Value, check_kwargs, checked_arguments, suggest
 
@@ -147,6 +147,16 @@ def _parsed(text):
     return parse_expr(text, "stored expression")
 
 
+def _symbol_names(text):
+    """The names of the free symbols of the stored expression string
+    ``text``, sorted: ``text`` itself when it is a plain symbol (no sympy
+    object is made; the per-element cost of :meth:`System.add` at scale),
+    else those of :func:`_parsed`."""
+    if IDENTIFIER.match(text) and text not in _NOT_SYMBOLS:
+        return (text,)
+    return tuple(sorted(s.name for s in _parsed(text).free_symbols))
+
+
 def _float_finite(number):
     """Whether the real sympy ``number`` is a finite float."""
     try:
@@ -159,7 +169,7 @@ def _rule(symbol, el):
     """``(element name or None, rule)`` of parameter ``symbol`` owned by
     element ``el``: positive for a linear one-port's value and a piston's
     area, nonzero otherwise (:meth:`System.parameter_rules`)."""
-    positive = el is not None and (el.area == sp.Symbol(symbol) or (
+    positive = el is not None and ((el.area is not None and el.area == sp.Symbol(symbol)) or (
         el.etype in (EnergyType.A, EnergyType.T, EnergyType.D) and el.law is None))
     return (el.name if el is not None else None, "positive" if positive else "nonzero")
 
@@ -234,9 +244,8 @@ def _claims(name, kind, branches, data):
     for field, skip in (("param", ()), ("law_expr", _LAW_VARIABLES), ("value", ("t",))):
         text = data.get(field)
         if text is not None:
-            out += [(sym.name, "parameter", "parameter symbol")
-                    for sym in sorted(_parsed(text).free_symbols, key=str)
-                    if sym.name not in skip]
+            out += [(sym, "parameter", "parameter symbol") for sym in _symbol_names(text)
+                    if sym not in skip]
     if kind == "friction":
         out += [(n, "friction", "friction parameter") for n in Friction.symbol_names(name)]
     return out
@@ -636,6 +645,8 @@ class System:
         for name, role, phrase in claims:
             mine.setdefault(name, []).append((role, phrase))
         for name, new in mine.items():
+            if len(new) == 1 and name not in self._names and name not in self._params:
+                continue  # one claim and no other holder: nothing to clash with
             new.sort(key=lambda c: c[0] == "name")  # report the symbol before the name
             sharing = self._params.get(name, {})
             others = [(o, r) for o, rs in self._names.get(name, {}).items() if o != owner
@@ -1429,15 +1440,18 @@ class System:
         >>> sorted(s.parameter_names())
         ['A', 'V0', 'w']
         """
-        names = set()
-        for e in self.elements.values():
-            if e.param is not None:
-                names |= {s.name for s in e.param.free_symbols}
-            if e.law is not None:
-                names |= {s.name for s in e.law[1].free_symbols} - {"a", "f"}
-            if e.value is not None:
-                names |= {s.name for s in e.value.free_symbols} - {"t"}
-        return names - self.input_names()
+        def build():
+            names = set()
+            for e in self.elements.values():
+                if e.param is not None:
+                    names |= {s.name for s in e.param.free_symbols}
+                if e.law is not None:
+                    names |= {s.name for s in e.law[1].free_symbols} - {"a", "f"}
+                if e.value is not None:
+                    names |= {s.name for s in e.value.free_symbols} - {"t"}
+            return frozenset(names - self.input_names())
+
+        return set(self.cached("parameter_names", build))
 
     @checked_arguments
     def input_names(self) -> set[str]:
@@ -1463,14 +1477,16 @@ class System:
         ...
         lineargraph.exceptions.TopologyError: node 'b' is touched only by branch 'R'; did you mean 'a'?
         """
-        if self.graph.number_of_edges():
+        if self._ends:  # (not graph.number_of_edges(), which sums every node's degree)
             # the check is pure; the system records the domains it tells (unknown ones resolved)
             branches, nodes = branch_domains(self)
             for u, v, k, d in self.graph.edges(keys=True, data=True):
                 d["domain"] = branches[k]
             for n, dom in nodes.items():
                 self.graph.nodes[n]["domain"] = dom
-        validate(self)
+        else:
+            raise TopologyError(f"system {self.name!r} has no elements")
+        check_nodes(self)  # the rest of core.validation.validate (its domain part is done)
         return self
 
     @checked_arguments
