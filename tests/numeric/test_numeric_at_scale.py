@@ -1,7 +1,10 @@
 """The numeric path at scale (issue 14): the fast path agrees with the
 symbolic path where that is quick, a 100,000-section ladder agrees with
-its analytic state matrices, and the per-element cost of ``System`` makes
+its analytic state matrices (20,000 sections in the quick run, 100,000
+with ``LINEARGRAPH_FULL=1``), and the per-element cost of ``System`` makes
 no sympy object for a plain-symbol parameter (counted, not timed)."""
+
+import os
 
 import numpy as np
 import pytest
@@ -68,8 +71,13 @@ def test_small_ladder_reference_is_the_symbolic_one():
     np.testing.assert_allclose(B, np.array(m.B.xreplace(vals), dtype=float), rtol=1e-14)
 
 
-def test_ladder_of_100000_sections_matches_its_analytic_matrices():
-    n = 100_000
+#: Sections of the large ladder: 20,000 in the quick run, 100,000 with LINEARGRAPH_FULL=1
+#: (about 20 s and 1.7 GB on this machine; documented in the README's test paragraph).
+LARGE = 100_000 if os.environ.get("LINEARGRAPH_FULL", "") not in ("", "0") else 20_000
+
+
+def test_large_ladder_matches_its_analytic_matrices():
+    n = LARGE
     s = rlc_ladder(n, seed=11)
     ss = numeric_state_space(s, outputs=[f"V_C{n}"])
     assert ss.states[:4] == ("i_L1", "V_C1", "i_L2", "V_C2")
