@@ -16,6 +16,7 @@ The models are the derived ones (``models/*.py``).
 
 import os
 import sys
+import textwrap
 
 import numpy as np
 import sympy as sp
@@ -231,12 +232,62 @@ def _fig_number(fname):
     return f"{a[3:]}.{b}"
 
 
-def _save(fig, outdir, name):
+#: What each figure draws, by file name, filled by ``_save``: ``axes``, one
+#: dict per axis (``ylabel``, ``yscale``, ``ylim`` and ``lines``, label ->
+#: ``(x, y)``), and ``texts``, the figure's own texts (the note), so that a
+#: test reads what a reader of the figure sees.
+DRAWN = {}
+
+
+def _drawn(fig):
+    """``fig`` as ``DRAWN`` records it."""
+    axes = []
+    for ax in fig.axes:
+        lines = {ln.get_label(): (np.asarray(ln.get_xdata(), dtype=float),
+                                  np.asarray(ln.get_ydata(), dtype=float))
+                 for ln in ax.get_lines()}
+        axes.append(dict(ylabel=ax.get_ylabel(), yscale=ax.get_yscale(),
+                         ylim=tuple(ax.get_ylim()), lines=lines))
+    return dict(axes=axes, texts=[t.get_text() for t in fig.texts])
+
+
+def _save(fig, outdir, name, note=None):
+    """Write ``fig`` as ``outdir/name`` (PNG, 110 dpi) and close it.
+
+    ``note`` (a sentence or two) is written under the axes, in words, what
+    the figure shows.  What the figure draws is kept in ``DRAWN[name]``.
+    """
+    rect = (0, 0, 1, 1)
+    if note:
+        text = textwrap.fill(note, width=int(15 * fig.get_figwidth()))
+        fig.text(0.5, 0.01, text, ha="center", va="bottom", fontsize=8,
+                 bbox=dict(boxstyle="round", facecolor="#f4f4f4", edgecolor="#999999"))
+        rect = (0, (0.16 * (text.count("\n") + 1) + 0.2) / fig.get_figheight(), 1, 1)
+    fig.tight_layout(rect=rect)
+    DRAWN[name] = _drawn(fig)
     path = os.path.join(outdir, name)
-    fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
+
+
+def _zoom(ax, t, y, t_from):
+    """Set ``ax``'s y range to what ``y`` does after ``t_from`` (the steady
+    part), with a margin, and say on the axis what is off scale."""
+    # the samples after t_from, and the line's value at t_from (it is drawn from there)
+    late = [np.append(np.asarray(v)[np.asarray(tt) >= t_from], np.interp(t_from, tt, v))
+            for tt, v in zip(t, y)]
+    lo = min(float(np.min(v)) for v in late)
+    hi = max(float(np.max(v)) for v in late)
+    # at least +-2% of the level, so that a solver's last digits do not fill the axis
+    half = max(0.575 * (hi - lo), 0.02 * max(abs(lo), abs(hi)), 1e-12)
+    mid = 0.5 * (lo + hi)
+    ax.set_ylim(mid - half, mid + half)
+    ax.ticklabel_format(axis="y", useOffset=False)
+    peak = max(float(np.max(np.abs(v))) for v in y)
+    if peak > max(abs(mid - half), abs(mid + half)):
+        ax.text(0.99, 0.95, f"transient to |{peak:.3g}| off scale", transform=ax.transAxes,
+                ha="right", va="top", fontsize=7, color="0.35")
 
 
 def chapter3(outdir):
@@ -247,19 +298,29 @@ def chapter3(outdir):
     fx = run_thesis(thesis_motor_rhs(fix_precedence=True), 1.0, 2, ODE45_3)
     rc = lg.simulate(ch3.build("corrected"), 1.0)
     files = []
+    # the thesis' y(:,k) in the unit it really has (its labels are swapped)
+    thesis_var = {0: "i_L", 1: "U_m"}
     for name, var, thesis_row, label in (("fig3_16_current.png", "i_L", 1, "current [A]"),
                                          ("fig3_17_velocity.png", "U_m", 0,
                                           "linear velocity [m/s]")):
-        fig, ax = plt.subplots(figsize=(7, 3.2))
+        # two panels, each in its own unit: on one axis the thesis' curve (in
+        # the other unit) flattens the derived one
+        tv = thesis_var[thesis_row]
+        fig, (ax, axt) = plt.subplots(2, 1, sharex=True, figsize=(7, 4.8))
         ax.plot(r.t, r[var], label=f"derived model: {var}")
-        ax.plot(th.t, th.y[thesis_row], "--",
-                label=f"thesis code: y(:,{thesis_row + 1}) (plotted as '{label}')")
-        ax.set_xlabel("t [s]")
         ax.set_ylabel(f"{var} [{unit_of(var)}]")
         ax.set_title(f"Fig. {_fig_number(name)}: {label}")
-        ax.legend(fontsize=8)
-        ax.grid(alpha=0.3)
-        files.append(_save(fig, outdir, name))
+        axt.plot(th.t, th.y[thesis_row], "--", color="C1",
+                 label=f"thesis code: y(:,{thesis_row + 1}) = {tv}, plotted as '{label}'")
+        axt.set_ylabel(f"{tv} [{unit_of(tv)}]")
+        axt.set_xlabel("t [s]")
+        for a in (ax, axt):
+            a.legend(fontsize=8, loc="lower right")
+            a.grid(alpha=0.3)
+        files.append(_save(fig, outdir, name, note=(
+            f"The thesis' figure draws y(:,{thesis_row + 1}), which is {tv} "
+            f"({th.y[thesis_row, -1]:.4g} {unit_of(tv)} at 1 s), labelled '{label}'; "
+            f"the derived {var} is {r[var][-1]:.4g} {unit_of(var)}.")))
     rows = [
         ("3.16", "current", "~1 A", f"i_L = {r['i_L'][-1]:.4g} A, U_m = {r['U_m'][-1]:.4g} m/s",
          f"thesis code y(:,2) = U_m = {th.y[1, -1]:.4g} m/s: the plot labels are swapped "
@@ -281,30 +342,44 @@ def chapter4(outdir):
     r = lg.simulate(s, 5.0)
     th = run_thesis(thesis_whole_rhs(ch4.THESIS["n"]), 5.0, 4, ODE45_4)
     names = ["i_L", "F_K", "U_m_ac", "U_m_ge"]  # the thesis' order y(:,1..4)
+    # 4.10: the first 0.1 s on a dense grid ending at 0.1 s (the solver's own
+    # steps stop short of it), beside the thesis' program run on [0 0.1]
+    r10 = lg.simulate(s, 0.1, n_points=2001)
+    th10 = run_thesis(thesis_whole_rhs(ch4.THESIS["n"]), 0.1, 4, ODE45_4)
     files = []
-    for fname, t_end in (("fig4_9_complete_system.png", 5.0), ("fig4_10_first_0.1s.png", 0.1)):
+    for fname, rr, tt in (("fig4_9_complete_system.png", r, th),
+                          ("fig4_10_first_0.1s.png", r10, th10)):
         fig, axes = plt.subplots(4, 1, sharex=True, figsize=(7, 8))
         for k, (ax, n) in enumerate(zip(axes, names)):
-            sel = r.t <= t_end
-            ax.plot(r.t[sel], r[n][sel], label="derived model (stick-slip)")
-            selt = th.t <= t_end
-            ax.plot(th.t[selt], th.y[k][selt], "--", lw=0.8, label="thesis code")
+            ax.plot(rr.t, rr[n], label="derived model (stick-slip)")
+            ax.plot(tt.t, tt.y[k], "--", lw=0.8, label="thesis code")
             ax.set_ylabel(f"{n} [{unit_of(n)}]")
             ax.grid(alpha=0.3)
         axes[0].legend(fontsize=8)
         axes[-1].set_xlabel("t [s]")
+        axes[-1].set_xlim(0.0, rr.t[-1])
         fig.suptitle(f"Fig. {_fig_number(fname)}: complete system, Vs = 5 V")
         files.append(_save(fig, outdir, fname))
-    fig, ax = plt.subplots(figsize=(7, 3.2))
-    ax.plot(r.t, r["U_m_ac"], label="U_m_ac (derived)")
-    ax.plot(r.t, r["U_m_ge"], label="U_m_ge (derived, sticks and slips)")
-    ax.plot(th.t, th.y[3], "--", lw=0.8, label="U_m_ge (thesis code)")
-    ax.set_xlabel("t [s]")
-    ax.set_ylabel("velocity [m/s]")
-    ax.set_title("Fig. 4.11: velocities of active channel and growing element")
-    ax.legend(fontsize=8)
-    ax.grid(alpha=0.3)
-    files.append(_save(fig, outdir, "fig4_11_velocities.png"))
+    # 4.11: the active channel (mm/s) and the growing element (m/s) on panels of their own
+    fig, (ax_ac, ax_ge) = plt.subplots(2, 1, sharex=True, figsize=(7, 5))
+    ax_ac.plot(r.t, r["U_m_ac"], label="U_m_ac (derived)")
+    ax_ac.plot(th.t, th.y[2], "--", lw=0.8, label="U_m_ac (thesis code)")
+    ax_ac.set_ylabel(f"U_m_ac [{unit_of('U_m_ac')}]")
+    ax_ge.plot(r.t, r["U_m_ge"], color="C2", label="U_m_ge (derived, sticks and slips)")
+    ax_ge.plot(th.t, th.y[3], "--", color="C3", lw=0.8, label="U_m_ge (thesis code)")
+    ax_ge.set_ylabel(f"U_m_ge [{unit_of('U_m_ge')}]")
+    ax_ge.set_xlabel("t [s]")
+    ax_ac.set_title("Fig. 4.11: velocities of active channel and growing element")
+    for ax in (ax_ac, ax_ge):
+        ax.legend(fontsize=8, loc="upper right")
+        ax.grid(alpha=0.3)
+    k_pk = int(np.argmax(r["U_m_ge"]))
+    files.append(_save(fig, outdir, "fig4_11_velocities.png", note=(
+        f"The active channel settles near {np.mean(r['U_m_ac'][r.t > 2.0]) * 1e3:.2g} mm/s. "
+        f"The growing element shoots to {r['U_m_ge'][k_pk]:.3g} m/s at "
+        f"t = {r.t[k_pk] * 1e3:.2g} ms (the tank force on its 0.1 g mass before the spring "
+        "catches it), then sticks until the spring's pull breaks it away: each spike is a "
+        "slip.")))
     # whole stick-slip cycles: from the second breakaway to the last one
     brk = [t for t, lab in r.events if "breaks away" in lab]
     t0, t1 = brk[1], brk[-1]
@@ -358,53 +433,90 @@ def chapter6(outdir):
                               4, ODE45_4).y[0, -1]
     err_th = ch6.SETPOINT - th.y[2]
     late_th = th.t > 0.8
-    fig, axes = plt.subplots(3, 1, sharex=True, figsize=(7, 6.5))
-    axes[0].plot(r.t, r["e_Vs"], label="derived model")
-    axes[0].plot(th.t, err_th, "--", lw=0.8, label="thesis code")
-    axes[0].set_ylabel("error U_m_ac [m/s]")
-    axes[0].set_yscale("symlog", linthresh=1e-5)
+    t_stop = [t for t, lab in r.events if "stops" in lab][0]
+    e_ac, e_ge = r["e_Vs"][-1], ch6.SETPOINT - r["U_m_ge"][-1]
+    # 6.1: |error| of both channels on one log axis, where 2e-5 and 3e-3 m/s both read
+    fig, axes = plt.subplots(2, 1, sharex=True, figsize=(7, 6.5))
+    floor = 1e-9  # |error| is drawn from here (a log axis has no 0)
+    for y, style, lab in ((r["e_Vs"], dict(color="C0"), "active channel, derived model"),
+                          (err_th, dict(color="C1", ls="--", lw=0.8),
+                           "active channel, thesis code"),
+                          (ch6.SETPOINT - r["U_m_ge"], dict(color="C2"),
+                           "growing element, derived model"),
+                          (ch6.SETPOINT - th.y[3], dict(color="C3", ls="--", lw=0.8),
+                           "growing element, thesis code")):
+        t_ = r.t if "derived" in lab else th.t
+        axes[0].plot(t_, np.maximum(np.abs(y), floor), label=lab, **style)
+    axes[0].set_yscale("log")
+    axes[0].set_ylim(1e-7, 1e2)
+    axes[0].set_ylabel("|error of velocity| [m/s]")
+    axes[0].legend(fontsize=7, loc="upper right", ncol=2)
     axes[1].plot(r.t, r["Vs"])
     axes[1].plot(th.t, ch6.KP_THESIS * err_th, "--", lw=0.8)
     axes[1].set_ylabel("control Vs [V]")
     axes[1].set_yscale("symlog", linthresh=100)
-    axes[2].plot(r.t, ch6.SETPOINT - r["U_m_ge"])
-    axes[2].plot(th.t, ch6.SETPOINT - th.y[3], "--", lw=0.8)
-    axes[2].set_ylabel("error U_m_ge [m/s]")
-    axes[2].set_xlabel("t [s]")
-    axes[0].legend(fontsize=8)
+    axes[1].set_xlabel("t [s]")
     for ax in axes:
         ax.grid(alpha=0.3)
     fig.suptitle("Fig. 6.1: P control (Kp = 5e6), errors and control signal")
-    files = [_save(fig, outdir, "fig6_1_errors_control.png")]
-    fig, axes = plt.subplots(4, 1, sharex=True, figsize=(7, 8))
-    for k, (ax, n) in enumerate(zip(axes, ["i_L", "F_K", "U_m_ac", "U_m_ge"])):
-        ax.plot(r.t, r[n], label="derived model")
-        ax.plot(th.t, th.y[k], "--", lw=0.8, label="thesis code")
-        ax.set_ylabel(f"{n} [{unit_of(n)}]")
-        ax.grid(alpha=0.3)
-    axes[0].legend(fontsize=8)
-    axes[-1].set_xlabel("t [s]")
+    files = [_save(fig, outdir, "fig6_1_errors_control.png", note=(
+        f"The active channel's error settles at {e_ac:.3g} m/s (= Vs/Kp, Vs = "
+        f"{r['Vs'][-1]:.3g} V). The growing element stops at t = {t_stop * 1e3:.2g} ms and "
+        f"stays stuck, so its error is the whole set point, {e_ge:.3g} m/s; in the thesis' "
+        "code it never sticks and follows the channel.")),
+    ]
+    # 6.2: the whole run (left) and the steady part zoomed (right)
+    t_zoom = 0.2
+    fig, axes = plt.subplots(4, 2, sharex="col", figsize=(11, 8))
+    for k, n in enumerate(["i_L", "F_K", "U_m_ac", "U_m_ge"]):
+        for ax in axes[k]:
+            ax.plot(r.t, r[n], label="derived model", zorder=3)
+            ax.plot(th.t, th.y[k], "--", lw=0.8, label="thesis code")
+            ax.set_ylabel(f"{n} [{unit_of(n)}]")
+            ax.grid(alpha=0.3)
+        axes[k, 1].set_xlim(t_zoom, r.t[-1])
+        _zoom(axes[k, 1], [r.t, th.t], [r[n], th.y[k]], t_zoom)
+    axes[0, 0].legend(fontsize=8)
+    axes[0, 0].set_title("whole run")
+    axes[0, 1].set_title(f"t >= {t_zoom:g} s, zoomed on the steady part")
+    for ax in axes[-1]:
+        ax.set_xlabel("t [s]")
     fig.suptitle("Fig. 6.2: closed loop, current, spring force, velocities")
-    files.append(_save(fig, outdir, "fig6_2_closed_loop.png"))
-    # the PI loop, saturated at 12 V, on both parameter sets
-    fig, axes = plt.subplots(2, 1, sharex=True, figsize=(7, 5))
+    files.append(_save(fig, outdir, "fig6_2_closed_loop.png", note=(
+        f"Steady current {r['i_L'][-1]:.3g} A. The growing element is at rest after "
+        f"{t_stop * 1e3:.2g} ms (U_m_ge = {r['U_m_ge'][-1]:.3g} m/s) while the spring force "
+        "ramps; in the thesis' code it slides with the channel at a constant spring force.")))
+    # the PI loop, saturated at 12 V, on both parameter sets, with the growing element
+    fig, axes = plt.subplots(3, 1, sharex=True, figsize=(7, 6.5))
     pis = {}
     for name in ("thesis", "feasible"):
         rp = lg.simulate(ch6.pi_loop(name), 3.0)
         pis[name] = rp
-        axes[0].plot(rp.t, rp["U_m_ac"], label=f"PI, 12 V limit, set '{name}' (n={ch6.PARAMETER_SETS[name]['n']:g})")
-        axes[1].plot(rp.t, rp["Vs"])
+        lab = f"set '{name}' (n={ch6.PARAMETER_SETS[name]['n']:g})"
+        axes[0].plot(rp.t, rp["U_m_ac"], label=f"PI, 12 V limit, {lab}")
+        axes[1].plot(rp.t, rp["U_m_ge"], label=lab)
+        axes[2].plot(rp.t, rp["Vs"])
     axes[0].axhline(ch6.SETPOINT, color="k", lw=0.6, ls=":")
     axes[0].set_ylabel("U_m_ac [m/s]")
-    axes[1].set_ylabel("Vs [V]")
-    axes[1].set_xlabel("t [s]")
+    axes[1].set_ylabel("U_m_ge [m/s]")
+    axes[1].set_ylim(axes[0].get_ylim())  # the channel's scale: a stuck element reads as 0
+    ge_peak = max(float(np.max(p["U_m_ge"])) for p in pis.values())
+    ge_stop = max([t for t, lab in p.events if "stops" in lab][0] for p in pis.values())
+    axes[1].text(0.99, 0.95, f"first {ge_stop * 1e3:.2g} ms: a spike to {ge_peak:.3g} m/s, "
+                 "off scale", transform=axes[1].transAxes, ha="right", va="top", fontsize=7,
+                 color="0.35")
+    axes[2].set_ylabel("Vs [V]")
+    axes[2].set_xlabel("t [s]")
     axes[0].legend(fontsize=8)
     for ax in axes:
         ax.grid(alpha=0.3)
     fig.suptitle("PI velocity control with actuator saturation")
-    files.append(_save(fig, outdir, "pi_saturated_loops.png"))
+    files.append(_save(fig, outdir, "pi_saturated_loops.png", note=(
+        "With 12 V the thesis' gear (n = 50) holds the channel at "
+        f"{pis['thesis']['U_m_ac'][-1]:.2g} m/s; chapter 4's gear reaches the 3 mm/s set "
+        "point. In both the growing element stops after its first millisecond and stays "
+        f"stuck for the {pis['thesis'].t[-1]:g} s (the loop controls only the channel).")))
     V, i = ch6.required_voltage(ch6.CHAPTER6)
-    t_stop = [t for t, lab in r.events if "stops" in lab][0]
     net_stop = ch4.THESIS["A"] * ch4.THESIS["Ps"] + np.interp(t_stop, r.t, r["F_K"])
     rows = [
         ("6.2", "current", "2.4 A", f"i_L = {r['i_L'][-1]:.4g} A",
