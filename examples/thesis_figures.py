@@ -357,7 +357,8 @@ def chapter4(outdir):
             ax.grid(alpha=0.3)
         axes[0].legend(fontsize=8)
         axes[-1].set_xlabel("t [s]")
-        axes[-1].set_xlim(0.0, rr.t[-1])
+        if rr is r10:  # the zoom ends where its grid does (4.9 keeps the margins: the start's
+            axes[-1].set_xlim(0.0, rr.t[-1])  # spike would sit on the axis)
         fig.suptitle(f"Fig. {_fig_number(fname)}: complete system, Vs = 5 V")
         files.append(_save(fig, outdir, fname))
     # 4.11: the active channel (mm/s) and the growing element (m/s) on panels of their own
