@@ -527,8 +527,13 @@ def chapter6(outdir):
          "loop's lightly damped modes (eigenvalues "
          f"{_fmt_eigs(ch6.thesis_loop())} 1/s; scipy's RK45, whose error norm is the RMS and "
          f"not the maximum, ends the same program at {th_scipy:.4g} A); the loop is fast but "
-         f"not stiff: the derived model runs {r.method} ({r.n_steps} steps, the package's "
-         "default tolerances); dydt3's `/m_ac*rd^2*(J1*n^2+J2)` (eq. 4.88 divides by "
+         "not stiff at the start: the default run begins with "
+         f"{r.method_choices[0]['method']} and "
+         + (f"switches to {r.method_choices[-1]['method']} at "
+            f"{r.method_choices[-1]['t']:.2g} s, when the explicit steps are held by the "
+            "oscillation's stability "
+            if len(r.method_choices) > 1 else "keeps it ")
+         + f"({r.n_steps} steps in all, the package's default tolerances); dydt3's `/m_ac*rd^2*(J1*n^2+J2)` (eq. 4.88 divides by "
          "m_ac*rho^2+J1*n^2+J2) changes the transient, not the steady state (fixed: mean "
          f"{np.mean(fx.y[0][fx.t > 0.8]):.3g} A)"),
         ("6.1", "error of U_m_ac", "2.2425e-5 m/s", f"e = {r['e_Vs'][-1]:.4g} m/s",
