@@ -64,6 +64,7 @@ networkx to load a model, scipy to simulate, matplotlib to draw).
 
 import argparse
 import json
+import math
 import os
 import re
 import sys
@@ -448,7 +449,11 @@ def _simulate(args):
     from .core.system import System
     from .sim.driver import budget_error, simulate, unit_of
 
-    # output files are checked before the model is loaded and simulated
+    # the grid flags and output files are checked before the model is loaded and simulated
+    if args.dt is not None and not (math.isfinite(args.dt) and args.dt > 0):
+        raise ArgumentError(f"--dt {args.dt}: the grid step must be a positive number of seconds")
+    if args.n_points is not None and args.n_points < 2:
+        raise ArgumentError(f"--n-points {args.n_points}: the grid needs at least 2 points")
     if args.csv:
         _check_output(args.csv, "--csv")
     if args.plot:

@@ -28,12 +28,14 @@ Examples
 from dataclasses import dataclass
 import csv
 import math
+import re
 import warnings
 
 import numpy as np
 
 from .._api import check_kwargs, checked_arguments, params_alias
 from ..exceptions import AnalysisError, SimulationError
+from ..sim.result import unit_of
 from ..sim.sensitivity import SensitivitySystem
 
 __all__ = ["IdentifiabilityWarning", "Measurements", "read_measurements", "write_measurements",
@@ -82,9 +84,32 @@ def _check_time(t, source):
     return t
 
 
+#: A column name with its unit, as :meth:`SimulationResult.to_csv` writes it: ``U_m [m/s]``.
+_WITH_UNIT = re.compile(r"^(.*?)\s*\[([^\[\]]*)\]$")
+
+
+def _column_name(cell, time, source):
+    """The name of a CSV column; a unit in brackets (``U_m [m/s]``) must be
+    the SI unit of that variable (``s`` for time): the numbers are read as SI,
+    so any other unit would be silently wrong."""
+    m = _WITH_UNIT.match(cell)
+    if m is None:
+        return cell
+    name, unit = m.group(1).strip(), m.group(2).strip()
+    si = "s" if name == time else unit_of(name)
+    if unit != si and not (si == "" and unit in ("", "1")):
+        expected = f"its SI unit {si!r}" if si else "no unit (a plain number)"
+        raise AnalysisError(f"{source}: column {cell!r}: the values are read in SI units, "
+                            f"so the unit must be {expected}, not {unit!r}")
+    return name
+
+
 def read_measurements(path, *, time="t", **kwargs):
     """Read a CSV file: a header row, a time column named ``time``, one
-    column per measured output; empty cells and ``nan`` are gaps.
+    column per measured output; empty cells and ``nan`` are gaps.  A column
+    name may carry its unit in brackets, as :meth:`SimulationResult.to_csv
+    <lineargraph.sim.SimulationResult.to_csv>` writes it (``t [s]``,
+    ``U_m [m/s]``); the unit must be the variable's SI unit.
 
     Parameters
     ----------
@@ -105,6 +130,8 @@ def read_measurements(path, *, time="t", **kwargs):
     >>> m = read_measurements(io.StringIO("t,y\\n0,1\\n0.5,\\n2,3\\n"))
     >>> m.t, m.data["y"]
     (array([0. , 0.5, 2. ]), array([ 1., nan,  3.]))
+    >>> read_measurements(io.StringIO("t [s],V_C [V]\\n0,0\\n1,0.5\\n")).data["V_C"]
+    array([0. , 0.5])
     """
     check_kwargs(read_measurements, kwargs)
     close = False
@@ -120,7 +147,7 @@ def read_measurements(path, *, time="t", **kwargs):
     rows = [r for r in rows if r and any(c.strip() for c in r)]
     if not rows:
         raise AnalysisError(f"{source}: the CSV file is empty")
-    header = [h.strip() for h in rows[0]]
+    header = [_column_name(h.strip(), time, source) for h in rows[0]]
     if time not in header:
         raise AnalysisError(f"{source}: no time column {time!r} (columns: {', '.join(header)})")
     dup = sorted({h for h in header if header.count(h) > 1})

@@ -1,5 +1,6 @@
 """Parameter estimation from measured trajectories (issue 7)."""
 
+import io
 import os
 import warnings
 
@@ -127,3 +128,24 @@ def test_example_script_runs(tmp_path):
     assert abs(motor_fit.values["R"] - 0.0788) < 4 * motor_fit.stderr["R"]
     assert abs(robot_fit.values["Fc"] - 11.999) < 4 * robot_fit.stderr["Fc"]
     assert any(issubclass(w.category, IdentifiabilityWarning) for w in caught)
+
+
+def test_a_csv_written_by_to_csv_is_read_back_with_its_units(tmp_path):
+    # simulate -> to_csv (units in the header) -> read_measurements -> the same numbers
+    s = lg.load_model("rlc_series")
+    r = lg.simulate(s, 0.02, n_points=41)
+    path = tmp_path / "run.csv"
+    r.to_csv(str(path))
+    assert path.read_text().splitlines()[0] == "t [s],i_L [A],V_C [V]"
+    m = estimation.read_measurements(str(path))
+    # (the CSV keeps 12 significant digits)
+    np.testing.assert_allclose(m.t, r.t, rtol=1e-11, atol=0)
+    np.testing.assert_allclose(m.data["V_C"], r["V_C"], rtol=1e-11, atol=1e-15)
+    # a unit that is not the variable's SI unit would be read wrongly: refused, named
+    bad = tmp_path / "mv.csv"
+    bad.write_text("t [s],V_C [mV]\n0,0\n1,500\n")
+    with pytest.raises(lg.AnalysisError, match=r"column 'V_C \[mV\]': the values are read in "
+                                                r"SI units, so the unit must be its SI unit 'V'"):
+        estimation.read_measurements(str(bad))
+    with pytest.raises(lg.AnalysisError, match=r"column 't \[ms\]'"):
+        estimation.read_measurements(io.StringIO("t [ms],V_C\n0,0\n1,1\n"))

@@ -103,3 +103,16 @@ def test_param_takes_a_value_with_a_unit_like_set_values(tmp_path, capsys):
     assert main(["simulate", "rlc_series", "--param", "R=100 mH"]) == 2
     err = capsys.readouterr().err
     assert err.startswith("error: --param R=100 mH: ") and "'R'" in err
+
+
+def test_grid_flags_are_checked_naming_the_flag(tmp_path, capsys):
+    for argv, text in ((["--dt", "-1"], "error: --dt -1.0: the grid step must be a positive"),
+                       (["--dt", "nan"], "error: --dt nan:"),
+                       (["--n-points", "1"], "error: --n-points 1: the grid needs at least 2")):
+        assert main(["simulate", "rlc_series", *argv]) == 2
+        assert capsys.readouterr().err.startswith(text)
+    out = tmp_path / "g.csv"
+    assert main(["simulate", "rlc_series", "--t-end", "0.01", "--n-points", "11",
+                 "--csv", str(out)]) == 0
+    rows = out.read_text().splitlines()
+    assert rows[0].startswith("t [s],") and len(rows) == 12 and rows[-1].startswith("0.01,")
