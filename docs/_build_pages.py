@@ -128,7 +128,7 @@ def api_pages(out):
                 lines += [f".. autofunction:: {modname}.{n}", ""]
             else:
                 lines += [f".. py:data:: {modname}.{n}", "",
-                          f"   {type(obj).__name__}: {_summary(obj) or _data_note(modname, n)}", ""]
+                          f"   {type(obj).__name__}: {_summary(obj) or DATA.get(n, '')}", ""]
         page = modname.replace(".", "_")
         with open(os.path.join(out, "api", page + ".rst"), "w") as fh:
             fh.write("\n".join(lines))
@@ -155,10 +155,6 @@ DATA = {
     "DENSE_LIMIT": "the order up to which the fast path returns dense matrices",
     "ureg": "the pint unit registry (optional extra ``lineargraph[units]``)",
 }
-
-
-def _data_note(modname, name):
-    return DATA.get(name, "")
 
 
 def cli_page(out):

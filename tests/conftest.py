@@ -1,9 +1,21 @@
 """Shared test configuration."""
 
+import importlib.util
 import os
 import sys
 
-import matplotlib
+import pytest
+
+# the tests need the package's dependencies and its 'test' extra: say how to get them
+# instead of a traceback from the first import that fails
+_MISSING = [m for m in ("sympy", "numpy", "scipy", "networkx", "matplotlib", "hypothesis")
+            if importlib.util.find_spec(m) is None]
+if _MISSING:
+    raise pytest.UsageError(
+        f"the tests need {', '.join(_MISSING)}, not installed for {sys.executable}: "
+        "install them with  python -m pip install -e '.[test]'  (the README's second command)")
+
+import matplotlib  # noqa: E402
 
 matplotlib.use("Agg")
 

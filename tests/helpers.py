@@ -36,5 +36,15 @@ def charpoly(model, s=sp.Symbol("s")):
     return sp.Poly(model.A.charpoly(s).as_expr(), s).monic()
 
 
+def one_error_line(capsys, *names):
+    """The single stderr line of a failed command; it names each of ``names``."""
+    cap = capsys.readouterr()
+    lines = cap.err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error: "), cap.err
+    for n in names:
+        assert n in lines[0], (n, lines[0])
+    return lines[0]
+
+
 def same(a, b):
     return sp.simplify(sp.sympify(a) - sp.sympify(b)) == 0

@@ -7,19 +7,9 @@ import pytest
 from lineargraph.cli import main
 from lineargraph.core.io import load, load_model
 from lineargraph.exceptions import ArgumentError, ParseError
-from helpers import model_path
+from helpers import model_path, one_error_line
 
 MOTOR = model_path("dc_motor_rack_pinion.py")
-
-
-def one_error_line(capsys, *names):
-    """The single stderr line of a failed command; it names each of ``names``."""
-    cap = capsys.readouterr()
-    lines = cap.err.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith("error: "), cap.err
-    for n in names:
-        assert n in lines[0], (n, lines[0])
-    return lines[0]
 
 
 # ------------------------------------------------------------- item 11

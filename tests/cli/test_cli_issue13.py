@@ -21,16 +21,7 @@ from lineargraph.core.printing import latex, model_latex, symbol_latex
 from lineargraph.exceptions import ArgumentError
 
 from crosscheck import descriptor
-
-
-def one_error_line(capsys, *names):
-    """The single stderr line of a failed command; it names each of ``names``."""
-    cap = capsys.readouterr()
-    lines = cap.err.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith("error: "), cap.err
-    for n in names:
-        assert n in lines[0], (n, lines[0])
-    return lines[0]
+from helpers import one_error_line
 
 
 def run_json(capsys, *argv):

@@ -7,15 +7,17 @@ import sympy as sp
 
 import lineargraph as lg
 from lineargraph.core import io as lgio
+from helpers import charpoly
 
 TEXTBOOK = ("rlc_series", "mass_spring_damper", "gear_train", "two_tanks", "heated_room")
 THESIS = ("dc_motor_rack_pinion", "eversion_robot", "eversion_velocity_control")
 
 
 def _charpoly(model):
-    s = sp.Symbol("s")
-    A = sp.Matrix(model.A).subs(model.numeric_values())
-    return sp.Poly(sp.expand((s * sp.eye(A.shape[0]) - A).det()), s)
+    """The monic characteristic polynomial with the model's numbers."""
+    p = charpoly(model)
+    values = {sp.Symbol(k): v for k, v in model.numeric_values().items()}
+    return sp.Poly(p.as_expr().xreplace(values), *p.gens)
 
 
 def test_every_model_file_is_listed_with_its_summary():
