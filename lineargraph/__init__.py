@@ -38,6 +38,7 @@ _LAZY = {
     "analysis": ("lineargraph.analysis", None),
     "units": ("lineargraph.units", None),
     "teaching": ("lineargraph.teaching", None),
+    "export": ("lineargraph.export", None),
     "codegen": ("lineargraph.numeric.codegen", None),
     "friction": ("lineargraph.sim.friction", None),
     "linear_sim": ("lineargraph.sim.linear", None),

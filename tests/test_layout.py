@@ -12,7 +12,7 @@ import pytest
 
 import lineargraph as lg
 
-SUBPACKAGES = ("core", "numeric", "sim", "analysis", "units", "teaching")
+SUBPACKAGES = ("core", "numeric", "sim", "analysis", "units", "teaching", "export")
 
 
 def _run(code):
