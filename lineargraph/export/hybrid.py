@@ -214,6 +214,17 @@ class Event:
     element: str
     kind: str
 
+    @property
+    def guard(self):
+        """``-direction * indicator``: positive while the mode holds, and the
+        event when it reaches zero (the form of an FMI event indicator or a
+        MATLAB events function with a fixed direction).
+
+        >>> Event(sp.Symbol("U"), -1, "Ffr", "stop").guard
+        U
+        """
+        return -self.direction * self.indicator
+
 
 @dataclass(frozen=True)
 class ModelDescription:

@@ -91,6 +91,7 @@ def test_the_thesis_robot_description_integrates_to_lineargraphs_stick_slip():
     ev = {e.kind: e for e in d.events({"Fc"})}
     assert ev["break+"].indicator == A * Ps + F_K - Fc_static and ev["break+"].direction == 1
     assert ev["break-"].indicator == A * Ps + F_K + Fc_static and ev["break-"].direction == -1
+    assert ev["break+"].guard == Fc_static - A * Ps - F_K and ev["break-"].guard == ev["break-"].indicator
     # a held state's derivative is zero, the others the stuck model's
     assert stuck.derivatives[3] == 0
     t_end = 0.05
