@@ -283,7 +283,7 @@ def _collect_affine(e, xs):
 
 
 @checked_arguments
-def state_model(system, tree=None, outputs=None, *, equation_set=None):
+def state_model(system, tree=None, outputs=None, *, equation_set=None, constant_inputs=()):
     """Derive the state model of ``system``.
 
     Parameters
@@ -297,6 +297,11 @@ def state_model(system, tree=None, outputs=None, *, equation_set=None):
     equation_set : EquationSet, optional
         The equations stage's result to eliminate (default:
         ``equations(system, tree)``).
+    constant_inputs : iterable of str, optional
+        Inputs that hold one constant value, whatever is simulated: their
+        derivatives are zero, so dependent storage driven by them is no
+        error (a stuck friction element, an across source of value 0
+        between two moving bodies, :mod:`lineargraph.sim.friction`).
 
     Returns
     -------
@@ -318,10 +323,10 @@ def state_model(system, tree=None, outputs=None, *, equation_set=None):
     with gc_paused():
         if equation_set is None:
             equation_set = equations(system, tree if tree is not None else system.normal_tree())
-        return _derive(system, equation_set, outputs)
+        return _derive(system, equation_set, outputs, frozenset(map(str, constant_inputs)))
 
 
-def _derive(system, eqs, outputs):
+def _derive(system, eqs, outputs, constant_inputs=frozenset()):
     tree, v = eqs.tree, eqs.variables
     a, f = v.across, v.through
     in_tree = set(tree.tree)
@@ -375,7 +380,8 @@ def _derive(system, eqs, outputs):
     if dsym:
         Ds = [D for D, _, _ in dsym.values()]
         owners = [name for _, _, name in dsym.values()]
-        udots = {u: derivative_symbol(u) for u in us}
+        udots = {u: sp.Integer(0) if u.name in constant_inputs else derivative_symbol(u)
+                 for u in us}
         cons = []
         for D, energy, name in dsym.values():
             g = sub(value(energy))

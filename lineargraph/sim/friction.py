@@ -64,7 +64,7 @@ from ..exceptions import ModelError, ParameterError, TreeError
 from ..core.model import ComputedOnRead, TidyOnRead
 from ..core.classification import variables
 from ..numeric import cache
-from ..core.reduction import StateModel
+from ..core.reduction import StateModel, state_model
 from ..core.classification import derivative_symbol
 
 __all__ = ["FrictionSpec", "attach", "mark", "elements", "HybridModel",
@@ -353,9 +353,12 @@ class HybridModel:
     def _stuck_model(self, stuck):
         """The state model with the elements in ``stuck`` stuck (cached on
         the system, so dropped when it changes)."""
-        s, _ = self._stuck_system(stuck)
+        s, tree = self._stuck_system(stuck)
         try:
-            return s.state_model()
+            # a stuck element is an across source of value 0: never another value,
+            # so a mass it makes dependent (two bodies stuck together) needs no
+            # derivative of an input
+            return state_model(s, tree, constant_inputs=stuck)
         except TreeError as exc:
             raise ModelError(f"friction: the stuck model ({', '.join(sorted(stuck))}) "
                              f"cannot be derived: {exc}") from None

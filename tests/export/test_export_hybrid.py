@@ -145,14 +145,35 @@ def test_two_friction_elements_four_modes():
 
 
 def test_a_held_state_that_moves_follows_the_chain_rule():
-    """A held state's value in a mode is an expression of the others: its
-    derivative is that expression's, so it stays on it."""
-    from lineargraph.export.hybrid import _held_derivative
-    x1, x2, k = sp.symbols("x1 x2 k")
-    assert _held_derivative("m", x2, 3 * x1 + sp.sin(lg.t), [x1], [-k * x1], []) == \
-        -3 * k * x1 + sp.cos(lg.t)
-    with pytest.raises(ModelError, match="x2 is held at Vd.*input"):
-        _held_derivative("m", x2, sp.Symbol("Vd"), [x1], [x1], [sp.Symbol("Vd")])
+    """Friction between two moving bodies: stuck, block 2 moves with block 1,
+    so its held velocity is block 1's, and its derivative is block 1's."""
+    s = lg.System("carried block")
+    s.force_source("F", "v1", value="3*sin(2*t)")
+    s.mass("m1", "v1", value=1.0)
+    s.mass("m2", "v2", value=0.5)
+    s.damper("b", "v1", value=0.3)
+    lg.friction.attach(s, "Fr", "v2", "v1", Fc=0.4, Fs=0.6)
+    d = describe(s)
+    stuck = d.mode({"Fr"})
+    (h, g), = stuck.held.items()
+    names = [q.symbol for q in d.states]
+    assert {h, g} == set(sp.symbols("U_m1 U_m2"))
+    assert sp.simplify(stuck.derivatives[names.index(h)] - stuck.derivatives[names.index(g)]) == 0
+    t_end = 6.0
+    T, X, events = integrate(d, t_end)
+    r = lg.simulate(s, t_end, rtol=1e-10, atol=1e-12, method="Radau")
+    assert len(events) == len(r.events) >= 3
+    for (te, _, _), (tr, _) in zip(events, r.events):
+        assert abs(te - tr) < 1e-6
+
+
+def test_a_held_state_driven_by_an_input_is_refused():
+    # block 1 is moved by a velocity source; block 2 stuck to it would follow the input
+    s = lg.System("driven"); s.velocity_source("Vd", "v1", value=1.0)
+    s.mass("m2", "v2", value=1.0); s.damper("b2", "v2", value=0.1)
+    lg.friction.attach(s, "Fr", "v2", "v1", Fc=0.2, Fs=0.3)
+    with pytest.raises(ModelError, match="held at .*Vd.*input"):
+        describe(s)
 
 
 def test_inputs_params_and_start_values():

@@ -164,3 +164,76 @@ def test_friction_metadata_round_trips_through_json():
     s2 = lg.System.from_json(s.to_json())
     assert lg.friction.elements(s2) == lg.friction.elements(s)
     assert lg.friction.elements(s.copy())["Fc"].static == lg.friction.elements(s)["Fc"].static
+
+
+def _two_blocks_by_hand(F, m1, m2, b, Fc, Fs, t_end):
+    """Block 1 (driven by F(t), viscous b to the ground) carries block 2 with
+    Coulomb/static friction between them, integrated by hand: sliding,
+    ``m1 v1' = F - b v1 - Ff``, ``m2 v2' = Ff`` with ``Ff = -Fc sign(v2 - v1)``
+    the force on block 2; stuck, both at ``v``, ``(m1 + m2) v' = F - b v``,
+    and the force that holds block 2 is ``m2 v'``."""
+    from scipy.integrate import solve_ivp
+
+    t, x, stuck, d, events, pieces = 0.0, np.zeros(2), True, 0.0, [], []
+    while t < t_end:
+        if stuck:
+            def f(tt, y):
+                a = (F(tt) - b * y[0]) / (m1 + m2)
+                return [a, a]
+
+            def hold(tt, y):  # |m2 a| reaches Fs
+                return Fs - abs(m2 * (F(tt) - b * y[0]) / (m1 + m2))
+            ev = hold
+        else:
+            def f(tt, y, d=d):
+                return [(F(tt) - b * y[0] + d * Fc) / m1, -d * Fc / m2]
+
+            def ev(tt, y, d=d):  # the relative velocity returns to zero
+                return d * (y[1] - y[0])
+        ev.terminal, ev.direction = True, -1
+        sol = solve_ivp(f, (t, t_end), x, method="LSODA", rtol=1e-11, atol=1e-13, events=ev,
+                        dense_output=True, max_step=0.01)
+        pieces.append((t, sol.t[-1], sol.sol))
+        if not len(sol.t_events[0]):
+            break
+        t = float(sol.t_events[0][0]); x = sol.sol(t)
+        events.append(t)
+        if stuck:
+            a = (F(t) - b * x[0]) / (m1 + m2)
+            stuck, d = False, (1.0 if m2 * a > 0 else -1.0)
+            # sliding: block 2 lags, so the relative velocity takes the sign of -a
+            d = -d
+        else:
+            x = np.array([x[0], x[0]])
+            a = (F(t) - b * x[0]) / (m1 + m2)
+            if abs(m2 * a) < Fs:
+                stuck = True
+            else:
+                d = -1.0 if m2 * a > 0 else 1.0  # stops and slides on the other way
+
+    def at(tt):
+        for t0, t1, fn in pieces:
+            if t0 <= tt <= t1:
+                return fn(tt)
+    return at, events
+
+
+def test_friction_between_two_moving_bodies_against_a_hand_integration():
+    """A friction element between two masses (not to the ground): stuck, the
+    two bodies move together, one mass is dependent storage driven by the
+    stuck element (an across source of value 0, whose derivative is zero)."""
+    s = lg.System("two blocks")
+    s.force_source("F", "v1", value="3*sin(2*t)")
+    s.mass("m1", "v1", value=1.0)
+    s.mass("m2", "v2", value=0.5)
+    s.damper("b", "v1", value=0.3)
+    lg.friction.attach(s, "Fr", "v2", "v1", Fc=0.4, Fs=0.6)
+    grid = np.linspace(0.0, 6.0, 601)
+    r = lg.simulate(s, 6.0, rtol=1e-10, atol=1e-12, t_eval=grid)
+    at, events = _two_blocks_by_hand(lambda t: 3 * np.sin(2 * t), 1.0, 0.5, 0.3, 0.4, 0.6, 6.0)
+    assert len(r.events) == len(events) >= 3
+    for (tr, _), te in zip(r.events, events):
+        assert abs(tr - te) < 1e-7
+    X = np.array([at(tt) for tt in r.t])
+    for j, name in enumerate(["U_m1", "U_m2"]):
+        assert np.max(np.abs(r[name] - X[:, j])) < 1e-6 * np.ptp(X[:, j])
