@@ -46,7 +46,7 @@ from ..exceptions import ParameterError, SimulationError
 from ..core.classification import t as T_SYMBOL
 from ..core.parsing import as_expr
 
-__all__ = ["GeneratedModel", "BoundModel", "generate", "lambdify", "lambdify_array"]
+__all__ = ["GeneratedModel", "BoundModel", "generate", "lambdify", "lambdify_array", "affine_rhs"]
 
 
 @checked_arguments
@@ -139,6 +139,67 @@ def lambdify_array(args, exprs, what="function", shape=None):
     fn = sp.lambdify(args, arr, modules=[{"_heaviside": _np_heaviside}, "numpy"], cse=True)
     fn.__doc__ = what
     return fn
+
+
+#: from this many states on, a constant matrix with at most :data:`SPARSE_DENSITY`
+#: of its entries nonzero is multiplied as a sparse (CSR) matrix
+SPARSE_FROM = 200
+SPARSE_DENSITY = 0.05
+#: from this many states on, a linear mode whose inputs vary in time is
+#: ``A @ x + b(t)`` too (below it, the generated arithmetic is as fast;
+#: benchmarks/bench_linear_modes.py)
+AFFINE_FROM = 20
+
+
+def affine_rhs(A, b, what="function"):
+    """``f(t, x) = A @ x + b(t)``: the right-hand side of a linear mode as a
+    matrix product, ``A`` a constant array (sparse CSR when large and
+    sparse, :data:`SPARSE_FROM`), ``b`` expressions of ``t`` (numbers
+    folded once when constant).
+
+    Parameters
+    ----------
+    A : ndarray
+        The constant ``(n, n)`` matrix.
+    b : sequence of sympy expressions
+        The ``n`` terms free of the states (inputs and constants), in ``t``.
+    what : str
+        Description, for the docstring.
+
+    Examples
+    --------
+    >>> import numpy as np, sympy as sp
+    >>> f = affine_rhs(np.array([[0.0, 1.0], [-4.0, -0.5]]), [0, sp.sin(sp.Symbol("t"))])
+    >>> f(0.0, np.array([1.0, 0.0]))
+    array([ 0., -4.])
+    """
+    A = np.asarray(A, dtype=float)
+    n = A.shape[0]
+    if n >= SPARSE_FROM and np.count_nonzero(A) <= SPARSE_DENSITY * A.size:
+        from scipy import sparse  # the numeric layer's own dependency, loaded when needed
+        A = sparse.csr_matrix(A)
+    b = [as_expr(e, what) for e in b]
+    if all(e.is_number for e in b):
+        bv = np.array([float(e) for e in b], dtype=float)
+        if not bv.any():
+            def f(t, x):
+                return A @ np.asarray(x, dtype=float)
+        else:
+            def f(t, x):
+                return A @ np.asarray(x, dtype=float) + bv
+    else:
+        # the constant part once, only the entries that vary computed at each call
+        vary = [i for i, e in enumerate(b) if not e.is_number]
+        b0 = np.array([0.0 if i in vary else float(e) for i, e in enumerate(b)])
+        bf = lambdify_array((T_SYMBOL,), [b[i] for i in vary], what)
+        idx = np.array(vary)
+
+        def f(t, x):
+            out = A @ np.asarray(x, dtype=float) + b0
+            out[idx] += bf(t)
+            return out
+    f.__doc__ = what
+    return f
 
 
 #: Names of the code-generation backends: ``numpy`` (always available) and
@@ -388,17 +449,37 @@ class BoundModel:
         self._rhs = lambdify(args, rhs, "bound rhs")
         J = jacobian(rhs, xs) if xs else sp.zeros(0, 0)
         self._shape = J.shape
-        self._jac = lambdify(args, list(J), "bound Jacobian")
         #: the Jacobian as a constant array when it depends on neither t nor x
-        #: (a linear mode): implicit solvers then never re-evaluate it
+        #: (a linear mode): implicit solvers then never re-evaluate it, and no
+        #: code is generated for it
         self.jac_matrix = (np.array(J.evalf(), dtype=float).reshape(J.shape)
                            if not J.free_symbols else None)
+        if self.jac_matrix is not None:
+            const = self.jac_matrix
+
+            def _jac(t, x, u=()):
+                return const.copy()
+            self._jac = _jac
+        else:
+            self._jac = lambdify(args, list(J), "bound Jacobian")
+        #: True when ``rhs`` is ``A @ x + b(t)`` with the constant matrix
+        #: :attr:`jac_matrix` (a linear mode: affine in the states and inputs)
+        self.affine = False
         if not self._cu:
             # no callable input: the generated functions are the methods themselves
             doc = f"{gen.orderings} (values bound)"
-            self.rhs = lambdify_array((T_SYMBOL, xs), rhs, "dx/dt(t, x); " + doc)
-            self.jac = lambdify_array((T_SYMBOL, xs), list(J), "df/dx(t, x); " + doc,
-                                      shape=J.shape)
+            b = ([e.xreplace(dict.fromkeys(xs, 0)) for e in rhs]
+                 if self.jac_matrix is not None and xs and model.is_linear else None)
+            # the matrix form pays where the states' arithmetic dominates: always when
+            # b is constant, from AFFINE_FROM states on when it is a function of t
+            if b is not None and (len(xs) >= AFFINE_FROM or all(e.is_number for e in b)):
+                self.rhs = affine_rhs(self.jac_matrix, b, "dx/dt(t, x); " + doc)
+                self.affine = True
+            else:
+                self.rhs = lambdify_array((T_SYMBOL, xs), rhs, "dx/dt(t, x); " + doc)
+            self.jac = (self._jac if self.jac_matrix is not None else
+                        lambdify_array((T_SYMBOL, xs), list(J), "df/dx(t, x); " + doc,
+                                       shape=J.shape))
         if backend == "numba":
             if self._cu:
                 raise SimulationError(
