@@ -78,7 +78,8 @@ from ..exceptions import ArgumentError, ElementError, ModelError
 from .tables import ENERGY_TYPE_NAMES, Table
 
 __all__ = ["ROLE", "BGElement", "BondGraph", "Causality", "bond_graph", "assign_causality",
-           "causality", "analogy_table", "draw_bond_graph"]
+           "causality", "analogy_table", "draw_bond_graph", "modulus",
+           "BG_COLORS"]
 
 #: Bond-graph role of each domain's across variable.
 ROLE = MappingProxyType({
@@ -210,8 +211,12 @@ def bond_graph(system, **kwargs):
         kind = "0" if _role(dom, f"node {n!r}") == "effort" else "1"
         node_j[n] = add(BGElement(f"{kind}:{n}", kind, n, domain=dom))
 
-    def port_junction(branch):
-        """The junction a one-port (or a two-port's port) attaches to."""
+    def port_junction(branch, delivers=False):
+        """The junction a one-port (or a two-port's port) attaches to.  Power
+        passes through a branch's junction from its ``n1`` node to its ``n2``
+        node when the branch receives power (``a(n1) - a(n2)`` is its across
+        variable), from ``n2`` to ``n1`` when it ``delivers`` (a source, the
+        second port of a two-port)."""
         u, v, d = system.branch(branch)
         dom = d["domain"]
         role = _role(dom, f"branch {branch!r}")
@@ -220,8 +225,9 @@ def bond_graph(system, **kwargs):
             return ends[0]
         kind = "1" if role == "effort" else "0"
         j = add(BGElement(f"{kind}:{branch}", kind, branch, domain=dom))
-        for e in ends:
-            bond(e, j, dom)
+        first, second = (ends[1], ends[0]) if delivers else (ends[0], ends[1])
+        bond(first, j, dom)
+        bond(j, second, dom)
         return j
 
     kinds = {}
@@ -238,7 +244,7 @@ def bond_graph(system, **kwargs):
                 kind = "GY" if same else "TF"
             eid = add(BGElement(f"{kind}:{name}", kind, name, name, el.param, f"{d1}/{d2}"))
             bond(port_junction(b1), eid, d1)
-            bond(eid, port_junction(b2), d2)
+            bond(eid, port_junction(b2, delivers=True), d2)
             continue
         b = el.branches[0]
         dom = system.branch(b)[2]["domain"]
@@ -255,7 +261,7 @@ def bond_graph(system, **kwargs):
             kind = "Sf" if role == "effort" else "Se"
         kinds[name] = kind
         eid = add(BGElement(f"{kind}:{name}", kind, name, name, el.param, dom))
-        j = port_junction(b)
+        j = port_junction(b, delivers=et.is_source)
         if et.is_source:
             bond(eid, j, dom)
         else:
@@ -282,6 +288,13 @@ def _simplify(g, elements):
                 g.remove_node(n)
                 del elements[n]
                 tail = a if d1["tail"] == a else b
+                if (d1["tail"] == n) == (d2["tail"] == n):  # both in or both out: power
+                    # passes from a source, into a storage or R element
+                    ka, kb = elements[a].kind, elements[b].kind
+                    if kb in ("Se", "Sf") or ka in ("C", "I", "R"):
+                        tail = b
+                    elif ka in ("Se", "Sf") or kb in ("C", "I", "R"):
+                        tail = a
                 head = b if tail == a else a
                 g.add_edge(tail, head, key=min(k1, k2), tail=tail, head=head, domain=d1["domain"])
                 changed = True
@@ -678,8 +691,223 @@ def analogy_table(system, **kwargs):
 
 
 # ---------------------------------------------------------------- drawing
+#: Colour of each bond-graph kind in :func:`draw_bond_graph`.
+BG_COLORS = MappingProxyType({"0": "black", "1": "black", "C": "#1f77b4", "I": "#2ca02c",
+                              "R": "#d62728", "Se": "#9467bd", "Sf": "#e377c2",
+                              "TF": "#8c564b", "GY": "#ff7f0e"})
+
+_FONT = 10.0  # points
+_PAD = 2.5  # points between a label's text and its box
+_BOND = 38.0  # points: the shortest bond between two boxes
+_GAP = 14.0  # points between neighbouring subtrees
+_STROKE = 6.0  # points: half length of a causal stroke
+_BARB = (9.0, 6.0)  # points: a half-arrow's length along the bond and its width
+
+
+def modulus(bg, element, **kwargs):
+    """The bond-graph modulus of a TF or GY of ``bg``.
+
+    Bond 1 is the bond that points into the element (the linear-graph port
+    1), bond 2 the one that points out.  A TF of modulus ``m`` has
+    ``e1 = m*e2`` and ``f2 = m*f1``; a GY of modulus ``r`` has ``e1 = r*f2``
+    and ``e2 = r*f1``.  From the linear-graph ratio or modulus ``p`` this is
+    ``p`` when port 1's across variable is an effort (electrical, fluid,
+    thermal) and ``1/p`` when it is a flow (translational, rotational).
+
+    Parameters
+    ----------
+    bg : BondGraph
+    element : str
+        The linear-graph name of the two-port (``"gear"``) or its bond-graph
+        id (``"TF:gear"``).
+
+    Returns
+    -------
+    sympy.Expr
+
+    Raises
+    ------
+    ElementError
+        When ``element`` is no TF or GY of ``bg``.
+
+    Examples
+    --------
+    The DC motor ``V = Kt*Omega`` is a GY of modulus ``Kt``; the piston
+    (``Q = A*U``, ``F = A*P``) a TF of modulus ``A``.
+
+    >>> import lineargraph as lg
+    >>> s = lg.System(); s.force_source("F", "v"); s.mass("m", "v")
+    >>> s.piston("pst", ("v", "gnd_t"), ("p", "gnd_f"), "A"); s.fluid_resistance("Rf", "p")
+    >>> modulus(bond_graph(s), "pst")
+    A
+    """
+    import sympy as sp
+
+    check_kwargs(modulus, kwargs)
+    found = [e for e in bg.elements.values()
+             if e.kind in ("TF", "GY") and element in (e.id, e.source)]
+    if not found:
+        raise ElementError(f"modulus: {element!r} is no TF or GY of the bond graph")
+    el = bg.system.elements[found[0].source]
+    d1 = bg.system.branch(el.branches[0])[2]["domain"]
+    p = sp.sympify(el.param)
+    return p if ROLE[d1] == "effort" else 1 / p
+
+
+def _bg_lines(bg, n):
+    """The text lines of a node's label, top first: ``(text, role)``."""
+    e = bg.elements[n]
+    if e.kind in ("0", "1"):
+        return [(e.kind, "label")]
+    lines = [(f"{e.kind}:{e.name}", "label")]
+    if e.kind in ("TF", "GY"):
+        lines.insert(0, (f"{'m' if e.kind == 'TF' else 'r'} = {modulus(bg, n)}", "modulus"))
+    return lines
+
+
+def _spine(bg, sub):
+    """The main chain of a component: the longest path through its junctions,
+    TF and GY, with a source at an end carried on in line."""
+    elements = bg.elements
+    decl = {name: i for i, name in enumerate(bg.system.elements)}
+
+    def order(n):
+        e = elements[n]
+        return (decl.get(e.source, len(decl)), n)
+
+    struct = [n for n in sub if elements[n].kind in ("0", "1", "TF", "GY")]
+    if not struct:
+        a = min(sub, key=order)
+        far = nx.single_source_shortest_path(sub, a)
+        b = max(far, key=lambda n: (len(far[n]), -decl.get(elements[n].source, 0)))
+        path = far[b]
+        return path if elements[path[-1]].kind not in ("Se", "Sf") else path[::-1]
+    tree = nx.bfs_tree(sub.subgraph(struct), min(struct, key=order)).to_undirected()
+
+    def farthest(a):
+        d = nx.single_source_shortest_path(tree, a)
+        return d[max(d, key=lambda n: (len(d[n]), -order(n)[0]))]
+
+    sources = sorted((n for n in sub if elements[n].kind in ("Se", "Sf")), key=order)
+    path = farthest(farthest(min(struct, key=order))[-1])
+    on = set(path)
+
+    def leaves(end):
+        return sorted((m for m in sub[end] if m not in on and sub.degree(m) == 1), key=order)
+
+    def pick(end):
+        ls = leaves(end)
+        src = [m for m in ls if elements[m].kind in ("Se", "Sf")]
+        if src:
+            return src[0]
+        return ls[0] if len(ls) >= 3 else None
+
+    left = pick(path[0])
+    if left is not None:
+        path.insert(0, left)
+        on.add(left)
+    right = pick(path[-1])
+    if right is not None:
+        path.append(right)
+    # the first declared source on the left
+    rank = {n: i for i, n in enumerate(sources)}
+    if rank.get(path[-1], len(rank)) < rank.get(path[0], len(rank)):
+        path.reverse()
+    return path
+
+
+def _bg_layout(bg, half):
+    """Node centres in points: each component's spine left to right, every
+    other element and junction hung above or below the spine node it
+    attaches to (tidy subtrees, never overlapping)."""
+    g = nx.Graph(bg.graph)
+    decl = {name: i for i, name in enumerate(bg.system.elements)}
+    order = lambda n: (decl.get(bg.elements[n].source, len(decl)), n)  # noqa: E731
+    pos = {}
+    top = 0.0
+    comps = sorted(nx.connected_components(g), key=lambda c: min(order(n) for n in c))
+    for comp in comps:
+        sub = g.subgraph(comp)
+        spine = _spine(bg, sub)
+        parent = {n: None for n in spine}
+        children = {n: [] for n in comp}
+        frontier = list(spine)
+        while frontier:
+            nxt = []
+            for n in frontier:
+                for m in sorted(sub[n], key=order):
+                    if m not in parent:
+                        parent[m] = n
+                        children[n].append(m)
+                        nxt.append(m)
+            frontier = nxt
+        width = {}
+
+        def measure(n):
+            ws = [measure(c) for c in children[n]]
+            width[n] = max(2 * half[n][0], sum(ws) + _GAP * max(len(ws) - 1, 0))
+            return width[n]
+
+        side = {}
+        for n in spine:
+            up, down = [], []
+            for c in children[n]:
+                measure(c)
+                (up if sum(width[x] for x in up) <= sum(width[x] for x in down) else down).append(c)
+            side[n] = (up, down)
+
+        def row_width(cs):
+            return sum(width[c] for c in cs) + _GAP * max(len(cs) - 1, 0)
+
+        def place(cs, cx, cy, hh, d):
+            if not cs:
+                return
+            ch = max(half[c][1] for c in cs)
+            y = cy + d * (hh + _BOND + ch)
+            x = cx - row_width(cs) / 2
+            for c in cs:
+                pos[c] = (x + width[c] / 2, y)
+                place(children[c], x + width[c] / 2, y, half[c][1], d)
+                x += width[c] + _GAP
+
+        x = 0.0
+        for i, n in enumerate(spine):
+            if i:
+                p = spine[i - 1]
+                x += max(half[p][0] + half[n][0] + _BOND + 12.0,
+                         (row_width(side[p][0]) + row_width(side[n][0])) / 2 + _GAP,
+                         (row_width(side[p][1]) + row_width(side[n][1])) / 2 + _GAP)
+            pos[n] = (x, 0.0)
+        for n in spine:
+            up, down = side[n]
+            place(up, pos[n][0], 0.0, half[n][1], +1)
+            place(down, pos[n][0], 0.0, half[n][1], -1)
+        ys_top = max(pos[n][1] + half[n][1] for n in comp)
+        ys_bot = min(pos[n][1] - half[n][1] for n in comp)
+        shift = top - ys_top
+        for n in comp:
+            pos[n] = (pos[n][0], pos[n][1] + shift)
+        top += shift + ys_bot - 3 * _GAP
+    return pos
+
+
 def draw_bond_graph(bg, causality=None, ax=None, **kwargs):
     """Draw a bond graph: elements as labels, bonds as half-arrows, causal strokes.
+
+    Each component is drawn along its main chain (the longest path through
+    its junctions, TF and GY, a source at the left), with the other elements
+    hung above and below the junction they attach to.  A label is
+    ``kind:name`` (``Se:Vs``, ``R:R``, ``I:L``); a TF or GY carries its
+    modulus above it (``m = 1/n``, ``r = Kt``; see :func:`modulus`).  Every
+    bond runs from the boundary of one label's box to the boundary of the
+    other's; its half-arrow (the direction of positive power) is attached to
+    the end it points to, and the causal stroke lies across the end away from
+    the element that imposes the effort.
+
+    Artists carry gids: ``bgbox:<id>`` (the label's box, a Rectangle),
+    ``bg:<id>`` (its text), ``bgmod:<id>`` (a modulus), ``bond:<k>``,
+    ``halfarrow:<k>``, ``stroke:<k>`` (``<id>`` a :class:`BGElement` id,
+    ``<k>`` a bond number).
 
     Parameters
     ----------
@@ -688,6 +916,8 @@ def draw_bond_graph(bg, causality=None, ax=None, **kwargs):
         Default: :func:`assign_causality` of ``bg``.  The causal stroke is
         drawn at the end of each bond away from the element imposing the effort.
     ax : matplotlib Axes, optional
+        Default: a new figure sized to the drawing (text at 10 points).  On a
+        given axes the drawing is scaled to fit, text included.
 
     Returns
     -------
@@ -706,49 +936,79 @@ def draw_bond_graph(bg, causality=None, ax=None, **kwargs):
     check_kwargs(draw_bond_graph, kwargs)
     import numpy as np  # with matplotlib, only to draw
     from matplotlib.figure import Figure
+    from matplotlib.patches import Rectangle
+
+    from .drawing import _box_exit, _points_per_unit, _renderer, _text_size_pt
 
     c = causality if causality is not None else assign_causality(bg)
     g = bg.graph
-    simple = nx.Graph(g)
-    pos = nx.kamada_kawai_layout(simple) if len(simple) > 2 else nx.spring_layout(simple, seed=1)
+    # label sizes in points, measured with the renderer
+    scratch = Figure(dpi=72)
+    rend = _renderer(scratch)
+    lines, half = {}, {}
+    for n in g.nodes:
+        ls = [(t, role, _text_size_pt(scratch.text(0, 0, t, fontsize=_size(role)), rend))
+              for t, role in _bg_lines(bg, n)]
+        lines[n] = ls
+        pad = _PAD + (3.0 if bg.elements[n].kind in ("0", "1") else 0.0)  # room for the strokes
+        half[n] = (max(s[0] for _, _, s in ls) / 2 + pad, sum(s[1] for _, _, s in ls) / 2 + pad)
+    pos = _bg_layout(bg, half)
+    xs0 = min(pos[n][0] - half[n][0] for n in pos) - 12
+    xs1 = max(pos[n][0] + half[n][0] for n in pos) + 12
+    ys0 = min(pos[n][1] - half[n][1] for n in pos) - 12
+    ys1 = max(pos[n][1] + half[n][1] for n in pos) + 12
+    title = (f"Bond graph of {bg.system.name!r}\nintegral causality: "
+             + (", ".join(c.integral) or "none") + ";  derivative causality: "
+             + (", ".join(c.derivative) or "none"))
+    tw, th = _text_size_pt(scratch.text(0, 0, title, fontsize=_FONT), rend)
     if ax is None:
-        n = len(g)
-        fig = Figure(figsize=(min(16, 4 + 0.55 * n), min(12, 3 + 0.4 * n)))
-        ax = fig.add_subplot(1, 1, 1)
+        fw, fh = max(xs1 - xs0, tw + 24), ys1 - ys0 + th + 18
+        fig = Figure(figsize=(fw / 72, fh / 72))
+        ax = fig.add_axes(((fw - (xs1 - xs0)) / 2 / fw, 0, (xs1 - xs0) / fw, (ys1 - ys0) / fh))
     else:
         fig = ax.figure
-    colors = {"0": "black", "1": "black", "C": "#1f77b4", "I": "#2ca02c", "R": "#d62728",
-              "Se": "#9467bd", "Sf": "#e377c2", "TF": "#8c564b", "GY": "#ff7f0e"}
+    ax.set_xlim(xs0, xs1)
+    ax.set_ylim(ys0, ys1)
+    ax.set_aspect("equal", adjustable="datalim")
+    ppu = _points_per_unit(ax)
+    f = min(ppu, 1.0)  # fonts shrink with a small axes; lengths follow in data units
+    k = f / ppu  # data units per nominal point of a length drawn at the font's scale
     for n, (x, y) in pos.items():
         e = bg.elements[n]
-        text = e.kind if e.kind in ("0", "1") else f"{e.kind}:{e.name}"
-        ax.text(x, y, text, ha="center", va="center", fontsize=9, color=colors[e.kind],
-                gid=f"bg:{n}", zorder=3,
-                bbox=dict(boxstyle="round,pad=0.2", fc="white", ec=colors[e.kind], lw=0.8))
-    span = max(np.ptp([p[0] for p in pos.values()]), np.ptp([p[1] for p in pos.values()]), 1e-9)
-    for u, v, k, d in g.edges(keys=True, data=True):
-        t, h = np.array(pos[d["tail"]]), np.array(pos[d["head"]])
-        vec = h - t
-        L = np.linalg.norm(vec) or 1.0
-        uvec = vec / L
-        shrink = min(0.09 * span, 0.3 * L)
-        stroke = min(0.03 * span, 0.12 * L)
-        a, b = t + uvec * shrink, h - uvec * shrink
-        ax.plot([a[0], b[0]], [a[1], b[1]], color="0.2", lw=1.3, zorder=1, gid=f"bond:{k}")
-        # half arrow at the head
+        hw, hh = half[n][0] * k, half[n][1] * k
+        color = BG_COLORS[e.kind]
+        ax.add_patch(Rectangle((x - hw, y - hh), 2 * hw, 2 * hh, fc="white", ec="none",
+                               zorder=2, gid=f"bgbox:{n}"))
+        yt = y + sum(s[1] for _, _, s in lines[n]) * k / 2
+        for t, role, (_, h) in lines[n]:
+            ax.text(x, yt - h * k / 2, t, ha="center", va="center", fontsize=_size(role) * f,
+                    color=color, zorder=3, gid=f"bg:{n}" if role == "label" else f"bgmod:{n}",
+                    fontweight="bold" if e.kind in ("0", "1") else "normal",
+                    style="italic" if role == "modulus" else "normal")
+            yt -= h * k
+    for u, v, key, d in g.edges(keys=True, data=True):
+        tl, hd = d["tail"], d["head"]
+        a = np.array(_box_exit(pos[tl], (half[tl][0] * k, half[tl][1] * k), pos[hd]))
+        b = np.array(_box_exit(pos[hd], (half[hd][0] * k, half[hd][1] * k), pos[tl]))
+        uvec = (b - a) / (np.linalg.norm(b - a) or 1.0)
         perp = np.array([-uvec[1], uvec[0]])
-        barb = b - uvec * stroke * 1.2 + perp * stroke
-        ax.plot([b[0], barb[0]], [b[1], barb[1]], color="0.2", lw=1.3, zorder=1)
-        # causal stroke at the end away from the effort-imposing element
-        src = c.effort_from.get(k)
+        if perp[1] < -1e-9 or (abs(perp[1]) <= 1e-9 and perp[0] < 0):
+            perp = -perp  # the barb above a level bond, right of an upright one
+        ax.plot([a[0], b[0]], [a[1], b[1]], color="0.15", lw=1.3 * f, zorder=1,
+                solid_capstyle="butt", gid=f"bond:{key}")
+        barb = b - uvec * _BARB[0] * k + perp * _BARB[1] * k
+        ax.plot([b[0], barb[0]], [b[1], barb[1]], color="0.15", lw=1.3 * f, zorder=1,
+                solid_capstyle="butt", gid=f"halfarrow:{key}")
+        src = c.effort_from.get(key)
         if src is not None:
-            end = b if src == d["tail"] else a
-            p1, p2 = end + perp * stroke, end - perp * stroke
-            ax.plot([p1[0], p2[0]], [p1[1], p2[1]], color="black", lw=2.2, zorder=2,
-                    gid=f"stroke:{k}")
-    ax.set_title(f"Bond graph of {bg.system.name!r}: integral "
-                 + (", ".join(c.integral) or "none") + "; derivative "
-                 + (", ".join(c.derivative) or "none"), fontsize=10)
-    ax.set_aspect("equal")
+            end = b if src == tl else a
+            p1, p2 = end + perp * _STROKE * k, end - perp * _STROKE * k
+            ax.plot([p1[0], p2[0]], [p1[1], p2[1]], color="black", lw=2.2 * f, zorder=1,
+                    solid_capstyle="butt", gid=f"stroke:{key}")
+    ax.set_title(title, fontsize=_FONT * f, pad=6)
     ax.axis("off")
     return fig
+
+
+def _size(role):
+    return _FONT if role == "label" else _FONT - 1.5
