@@ -12,9 +12,21 @@ coloured by energy type, labelled with their name, drawn solid and heavy
 when in the normal tree and dashed when links.  The two ports of a
 transformer or gyrator are joined by a dotted connector of the same colour.
 
+Labels are placed, one after the other, at the candidate position (beside
+a branch's arc, at several points along it, on either side; around a node;
+under or beside a ground bar) that overlaps least with the labels already
+placed, the arcs, the ground bars and symbols and the node markers; their
+sizes are measured with the renderer at the drawing's scale.  A storage
+element that the normal tree makes dependent storage (``tree.dependent``)
+carries a white diamond on its arc.  The legend lists only the energy
+types, styles and marks the drawing shows.
+
 Every branch arc carries ``gid = "branch:<branch>"`` and every branch label
 ``gid = "label:<branch>"``; two-port connectors ``gid = "pair:<element>"``;
-node markers ``gid = "node:<node>"``.
+node markers ``gid = "node:<node>"`` (a ground bar for a ground node), node
+labels ``gid = "node-label:<node>"``, ground symbols ``gid = "ground:<node>"``,
+component titles ``gid = "domain:<title>"``, dependent-storage diamonds
+``gid = "dependent:<branch>"``.
 
 Examples
 --------
@@ -277,14 +289,19 @@ def _arc_mid(p1, p2, rad):
     return ((x1 + x2) / 2 + rad * (y2 - y1) / 2, (y1 + y2) / 2 - rad * (x2 - x1) / 2)
 
 
-def _ground_symbol(ax, x, y, color="0.25"):
+def _ground_symbol(ax, x, y, gid, color="0.25"):
     for i, w in enumerate((0.32, 0.21, 0.10)):
         ax.plot([x - w, x + w], [y - 0.2 - 0.08 * i] * 2, color=color, lw=1.6,
-                solid_capstyle="butt", zorder=3)
-    ax.plot([x, x], [y, y - 0.2], color=color, lw=1.6, zorder=3)
+                solid_capstyle="butt", zorder=3, gid=gid)
+    ax.plot([x, x], [y, y - 0.2], color=color, lw=1.6, zorder=3, gid=gid)
 
 
-def _endpoints(system, pos, fan=1.2):
+#: Spacing of the ground ends of the branches that join one node to the
+#: ground, in the drawings of :func:`draw` (room for a label between them).
+_FAN = 1.5
+
+
+def _endpoints(system, pos, fan=_FAN):
     """Start and end point of every branch; ground ends fan out along the ground bar."""
     grounds = _grounds(system)
     decl = {b: i for i, b in enumerate(system.branches)}
@@ -322,45 +339,194 @@ def _ground_bars(system, pos, ends):
     return bars
 
 
+def _drawn(tree, which):
+    """The branches a panel shows: all, the tree's or the links."""
+    if which == "tree":
+        return set(tree.tree)
+    if which == "links":
+        return set(tree.links)
+    return set(tree.etypes)
+
+
+def _legend_keys(system, tree, panels):
+    """The legend's entries for the panels drawn: the energy types, styles,
+    two-port pairs and dependent storage that appear in them, in a fixed order."""
+    shown = set().union(*(_drawn(tree, p) for p in panels))
+    keys = [t for t in TYPE_COLORS if any(tree.etypes[b] is t for b in shown)]
+    if any(b in tree.tree for b in shown):
+        keys.append("tree")
+    if any(b not in tree.tree for b in shown):
+        keys.append("link")
+    if any(el.etype.is_two_port and set(el.branches) <= _drawn(tree, q)
+           for el in system.elements.values() for q in panels):
+        keys.append("pair")
+    if set(tree.dependent) & shown:
+        keys.append("dependent")
+    return keys
+
+
+def _bezier(p1, p2, rad, n=41):
+    """``n`` points of matplotlib's arc3 curve (equal aspect): a quadratic
+    Bezier whose control point is mid + rad * (dy, -dx)."""
+    import numpy as np
+
+    (x1, y1), (x2, y2) = p1, p2
+    c = np.array([(x1 + x2) / 2 + rad * (y2 - y1), (y1 + y2) / 2 - rad * (x2 - x1)])
+    t = np.linspace(0.0, 1.0, n)[:, None]
+    return (1 - t) ** 2 * np.array(p1) + 2 * t * (1 - t) * c + t ** 2 * np.array(p2)
+
+
+class _Placer:
+    """Greedy label placement: each label takes, of its candidate positions,
+    the one that overlaps least with the labels already placed, the lines
+    (branch arcs, ground bars and symbols) and the node markers."""
+
+    def __init__(self, ax, ppu):
+        import numpy as np
+
+        self.np = np
+        self.k = 1.0 / ppu  # data units per point
+        self.boxes = []  # (x0, y0, x1, y1)
+        self.points = np.zeros((0, 2))  # sampled lines and node markers
+        self.xlim, self.ylim = ax.get_xlim(), ax.get_ylim()
+
+    def add_points(self, pts):
+        self.points = self.np.vstack([self.points, self.np.asarray(pts, float)])
+
+    def add_box(self, box):
+        self.boxes.append(box)
+
+    def cost(self, box):
+        x0, y0, x1, y1 = box
+        p, m = self.points, 3.0 * self.k  # lines have a width, arrows a head
+        hits = int(((p[:, 0] > x0 - m) & (p[:, 0] < x1 + m) & (p[:, 1] > y0 - m)
+                    & (p[:, 1] < y1 + m)).sum())
+        over = 0.0
+        for a0, b0, a1, b1 in self.boxes:
+            w = min(x1, a1) - max(x0, a0)
+            h = min(y1, b1) - max(y0, b0)
+            if w > 0 and h > 0:
+                over += 1.0 + w * h
+        out = (x0 < self.xlim[0]) + (x1 > self.xlim[1]) + (y0 < self.ylim[0]) + (y1 > self.ylim[1])
+        return 1000.0 * over + 100.0 * hits + 50.0 * out
+
+    def place(self, text, candidates, renderer, pad=0.0):
+        """Move ``text`` (ha/va center) to the best of ``candidates``:
+        ``(x, y, preference)``, or ``(x, y, preference, (hw, hh))`` to size
+        the box by the caller's half sizes (data units)."""
+        w, h = _text_size_pt(text, renderer)
+        hw, hh = (w / 2 + pad) * self.k, (h / 2 + pad) * self.k
+        best = None
+        for x, y, pref in candidates(hw, hh):
+            box = (x - hw, y - hh, x + hw, y + hh)
+            c = self.cost(box) + pref
+            if best is None or c < best[0]:
+                best = (c, x, y, box)
+        _, x, y, box = best
+        text.set_position((x, y))
+        self.add_box(box)
+        return x, y
+
+
+def _limits(system, pos, boxes):
+    """The x and y limits of a panel: the nodes, ground bars and titles, with margins."""
+    bars = _ground_bars(system, pos, _endpoints(system, pos))
+    xs = [p[0] for p in pos.values()] + [b[0] for b in boxes] + [b[1] for b in boxes]
+    xs += [x for lo_hi in bars.values() for x in lo_hi]
+    ys = [p[1] for p in pos.values()] + [b[2] for b in boxes]
+    return (min(xs) - 0.5, max(xs) + 0.5), (min(ys) - 0.6, max(ys) + 0.5)
+
+
 def _draw_panel(ax, system, tree, pos, boxes, which, title, label_size):
+    import numpy as np
     from matplotlib.patches import FancyArrowPatch
 
     in_tree = set(tree.tree)
+    dependent = set(tree.dependent)
     rad = _arc_offsets(system)
     grounds = _grounds(system)
     decl = {b: i for i, b in enumerate(system.branches)}
     ends = _endpoints(system, pos)
     bars = _ground_bars(system, pos, ends)
-    mids = {}
+    shown = _drawn(tree, which)
+    # the limits first: the labels are placed knowing the drawing's scale
+    ax.set_title(title, fontsize=label_size + 3)
+    ax.set_aspect("equal")
+    ax.axis("off")
+    xlim, ylim = _limits(system, pos, boxes)
+    ax.set_xlim(*xlim)
+    ax.set_ylim(*ylim)
+    placer = _Placer(ax, _points_per_unit(ax))
+    k = placer.k
+    renderer = _renderer(ax.figure)
+    curves = {}
+    for b in sorted(tree.etypes, key=decl.get):
+        u, v, _ = system.branch(b)
+        p1, p2, _ = ends[b]
+        r = 0.0 if (u in grounds) != (v in grounds) else rad[b]
+        if abs(r) < 1e-9 and abs(p1[1] - p2[1]) < 1e-9 and abs(p1[0] - p2[0]) > 2.6:
+            r = 0.35  # same row, not neighbours: bend around the nodes between
+        curves[b] = (p1, p2, r)
+        if b in shown:  # a point every point (of 72 an inch) along the arc
+            span = ((p2[0] - p1[0]) ** 2 + (p2[1] - p1[1]) ** 2) ** 0.5 * (1 + abs(r))
+            placer.add_points(_bezier(p1, p2, r, max(41, int(span / k))))
+            if b in dependent:  # room for its marker
+                mx, my = _bezier(p1, p2, r, 3)[1]
+                placer.add_box((mx - 6 * k, my - 6 * k, mx + 6 * k, my + 6 * k))
     # nodes and ground bars
+    node_labels = []
     for n, (x, y) in pos.items():
         if n in grounds:
             lo, hi = bars.get(n, (x, x))
             ax.plot([lo - 0.3, hi + 0.3], [y, y], color="0.25", lw=3.5, solid_capstyle="butt",
                     zorder=3, gid=f"node:{n}")
-            _ground_symbol(ax, (lo + hi) / 2, y)
-            ax.annotate(n, ((lo + hi) / 2, y), xytext=(14, -14), textcoords="offset points",
-                        fontsize=label_size - 1, color="0.3", zorder=6)
+            gx = (lo + hi) / 2
+            _ground_symbol(ax, gx, y, f"ground:{n}")
+            m = max(60, int((hi - lo + 0.6) / k))
+            placer.add_points(np.column_stack([np.linspace(lo - 0.3, hi + 0.3, m), [y] * m]))
+            placer.add_box((gx - 0.4, y - 0.42, gx + 0.4, y))  # the ground symbol
         else:
             ax.plot([x], [y], "o", ms=7, mfc="white", mec="black", zorder=4, gid=f"node:{n}")
-            ax.annotate(n, (x, y), xytext=(-5, 5), textcoords="offset points", ha="right",
-                        fontsize=label_size - 1, color="0.3", zorder=6)
+            placer.add_box((x - 4 * k, y - 4 * k, x + 4 * k, y + 4 * k))
+        node_labels.append(n)
     for x_l, x_r, y_t, dom in boxes:
-        ax.text((x_l + x_r) / 2, y_t, dom, ha="center", va="bottom", fontsize=label_size + 1,
-                fontweight="bold", color="0.35")
+        t = ax.text((x_l + x_r) / 2, y_t, dom, ha="center", va="bottom", fontsize=label_size + 1,
+                    fontweight="bold", color="0.35", gid=f"domain:{dom}")
+        w, h = _text_size_pt(t, renderer)
+        cx = (x_l + x_r) / 2
+        placer.add_box((cx - w * k / 2, y_t, cx + w * k / 2, y_t + h * k))
+    for n in node_labels:
+        x, y = pos[n]
+        t = ax.text(x, y, n, ha="center", va="center", fontsize=label_size - 1, color="0.3",
+                    zorder=6, gid=f"node-label:{n}")
+        if n in grounds:
+            lo, hi = bars.get(n, (x, x))
+            gx = (lo + hi) / 2
+
+            def cands(hw, hh, lo=lo, hi=hi, gx=gx, y=y):
+                d = 3 * k
+                return [(hi + 0.3 - hw, y - 1.75 * d - hh, 0.0), (lo - 0.3 + hw, y - 1.75 * d - hh, 1.0),
+                        (gx + 0.42 + hw, y - d - hh, 2.0), (gx - 0.42 - hw, y - d - hh, 3.0),
+                        (hi + 0.3 + d + hw, y, 4.0), (lo - 0.3 - d - hw, y, 5.0)]
+        else:
+            def cands(hw, hh, x=x, y=y):
+                d = 5 * k
+                out = []
+                for i, (sx, sy) in enumerate(((-1, 1), (1, 1), (-1, 0), (1, 0), (-1, -1), (1, -1),
+                                              (0, 1), (0, -1))):
+                    out.append((x + sx * (d + hw), y + sy * (d + hh), 0.5 * i))
+                return out
+        placer.place(t, cands, renderer)
+    # branches
+    mids = {}
     for b in sorted(tree.etypes, key=decl.get):
-        tb = b in in_tree
-        if which == "tree" and not tb or which == "links" and tb:
+        if b not in shown:
             continue
         u, v, d = system.branch(b)
-        et = tree.etypes[b]
-        color = TYPE_COLORS[et]
+        tb = b in in_tree
+        color = TYPE_COLORS[tree.etypes[b]]
         style = TREE_STYLE if tb else LINK_STYLE
-        p1, p2, stag = ends[b]
-        to_ground = (u in grounds) != (v in grounds)
-        r = 0.0 if to_ground else rad[b]
-        if abs(r) < 1e-9 and abs(p1[1] - p2[1]) < 1e-9 and abs(p1[0] - p2[0]) > 2.6:
-            r = 0.35  # same row, not neighbours: bend around the nodes between
+        p1, p2, r = curves[b]
         arrow = FancyArrowPatch(p1, p2, connectionstyle=f"arc3,rad={r}",
                                 arrowstyle="-|>,head_length=7,head_width=3.5",
                                 shrinkA=0 if u in grounds else 6, shrinkB=0 if v in grounds else 6,
@@ -368,17 +534,31 @@ def _draw_panel(ax, system, tree, pos, boxes, which, title, label_size):
                                 linestyle=style["linestyle"], linewidth=style["linewidth"],
                                 gid=f"branch:{b}", label=b)
         ax.add_patch(arrow)
-        if to_ground:
-            f = 0.5 + 0.22 * stag  # staggered, nearer the ground where the fan is wide
-            f = f if v in grounds else 1 - f
-            mx, my = p1[0] + f * (p2[0] - p1[0]), p1[1] + f * (p2[1] - p1[1])
-        else:
-            mx, my = _arc_mid(p1, p2, r)
-        mids[b] = (mx, my)
-        ax.text(mx, my, b, fontsize=label_size, ha="center", va="center", color=color,
-                zorder=5, gid=f"label:{b}",
-                bbox=dict(boxstyle="round,pad=0.15", fc="white", ec=color, lw=0.6, alpha=0.9))
-    # two-port pairs
+        curve = _bezier(p1, p2, r)
+        mids[b] = tuple(_bezier(p1, p2, r, 3)[1])
+        if b in dependent:
+            ax.plot(*mids[b], marker="D", ms=8, mfc="white", mec=color, mew=1.6, zorder=4,
+                    gid=f"dependent:{b}")
+
+        t = ax.text(0, 0, b, fontsize=label_size, ha="center", va="center", color=color,
+                    zorder=5, gid=f"label:{b}",
+                    bbox=dict(boxstyle="round,pad=0.15", fc="white", ec=color, lw=0.6, alpha=0.9))
+
+        def cands(hw, hh, curve=curve):
+            out = []
+            for rank, f in enumerate((0.5, 0.4, 0.6, 0.32, 0.68, 0.25, 0.75, 0.82, 0.18, 0.88)):
+                i = int(round(f * (len(curve) - 1)))
+                (x0, y0), (x1, y1) = curve[max(i - 1, 0)], curve[min(i + 1, len(curve) - 1)]
+                tx, ty = x1 - x0, y1 - y0
+                L = (tx * tx + ty * ty) ** 0.5 or 1.0
+                nx_, ny_ = -ty / L, tx / L
+                off = abs(nx_) * hw + abs(ny_) * hh + 4.0 * k  # clear of the margin of hits
+                for j, s in enumerate((1, -1)):
+                    out.append((curve[i][0] + s * nx_ * off, curve[i][1] + s * ny_ * off,
+                                1.0 * rank + 0.5 * j))
+            return out
+        placer.place(t, cands, renderer, pad=0.15 * label_size + 0.5)
+    # two-port pairs: a dotted connector between the middles of the two port arcs
     for name, el in system.elements.items():
         if not el.etype.is_two_port:
             continue
@@ -387,26 +567,32 @@ def _draw_panel(ax, system, tree, pos, boxes, which, title, label_size):
             (xa, ya), (xb, yb) = mids[b1], mids[b2]
             ax.annotate("", (xb, yb), (xa, ya), zorder=1,
                         arrowprops=dict(arrowstyle="-", linestyle=":", color=TYPE_COLORS[el.etype],
-                                        lw=1.5, alpha=0.8, shrinkA=12, shrinkB=12,
+                                        lw=1.5, alpha=0.8, shrinkA=4, shrinkB=4,
                                         connectionstyle="arc3,rad=-0.12"),
                         gid=f"pair:{name}")
-    ax.set_title(title, fontsize=label_size + 3)
-    ax.set_aspect("equal")
-    ax.axis("off")
-    xs = [p[0] for p in pos.values()] + [b[0] for b in boxes] + [b[1] for b in boxes]
-    xs += [x for lo_hi in bars.values() for x in lo_hi]
-    ys = [p[1] for p in pos.values()] + [b[2] for b in boxes]
-    ax.set_xlim(min(xs) - 0.5, max(xs) + 0.5)
-    ax.set_ylim(min(ys) - 0.6, max(ys) + 0.5)
 
 
-def _legend(fig, ncol):
+_STYLE_LEGEND = {"tree": "tree branch", "link": "link", "pair": "two-port pair",
+                 "dependent": "dependent storage (not a state)"}
+
+
+def _legend(fig, ncol, keys):
     from matplotlib.lines import Line2D
 
-    handles = [Line2D([], [], color=c, lw=3, label=_TYPE_LEGEND[t]) for t, c in TYPE_COLORS.items()]
-    handles += [Line2D([], [], color="black", label="tree branch", **TREE_STYLE),
-                Line2D([], [], color="black", label="link", **LINK_STYLE),
-                Line2D([], [], color="black", lw=1.5, linestyle=":", label="two-port pair")]
+    handles = []
+    for key in keys:
+        if key in TYPE_COLORS:
+            handles.append(Line2D([], [], color=TYPE_COLORS[key], lw=3, label=_TYPE_LEGEND[key]))
+        elif key == "tree":
+            handles.append(Line2D([], [], color="black", label=_STYLE_LEGEND[key], **TREE_STYLE))
+        elif key == "link":
+            handles.append(Line2D([], [], color="black", label=_STYLE_LEGEND[key], **LINK_STYLE))
+        elif key == "pair":
+            handles.append(Line2D([], [], color="black", lw=1.5, linestyle=":",
+                                  label=_STYLE_LEGEND[key]))
+        else:
+            handles.append(Line2D([], [], color="black", lw=0, marker="D", ms=7, mfc="white",
+                                  mew=1.4, label=_STYLE_LEGEND[key]))
     fig.legend(handles=handles, loc="lower center", ncol=ncol, fontsize=8, frameon=False)
 
 
@@ -458,33 +644,35 @@ def draw(system, view="all", *, keep_in_tree=None, keep_in_links=None, figsize=N
     from matplotlib.figure import Figure
 
     tree = system.normal_tree(keep_in_tree, keep_in_links)
-    pos, boxes = layout(system)
-    xs = [p[0] for p in pos.values()]
-    ys = [p[1] for p in pos.values()]
-    w = max(xs) - min(xs) + 2.0
-    h = max(ys) - min(ys) + 2.2
+    pos, boxes = layout(system, fan=_FAN)
+    (x0, x1), (y0, y1) = _limits(system, pos, boxes)
     panels = ["graph", "tree", "links"] if view == "all" else [view]
-    scale = 1.0 if w < 16 else 16 / w
+    keys = _legend_keys(system, tree, panels) if legend else []
+    gap = 0.55  # inches between panels: a panel's title
     if figsize is None:
-        fw = max(6.0, w * scale * 0.95)
+        # 0.95 inch a unit, less for a wide system (at most 18 inches wide)
+        inch = min(0.95, 18.0 * 0.96 / (x1 - x0))
+        fw = max(6.0, (x1 - x0) * inch / 0.96)
+        ph = (y1 - y0) * inch
         ncol = max(2, min(5, int(fw / 1.9)))
-        leg_h = (0.28 * -(-10 // ncol) + 0.3) if legend else 0.0
-        figsize = (fw, max(3.0, h * scale * 0.95) * len(panels) + leg_h)
+        leg_h = (0.28 * -(-len(keys) // ncol) + 0.3) if legend else 0.0
+        figsize = (fw, 0.85 + leg_h + 0.1 + len(panels) * ph + (len(panels) - 1) * gap)
     else:
         ncol = max(2, min(5, int(figsize[0] / 1.9)))
-        leg_h = (0.28 * -(-10 // ncol) + 0.3) if legend else 0.0
+        leg_h = (0.28 * -(-len(keys) // ncol) + 0.3) if legend else 0.0
+        ph = max((figsize[1] - 0.95 - leg_h - (len(panels) - 1) * gap) / len(panels), 0.5)
     fig = Figure(figsize=figsize)
     names = {"graph": "Linear graph (tree solid, links dashed)",
              "tree": f"Normal tree ({len(tree.tree)} branches)",
              "links": f"Links ({len(tree.links)})"}
     axes = fig.subplots(len(panels), 1, squeeze=False)[:, 0]
+    fig.subplots_adjust(bottom=(leg_h + 0.1) / figsize[1], top=1 - 0.85 / figsize[1],
+                        hspace=gap / ph, left=0.02, right=0.98)
     for ax, p in zip(axes, panels):
         _draw_panel(ax, system, tree, pos, boxes, p, names[p], label_size)
     fig.suptitle(title if title is not None else system.name, fontsize=label_size + 5,
                  y=1 - 0.12 / figsize[1], va="top")
     if legend:
-        _legend(fig, ncol)
-    fig.subplots_adjust(bottom=(leg_h + 0.1) / figsize[1], top=1 - 0.85 / figsize[1],
-                        hspace=0.25, left=0.02, right=0.98)
+        _legend(fig, ncol, keys)
     return fig
 
