@@ -70,11 +70,13 @@ from dataclasses import dataclass, field
 from types import MappingProxyType
 
 import networkx as nx
+import sympy as sp
 
 from ..core.domains import DOMAINS
 from ..core.elements import EnergyType
-from .._api import check_kwargs
+from .._api import check_kwargs, checked_arguments
 from ..exceptions import ArgumentError, ElementError, ModelError
+from ._geometry import box_exit, points_per_unit, renderer, text_size_pt
 from .tables import ENERGY_TYPE_NAMES, Table
 
 __all__ = ["ROLE", "BGElement", "BondGraph", "Causality", "bond_graph", "assign_causality",
@@ -704,7 +706,8 @@ _STROKE = 6.0  # points: half length of a causal stroke
 _BARB = (9.0, 6.0)  # points: a half-arrow's length along the bond and its width
 
 
-def modulus(bg, element, **kwargs):
+@checked_arguments
+def modulus(bg, element):
     """The bond-graph modulus of a TF or GY of ``bg``.
 
     Bond 1 is the bond that points into the element (the linear-graph port
@@ -741,9 +744,6 @@ def modulus(bg, element, **kwargs):
     >>> modulus(bond_graph(s), "pst")
     A
     """
-    import sympy as sp
-
-    check_kwargs(modulus, kwargs)
     found = [e for e in bg.elements.values()
              if e.kind in ("TF", "GY") and element in (e.id, e.source)]
     if not found:
@@ -816,13 +816,43 @@ def _spine(bg, sub):
     return path
 
 
+class _Tidy:
+    """Subtrees hung from a spine node: their widths and their placement in
+    rows, away from the spine (``d`` = +1 up, -1 down)."""
+
+    def __init__(self, children, half):
+        self.children, self.half, self.width, self.pos = children, half, {}, {}
+
+    def measure(self, n):
+        ws = [self.measure(c) for c in self.children[n]]
+        self.width[n] = max(2 * self.half[n][0], sum(ws) + _GAP * max(len(ws) - 1, 0))
+        return self.width[n]
+
+    def row_width(self, cs):
+        return sum(self.width[c] for c in cs) + _GAP * max(len(cs) - 1, 0)
+
+    def place(self, cs, cx, cy, hh, d):
+        if not cs:
+            return
+        ch = max(self.half[c][1] for c in cs)
+        y = cy + d * (hh + _BOND + ch)
+        x = cx - self.row_width(cs) / 2
+        for c in cs:
+            self.pos[c] = (x + self.width[c] / 2, y)
+            self.place(self.children[c], x + self.width[c] / 2, y, self.half[c][1], d)
+            x += self.width[c] + _GAP
+
+
 def _bg_layout(bg, half):
     """Node centres in points: each component's spine left to right, every
     other element and junction hung above or below the spine node it
     attaches to (tidy subtrees, never overlapping)."""
     g = nx.Graph(bg.graph)
     decl = {name: i for i, name in enumerate(bg.system.elements)}
-    order = lambda n: (decl.get(bg.elements[n].source, len(decl)), n)  # noqa: E731
+
+    def order(n):
+        return (decl.get(bg.elements[n].source, len(decl)), n)
+
     pos = {}
     top = 0.0
     comps = sorted(nx.connected_components(g), key=lambda c: min(order(n) for n in c))
@@ -841,52 +871,31 @@ def _bg_layout(bg, half):
                         children[n].append(m)
                         nxt.append(m)
             frontier = nxt
-        width = {}
-
-        def measure(n):
-            ws = [measure(c) for c in children[n]]
-            width[n] = max(2 * half[n][0], sum(ws) + _GAP * max(len(ws) - 1, 0))
-            return width[n]
-
+        tidy = _Tidy(children, half)
         side = {}
         for n in spine:
             up, down = [], []
             for c in children[n]:
-                measure(c)
-                (up if sum(width[x] for x in up) <= sum(width[x] for x in down) else down).append(c)
+                tidy.measure(c)
+                (up if tidy.row_width(up) <= tidy.row_width(down) else down).append(c)
             side[n] = (up, down)
-
-        def row_width(cs):
-            return sum(width[c] for c in cs) + _GAP * max(len(cs) - 1, 0)
-
-        def place(cs, cx, cy, hh, d):
-            if not cs:
-                return
-            ch = max(half[c][1] for c in cs)
-            y = cy + d * (hh + _BOND + ch)
-            x = cx - row_width(cs) / 2
-            for c in cs:
-                pos[c] = (x + width[c] / 2, y)
-                place(children[c], x + width[c] / 2, y, half[c][1], d)
-                x += width[c] + _GAP
-
         x = 0.0
         for i, n in enumerate(spine):
             if i:
                 p = spine[i - 1]
                 x += max(half[p][0] + half[n][0] + _BOND + 12.0,
-                         (row_width(side[p][0]) + row_width(side[n][0])) / 2 + _GAP,
-                         (row_width(side[p][1]) + row_width(side[n][1])) / 2 + _GAP)
-            pos[n] = (x, 0.0)
+                         (tidy.row_width(side[p][0]) + tidy.row_width(side[n][0])) / 2 + _GAP,
+                         (tidy.row_width(side[p][1]) + tidy.row_width(side[n][1])) / 2 + _GAP)
+            tidy.pos[n] = (x, 0.0)
         for n in spine:
             up, down = side[n]
-            place(up, pos[n][0], 0.0, half[n][1], +1)
-            place(down, pos[n][0], 0.0, half[n][1], -1)
-        ys_top = max(pos[n][1] + half[n][1] for n in comp)
-        ys_bot = min(pos[n][1] - half[n][1] for n in comp)
+            tidy.place(up, tidy.pos[n][0], 0.0, half[n][1], +1)
+            tidy.place(down, tidy.pos[n][0], 0.0, half[n][1], -1)
+        ys_top = max(tidy.pos[n][1] + half[n][1] for n in comp)
+        ys_bot = min(tidy.pos[n][1] - half[n][1] for n in comp)
         shift = top - ys_top
         for n in comp:
-            pos[n] = (pos[n][0], pos[n][1] + shift)
+            pos[n] = (tidy.pos[n][0], tidy.pos[n][1] + shift)
         top += shift + ys_bot - 3 * _GAP
     return pos
 
@@ -938,16 +947,14 @@ def draw_bond_graph(bg, causality=None, ax=None, **kwargs):
     from matplotlib.figure import Figure
     from matplotlib.patches import Rectangle
 
-    from .drawing import _box_exit, _points_per_unit, _renderer, _text_size_pt
-
     c = causality if causality is not None else assign_causality(bg)
     g = bg.graph
     # label sizes in points, measured with the renderer
     scratch = Figure(dpi=72)
-    rend = _renderer(scratch)
+    rend = renderer(scratch)
     lines, half = {}, {}
     for n in g.nodes:
-        ls = [(t, role, _text_size_pt(scratch.text(0, 0, t, fontsize=_size(role)), rend))
+        ls = [(t, role, text_size_pt(scratch.text(0, 0, t, fontsize=_size(role)), rend))
               for t, role in _bg_lines(bg, n)]
         lines[n] = ls
         pad = _PAD + (3.0 if bg.elements[n].kind in ("0", "1") else 0.0)  # room for the strokes
@@ -960,7 +967,7 @@ def draw_bond_graph(bg, causality=None, ax=None, **kwargs):
     title = (f"Bond graph of {bg.system.name!r}\nintegral causality: "
              + (", ".join(c.integral) or "none") + ";  derivative causality: "
              + (", ".join(c.derivative) or "none"))
-    tw, th = _text_size_pt(scratch.text(0, 0, title, fontsize=_FONT), rend)
+    tw, th = text_size_pt(scratch.text(0, 0, title, fontsize=_FONT), rend)
     if ax is None:
         fw, fh = max(xs1 - xs0, tw + 24), ys1 - ys0 + th + 18
         fig = Figure(figsize=(fw / 72, fh / 72))
@@ -970,7 +977,7 @@ def draw_bond_graph(bg, causality=None, ax=None, **kwargs):
     ax.set_xlim(xs0, xs1)
     ax.set_ylim(ys0, ys1)
     ax.set_aspect("equal", adjustable="datalim")
-    ppu = _points_per_unit(ax)
+    ppu = points_per_unit(ax)
     f = min(ppu, 1.0)  # fonts shrink with a small axes; lengths follow in data units
     k = f / ppu  # data units per nominal point of a length drawn at the font's scale
     for n, (x, y) in pos.items():
@@ -988,8 +995,8 @@ def draw_bond_graph(bg, causality=None, ax=None, **kwargs):
             yt -= h * k
     for u, v, key, d in g.edges(keys=True, data=True):
         tl, hd = d["tail"], d["head"]
-        a = np.array(_box_exit(pos[tl], (half[tl][0] * k, half[tl][1] * k), pos[hd]))
-        b = np.array(_box_exit(pos[hd], (half[hd][0] * k, half[hd][1] * k), pos[tl]))
+        a = np.array(box_exit(pos[tl], (half[tl][0] * k, half[tl][1] * k), pos[hd]))
+        b = np.array(box_exit(pos[hd], (half[hd][0] * k, half[hd][1] * k), pos[tl]))
         uvec = (b - a) / (np.linalg.norm(b - a) or 1.0)
         perp = np.array([-uvec[1], uvec[0]])
         if perp[1] < -1e-9 or (abs(perp[1]) <= 1e-9 and perp[0] < 0):

@@ -48,6 +48,7 @@ from ..core.domains import DOMAINS
 from ..core.elements import EnergyType
 from .._api import check_kwargs, checked_arguments
 from ..exceptions import ArgumentError
+from ._geometry import points_per_unit, renderer, text_size_pt
 
 __all__ = ["draw", "layout", "branch_artists", "TYPE_COLORS", "TREE_STYLE", "LINK_STYLE",
            "VIEWS"]
@@ -79,44 +80,6 @@ LINK_STYLE = {"linestyle": "--", "linewidth": 1.4}
 
 #: The views of :func:`draw`: the graph, the normal tree, the links, or all three side by side.
 VIEWS = ("graph", "tree", "links", "all")
-
-
-# ------------------------------------------------------ text geometry (shared)
-def _renderer(fig):
-    """A renderer to measure text with: the figure's own when it has one,
-    else a fresh Agg renderer at the figure's dpi (the sizes in points are
-    the same at any dpi)."""
-    get = getattr(fig.canvas, "get_renderer", None)
-    if get is not None:
-        return get()
-    from matplotlib.backends.backend_agg import RendererAgg
-
-    w, h = fig.get_size_inches() * fig.dpi
-    return RendererAgg(max(int(w), 1), max(int(h), 1), fig.dpi)
-
-
-def _text_size_pt(text, renderer):
-    """Width and height in points of a matplotlib ``Text`` (its bbox patch excluded)."""
-    bb = text.get_window_extent(renderer)
-    k = 72.0 / text.figure.dpi
-    return bb.width * k, bb.height * k
-
-
-def _points_per_unit(ax):
-    """Points per data unit of an equal-aspect ``ax`` once its limits are set."""
-    ax.apply_aspect()
-    fig = ax.figure
-    x0, x1 = ax.get_xlim()
-    return ax.get_position().width * fig.get_size_inches()[0] * 72.0 / abs(x1 - x0)
-
-
-def _box_exit(center, half, towards):
-    """Where the ray from ``center`` towards ``towards`` leaves the box of
-    half sizes ``half`` (an axis-aligned rectangle around ``center``)."""
-    (cx, cy), (hw, hh) = center, half
-    dx, dy = towards[0] - cx, towards[1] - cy
-    t = min(hw / abs(dx) if dx else float("inf"), hh / abs(dy) if dy else float("inf"))
-    return cx + t * dx, cy + t * dy
 
 
 def _grounds(system):
@@ -414,7 +377,7 @@ class _Placer:
         """Move ``text`` (ha/va center) to the best of ``candidates``:
         ``(x, y, preference)``, or ``(x, y, preference, (hw, hh))`` to size
         the box by the caller's half sizes (data units)."""
-        w, h = _text_size_pt(text, renderer)
+        w, h = text_size_pt(text, renderer)
         hw, hh = (w / 2 + pad) * self.k, (h / 2 + pad) * self.k
         best = None
         for x, y, pref in candidates(hw, hh):
@@ -456,9 +419,9 @@ def _draw_panel(ax, system, tree, pos, boxes, which, title, label_size):
     xlim, ylim = _limits(system, pos, boxes)
     ax.set_xlim(*xlim)
     ax.set_ylim(*ylim)
-    placer = _Placer(ax, _points_per_unit(ax))
+    placer = _Placer(ax, points_per_unit(ax))
     k = placer.k
-    renderer = _renderer(ax.figure)
+    rend = renderer(ax.figure)
     curves = {}
     for b in sorted(tree.etypes, key=decl.get):
         u, v, _ = system.branch(b)
@@ -492,7 +455,7 @@ def _draw_panel(ax, system, tree, pos, boxes, which, title, label_size):
     for x_l, x_r, y_t, dom in boxes:
         t = ax.text((x_l + x_r) / 2, y_t, dom, ha="center", va="bottom", fontsize=label_size + 1,
                     fontweight="bold", color="0.35", gid=f"domain:{dom}")
-        w, h = _text_size_pt(t, renderer)
+        w, h = text_size_pt(t, rend)
         cx = (x_l + x_r) / 2
         placer.add_box((cx - w * k / 2, y_t, cx + w * k / 2, y_t + h * k))
     for n in node_labels:
@@ -516,13 +479,13 @@ def _draw_panel(ax, system, tree, pos, boxes, which, title, label_size):
                                               (0, 1), (0, -1))):
                     out.append((x + sx * (d + hw), y + sy * (d + hh), 0.5 * i))
                 return out
-        placer.place(t, cands, renderer)
+        placer.place(t, cands, rend)
     # branches
     mids = {}
     for b in sorted(tree.etypes, key=decl.get):
         if b not in shown:
             continue
-        u, v, d = system.branch(b)
+        u, v, _ = system.branch(b)
         tb = b in in_tree
         color = TYPE_COLORS[tree.etypes[b]]
         style = TREE_STYLE if tb else LINK_STYLE
@@ -547,7 +510,7 @@ def _draw_panel(ax, system, tree, pos, boxes, which, title, label_size):
         def cands(hw, hh, curve=curve):
             out = []
             for rank, f in enumerate((0.5, 0.4, 0.6, 0.32, 0.68, 0.25, 0.75, 0.82, 0.18, 0.88)):
-                i = int(round(f * (len(curve) - 1)))
+                i = round(f * (len(curve) - 1))
                 (x0, y0), (x1, y1) = curve[max(i - 1, 0)], curve[min(i + 1, len(curve) - 1)]
                 tx, ty = x1 - x0, y1 - y0
                 L = (tx * tx + ty * ty) ** 0.5 or 1.0
@@ -557,7 +520,7 @@ def _draw_panel(ax, system, tree, pos, boxes, which, title, label_size):
                     out.append((curve[i][0] + s * nx_ * off, curve[i][1] + s * ny_ * off,
                                 1.0 * rank + 0.5 * j))
             return out
-        placer.place(t, cands, renderer, pad=0.15 * label_size + 0.5)
+        placer.place(t, cands, rend, pad=0.15 * label_size + 0.5)
     # two-port pairs: a dotted connector between the middles of the two port arcs
     for name, el in system.elements.items():
         if not el.etype.is_two_port:

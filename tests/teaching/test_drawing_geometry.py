@@ -202,7 +202,7 @@ def test_bond_graph_on_a_small_axes():
         a, b = _display(ax, by_gid(ax.lines, "bond:")[str(k)])
         assert boundary_distance(a, boxes[d["tail"]]) < TOL
         assert boundary_distance(b, boxes[d["head"]]) < TOL
-    for n, t in by_gid(ax.texts, "bg:").items():
+    for t in by_gid(ax.texts, "bg:").values():
         assert t.get_fontsize() < 10
 
 
