@@ -846,14 +846,16 @@ class _Tidy:
 def _bg_layout(bg, half):
     """Node centres in points: each component's spine left to right, every
     other element and junction hung above or below the spine node it
-    attaches to (tidy subtrees, never overlapping)."""
+    attaches to (tidy subtrees, never overlapping); and the height of the
+    level run below the spine of each bond that closes a loop between two
+    spine nodes (``{bond: y}``)."""
     g = nx.Graph(bg.graph)
     decl = {name: i for i, name in enumerate(bg.system.elements)}
 
     def order(n):
         return (decl.get(bg.elements[n].source, len(decl)), n)
 
-    pos = {}
+    pos, routes = {}, {}
     top = 0.0
     comps = sorted(nx.connected_components(g), key=lambda c: min(order(n) for n in c))
     for comp in comps:
@@ -871,13 +873,30 @@ def _bg_layout(bg, half):
                         children[n].append(m)
                         nxt.append(m)
             frontier = nxt
+        # bonds the tree leaves out close loops of the junction structure: those
+        # between two spine nodes run below the spine (no hanger below their ends)
+        kept = {frozenset(p) for p in zip(spine, spine[1:])}
+        kept |= {frozenset((m, p)) for m, p in parent.items() if p is not None}
+        loops = []
+        for u, v, key in sorted(bg.graph.subgraph(comp).edges(keys=True), key=lambda e: e[2]):
+            pair = frozenset((u, v))
+            if pair in kept:
+                kept.discard(pair)
+            else:
+                loops.append((key, u, v))
+        low = {u for key, u, v in loops if u in parent and v in parent
+               and parent[u] is None and parent[v] is None}
+        low |= {v for key, u, v in loops if u in low or v in low}
         tidy = _Tidy(children, half)
         side = {}
         for n in spine:
             up, down = [], []
             for c in children[n]:
                 tidy.measure(c)
-                (up if tidy.row_width(up) <= tidy.row_width(down) else down).append(c)
+                if n in low or tidy.row_width(up) <= tidy.row_width(down):
+                    up.append(c)
+                else:
+                    down.append(c)
             side[n] = (up, down)
         x = 0.0
         for i, n in enumerate(spine):
@@ -894,10 +913,15 @@ def _bg_layout(bg, half):
         ys_top = max(tidy.pos[n][1] + half[n][1] for n in comp)
         ys_bot = min(tidy.pos[n][1] - half[n][1] for n in comp)
         shift = top - ys_top
+        for key, u, v in loops:
+            if u not in low or v not in low:
+                continue
+            ys_bot -= _GAP
+            routes[key] = ys_bot + shift
         for n in comp:
             pos[n] = (tidy.pos[n][0], tidy.pos[n][1] + shift)
         top += shift + ys_bot - 3 * _GAP
-    return pos
+    return pos, routes
 
 
 def draw_bond_graph(bg, causality=None, ax=None, **kwargs):
@@ -959,10 +983,10 @@ def draw_bond_graph(bg, causality=None, ax=None, **kwargs):
         lines[n] = ls
         pad = _PAD + (3.0 if bg.elements[n].kind in ("0", "1") else 0.0)  # room for the strokes
         half[n] = (max(s[0] for _, _, s in ls) / 2 + pad, sum(s[1] for _, _, s in ls) / 2 + pad)
-    pos = _bg_layout(bg, half)
+    pos, routes = _bg_layout(bg, half)
     xs0 = min(pos[n][0] - half[n][0] for n in pos) - 12
     xs1 = max(pos[n][0] + half[n][0] for n in pos) + 12
-    ys0 = min(pos[n][1] - half[n][1] for n in pos) - 12
+    ys0 = min([pos[n][1] - half[n][1] for n in pos] + list(routes.values())) - 12
     ys1 = max(pos[n][1] + half[n][1] for n in pos) + 12
     title = (f"Bond graph of {bg.system.name!r}\nintegral causality: "
              + (", ".join(c.integral) or "none") + ";  derivative causality: "
@@ -993,22 +1017,32 @@ def draw_bond_graph(bg, causality=None, ax=None, **kwargs):
                     fontweight="bold" if e.kind in ("0", "1") else "normal",
                     style="italic" if role == "modulus" else "normal")
             yt -= h * k
-    for u, v, key, d in g.edges(keys=True, data=True):
+    for _, _, key, d in g.edges(keys=True, data=True):
         tl, hd = d["tail"], d["head"]
-        a = np.array(box_exit(pos[tl], (half[tl][0] * k, half[tl][1] * k), pos[hd]))
-        b = np.array(box_exit(pos[hd], (half[hd][0] * k, half[hd][1] * k), pos[tl]))
-        uvec = (b - a) / (np.linalg.norm(b - a) or 1.0)
-        perp = np.array([-uvec[1], uvec[0]])
-        if perp[1] < -1e-9 or (abs(perp[1]) <= 1e-9 and perp[0] < 0):
-            perp = -perp  # the barb above a level bond, right of an upright one
-        ax.plot([a[0], b[0]], [a[1], b[1]], color="0.15", lw=1.3 * f, zorder=1,
+        if key in routes:  # down from the tail's box, along below the spine, up into the head's
+            y = routes[key]
+            pts = [(pos[tl][0], pos[tl][1] - half[tl][1] * k), (pos[tl][0], y), (pos[hd][0], y),
+                   (pos[hd][0], pos[hd][1] - half[hd][1] * k)]
+        else:
+            pts = [box_exit(pos[tl], (half[tl][0] * k, half[tl][1] * k), pos[hd]),
+                   box_exit(pos[hd], (half[hd][0] * k, half[hd][1] * k), pos[tl])]
+        pts = np.array(pts)
+        ax.plot(pts[:, 0], pts[:, 1], color="0.15", lw=1.3 * f, zorder=1,
                 solid_capstyle="butt", gid=f"bond:{key}")
+        ends = []  # each end: the point, the unit vector along the bond into it, its normal
+        for end, before in ((pts[0], pts[1]), (pts[-1], pts[-2])):
+            uvec = (end - before) / (np.linalg.norm(end - before) or 1.0)
+            perp = np.array([-uvec[1], uvec[0]])
+            if perp[1] < -1e-9 or (abs(perp[1]) <= 1e-9 and perp[0] < 0):
+                perp = -perp  # the barb above a level bond, right of an upright one
+            ends.append((end, uvec, perp))
+        b, uvec, perp = ends[1]
         barb = b - uvec * _BARB[0] * k + perp * _BARB[1] * k
         ax.plot([b[0], barb[0]], [b[1], barb[1]], color="0.15", lw=1.3 * f, zorder=1,
                 solid_capstyle="butt", gid=f"halfarrow:{key}")
         src = c.effort_from.get(key)
         if src is not None:
-            end = b if src == tl else a
+            end, _, perp = ends[1] if src == tl else ends[0]
             p1, p2 = end + perp * _STROKE * k, end - perp * _STROKE * k
             ax.plot([p1[0], p2[0]], [p1[1], p2[1]], color="black", lw=2.2 * f, zorder=1,
                     solid_capstyle="butt", gid=f"stroke:{key}")

@@ -28,9 +28,26 @@ from helpers import model_files  # noqa: E402
 TOL = 0.75  # display pixels
 
 
+def bridge():
+    """A bridge: its junction structure has a loop (one bond runs below the chain)."""
+    s = lg.System("bridge")
+    s.voltage_source("Vs", "a"); s.resistor("R1", "a", "b"); s.resistor("R2", "a", "c")
+    s.capacitor("C3", "b"); s.resistor("R4", "c"); s.resistor("R5", "b", "c")
+    return s
+
+
+def two_parts():
+    """Two systems in one: two components, drawn one above the other."""
+    s = lg.System("two parts")
+    s.voltage_source("Vs", "a"); s.resistor("R", "a", "b"); s.capacitor("C", "b")
+    s.force_source("F", "v"); s.mass("m", "v"); s.damper("b", "v")
+    return s
+
+
 def _systems():
-    out = {k: f for k, f in systems.CAUSALITY_SYSTEMS.items()}
-    out.update(rc=systems.rc, mass_damper=systems.mass_damper, free_mass=systems.free_mass)
+    out = dict(systems.CAUSALITY_SYSTEMS)
+    out.update(rc=systems.rc, mass_damper=systems.mass_damper, free_mass=systems.free_mass,
+               bridge=bridge, two_parts=two_parts)
     for path in model_files():
         out["model:" + os.path.basename(path)[:-3]] = (lambda p=path: lg.load_model(p))
     return out
@@ -122,28 +139,30 @@ def test_bond_graph_geometry(name):
     lines = {p: by_gid(ax.lines, p) for p in ("bond:", "halfarrow:", "stroke:")}
     keys = {str(k) for _, _, k in bg.graph.edges(keys=True)}
     assert set(lines["bond:"]) == set(lines["halfarrow:"]) == set(lines["stroke:"]) == keys
-    for u, v, k, d in bg.graph.edges(keys=True, data=True):
-        a, b = _display(ax, lines["bond:"][str(k)])
+    for _, _, k, d in bg.graph.edges(keys=True, data=True):
+        pts = _display(ax, lines["bond:"][str(k)])  # two points, or a path round a loop
+        a, b = pts[0], pts[-1]
         tail, head = d["tail"], d["head"]
         # the bond runs from the tail's box boundary to the head's
         assert boundary_distance(a, boxes[tail]) < TOL, (name, k, tail)
         assert boundary_distance(b, boxes[head]) < TOL, (name, k, head)
         assert np.hypot(*(b - a)) > 15  # and is visible
         # it passes through no other box
+        seg = matplotlib.path.Path(pts)
         for n, bb in boxes.items():
             if n not in (tail, head):
-                seg = matplotlib.path.Path([a, b])
-                assert not seg.intersects_bbox(bb, filled=True), (name, k, n)
+                assert not seg.intersects_bbox(bb, filled=False), (name, k, n)
+        u_head = (pts[-1] - pts[-2]) / np.hypot(*(pts[-1] - pts[-2]))
+        u_tail = (pts[0] - pts[1]) / np.hypot(*(pts[0] - pts[1]))
         # the half-arrow starts at the head end, its barb off the bond, back towards the tail
         h0, h1 = _display(ax, lines["halfarrow:"][str(k)])
         assert np.hypot(*(h0 - b)) < TOL
-        u_ = (b - a) / np.hypot(*(b - a))
         w = h1 - h0
-        along, across = np.dot(w, u_), u_[0] * w[1] - u_[1] * w[0]
+        along, across = np.dot(w, u_head), u_head[0] * w[1] - u_head[1] * w[0]
         assert along < -3 and abs(across) > 3
         # the causal stroke lies across the end away from the effort's source
         s0, s1 = _display(ax, lines["stroke:"][str(k)])
-        end = b if c.effort_from[k] == tail else a
+        end, u_ = (b, u_head) if c.effort_from[k] == tail else (a, u_tail)
         assert np.hypot(*((s0 + s1) / 2 - end)) < TOL, (name, k)
         assert abs(np.dot(s1 - s0, u_)) < TOL and np.hypot(*(s1 - s0)) > 5
     # no two boxes overlap, no text overlaps another (the title included)
@@ -171,6 +190,17 @@ def test_bond_directions_follow_power(name):
             assert (ins, outs) == (1, 0), n
         elif e.kind in ("TF", "GY"):
             assert (ins, outs) == (1, 1), n
+
+
+def test_bond_graph_loop_runs_below():
+    bg = bond_graph(bridge())
+    fig = draw_bond_graph(bg)
+    lines = by_gid(fig.axes[0].lines, "bond:")
+    routed = [k for k, line in lines.items() if len(line.get_xydata()) == 4]
+    assert len(routed) == 1  # the one loop of its junction structure
+    low = lines[routed[0]].get_xydata()[1:3, 1]
+    assert (low < min(l.get_xydata()[:, 1].min() for k, l in lines.items()
+                      if k not in routed)).all()
 
 
 def test_bond_graph_known_structure():
