@@ -67,6 +67,7 @@ Examples
 """
 
 from dataclasses import dataclass, field
+from itertools import pairwise
 from types import MappingProxyType
 
 import networkx as nx
@@ -875,7 +876,7 @@ def _bg_layout(bg, half):
             frontier = nxt
         # bonds the tree leaves out close loops of the junction structure: those
         # between two spine nodes run below the spine (no hanger below their ends)
-        kept = {frozenset(p) for p in zip(spine, spine[1:])}
+        kept = {frozenset(p) for p in pairwise(spine)}
         kept |= {frozenset((m, p)) for m, p in parent.items() if p is not None}
         loops = []
         for u, v, key in sorted(bg.graph.subgraph(comp).edges(keys=True), key=lambda e: e[2]):

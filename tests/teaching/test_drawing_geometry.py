@@ -4,7 +4,11 @@ labels' boxes, half-arrows and causal strokes attached to the bond's ends,
 no two texts overlapping, no label on an arrow, a legend of what is drawn,
 dependent storage marked exactly where the normal tree puts it.
 
-Every system of ``tests/systems.py`` and every model of ``models/``."""
+Every system of ``tests/systems.py`` and every model of ``models/``.
+
+To look at them all: ``PYTHONPATH=tests python tests/teaching/test_drawing_geometry.py OUT``
+writes ``OUT/<system>_graph.png`` (:func:`lineargraph.teaching.draw`, all
+views) and ``OUT/<system>_bond.png`` (:func:`draw_bond_graph`) for each."""
 
 import os
 
@@ -323,3 +327,19 @@ def test_dependent_storage_marked():
     fig = draw(systems.gear_two_inertias(), view="graph")
     assert set(by_gid(fig.axes[0].lines, "dependent:")) == {"J1"}
     assert "dependent storage (not a state)" in {t.get_text() for t in fig.legends[0].get_texts()}
+
+
+def render_all(folder, dpi=90):
+    """Every system's linear-graph and bond-graph drawings as PNG files in ``folder``."""
+    os.makedirs(folder, exist_ok=True)
+    for name, build in sorted(SYSTEMS.items()):
+        s = build()
+        stem = os.path.join(folder, name.replace("model:", "model_"))
+        draw(s).savefig(f"{stem}_graph.png", dpi=dpi)
+        draw_bond_graph(bond_graph(s)).savefig(f"{stem}_bond.png", dpi=dpi)
+
+
+if __name__ == "__main__":
+    import sys
+
+    render_all(sys.argv[1])
