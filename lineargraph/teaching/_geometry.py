@@ -3,6 +3,8 @@
 equal-aspect axes, where a ray leaves a box.  Matplotlib is imported only
 when a function needs it."""
 
+__all__ = ["renderer", "text_size_pt", "points_per_unit", "box_exit"]
+
 
 def renderer(fig):
     """A renderer to measure text with: the figure's own when it has one,
