@@ -47,6 +47,7 @@ _LAZY = {
     "estimation": ("lineargraph.analysis.estimation", None),
     "studies": ("lineargraph.analysis.studies", None),
     "generators": ("lineargraph.core.generators", None),
+    "components": ("lineargraph.core.components", None),
 }
 
 __all__ = [

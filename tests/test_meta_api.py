@@ -398,6 +398,7 @@ def test_parameters_are_documented(qualname):
 VALUES_NOT_OVERRIDES = {
     "lineargraph.core.system.System.set_values": "sets the system's own stored values",
     "lineargraph.core.system.System.nonlinear": "the element declaration's values",
+    "lineargraph.core.system.System.include": "the included copy's stored values",
     "lineargraph.core.generators.rlc_ladder": "how to choose the stored values",
     "lineargraph.core.generators.msd_chain": "how to choose the stored values",
     "lineargraph.analysis.design.with_values": "the copy's stored values",

@@ -21,6 +21,7 @@ import random
 
 from .._api import checked_arguments
 from ..exceptions import ParameterError
+from .components import dc_motor, rack_and_pinion
 from .system import System
 from .tree import gc_paused
 
@@ -145,8 +146,13 @@ def dc_motor_drive(system, rack="v", *, damper_first=False):
                                                 ``(w2, gnd_r)``
     ==========  ==============================  ==========================  ========
 
-    The caller adds the load on the rack's node (a mass, a spring ...) and
-    the values.  ``B1`` is declared before ``J1`` with ``damper_first``:
+    The drive is a composition of the component library
+    (:mod:`lineargraph.core.components`): the source ``Vs``, a
+    :func:`~lineargraph.core.components.dc_motor` included as the group
+    ``motor`` (its rotor ``J``, ``B`` renamed ``J1``, ``B1``), the gear, and
+    a :func:`~lineargraph.core.components.rack_and_pinion` as the group
+    ``pinion`` (``J2``, ``B2``).  The caller adds the load on the rack's
+    node (a mass, a spring ...) and the values.  ``B1`` is declared before ``J1`` with ``damper_first``:
     the order of declaration orders the branches, and so the listing of
     the normal tree and of the links (thesis chapter 4 declares ``B1``
     first).
@@ -176,17 +182,12 @@ def dc_motor_drive(system, rack="v", *, damper_first=False):
     >>> list(s.elements), s.state_model().states
     (['Vs', 'R', 'L', 'motor', 'J1', 'B1', 'gear', 'J2', 'B2', 'rack', 'm'], (i_L, Omega_J2))
     """
-    system.voltage_source("Vs", "a", "gnd_e")
-    system.resistor("R", "a", "b")
-    system.inductor("L", "b", "c")
-    system.transformer("motor", ("c", "gnd_e"), ("w1", "gnd_r"), "Kt")  # V = Kt*Omega, T = Kt*i
     if not isinstance(damper_first, bool):
         raise ParameterError(f"dc_motor_drive: damper_first must be True or False, got {damper_first!r}")
-    rotor = [lambda: system.inertia("J1", "w1"), lambda: system.rot_damper("B1", "w1")]
-    for declare in reversed(rotor) if damper_first else rotor:
-        declare()
+    system.voltage_source("Vs", "a", "gnd_e")
+    system.include(dc_motor(damper_first=damper_first), connect={"pos": "a", "shaft": "w1"},
+                   rename={"J": "J1", "B": "B1"}, group="motor")
     system.transformer("gear", ("w1", "gnd_r"), ("w2", "gnd_r"), "n")  # Omega_1 = n*Omega_2
-    system.inertia("J2", "w2")
-    system.rot_damper("B2", "w2")
-    system.transformer("rack", (rack, "gnd_t"), ("w2", "gnd_r"), "rho")  # U = rho*Omega
+    system.include(rack_and_pinion(), connect={"shaft": "w2", "rack": rack},
+                   rename={"J": "J2", "B": "B2"}, group="pinion")
     return system

@@ -526,8 +526,11 @@ class System:
         for _, _, d in new.graph.edges(data=True):
             if d.get("friction") is not None:
                 d["friction"] = dict(d["friction"])
-        if "units" in new.graph.graph:
-            new.graph.graph["units"] = dict(new.graph.graph["units"])
+        for attr in ("units", "ports"):
+            if attr in new.graph.graph:
+                new.graph.graph[attr] = dict(new.graph.graph[attr])
+        if "groups" in new.graph.graph:
+            new.graph.graph["groups"] = _groups_copy(new.graph.graph["groups"])
         new._branch_keys = dict(self._branch_keys)
         new._ends = dict(self._ends)
         new._names = {k: dict(v) for k, v in self._names.items()}
@@ -1293,6 +1296,12 @@ class System:
         if name not in self._branch_keys:
             raise ElementError(f"no element named {name!r}")
         self._set_claims(name, None, ())
+        groups = self.graph.graph.get("groups", {})
+        for label, g in list(groups.items()):
+            if name in g["elements"]:
+                g["elements"] = [e for e in g["elements"] if e != name]
+                if not g["elements"]:
+                    del groups[label]
         for k in self._branch_keys.pop(name):
             u, v = self._ends.pop(k)
             self.graph.remove_edge(u, v, k)
@@ -1464,6 +1473,170 @@ class System:
         """
         return {name for name, e in self.elements.items() if e.etype.is_source}
 
+    # ----------------------------------------------------------- subsystems
+    @checked_arguments
+    def port(self, name: str, node: Node, *, domain: str | None = None) -> None:
+        """Declare ``node`` an external node (a port) called ``name``: the
+        node another system connects to when it includes this one
+        (:meth:`include`).  A port's domain is its node's.
+
+        Parameters
+        ----------
+        name : str
+            The port's name (a namespace of its own: it may be a node's or
+            an element's name).
+        node : str
+            A node of the system (or a new one, then with ``domain=``).
+        domain : str, optional
+            The node's domain, when its elements do not give it yet.
+
+        Raises
+        ------
+        ElementError
+            For a port name that is not valid or already declared.
+        TopologyError
+            For a node of another domain than ``domain``, or an unknown
+            node without ``domain=``.
+
+        Examples
+        --------
+        >>> import lineargraph as lg
+        >>> s = lg.System("load"); s.inertia("J", "w")
+        >>> s.port("shaft", "w"); s.port("case", "gnd_r")
+        >>> dict(s.ports)
+        {'shaft': ('w', 'rotational'), 'case': ('gnd_r', 'rotational')}
+        """
+        _check_name(name, "port")
+        node = _node(node, f"port {name}")
+        ports = self.graph.graph.setdefault("ports", {})
+        if name in ports:
+            raise ElementError(f"port {name!r} is already declared (on node {ports[name]!r})")
+        if domain is not None:
+            self._claim(node, _domain(domain, f"port {name}"), f"port {name}")
+        elif node not in self.graph and domain_of_ground(node) is None:
+            raise TopologyError(f"port {name!r}: node {node!r} is not a node of system "
+                                f"{self.name!r}; declare its elements first or give domain=")
+        elif node not in self.graph:
+            self.graph.add_node(node, domain=domain_of_ground(node).name)
+        ports[name] = node
+        self._changed()
+
+    @property
+    def ports(self) -> Mapping[str, tuple[Node, str | None]]:
+        """The declared ports (:meth:`port`): a read-only mapping port name
+        -> ``(node, domain name)``, in declaration order."""
+        return MappingProxyType({p: (n, self._node_domain(n))
+                                 for p, n in self.graph.graph.get("ports", {}).items()})
+
+    @property
+    def groups(self) -> Mapping[str, tuple[str, ...]]:
+        """The inclusions (:meth:`include`): a read-only mapping group
+        label -> the names of the elements that inclusion declared, in
+        declaration order (an element removed since is left out).
+
+        >>> import lineargraph as lg
+        >>> motor = lg.components.dc_motor()
+        >>> s = lg.System(); s.include(motor, "m1", connect={"shaft": "w"})
+        >>> s.groups["m1"]
+        ('m1_R', 'm1_L', 'm1_motor', 'm1_J', 'm1_B')
+        """
+        return MappingProxyType({label: tuple(g["elements"])
+                                 for label, g in self.graph.graph.get("groups", {}).items()})
+
+    @checked_arguments
+    def group_of(self, element: str) -> str | None:
+        """The label of the inclusion that declared ``element``, or None
+        (an element declared on this system directly).
+
+        Parameters
+        ----------
+        element : str
+            An element name.
+
+        Examples
+        --------
+        >>> import lineargraph as lg
+        >>> s = lg.System(); s.voltage_source("Vs", "a")
+        >>> s.include(lg.components.dc_motor(), "m1", connect={"pos": "a", "shaft": "w"})
+        >>> s.group_of("m1_R"), s.group_of("Vs")
+        ('m1', None)
+        """
+        if element not in self._branch_keys:
+            raise ElementError(f"no element named {element!r}{suggest(element, self._branch_keys)}")
+        for label, g in self.graph.graph.get("groups", {}).items():
+            if element in g["elements"]:
+                return label
+        return None
+
+    @checked_arguments
+    def include(self, system: System, prefix: str | None = None, *,
+                connect: Mapping[str, Node] | None = None,
+                values: Mapping[str, Value] | None = None,
+                rename: Mapping[str, str] | None = None, group: str | None = None) -> None:
+        """Declare a copy of ``system`` (a subsystem) on this system,
+        joined to it at the subsystem's ports (:meth:`port`).
+
+        The names of the copy are ``prefix + "_" + name``: its elements
+        (and so their branches and branch variables), its parameter
+        symbols and inputs, and its nodes other than the connected ports
+        and the domains' reference nodes ``gnd_*`` (which stay shared).
+        ``m1_R`` is a valid name in every output (sympy, JSON,
+        ``--param m1_R=2``, C and MATLAB identifiers).  Parameter values,
+        source signals, friction data, declared units and tree requests
+        (``keep_in_tree``, ``keep_in_links``) come along, renamed.  The
+        derived model is that of the same elements declared one by one.
+        The same subsystem may be included several times (different
+        prefixes); ``system`` itself is not changed.  On any error the
+        system is left as it was.
+
+        Parameters
+        ----------
+        system : System
+            The subsystem.
+        prefix : str, optional
+            The prefix of the copy's names (default: none, the names are
+            kept; a clash is an error as for any declaration).
+        connect : dict, optional
+            Port of ``system`` -> node of this system it joins.  A port
+            left out becomes a prefixed node (a reference-node port stays
+            the reference node).
+        values : dict, optional
+            Values overriding the subsystem's, by the subsystem's own
+            parameter or input names (``{"R": 2.0}``, not ``m1_R``).
+        rename : dict, optional
+            Subsystem element or symbol name -> the name to use instead
+            of the prefixed one (``{"J": "J1"}``).
+        group : str, optional
+            The label of the inclusion in :attr:`groups`, tables and
+            drawings (default: ``prefix``, else the subsystem's name).
+
+        Raises
+        ------
+        ElementError
+            For an unknown port, a prefix or name that clashes with a name
+            of this system (an element, node, symbol or group), a system
+            included into itself.
+        TopologyError
+            For a port joined to a node of another domain.
+        ParameterError
+            For an unknown or bad ``values`` entry.
+
+        Examples
+        --------
+        Two identical motors from one definition, each on its own shaft:
+
+        >>> import lineargraph as lg
+        >>> motor = lg.components.dc_motor()
+        >>> s = lg.System("two motors"); s.voltage_source("Vs", "a")
+        >>> s.include(motor, "m1", connect={"pos": "a", "shaft": "w1"})
+        >>> s.include(motor, "m2", connect={"pos": "a", "shaft": "w2"}, values={"R": 2.0})
+        >>> s.state_model().states
+        (i_m1_L, Omega_m1_J, i_m2_L, Omega_m2_J)
+        >>> s.values["m2_R"]
+        2.0
+        """
+        _Inclusion(self, system, prefix, connect, values, rename, group).run()
+
     # ------------------------------------------------------------- pipeline
     @checked_arguments
     def validate(self) -> System:
@@ -1596,7 +1769,9 @@ class System:
         """The system as a JSON-ready dict: networkx node-link data of the
         graph, with graph attributes ``format``, ``version``, ``name``,
         ``values``, ``grounds``, ``keep_in_tree``, ``keep_in_links`` and
-        (if declared) ``units``.
+        (if declared) ``units``, ``ports`` (port name -> node) and ``groups``
+        (:meth:`include`: label -> ``system``, ``prefix``, ``elements``,
+        ``connect``, ``rename``).
 
         >>> import lineargraph as lg
         >>> s = lg.System("R"); s.resistor("R", "a", "gnd_e", 2.0)
@@ -1611,6 +1786,10 @@ class System:
         }
         if self.graph.graph.get("units"):
             data["graph"]["units"] = dict(self.graph.graph["units"])
+        if self.graph.graph.get("ports"):
+            data["graph"]["ports"] = dict(self.graph.graph["ports"])
+        if self.graph.graph.get("groups"):
+            data["graph"]["groups"] = _groups_copy(self.graph.graph["groups"])
         for e in data["links"]:
             if e.get("friction") is not None:
                 e["friction"] = dict(e["friction"])
@@ -1729,6 +1908,167 @@ class System:
             fh.write(self.to_json())
 
 
+def _groups_copy(groups):
+    """An independent copy of the ``groups`` graph attribute."""
+    return {label: {k: (list(v) if isinstance(v, list) else dict(v) if isinstance(v, dict) else v)
+                    for k, v in g.items()} for label, g in groups.items()}
+
+
+def _renamed(text, name, skip=()):
+    """The stored expression string ``text`` with every symbol ``x`` (but
+    those in ``skip``) renamed ``name(x)``."""
+    if IDENTIFIER.match(text) and text not in _NOT_SYMBOLS:
+        return text if text in skip else name(text)
+    expr = _parsed(text)
+    return expr_text(expr.xreplace({s: sp.Symbol(name(s.name)) for s in expr.free_symbols
+                                    if s.name not in skip}))
+
+
+class _Inclusion:
+    """One :meth:`System.include`: the subsystem's elements renamed and
+    declared on a copy of the outer system, which replaces the outer
+    system's state when every step succeeded (so a failed inclusion
+    changes nothing)."""
+
+    def __init__(self, outer, sub, prefix, connect, values, rename, group):
+        if not isinstance(sub, System):
+            raise ElementError(f"include: expected a System to include, got {type(sub).__name__}")
+        if sub is outer:
+            raise ElementError(f"include: system {outer.name!r} cannot include itself")
+        if prefix is not None:
+            _check_name(prefix, "prefix")
+        self.where = f"include {sub.name!r}" + (f" with prefix {prefix!r}" if prefix else "")
+        self.outer, self.sub, self.prefix = outer, sub, prefix
+        self.connect = self._mapping(connect, "connect")
+        self.values = self._mapping(values, "values")
+        self.rename = self._mapping(rename, "rename")
+        label = group if group is not None else prefix if prefix is not None else sub.name
+        if not isinstance(label, str) or not label:
+            raise ElementError(f"{self.where}: group= must be a non-empty string")
+        if label in outer.graph.graph.get("groups", {}):
+            raise ElementError(f"{self.where}: group {label!r} is already an inclusion of "
+                               f"{outer.name!r} (give another prefix or group=)")
+        self.label = label
+
+    def _mapping(self, m, what):
+        if m is None:
+            return {}
+        if not isinstance(m, Mapping) or not all(isinstance(k, str) for k in m):
+            raise ElementError(f"{self.where}: {what}= must be a dict with string keys")
+        return dict(m)
+
+    def name(self, x):
+        """The outer name of the subsystem's element or symbol name ``x``."""
+        if x in self.rename:
+            return self.rename[x]
+        return f"{self.prefix}_{x}" if self.prefix else x
+
+    def _nodes(self):
+        """Subsystem node -> outer node; checks the ports, their domains
+        and the renamed internal nodes."""
+        sub, outer = self.sub, self.outer
+        ports = sub.graph.graph.get("ports", {})
+        mapped = {}
+        for p, target in self.connect.items():
+            if p not in ports:
+                known = ", ".join(ports) or "none"
+                raise ElementError(f"{self.where}: the subsystem has no port {p!r} (its ports: "
+                                   f"{known}){suggest(p, ports)}")
+            target = _node(target, f"port {p}")
+            node = ports[p]
+            if mapped.get(node, target) != target:
+                raise TopologyError(f"{self.where}: port {p!r} is on node {node!r}, as another "
+                                    f"port connected to {mapped[node]!r}, not {target!r}")
+            mine, theirs = sub._node_domain(node), outer._node_domain(target)
+            if mine is not None and theirs is not None and mine != theirs:
+                raise TopologyError(f"{self.where}: port {p!r} ({mine}) is connected to node "
+                                    f"{target!r}, which belongs to the {theirs} domain")
+            mapped[node] = target
+        for n in sub.graph.nodes:
+            if n in mapped:
+                continue
+            if domain_of_ground(n) is not None and n not in sub.grounds:
+                mapped[n] = n  # a reference node gnd_*: shared
+                continue
+            new = f"{self.prefix}_{n}" if self.prefix else n
+            if new in outer.graph:
+                raise ElementError(f"{self.where}: node {new!r} of the subsystem is already a "
+                                   f"node of {outer.name!r} (connect it through a port, or "
+                                   "choose another prefix)")
+            mapped[n] = new
+        return mapped
+
+    def run(self):
+        sub, outer = self.sub, self.outer
+        for old, new in self.rename.items():
+            if old not in sub._branch_keys and old not in sub.parameter_names() | sub.input_names():
+                raise ElementError(f"{self.where}: rename: {old!r} is no element or symbol of the "
+                                   f"subsystem{suggest(old, sub._branch_keys)}")
+            _check_name(new, "rename target")
+        known = sub.parameter_names() | sub.input_names()
+        for k in self.values:
+            if k not in known:
+                raise ParameterError(f"{self.where}: values: {k!r} is no parameter or input of the "
+                                     f"subsystem{suggest(k, known)}")
+        nodes = self._nodes()
+        trial = outer.copy()
+        keys = {}
+        names = []
+        try:
+            for g in sorted(sub.grounds):
+                trial.ground(nodes[g], sub._node_domain(g))
+            for el, branch_keys in sub._branch_keys.items():
+                new = self.name(el)
+                _check_name(new)
+                edges, data = [], {}
+                for i, k in enumerate(branch_keys):
+                    u, v = sub._ends[k]
+                    d = sub._edge(k)
+                    key = new if len(branch_keys) == 1 else f"{new}_{i + 1}"
+                    keys[k] = key
+                    dom = d.get("domain")
+                    for n in (u, v):
+                        trial._claim(nodes[n], DOMAINS[dom] if dom else None, new)
+                    edges.append((nodes[u], nodes[v], key, dom))
+                    if i == 0:
+                        data = self._data(d)
+                if d["kind"] in _GROUNDED and not trial._is_ground(edges[0][1], DOMAINS[dom]):
+                    raise TopologyError(f"element {new!r}: a {d['kind']} connects its node to the "
+                                        f"{dom} reference node; its port is connected to "
+                                        f"{edges[0][1]!r}")
+                trial._register(new, d["kind"], edges, data)
+                names.append(new)
+            vals = {self.name(k): v for k, v in sub._values.items()}
+            vals.update({self.name(k): v for k, v in self.values.items()})
+            trial.set_values(vals)
+            units = sub.graph.graph.get("units")
+            if units:
+                trial.graph.graph.setdefault("units", {}).update(
+                    {self.name(k): u for k, u in units.items()})
+            for attr in ("keep_in_tree", "keep_in_links"):
+                getattr(trial, attr).extend(keys.get(b, self.name(b)) for b in getattr(sub, attr))
+        except LineargraphError as exc:
+            raise type(exc)(f"{self.where}: {exc}") from None
+        trial.graph.graph.setdefault("groups", {})[self.label] = {
+            "system": sub.name, "prefix": self.prefix, "elements": names,
+            "connect": dict(self.connect), "rename": dict(self.rename)}
+        vars(outer).update(vars(trial))
+        outer._changed()
+
+    def _data(self, d):
+        """The renamed element data of the subsystem's edge ``d``."""
+        out = {}
+        for f, skip in (("param", ()), ("value", ("t",)), ("law_expr", _LAW_VARIABLES),
+                        ("area", ())):
+            if d.get(f) is not None:
+                out[f] = _renamed(d[f], self.name, skip)
+        if d.get("law") is not None:
+            out["law"] = d["law"]
+        if d.get("friction") is not None:
+            out["friction"] = dict(d["friction"])
+        return out
+
+
 def _symbol_field(name, where, field):
     """Refuse a saved symbol name that the DSL refuses, naming the field."""
     try:
@@ -1812,6 +2152,46 @@ class _Reader:
             if not all(isinstance(b, str) for b in req):
                 raise ParseError(f"graph.{key}: must be a list of branch or element names")
             setattr(s, key, req)
+        self._ports(_field(graph, "ports", "graph", dict, required=False) or {})
+        self._groups(_field(graph, "groups", "graph", dict, required=False) or {})
+
+    def _ports(self, ports):
+        s = self.system
+        for p, node in ports.items():
+            if not isinstance(node, str) or node not in s.graph:
+                raise ParseError(f"graph.ports: port {p!r}: node {node!r} is not a node of the "
+                                 "system")
+            try:
+                s.port(p, node)
+            except LineargraphError as exc:
+                raise ParseError(f"graph.ports: {exc}") from None
+
+    def _groups(self, groups):
+        s = self.system
+        seen = {}
+        out = {}
+        for label, g in groups.items():
+            where = f"graph.groups: group {label!r}"
+            if not isinstance(g, dict):
+                raise ParseError(f"{where}: expected an object")
+            elements = _field(g, "elements", where, list)
+            for e in elements:
+                if not isinstance(e, str) or e not in s._branch_keys:
+                    raise ParseError(f"{where}: field 'elements': {e!r} is no element of the "
+                                     "system")
+                if e in seen:
+                    raise ParseError(f"{where}: element {e!r} is also in group {seen[e]!r}")
+                seen[e] = label
+            prefix = _field(g, "prefix", where, str, required=False)
+            out[label] = {"system": str(_field(g, "system", where, str)), "prefix": prefix,
+                          "elements": list(elements)}
+            for key in ("connect", "rename"):
+                m = _field(g, key, where, dict, required=False) or {}
+                if not all(isinstance(k, str) and isinstance(v, str) for k, v in m.items()):
+                    raise ParseError(f"{where}: field {key!r} must map names to names")
+                out[label][key] = dict(m)
+        if out:
+            s.graph.graph["groups"] = out
 
     def _node_domains(self, data):
         """Refuse a saved node domain that is unknown or contradicts the
