@@ -5,6 +5,9 @@ import os
 
 import sympy as sp
 
+import lineargraph as lg
+from lineargraph.core.elements import KINDS
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
@@ -48,3 +51,30 @@ def one_error_line(capsys, *names):
 
 def same(a, b):
     return sp.simplify(sp.sympify(a) - sp.sympify(b)) == 0
+
+
+def energy_terms(system, model):
+    """(stored, dissipated power, supplied power, total branch power) as
+    sympy expressions of states and inputs."""
+    obs = model.observed
+    stored, p_diss, p_sup, total = 0, 0, 0, 0
+    for u, v, k, d in system.graph.edges(keys=True, data=True):
+        dom = lg.DOMAINS[d["domain"]]
+        a = obs[sp.Symbol(dom.across_name(k))]
+        f = obs[sp.Symbol(dom.through_name(k))]
+        power = a * f
+        total += power
+        et = d["etype"]
+        if et in ("A", "T"):
+            p = sp.Symbol(d["param"])
+            if et == "A":
+                stored += p * a ** 2 / 2
+            elif KINDS[d["kind"]].inverse:  # spring: df/dt = k a
+                stored += f ** 2 / (2 * p)
+            else:
+                stored += p * f ** 2 / 2
+        elif et == "D":
+            p_diss += power
+        elif et in ("SA", "ST"):
+            p_sup -= power
+    return stored, p_diss, p_sup, total

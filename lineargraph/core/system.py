@@ -1605,7 +1605,9 @@ class System:
             parameter or input names (``{"R": 2.0}``, not ``m1_R``).
         rename : dict, optional
             Subsystem element or symbol name -> the name to use instead
-            of the prefixed one (``{"J": "J1"}``).
+            of the prefixed one (``{"J": "J1"}``).  A parameter renamed to
+            a parameter of this system is shared with it (two motors with
+            one ``Kt``); any other parameter the copy brings must be new.
         group : str, optional
             The label of the inclusion in :attr:`groups`, tables and
             drawings (default: ``prefix``, else the subsystem's name).
@@ -1935,8 +1937,11 @@ class _Inclusion:
             raise ElementError(f"include: expected a System to include, got {type(sub).__name__}")
         if sub is outer:
             raise ElementError(f"include: system {outer.name!r} cannot include itself")
-        if prefix is not None:
-            _check_name(prefix, "prefix")
+        if prefix is not None and (not isinstance(prefix, str) or not IDENTIFIER.match(prefix)
+                                   or not prefix[0].isalpha()):
+            # (not itself a name: a reserved word such as t makes valid names t_x)
+            raise ElementError(f"include: prefix name {prefix!r} is not valid: use letters, "
+                               "digits and '_', starting with a letter")
         self.where = f"include {sub.name!r}" + (f" with prefix {prefix!r}" if prefix else "")
         self.outer, self.sub, self.prefix = outer, sub, prefix
         self.connect = self._mapping(connect, "connect")
@@ -2010,6 +2015,13 @@ class _Inclusion:
             if k not in known:
                 raise ParameterError(f"{self.where}: values: {k!r} is no parameter or input of the "
                                      f"subsystem{suggest(k, known)}")
+        for k in sorted(sub.parameter_names() - self.rename.keys()):
+            new = self.name(k)
+            if new in outer._params:
+                owner = next(iter(outer._params[new]))
+                raise ElementError(f"{self.where}: the subsystem's parameter {k!r} would be "
+                                   f"{new!r}, already a parameter of element {owner!r} (choose "
+                                   f"another prefix, or share it with rename={{{k!r}: {new!r}}})")
         nodes = self._nodes()
         trial = outer.copy()
         keys = {}
