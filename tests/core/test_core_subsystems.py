@@ -383,3 +383,31 @@ def test_drive_is_the_components_composition():
     s = lg.generators.dc_motor_drive(lg.System("drive"), rack="v")
     assert s.groups == {"motor": ("R", "L", "motor", "J1", "B1"),
                         "pinion": ("J2", "B2", "rack")}
+
+
+# ------------------------------------------------------- the rebuilt models
+def _gear_train_before():
+    """models/gear_train.py as it was before the component library."""
+    system = lg.System("two inertias through a gear")
+    system.torque_source("Ts", "w1", value=0.1)
+    system.inertia("J1", "w1", value=0.01)
+    system.rot_damper("B1", "w1", value=0.001)
+    system.transformer("gear", ("w1", "gnd_r"), ("w2", "gnd_r"), "n", value=5.0)
+    system.inertia("J2", "w2", value=0.2)
+    system.rot_damper("B2", "w2", value=0.05)
+    return system
+
+
+def test_gear_train_model_builds_what_it_built_before():
+    from helpers import model_path
+    now = lg.load_model(model_path("gear_train.py"))  # this checkout's file, not the installed one
+    before = _gear_train_before()
+    assert list(now.elements) == list(before.elements)
+    assert {k: now.branch(k)[:2] for k in now.branches} == {
+        k: before.branch(k)[:2] for k in before.branches}
+    assert dict(now.values) == dict(before.values) and now.name == before.name
+    for kt in ([], ["J1"]):
+        a, b = now.state_model(keep_in_tree=kt), before.state_model(keep_in_tree=kt)
+        _same_rhs(a, b)
+        assert a.A == b.A and a.B == b.B
+    assert now.groups == {"gearbox": ("J1", "B1", "gear", "J2", "B2")}
