@@ -278,12 +278,16 @@ def counts_table(system, keep_in_tree=None, keep_in_links=None, **kwargs):
     return Table(f"Counts of {name!r}", ("quantity", "symbol", "value", "note"), rows, lrows)
 
 
-def element_table(system, **kwargs):
+def element_table(system, groups=False, **kwargs):
     """Every element with its kind, energy type, nodes, parameter, value and SI unit.
 
     Parameters
     ----------
     system : lineargraph.System
+    groups : bool
+        Add a last column ``group``: the inclusion each element came from
+        (:meth:`lineargraph.System.include`; empty for an element declared
+        on the system itself).
 
     Returns
     -------
@@ -299,6 +303,9 @@ def element_table(system, **kwargs):
     >>> s.resistor("R", "a", "gnd_e", 0.0788)
     >>> element_table(s).rows[1]
     ('R', 'resistor', 'D', 'electrical', 'a -> gnd_e', 'R', '0.0788', 'ohm')
+    >>> s.include(lg.components.dc_motor(), "m1", connect={"pos": "a"})
+    >>> element_table(s, groups=True).rows[2][::8]
+    ('m1_R', 'm1')
     """
     check_kwargs(element_table, kwargs)
     if isinstance(system, StateModel):
@@ -341,10 +348,11 @@ def element_table(system, **kwargs):
                     val = ", ".join(f"{s}={_fmt(vals[s])}" if s in vals else f"{s}=?"
                                     for s in syms)
                 unit = parameter_unit(system, name) or ""
-        rows.append((name, el.kind.name, et, dom, nodes, par, val, unit))
+        rows.append((name, el.kind.name, et, dom, nodes, par, val, unit)
+                    + ((system.group_of(name) or "",) if groups else ()))
     return Table(f"Elements of {system.name!r}",
-                 ("element", "kind", "type", "domain", "nodes", "parameter", "value", "unit"),
-                 tuple(rows))
+                 ("element", "kind", "type", "domain", "nodes", "parameter", "value", "unit")
+                 + (("group",) if groups else ()), tuple(rows))
 
 
 def _source_unit(system, el):
