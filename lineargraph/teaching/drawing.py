@@ -362,6 +362,36 @@ def _draw_panel(ax, system, tree, pos, boxes, which, title, label_size):
     ax.set_ylim(min(ys) - 0.6, max(ys) + 0.5)
 
 
+def _group_boxes(ax, system, pos, label_size):
+    """A dashed box round the nodes of each inclusion's branches (reference
+    nodes apart), labelled with the group (:attr:`lineargraph.System.groups`)."""
+    from matplotlib.patches import FancyBboxPatch
+
+    grounds = _grounds(system)
+    drawn = []  # (x0, y0, x1, y1) of the boxes so far
+    for label, elements in system.groups.items():
+        nodes = {n for e in elements for b in system.elements[e].branches
+                 for n in system.branch(b)[:2] if n not in grounds}
+        if not nodes:
+            continue
+        xs, ys = [pos[n][0] for n in nodes], [pos[n][1] for n in nodes]
+        box = (min(xs) - 0.45, min(ys) - 0.45, max(xs) + 0.45, max(ys) + 0.45)
+        over = [d for d in drawn if box[0] < d[2] and d[0] < box[2] and box[1] < d[3]
+                and d[1] < box[3]]
+        inset = 0.12 * len(over)  # boxes of groups that share nodes: nested, not on top
+        x0, y0, x1, y1 = box[0] + inset, box[1] + inset, box[2] - inset, box[3] - inset
+        drawn.append(box)
+        ax.add_patch(FancyBboxPatch((x0, y0), x1 - x0, y1 - y0,
+                                    boxstyle="round,pad=0.05,rounding_size=0.2", fill=False,
+                                    ec="0.45", lw=1.0, linestyle=(0, (4, 3)), zorder=1,
+                                    gid=f"group:{label}"))
+        # the label at the top left, at the top right of a box over an earlier one
+        right = any(abs(d[0] - box[0]) < 1.0 and abs(d[3] - box[3]) < 0.5 for d in over)
+        ax.text(x1 - 0.05 if right else x0 + 0.05, y1 + 0.05, label, fontsize=label_size,
+                color="0.35", style="italic", ha="right" if right else "left", va="bottom",
+                zorder=6)
+
+
 def _legend(fig, ncol):
     from matplotlib.lines import Line2D
 
@@ -373,7 +403,7 @@ def _legend(fig, ncol):
 
 
 def draw(system, view="all", *, keep_in_tree=None, keep_in_links=None, figsize=None,
-         title=None, label_size=9, legend=True, **kwargs):
+         title=None, label_size=9, legend=True, groups=False, **kwargs):
     """Draw the linear graph, the normal tree and/or the links of ``system``.
 
     Parameters
@@ -394,6 +424,10 @@ def draw(system, view="all", *, keep_in_tree=None, keep_in_links=None, figsize=N
         Font size of branch labels.
     legend : bool
         Add a legend of colours and styles.
+    groups : bool
+        Draw a dashed box, labelled, round the nodes of each subsystem
+        included (:meth:`lineargraph.System.include`; its artist's ``gid``
+        is ``"group:<label>"``).
 
     Returns
     -------
@@ -442,6 +476,8 @@ def draw(system, view="all", *, keep_in_tree=None, keep_in_links=None, figsize=N
     axes = fig.subplots(len(panels), 1, squeeze=False)[:, 0]
     for ax, p in zip(axes, panels):
         _draw_panel(ax, system, tree, pos, boxes, p, names[p], label_size)
+        if groups:
+            _group_boxes(ax, system, pos, label_size)
     fig.suptitle(title if title is not None else system.name, fontsize=label_size + 5,
                  y=1 - 0.12 / figsize[1], va="top")
     if legend:
