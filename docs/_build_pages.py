@@ -40,6 +40,7 @@ MODULES = [
     ("lineargraph.units", "Units and dimensions"),
     ("lineargraph.teaching", "Teaching views: tables, traces, drawings"),
     ("lineargraph.teaching.bondgraph", "Bond graphs"),
+    ("lineargraph.core.components", "Components: subsystems with ports"),
     ("lineargraph.core.generators", "Generators of test networks"),
     ("lineargraph.exceptions", "Exceptions"),
     ("lineargraph.cli", "The command line"),
