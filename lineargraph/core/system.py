@@ -2164,17 +2164,20 @@ class _Reader:
             if not all(isinstance(b, str) for b in req):
                 raise ParseError(f"graph.{key}: must be a list of branch or element names")
             setattr(s, key, req)
-        self._ports(_field(graph, "ports", "graph", dict, required=False) or {})
+        self._ports(_field(graph, "ports", "graph", dict, required=False) or {}, data)
         self._groups(_field(graph, "groups", "graph", dict, required=False) or {})
 
-    def _ports(self, ports):
+    def _ports(self, ports, data):
         s = self.system
+        saved = {x.get("id"): x.get("domain") for x in data.get("nodes", [])
+                 if isinstance(x, dict)}
         for p, node in ports.items():
-            if not isinstance(node, str) or node not in s.graph:
+            if not isinstance(node, str) or node not in s.graph and node not in saved:
                 raise ParseError(f"graph.ports: port {p!r}: node {node!r} is not a node of the "
                                  "system")
             try:
-                s.port(p, node)
+                # a port on a node no element touches yet: the node's saved domain
+                s.port(p, node, domain=None if node in s.graph else saved[node])
             except LineargraphError as exc:
                 raise ParseError(f"graph.ports: {exc}") from None
 

@@ -411,3 +411,49 @@ def test_gear_train_model_builds_what_it_built_before():
         _same_rhs(a, b)
         assert a.A == b.A and a.B == b.B
     assert now.groups == {"gearbox": ("J1", "B1", "gear", "J2", "B2")}
+
+
+def test_a_port_on_a_node_no_element_touches_round_trips():
+    s = lg.System(); s.inertia("J", "w")
+    s.port("shaft", "w"); s.port("e", "k", domain="electrical")
+    back = lg.System.from_json(s.to_json())
+    assert dict(back.ports) == dict(s.ports) == {"shaft": ("w", "rotational"),
+                                                 "e": ("k", "electrical")}
+    assert back.to_json() == s.to_json()
+
+
+def test_declared_units_come_along_prefixed():
+    pytest.importorskip("pint")
+    sub = lg.components.dc_motor()
+    lg.units.declare(sub, R="ohm", Kt="V*s/rad")
+    s = lg.System(); s.voltage_source("Vs", "a")
+    s.include(sub, "m1", connect={"pos": "a"})
+    assert s.graph.graph["units"] == {"m1_R": "ohm", "m1_Kt": "V*s/rad"}
+
+
+@pytest.mark.parametrize("name", lg.components.__all__)
+def test_each_component_in_a_circuit_passes_the_independent_crosscheck(name):
+    """Each component, driven at its first port by a source of its domain
+    (and loaded at its other ports by a damper or resistor), against the
+    descriptor-system derivation of tests/crosscheck.py."""
+    import crosscheck as cc
+    comp = getattr(lg.components, name)()
+    s = lg.System(f"{name} in a circuit")
+    sources = {"electrical": "voltage_source", "rotational": "torque_source",
+               "translational": "force_source", "fluid": "flow_source",
+               "thermal": "heat_source"}
+    loads = {"electrical": "resistor", "rotational": "rot_damper", "translational": "damper",
+             "fluid": "fluid_resistance", "thermal": "thermal_resistance"}
+    connect = {}
+    outer = [(p, n, d) for p, (n, d) in comp.ports.items() if not p.startswith("gnd_")
+             and p != "neg"]
+    for i, (p, _, dom) in enumerate(outer):
+        node = f"n{i}"
+        connect[p] = node
+        if i == 0:
+            getattr(s, sources[dom])("U0", node)
+        getattr(s, loads[dom])(f"Z{i}", node)
+    s.include(comp, "c", connect=connect)
+    model = s.state_model()
+    assert model.order >= 1
+    assert cc.compare(s, model, np.random.default_rng(5)) > 0
