@@ -78,3 +78,37 @@ def energy_terms(system, model):
         elif et in ("SA", "ST"):
             p_sup -= power
     return stored, p_diss, p_sup, total
+
+
+def energy_balance(system, model, subs, x0, t_end, samples=41):
+    """Integrate ``model``'s state equations from ``x0`` with the
+    dissipated and supplied powers (:func:`energy_terms`) as two extra
+    states (scipy DOP853, rtol 1e-10), ``subs`` giving the parameter values
+    and the inputs as expressions of ``t``.  Returns ``(worst, diss, sup)``:
+    the largest ``|stored(t) - stored(0) + dissipated(t) - supplied(t)|``
+    over ``samples`` times (relative to the largest of the terms, or 1),
+    and the dissipated and supplied energies at those times (arrays)."""
+    import numpy as np
+    from scipy.integrate import solve_ivp
+
+    from lineargraph.core.classification import t as T
+
+    stored, p_diss, p_sup, _ = energy_terms(system, model)
+    xs = list(model.states)
+    f_rhs = sp.lambdify((T, xs), [e.xreplace(subs) for e in model.rhs], "numpy")
+    f_pow = sp.lambdify((T, xs), [p_diss.xreplace(subs), p_sup.xreplace(subs)], "numpy")
+    f_stored = sp.lambdify((T, xs), stored.xreplace(subs), "numpy")
+    sol = solve_ivp(lambda t, y: [*f_rhs(t, y[:-2]), *f_pow(t, y[:-2])], (0.0, t_end),
+                    [*x0, 0.0, 0.0], method="DOP853", rtol=1e-10, atol=1e-12,
+                    dense_output=True)
+    assert sol.success, sol.message
+    e0 = float(f_stored(0.0, x0))
+    worst, diss, sup = 0.0, [], []
+    for t in np.linspace(0.0, t_end, samples):
+        y = sol.sol(t)
+        e = float(f_stored(t, y[:-2]))
+        diss.append(y[-2])
+        sup.append(y[-1])
+        worst = max(worst, abs(e - e0 + y[-2] - y[-1]) / max(1.0, abs(e0), abs(y[-2]),
+                                                               abs(y[-1])))
+    return worst, np.array(diss), np.array(sup)

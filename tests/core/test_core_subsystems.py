@@ -14,12 +14,11 @@ import json
 import numpy as np
 import pytest
 import sympy as sp
-from scipy.integrate import solve_ivp
 
 import lineargraph as lg
 from lineargraph.core.classification import t as T
 
-from helpers import energy_terms, one_error_line, transfer_function
+from helpers import energy_balance, one_error_line, transfer_function
 
 MOTOR = {"R": 1.2, "L": 0.05, "Kt": 0.08, "J": 2e-3, "B": 1e-3}
 
@@ -104,28 +103,10 @@ def test_each_motor_has_the_textbook_transfer_function():
 def test_two_motors_energy_balance_on_a_trajectory():
     s = two_motors(m2_values={"R": 0.7})
     m = s.state_model()
-    stored, p_diss, p_sup, _ = energy_terms(s, m)
     vals = {sp.Symbol(k): v for k, v in s.values.items() if k != "Vs"}
-    sub = {**vals, sp.Symbol("Vs"): 12.0 * sp.sin(3.0 * T) + 4.0}
-    xs = list(m.states)
-    f_rhs = sp.lambdify((T, xs), [e.xreplace(sub) for e in m.rhs], "numpy")
-    f_pow = sp.lambdify((T, xs), [p_diss.xreplace(sub), p_sup.xreplace(sub)], "numpy")
-    f_stored = sp.lambdify((T, xs), stored.xreplace(sub), "numpy")
-
-    def rhs(t, y):
-        return [*f_rhs(t, y[:-2]), *f_pow(t, y[:-2])]
-
-    x0 = [0.5, -2.0, 0.1, 3.0]
-    sol = solve_ivp(rhs, (0.0, 4.0), [*x0, 0.0, 0.0], method="DOP853", rtol=1e-10,
-                    atol=1e-12, dense_output=True)
-    assert sol.success
-    e0 = float(f_stored(0.0, x0))
-    worst = 0.0
-    for t in np.linspace(0.0, 4.0, 41):
-        y = sol.sol(t)
-        e, diss, sup = float(f_stored(t, y[:-2])), y[-2], y[-1]
-        worst = max(worst, abs(e - e0 + diss - sup) / max(1.0, abs(e0), abs(diss), abs(sup)))
-    assert sol.sol(4.0)[-1] > 1.0 and sol.sol(4.0)[-2] > 1.0  # energy was supplied and spent
+    subs = {**vals, sp.Symbol("Vs"): 12.0 * sp.sin(3.0 * T) + 4.0}
+    worst, diss, sup = energy_balance(s, m, subs, [0.5, -2.0, 0.1, 3.0], 4.0)
+    assert sup[-1] > 1.0 and diss[-1] > 1.0 and diss.min() >= -1e-12  # supplied and spent
     assert worst < 1e-7, worst
 
 
