@@ -5,8 +5,8 @@ import matplotlib
 
 matplotlib.use("Agg")
 
-import lineargraph as lg  # noqa: E402
-from lineargraph.teaching.tables import element_table  # noqa: E402
+import lineargraph as lg
+from lineargraph.teaching.tables import element_table
 
 
 def _two_motors():
