@@ -1305,7 +1305,9 @@ class System:
         for k in self._branch_keys.pop(name):
             u, v = self._ends.pop(k)
             self.graph.remove_edge(u, v, k)
-        for n in [n for n in self.graph.nodes if self.graph.degree(n) == 0 and n not in self.grounds]:
+        ports = set(self.graph.graph.get("ports", {}).values())  # a port keeps its node
+        for n in [n for n in self.graph.nodes if self.graph.degree(n) == 0 and n not in self.grounds
+                  and n not in ports]:
             self.graph.remove_node(n)
         # re-number declaration order
         for i, keys in enumerate(self._branch_keys.values()):

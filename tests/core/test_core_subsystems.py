@@ -438,3 +438,10 @@ def test_each_component_in_a_circuit_passes_the_independent_crosscheck(name):
     model = s.state_model()
     assert model.order >= 1
     assert cc.compare(s, model, np.random.default_rng(5)) > 0
+
+
+def test_removing_the_elements_of_a_port_keeps_its_node():
+    s = lg.System(); s.inertia("J", "w"); s.rot_damper("B", "q"); s.port("shaft", "w")
+    s.remove("J")
+    assert dict(s.ports) == {"shaft": ("w", "rotational")} and "w" in s.graph
+    assert dict(lg.System.from_json(s.to_json()).ports) == {"shaft": ("w", "rotational")}
