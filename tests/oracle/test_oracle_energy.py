@@ -21,11 +21,11 @@ storage branch (dependent storage included) from ``model.observed``.
 import numpy as np
 import pytest
 import sympy as sp
-from scipy.integrate import solve_ivp
 
 import lineargraph as lg
-from lineargraph.core.elements import KINDS
 from lineargraph.core.classification import t as T
+
+from helpers import energy_balance, energy_terms
 
 
 def rlc_ladder(n=3):
@@ -70,33 +70,6 @@ def _values(s, rng):
     return {sp.Symbol(n): float(rng.uniform(0.5, 2.0)) for n in names}
 
 
-def energy_terms(system, model):
-    """(stored, dissipated power, supplied power, total branch power) as
-    sympy expressions of states and inputs."""
-    obs = model.observed
-    stored, p_diss, p_sup, total = 0, 0, 0, 0
-    for u, v, k, d in system.graph.edges(keys=True, data=True):
-        dom = lg.DOMAINS[d["domain"]]
-        a = obs[sp.Symbol(dom.across_name(k))]
-        f = obs[sp.Symbol(dom.through_name(k))]
-        power = a * f
-        total += power
-        et = d["etype"]
-        if et in ("A", "T"):
-            p = sp.Symbol(d["param"])
-            if et == "A":
-                stored += p * a ** 2 / 2
-            elif KINDS[d["kind"]].inverse:  # spring: df/dt = k a
-                stored += f ** 2 / (2 * p)
-            else:
-                stored += p * f ** 2 / 2
-        elif et == "D":
-            p_diss += power
-        elif et in ("SA", "ST"):
-            p_sup -= power
-    return stored, p_diss, p_sup, total
-
-
 @pytest.mark.parametrize("build", SYSTEMS, ids=IDS)
 def test_tellegen_branch_powers_sum_to_zero(build):
     s = build()
@@ -125,31 +98,8 @@ def test_energy_balance_along_a_trajectory(build):
     rng = np.random.default_rng(7)
     vals = _values(s, rng)
     u_of_t = {u: (1.0 + k) * sp.sin((1.3 + 0.7 * k) * T) + 0.5 for k, u in enumerate(m.inputs)}
-    stored, p_diss, p_sup, _ = energy_terms(s, m)
-    sub = {**vals, **u_of_t}
-    xs = list(m.states)
-    f_rhs = sp.lambdify((T, xs), [e.xreplace(sub) for e in m.rhs], "numpy")
-    f_diss = sp.lambdify((T, xs), p_diss.xreplace(sub), "numpy")
-    f_sup = sp.lambdify((T, xs), p_sup.xreplace(sub), "numpy")
-    f_stored = sp.lambdify((T, xs), stored.xreplace(sub), "numpy")
-
-    def rhs(t, y):
-        x = y[:-2]
-        return [*f_rhs(t, x), f_diss(t, x), f_sup(t, x)]
-
-    x0 = rng.normal(size=len(xs))
-    sol = solve_ivp(rhs, (0.0, 8.0), [*x0, 0.0, 0.0], method="DOP853", rtol=1e-10,
-                    atol=1e-12, dense_output=True)
-    assert sol.success
-    e0 = float(f_stored(0.0, x0))
-    worst = 0.0
-    for t in np.linspace(0, 8.0, 41):
-        y = sol.sol(t)
-        e = float(f_stored(t, y[:-2]))
-        diss, sup = y[-2], y[-1]
-        scale = max(1.0, abs(e0), abs(diss), abs(sup))
-        worst = max(worst, abs(e - e0 + diss - sup) / scale)
-        assert diss >= -1e-12  # passive: dissipation never negative
+    worst, diss, _ = energy_balance(s, m, {**vals, **u_of_t}, rng.normal(size=m.order), 8.0)
+    assert diss.min() >= -1e-12  # passive: dissipation never negative
     assert worst < 1e-7, worst
 
 
