@@ -20,7 +20,8 @@ from sympy.printing.latex import greek_letters_set, tex_greek_dictionary
 from .formulation import EquationSet
 from .parsing import IDENTIFIER, parse_expr
 
-__all__ = ["latex", "symbol_latex", "model_text", "model_latex", "equations_text", "equations_latex"]
+__all__ = ["latex", "symbol_latex", "model_text", "dependent_storage_text", "source_note",
+           "TAG_LEGEND", "model_latex", "equations_text", "equations_latex"]
 
 
 _GREEK = frozenset(greek_letters_set) | frozenset(tex_greek_dictionary)
@@ -117,11 +118,98 @@ def latex(obj):
     return _tex(obj, _names([obj]))
 
 
+def _variable_word(sym):
+    """``"current"``, ``"angular velocity"`` ...: the physical name of a branch variable."""
+    from .domains import DOMAINS
+
+    letter = sym.name.split("_", 1)[0]
+    for d in DOMAINS.values():
+        if letter == d.across_letter:
+            return d.across
+        if letter == d.through_letter:
+            return d.through
+    return "variable"
+
+
+def dependent_storage_text(model):
+    """Why each dependent energy-storage element of ``model`` has no state.
+
+    A dependent storage element stores energy but its variable is fixed by
+    the sources and the other storage elements (an across-storage element
+    in a loop of across sources and other A-types, a through-storage one in
+    a cut-set of through sources and other T-types); the text names each,
+    its variable and what sets it, from ``model.observed``.
+
+    Parameters
+    ----------
+    model : StateModel
+        A derived state model.
+
+    Returns
+    -------
+    str
+        ``""`` when the model has no dependent storage.
+
+    Examples
+    --------
+    >>> import lineargraph as lg
+    >>> s = lg.System("IL"); s.current_source("Is", "a"); s.inductor("L", "a", "b")
+    >>> s.resistor("R", "b")
+    >>> dependent_storage_text(s.state_model())
+    'L is dependent storage: its current i_L = Is is set by the source Is'
+    """
+    tree, v = getattr(model, "tree", None), getattr(model, "variables", None)
+    if tree is None or v is None or not tree.dependent:
+        return ""
+    inputs, states = set(model.inputs), set(model.states)
+    parts = []
+    for b in tree.dependent:
+        var = v.through[b] if tree.etypes[b].name == "T" else v.across[b]
+        expr = model.observed.get(var)
+        text = f"its {_variable_word(var)} {var}"
+        if expr is None:
+            parts.append(f"{b} ({text} follows from the other storage elements)")
+            continue
+        text += f" = {sp.sstr(expr)}"
+        ins = sorted((str(u) for u in expr.free_symbols & inputs))
+        sts = sorted((str(x) for x in expr.free_symbols & states))
+        why = []
+        if ins:
+            why.append(("the source " if len(ins) == 1 else "the sources ") + ", ".join(ins))
+        if sts:
+            why.append(("the state " if len(sts) == 1 else "the states ") + ", ".join(sts))
+        text += (" is set by " + " and ".join(why)) if why else " is fixed"
+        parts.append((b, text))
+    if len(parts) == 1:
+        return f"{parts[0][0]} is dependent storage: {parts[0][1]}"
+    return "dependent storage: " + "; ".join(f"{b} ({text})" for b, text in parts)
+
+
 def model_text(model):
-    """Plain text of the state (and output) equations."""
-    lines = [f"State model of {model.name!r}: order {model.order}, states "
-             + ", ".join(map(str, model.states)) + ", inputs "
+    """Plain text of the state (and output) equations.
+
+    The first line gives the order, the states (``no states`` for order 0)
+    and the inputs; every dependent energy-storage element is named with
+    what sets its variable (:func:`dependent_storage_text`), in that line
+    for order 0, on the next line otherwise.
+
+    Examples
+    --------
+    >>> import lineargraph as lg
+    >>> s = lg.System("IL"); s.current_source("Is", "a"); s.inductor("L", "a", "b")
+    >>> s.resistor("R", "b")
+    >>> print(model_text(s.state_model()))
+    State model of 'IL': order 0: no states (L is dependent storage: its current i_L = Is is set by the source Is), inputs Is
+    """
+    dep = dependent_storage_text(model)
+    if model.order:
+        head = f"order {model.order}, states " + ", ".join(map(str, model.states))
+    else:
+        head = "order 0: no states" + (f" ({dep})" if dep else "")
+    lines = [f"State model of {model.name!r}: {head}, inputs "
              + (", ".join(map(str, model.inputs)) or "none")]
+    if model.order and dep:
+        lines.append(f"  ({dep})")
     for eq in model.equations:
         lines.append(f"  {eq.lhs} = {sp.sstr(eq.rhs)}")
     for eq in model.output_equations:
@@ -129,14 +217,27 @@ def model_text(model):
     return "\n".join(lines)
 
 
-def _rows(eqs, names, sources=False):
-    """``lhs &= rhs`` rows of sympy equations (``&& \text{source}`` after each)."""
+#: The words of each group's tag in LaTeX: the tag says what it names.
+_TAG_WORDS = {"elemental": "law of ", "continuity": "cut-set of ", "compatibility": "loop of "}
+
+
+def _rows(eqs, names, sources=False, inputs=None):
+    """``lhs &= rhs`` rows of sympy equations; with ``sources``, a tag
+    after each, ``&& \text{law of R}`` (``cut-set of C``, ``loop of R``),
+    followed by ``V_{Vs} = Vs`` for each source variable (a key of
+    ``inputs``) the equation uses."""
     rows = []
+    inputs = inputs or {}
     for e in eqs:
         eq, src = (e.eq, e.source) if hasattr(e, "eq") else (e, None)
         row = _tex(eq.lhs, names) + " &= " + _tex(eq.rhs, names)
         if sources and src is not None:
-            row += r" && \text{" + _text_escape(src) + "}"
+            row += r" && \text{" + _TAG_WORDS.get(getattr(e, "kind", ""), "") \
+                + _text_escape(src) + "}"
+            used = sorted((z for z in eq.free_symbols if z in inputs), key=str)
+            if used:
+                row += r"\quad " + r",\ ".join(
+                    _tex(z, names) + " = " + _tex(inputs[z], names) for z in used)
         rows.append(row)
     return rows
 
@@ -158,9 +259,11 @@ def model_latex(model, equations=None):
     equations : EquationSet, optional
         Its equation set (``system.equations()``): when given, the block
         shows the whole derivation, the elemental, continuity and
-        compatibility equations (each with the element, tree branch or
-        link it comes from) and then the state and output equations, each
-        group under its title.
+        compatibility equations (each tagged with what it comes from:
+        ``law of R``, ``cut-set of C``, ``loop of R``, and with
+        ``V_{Vs} = Vs`` for each source variable it uses, the input the
+        state equations name) and then the state and output equations,
+        each group under its title.
 
     Returns
     -------
@@ -181,25 +284,73 @@ def model_latex(model, equations=None):
         groups = [("Elemental equations", equations.elemental),
                   ("Continuity equations", equations.continuity),
                   ("Compatibility equations", equations.compatibility)]
-        names = _names([e.eq for _, g in groups for e in g] + [e for e in eqs])
+        names = _names([e.eq for _, g in groups for e in g] + [e for e in eqs]
+                       + [e.eq for e in equations.sources])
+        inputs = {e.eq.lhs: e.eq.rhs for e in equations.sources}
         rows = []
         for title, group in groups + [("State equations", eqs)]:
             rows.append(r"&\text{" + title + "}")
-            rows += _rows(group, names, sources=True)
+            rows += _rows(group, names, sources=True, inputs=inputs)
     else:
         rows = _rows(eqs, _names(eqs))
     return r"\begin{aligned}" + r" \\ ".join(rows) + r"\end{aligned}"
 
 
+#: The legend of the ``[name]`` tag printed after each equation.
+TAG_LEGEND = ("[name] after an equation: for an elemental equation, the element (or two-port "
+              "port) whose law it is; for a continuity equation, the tree branch whose cut-set "
+              "gives it; for a compatibility equation, the link whose loop gives it")
+
+
+def source_note(eqset):
+    """``"V_Vs = Vs, i_Is = Is"``: each source's variable as its input, the
+    equations the continuity and compatibility equations are read with.
+
+    Examples
+    --------
+    >>> import lineargraph as lg
+    >>> s = lg.System(); s.voltage_source("Vs", "a"); s.resistor("R", "a")
+    >>> source_note(s.equations())
+    'V_Vs = Vs'
+    """
+    return ", ".join(str(e) for e in eqset.sources)
+
+
 def equations_text(eqset):
-    """Plain text of an :class:`~lineargraph.core.formulation.EquationSet`, grouped."""
+    """Plain text of an :class:`~lineargraph.core.formulation.EquationSet`, grouped.
+
+    A first line explains the ``[name]`` tag after each equation
+    (:data:`TAG_LEGEND`); the last group gives each source's variable as
+    its input (``V_Vs = Vs``), the names the state equations use.
+
+    Examples
+    --------
+    >>> import lineargraph as lg
+    >>> s = lg.System("RC"); s.voltage_source("Vs", "a"); s.resistor("R", "a", "b")
+    >>> s.capacitor("C", "b")
+    >>> print(equations_text(s.equations()))  # doctest: +NORMALIZE_WHITESPACE
+    [name] after an equation: for an elemental equation, the element (or two-port port) whose law it is; for a continuity equation, the tree branch whose cut-set gives it; for a compatibility equation, the link whose loop gives it
+    Elemental equations (2):
+      V_R = R*i_R    [R]
+      dV_C/dt = i_C/C    [C]
+    Continuity equations (1):
+      i_C = i_R    [C]
+    Compatibility equations (1):
+      V_R = -V_C + V_Vs    [R]
+    Sources (each source's variable is its input, as in the state equations):
+      V_Vs = Vs    [Vs]
+    """
     c = eqset.variables.counts
-    out = []
+    out = [TAG_LEGEND]
     for title, group, n in (("Elemental", eqset.elemental, c.n_elemental),
                             ("Continuity", eqset.continuity, c.n_continuity),
                             ("Compatibility", eqset.compatibility, c.n_compatibility)):
         out.append(f"{title} equations ({n}):")
         for e in group:
+            out.append(f"  {e}    [{e.source}]")
+    if eqset.sources:
+        out.append("Sources (each source's variable is its input, as in the state equations):")
+        for e in eqset.sources:
             out.append(f"  {e}    [{e.source}]")
     return "\n".join(out)
 

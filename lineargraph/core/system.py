@@ -312,6 +312,31 @@ class ParameterValues(Mapping):
         self._read_only()
 
 
+#: Readable names of the kinds whose key is an abbreviation.
+_READABLE_KIND = {"rot_damper": "rotational damper"}
+
+
+def _kind_phrase(kind: str) -> str:
+    """The element kind ``kind`` in words with its article.
+
+    Parameters
+    ----------
+    kind : str
+        A key of :data:`lineargraph.core.elements.KINDS`.
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> [_kind_phrase(k) for k in ("inductor", "inertia", "rot_damper", "fluid_capacitance")]
+    ['an inductor', 'an inertia', 'a rotational damper', 'a fluid capacitance']
+    """
+    words = _READABLE_KIND.get(kind, kind.replace("_", " "))
+    return ("an " if words[0] in "aeiou" else "a ") + words
+
+
 def _one_port(kind: str) -> Callable[..., None]:
     """The DSL method of the one-port element kind ``kind`` (``System.resistor`` ...)."""
     k = KINDS[kind]
@@ -325,7 +350,7 @@ def _one_port(kind: str) -> Callable[..., None]:
     method.__name__ = kind
     method.__qualname__ = f"System.{kind}"
     unit = k.param_unit
-    method.__doc__ = f"""Add a {kind.replace('_', ' ')} ({k.etype.name}-type, {k.domain}): {k.description}.
+    method.__doc__ = f"""Add {_kind_phrase(kind)} ({k.etype.name}-type, {k.domain}): {k.description}.
 
     Parameters
     ----------

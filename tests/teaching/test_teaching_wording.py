@@ -1,0 +1,110 @@
+"""The printed wording (issue 15): the field's words, articles, explained tags,
+one name for a source's variable, and dependent storage said in words."""
+
+import re
+
+import sympy as sp
+
+import lineargraph as lg
+from lineargraph.cli import main
+from lineargraph.core.printing import (TAG_LEGEND, dependent_storage_text, equations_text,
+                                       model_latex, model_text)
+from lineargraph.teaching.tables import counts_table
+
+from systems import chapter3, rc
+
+
+def _current_source_inductor():
+    s = lg.System("Is-L-R")
+    s.current_source("Is", "a")
+    s.inductor("L", "a", "b")
+    s.resistor("R", "b")
+    return s
+
+
+def test_counts_table_note_uses_the_fields_words():
+    note = dict(zip(counts_table(rc()).column("quantity"), counts_table(rc()).column("note")))
+    assert "thesis" not in note["separate graphs"]
+    assert note["separate graphs"].startswith("connected parts of the linear graph")
+
+
+def test_generated_docstrings_have_the_article_and_the_readable_name():
+    first = {k: getattr(lg.System, k).__doc__.splitlines()[0]
+             for k in ("inductor", "inertia", "rot_damper", "mass", "fluid_inertance")}
+    assert first["inductor"].startswith("Add an inductor (T-type, electrical)")
+    assert first["inertia"].startswith("Add an inertia (A-type, rotational)")
+    assert first["rot_damper"].startswith("Add a rotational damper (D-type, rotational)")
+    assert first["mass"].startswith("Add a mass ")
+    assert first["fluid_inertance"].startswith("Add a fluid inertance ")
+    for k in ("capacitor", "spring", "torsional_spring", "damper", "thermal_capacitance"):
+        doc = getattr(lg.System, k).__doc__
+        assert not re.match(r"Add a [aeiou]", doc), doc.splitlines()[0]
+
+
+def test_equation_tags_are_explained_where_printed():
+    s = chapter3()
+    text = equations_text(s.equations())
+    lines = text.splitlines()
+    assert lines[0] == TAG_LEGEND
+    assert "[name] after an equation" in lines[0] and "two-port port" in lines[0]
+    assert "[gear_1]" in text  # a two-port port's tag, explained by the legend
+    # the CLI prints the same legend above the equations
+    s2 = rc()
+    eqs = s2.equations()
+    assert equations_text(eqs).splitlines()[0] == TAG_LEGEND
+    # in LaTeX the tag says in words what it names
+    tex = model_latex(s2.state_model(), eqs)
+    assert r"\text{law of R}" in tex and r"\text{cut-set of C}" in tex
+    assert r"\text{loop of R}" in tex
+
+
+def test_cli_equations_prints_the_legend(capsys):
+    assert main(["equations", "rlc_series"]) == 0
+    out = capsys.readouterr().out
+    assert out.splitlines()[0] == TAG_LEGEND
+
+
+def test_a_sources_variable_is_stated_once_as_its_input():
+    s = rc()
+    eqs = s.equations()
+    text = equations_text(eqs)
+    # the compatibility equation uses V_Vs, the state equation Vs: the text says V_Vs = Vs
+    assert "V_R = -V_C + V_Vs    [R]" in text
+    head, _, tail = text.partition("Sources (each source's variable is its input")
+    assert tail and "V_Vs = Vs    [Vs]" in tail
+    assert str(s.state_model().rhs[0]).count("Vs") == 1
+    # LaTeX: the row that uses V_Vs says V_Vs = Vs after its tag
+    tex = model_latex(s.state_model(), eqs)
+    row = next(r for r in tex.split(r" \\ ") if r"\text{loop of R}" in r)
+    assert row.endswith(r"\text{loop of R}\quad V_{\mathit{Vs}} = \mathit{Vs}")
+    # rows without a source variable carry no such note
+    row_c = next(r for r in tex.split(r" \\ ") if r"\text{cut-set of C}" in r)
+    assert r"\quad" not in row_c
+
+
+def test_order_zero_names_the_dependent_storage_and_what_sets_it():
+    m = _current_source_inductor().state_model()
+    assert m.order == 0 and m.tree.dependent == ("L",)
+    first = str(m).splitlines()[0]
+    assert "states ," not in first
+    assert first == ("State model of 'Is-L-R': order 0: no states (L is dependent storage: "
+                     "its current i_L = Is is set by the source Is), inputs Is")
+    assert model_text(m) == str(m)
+
+
+def test_dependent_storage_with_states_is_named_on_its_own_line():
+    s = chapter3()
+    m = s.state_model(keep_in_tree=["m"])
+    lines = str(m).splitlines()
+    assert lines[0].endswith("order 2, states i_L, U_m, inputs Vs")
+    assert set(m.tree.dependent) == {"J1", "J2"}
+    dep = dependent_storage_text(m)
+    assert lines[1] == f"  ({dep})"
+    x = m.symbols()
+    # the relations printed are the model's own: Omega_J1 = n U_m / rho
+    for b in ("J1", "J2"):
+        expr = m.observed[x[f"Omega_{b}"]]
+        assert f"its angular velocity Omega_{b} = {sp.sstr(expr)} is set by the state U_m" in dep
+    assert sp.simplify(m.observed[x["Omega_J1"]] - x["n"] * x["U_m"] / x["rho"]) == 0
+    # no dependent storage: nothing said
+    assert dependent_storage_text(rc().state_model()) == ""
