@@ -52,6 +52,8 @@ EXTRAS = {
     "distributed": "dask",
     "tqdm": "progress",
     "numba": "numba",
+    "nbformat": "teaching",
+    "ipywidgets": "live",
 }
 
 

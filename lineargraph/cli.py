@@ -21,6 +21,13 @@ Subcommands
     Check units and dimensions (:func:`lineargraph.units.check`); exit
     status 1 when there is an error, 0 otherwise (``--output`` is an alias
     of ``--outputs``).  pint is needed only where a value carries a unit.
+``lineargraph exercises MODEL -o DIR [--solutions] [--what KIND ...] [--parameter-set NAME]``
+    Write ``DIR/MODEL_exercises.ipynb``, a notebook of exercises with
+    automatic feedback (:func:`lineargraph.teaching.exercises.exercises`,
+    :func:`~lineargraph.teaching.exercises.write_notebook`): the state,
+    elemental, continuity and compatibility equations of the model, or
+    the kinds ``--what`` names; with ``--solutions`` also
+    ``DIR/MODEL_solutions.ipynb``, the teacher's copy.
 ``lineargraph analyze MODEL [--parameter-set NAME] [--param NAME=VALUE ...] [--inputs NAME ...] [--outputs EXPR ...] [--step FILE] [--bode FILE] [--hz] [--format text|json] [-o FILE]``
     The operating point at the model's input values (a nonlinear model is
     linearized about it: :func:`lineargraph.analysis.linearize`), the
@@ -699,6 +706,32 @@ def _constant_inputs(model):
     return {k: v for k, v in model.input_values.items() if isinstance(v, float)}
 
 
+# ---------------------------------------------------------------- exercises
+def _exercises(args):
+    from .core.io import load_model
+    from .teaching.exercises import exercises, write_notebook
+
+    out = args.out
+    if os.path.exists(out) and not os.path.isdir(out):
+        raise ArgumentError(f"-o {out!r}: is a file; give a directory")
+    # a model given by name or file is loaded by name in the notebook; with a
+    # parameter set, the loaded system itself is written into it
+    source = load_model(args.model, args.parameter_set) if args.parameter_set else args.model
+    exs = exercises(source, *((tuple(dict.fromkeys(args.what)),) if args.what else ()))
+    try:
+        os.makedirs(out, exist_ok=True)
+    except OSError as exc:
+        raise ArgumentError(f"-o {out!r}: cannot make the directory: {exc.strerror}") from None
+    stem = os.path.splitext(os.path.basename(os.fspath(args.model)))[0]
+    copies = [(f"{stem}_exercises.ipynb", False)]
+    if args.solutions:
+        copies.append((f"{stem}_solutions.ipynb", True))
+    for name, solutions in copies:
+        path = os.path.join(out, name)
+        _write(path, "-o", "the notebook", write_notebook, exs, path, solutions=solutions)
+    return 0
+
+
 # ------------------------------------------------------------------- parser
 def _models(args):
     from .core.io import builtin_models
@@ -847,6 +880,19 @@ def build_parser():
     a.add_argument("-o", "--out", default=None, metavar="FILE",
                    help="write the output to FILE instead of the standard output")
     a.set_defaults(func=_analyze)
+
+    x = command("exercises", "write a notebook of exercises with automatic feedback (and, "
+                "with --solutions, the teacher's copy)")
+    common(x)
+    x.add_argument("-o", "--out", required=True, metavar="DIR",
+                   help="the directory to write MODEL_exercises.ipynb (and "
+                   "MODEL_solutions.ipynb) into")
+    x.add_argument("--solutions", action="store_true",
+                   help="also write the teacher's copy, with the solutions filled in")
+    x.add_argument("--what", action="append", default=[],
+                   choices=("state equation", "elemental", "continuity", "compatibility"),
+                   help="the kind of equations asked for (repeatable; default: all)")
+    x.set_defaults(func=_exercises)
 
     m = command("models", "list the models that ship with the package")
     m.set_defaults(func=_models)

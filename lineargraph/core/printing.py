@@ -17,11 +17,13 @@ import re
 import sympy as sp
 from sympy.printing.latex import greek_letters_set, tex_greek_dictionary
 
+from .._api import checked_arguments
+from .domains import DOMAINS
 from .formulation import EquationSet
 from .parsing import IDENTIFIER, parse_expr
 
-__all__ = ["latex", "symbol_latex", "model_text", "dependent_storage_text", "source_note",
-           "TAG_LEGEND", "model_latex", "equations_text", "equations_latex"]
+__all__ = ["latex", "symbol_latex", "kind_phrase", "model_text", "dependent_storage_text",
+           "source_note", "TAG_LEGEND", "model_latex", "equations_text", "equations_latex"]
 
 
 _GREEK = frozenset(greek_letters_set) | frozenset(tex_greek_dictionary)
@@ -118,10 +120,34 @@ def latex(obj):
     return _tex(obj, _names([obj]))
 
 
+#: Readable names of the element kinds whose key is an abbreviation.
+_READABLE_KIND = {"rot_damper": "rotational damper"}
+
+
+@checked_arguments
+def kind_phrase(kind):
+    """An element kind in words with its article (``"an inductor"``).
+
+    Parameters
+    ----------
+    kind : str
+        A key of :data:`lineargraph.core.elements.KINDS`.
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> [kind_phrase(k) for k in ("inductor", "inertia", "rot_damper", "fluid_capacitance")]
+    ['an inductor', 'an inertia', 'a rotational damper', 'a fluid capacitance']
+    """
+    words = _READABLE_KIND.get(kind, str(kind).replace("_", " "))
+    return ("an " if words[:1] in tuple("aeiou") else "a ") + words
+
+
 def _variable_word(sym):
     """``"current"``, ``"angular velocity"`` ...: the physical name of a branch variable."""
-    from .domains import DOMAINS
-
     letter = sym.name.split("_", 1)[0]
     for d in DOMAINS.values():
         if letter == d.across_letter:

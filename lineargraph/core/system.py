@@ -66,6 +66,7 @@ from .elements import KINDS, Element, EnergyType, Friction, friction_number
 from ..exceptions import (ElementError, LineargraphError, ParameterError, ParseError,
                           TopologyError, UnitError)
 from .parsing import FUNCTIONS, IDENTIFIER, REFUSED_NAMES, expr_text, parse_expr, to_expr
+from .printing import kind_phrase
 from .parameters import checked_range
 from .quantities import dimension, parameter_unit, to_si
 from .classification import variables
@@ -312,31 +313,6 @@ class ParameterValues(Mapping):
         self._read_only()
 
 
-#: Readable names of the kinds whose key is an abbreviation.
-_READABLE_KIND = {"rot_damper": "rotational damper"}
-
-
-def _kind_phrase(kind: str) -> str:
-    """The element kind ``kind`` in words with its article.
-
-    Parameters
-    ----------
-    kind : str
-        A key of :data:`lineargraph.core.elements.KINDS`.
-
-    Returns
-    -------
-    str
-
-    Examples
-    --------
-    >>> [_kind_phrase(k) for k in ("inductor", "inertia", "rot_damper", "fluid_capacitance")]
-    ['an inductor', 'an inertia', 'a rotational damper', 'a fluid capacitance']
-    """
-    words = _READABLE_KIND.get(kind, kind.replace("_", " "))
-    return ("an " if words[0] in "aeiou" else "a ") + words
-
-
 def _one_port(kind: str) -> Callable[..., None]:
     """The DSL method of the one-port element kind ``kind`` (``System.resistor`` ...)."""
     k = KINDS[kind]
@@ -350,7 +326,7 @@ def _one_port(kind: str) -> Callable[..., None]:
     method.__name__ = kind
     method.__qualname__ = f"System.{kind}"
     unit = k.param_unit
-    method.__doc__ = f"""Add {_kind_phrase(kind)} ({k.etype.name}-type, {k.domain}): {k.description}.
+    method.__doc__ = f"""Add {kind_phrase(kind)} ({k.etype.name}-type, {k.domain}): {k.description}.
 
     Parameters
     ----------

@@ -33,21 +33,22 @@ dV_C/dt = i_C/C    [elemental equation of C]
 True
 """
 
+import re
 from dataclasses import dataclass
 
 import sympy as sp
 
-from ..core.formulation import equations
+from ..core.formulation import EquationSet, equations
 from ..core.model import StateModel
 from ..core.parsing import parse_expr
 from ..core.printing import latex
 from ..core.system import System
 from .._api import check_kwargs, checked_arguments
-from ..exceptions import ModelError, ParseError
+from ..exceptions import ArgumentError, ModelError, ParseError
 from ..core.classification import derivative_symbol
 
 __all__ = ["Step", "Derivation", "derivation", "derivations", "EquationCheck", "TermDifference",
-           "check_equation"]
+           "check_equation", "branch_equation", "WHAT"]
 
 
 @dataclass(frozen=True)
@@ -297,13 +298,21 @@ def _model_and_system(source, system, keep_in_tree, keep_in_links):
 
 
 # ---------------------------------------------------------------- checking
+#: What :func:`check_equation` checks: the state equation of a state, or the
+#: elemental, continuity or compatibility equation of a branch.
+WHAT = ("state equation", "elemental", "continuity", "compatibility")
+
+
 @dataclass(frozen=True)
 class TermDifference:
     """One term where a student's expression differs from the derived one.
 
     ``kind`` is ``"missing"`` (derived has it, student not), ``"extra"``
-    (student has it, derived not) or ``"wrong"`` (both, other coefficient).
-    ``term`` is the monomial in states and inputs (``1`` for a constant term).
+    (student has it, derived not), ``"sign"`` (both, opposite coefficients)
+    or ``"wrong"`` (both, other coefficient).  ``term`` is the monomial in
+    the variables (states and inputs for a state equation, branch
+    variables and inputs for the other equations; ``1`` for a constant
+    term).
     """
 
     term: sp.Expr
@@ -312,33 +321,60 @@ class TermDifference:
     student: sp.Expr
 
     def __str__(self):
-        t = "constant term" if self.term == 1 else f"term in {sp.sstr(self.term)}"
+        t = "the constant term" if self.term == 1 else f"the term in {sp.sstr(self.term)}"
         if self.kind == "missing":
-            return f"missing {t}: expected coefficient {sp.sstr(self.derived)}"
+            return f"{t} is missing: derived coefficient {sp.sstr(self.derived)}"
         if self.kind == "extra":
-            return f"extra {t}: coefficient {sp.sstr(self.student)} should not be there"
-        return (f"wrong coefficient of the {t}: derived {sp.sstr(self.derived)}, "
-                f"given {sp.sstr(self.student)}")
+            return f"{t} should not be there: given coefficient {sp.sstr(self.student)}"
+        if self.kind == "sign":
+            return (f"the sign of {t} is wrong: derived {sp.sstr(self.derived)}, "
+                    f"given {sp.sstr(self.student)}")
+        c = "the constant term" if self.term == 1 else f"the coefficient of {sp.sstr(self.term)}"
+        return f"{c} is wrong: derived {sp.sstr(self.derived)}, given {sp.sstr(self.student)}"
 
 
 @dataclass(frozen=True)
 class EquationCheck:
-    """Result of :func:`check_equation`; truthy when equivalent."""
+    """Result of :func:`check_equation`; truthy when equivalent.
+
+    Attributes
+    ----------
+    state : sympy.Symbol
+        The state (``what="state equation"``), or the variable the checked
+        equation gives (its left-hand side: ``V_R``, ``dV_C/dt``).
+    equivalent : bool
+    derived, student : sympy.Expr
+        The right-hand sides compared (the student's solved for ``state``).
+    differences : tuple of TermDifference
+    what : str
+        One of :data:`WHAT`.
+    target : str or None
+        The branch whose equation was checked (None for a state equation).
+    """
 
     state: sp.Symbol
     equivalent: bool
     derived: sp.Expr
     student: sp.Expr
     differences: tuple
+    what: str = "state equation"
+    target: str = None
 
     def __bool__(self):
         return self.equivalent
 
     @property
     def message(self):
-        if self.equivalent:
-            return f"d{self.state}/dt: equivalent to the derived state equation"
-        return f"d{self.state}/dt: not equivalent; " + "; ".join(map(str, self.differences))
+        """One line: equivalent, or which terms differ."""
+        if self.what == "state equation":
+            head = f"d{self.state}/dt"
+            if self.equivalent:
+                return f"{head}: equivalent to the derived state equation"
+        else:
+            head = f"{self.what} equation of {self.target} ({self.state} = ...)"
+            if self.equivalent:
+                return f"{head}: equivalent to the derived one"
+        return f"{head}: not equivalent; " + "; ".join(map(str, self.differences))
 
     def __str__(self):
         return self.message
@@ -359,28 +395,119 @@ def _terms(expr, gens):
     return out
 
 
-def check_equation(model, state, student, **kwargs):
-    """Is ``student`` an equivalent right-hand side for ``d(state)/dt``?
+def _differences(derived, given, gens):
+    """The :class:`TermDifference` of every term in ``gens`` whose coefficients differ."""
+    td, ts = _terms(derived, gens), _terms(given, gens)
+    if td is None or ts is None:
+        return (TermDifference(sp.Integer(1), "wrong", derived, given),)
+    diffs = []
+    for term in list(td) + [k for k in ts if k not in td]:
+        cd, cs = td.get(term, 0), ts.get(term, 0)
+        if cd != 0 and cs == 0:
+            diffs.append(TermDifference(term, "missing", cd, sp.Integer(0)))
+        elif cd == 0 and cs != 0:
+            diffs.append(TermDifference(term, "extra", sp.Integer(0), cs))
+        elif sp.cancel(cd + cs) == 0:
+            diffs.append(TermDifference(term, "sign", cd, cs))
+        elif sp.cancel(cd - cs) != 0:
+            diffs.append(TermDifference(term, "wrong", cd, cs))
+    return tuple(diffs)
+
+
+#: ``dX/dt`` in a student's text, ``X`` a name of the model.
+_DERIVATIVE = re.compile(r"\bd([A-Za-z_][A-Za-z0-9_]*)\s*/\s*dt\b")
+
+
+def _read(student, field, table):
+    """A student's answer (text or sympy) as an expression or an ``Eq``.
+
+    A text may be ``lhs = rhs``; ``dX/dt`` of a name ``X`` of ``table`` is
+    the derivative symbol.  Unknown names are a :class:`ParseError` naming
+    the closest known name."""
+    if isinstance(student, sp.Basic):
+        return student
+    if not isinstance(student, str):
+        raise ParseError(f"{field}: expected a string or sympy expression, "
+                         f"got {type(student).__name__}")
+    table = dict(table)
+
+    def deriv(m):
+        name = m.group(1)
+        if name not in table:
+            return m.group(0)
+        key = f"_d_dt_{name}"
+        table[key] = derivative_symbol(table[name])
+        return key
+
+    text = _DERIVATIVE.sub(deriv, student)
+    sides = re.split(r"(?<![<>=!])=(?!=)", text)
+    if len(sides) > 2:
+        raise ParseError(f"{field}: more than one '=' in {student!r}")
+    parts = [parse_expr(x, field, symbols=table) for x in sides]
+    known = set(table.values())
+    unknown = sorted({z.name for e in parts for z in e.free_symbols
+                      if z not in known and z.name != "t"})
+    if unknown:
+        import difflib
+
+        hints = []
+        names = sorted(n for n in table if not n.startswith("_d_dt_") and "/" not in n)
+        for u in unknown:
+            close = difflib.get_close_matches(u, names, n=1)
+            hints.append(f"{u!r}" + (f" (did you mean {close[0]!r}?)" if close else ""))
+        raise ParseError(f"{field}: unknown name(s) {', '.join(hints)} in {student!r}")
+    return sp.Eq(*parts, evaluate=False) if len(parts) == 2 else parts[0]
+
+
+def check_equation(model, state, student, *, what="state equation", system=None, **kwargs):
+    """Is ``student`` equivalent to the derived equation?
+
+    By default the state equation of ``state``: the student gives the
+    right-hand side of ``d(state)/dt``.  With ``what="elemental"``,
+    ``"continuity"`` or ``"compatibility"``, the elemental equation of a
+    branch, the continuity equation of a tree branch's cut-set or the
+    compatibility equation of a link's loop: the student gives the
+    equation (``"V_R = R*i_R"``, in any arrangement: it is solved for the
+    variable the derived equation gives) or its right-hand side.
 
     Parameters
     ----------
-    model : lineargraph.StateModel
+    model : lineargraph.StateModel, lineargraph.System or EquationSet
+        What the equation is derived from.  The elemental, continuity and
+        compatibility equations need the System (``model`` or
+        ``system=``) or its EquationSet.
     state : str or sympy.Symbol
-    student : str or sympy.Expr
-        The student's right-hand side.  A string is parsed safely with
-        :func:`lineargraph.core.parsing.parse_expr` using the model's symbol
-        names (states, inputs, parameters, branch variables).
+        The state (``"V_C"``, or its branch ``"C"``) for a state equation;
+        otherwise the branch whose equation is checked: an element, or a
+        two-port's port (``"gear_1"``) for an elemental equation, a tree
+        branch for continuity, a link for compatibility.
+    student : str or sympy.Expr or sympy.Eq
+        The student's answer.  A string is parsed safely with
+        :func:`lineargraph.core.parsing.parse_expr` using the model's
+        symbol names (states, inputs, parameters, branch variables); it may
+        be ``lhs = rhs``, and ``dV_C/dt`` is the derivative of ``V_C``.
+    what : str
+        One of :data:`WHAT` (default ``"state equation"``).
+    system : lineargraph.System, optional
+        The System ``model`` (a StateModel) was derived from, for the
+        elemental, continuity and compatibility equations.
 
     Returns
     -------
     EquationCheck
-        ``equivalent`` and, if not, ``differences``: the terms in the
-        states and inputs whose coefficients differ, by name.
+        ``equivalent`` and, if not, ``differences``: the terms whose
+        coefficients differ (missing, extra, wrong sign, wrong
+        coefficient), by name.
 
     Raises
     ------
     ParseError
         If the string does not parse or uses a name the model does not know.
+    ModelError
+        If ``state`` is not a state (a branch of the right kind), or the
+        System is missing.
+    ArgumentError
+        If ``what`` is not one of :data:`WHAT`.
 
     Examples
     --------
@@ -388,52 +515,143 @@ def check_equation(model, state, student, **kwargs):
     >>> s = lg.System(); s.force_source("F", "v"); s.mass("m", "v"); s.damper("b", "v")
     >>> r = check_equation(s.state_model(), "U_m", "(F - U_m)/m")
     >>> r.equivalent, str(r.differences[0])
-    (False, 'wrong coefficient of the term in U_m: derived -b/m, given -1/m')
+    (False, 'the coefficient of U_m is wrong: derived -b/m, given -1/m')
+    >>> print(check_equation(s, "m", "F_m = F_b - F_F", what="continuity"))
+    continuity equation of m (F_m = ...): not equivalent; the sign of the term in F is wrong: derived 1, given -1; the sign of the term in F_b is wrong: derived -1, given 1
+    >>> check_equation(s, "b", "U_b = F_b/b", what="elemental").equivalent
+    True
     """
     check_kwargs(check_equation, kwargs)
-
+    if what not in WHAT:
+        raise ArgumentError(f"check_equation(): what={what!r} is not one of "
+                            + ", ".join(map(repr, WHAT)))
+    if what != "state equation":
+        return _check_branch_equation(model, state, student, what, system)
+    if isinstance(model, System):
+        model = model.state_model()
+    if not isinstance(model, StateModel):
+        raise ModelError("check_equation(): a state equation is checked against a StateModel "
+                         f"or System, got {type(model).__name__}")
     i = _state_index(model, state)
     x = model.states[i]
-    table = model.symbols()
-    if isinstance(student, str):
-        expr = parse_expr(student, f"equation for d{x}/dt", symbols=table)
-        unknown = sorted(s.name for s in expr.free_symbols
-                         if s.name not in table and s.name != "t")
-        if unknown:
-            import difflib
-
-            hints = []
-            for u in unknown:
-                close = difflib.get_close_matches(u, sorted(table), n=1)
-                hints.append(f"{u!r}" + (f" (did you mean {close[0]!r}?)" if close else ""))
-            raise ParseError(f"equation for d{x}/dt: unknown name(s) {', '.join(hints)} in "
-                             f"{student!r}")
-    elif isinstance(student, sp.Basic):
-        expr = student
-    else:
-        raise ParseError(f"equation for d{x}/dt: expected a string or sympy expression, "
-                         f"got {type(student).__name__}")
+    expr = _read(student, f"equation for d{x}/dt", model.symbols())
     if isinstance(expr, sp.Equality):
+        if expr.lhs != derivative_symbol(x) and expr.lhs != x:
+            raise ParseError(f"equation for d{x}/dt: the left-hand side is {expr.lhs}, "
+                             f"expected d{x}/dt")
         expr = expr.rhs
     # branch variables the student left in: express them in states and inputs
     obs = model.observed
     expr = expr.xreplace({z: obs[z] for z in expr.free_symbols if z in obs})
     derived = model.rhs[i]
-    diff = sp.cancel(sp.together(derived - expr))
-    if diff == 0:
+    if sp.cancel(sp.together(derived - expr)) == 0:
         return EquationCheck(x, True, derived, expr, ())
     gens = list(model.states) + list(model.inputs)
-    td, ts = _terms(derived, gens), _terms(expr, gens)
-    diffs = []
-    if td is None or ts is None:
-        diffs.append(TermDifference(sp.Integer(1), "wrong", derived, expr))
-    else:
-        for term in list(td) + [k for k in ts if k not in td]:
-            cd, cs = td.get(term, 0), ts.get(term, 0)
-            if cd != 0 and cs == 0:
-                diffs.append(TermDifference(term, "missing", cd, sp.Integer(0)))
-            elif cd == 0 and cs != 0:
-                diffs.append(TermDifference(term, "extra", sp.Integer(0), cs))
-            elif sp.cancel(cd - cs) != 0:
-                diffs.append(TermDifference(term, "wrong", cd, cs))
-    return EquationCheck(x, False, derived, expr, tuple(diffs))
+    return EquationCheck(x, False, derived, expr, _differences(derived, expr, gens))
+
+
+def _equation_set(model, system):
+    if isinstance(model, EquationSet):
+        return model
+    if isinstance(model, System):
+        return model.equations()
+    if isinstance(model, StateModel):
+        if not isinstance(system, System):
+            raise ModelError(f"check_equation() of model {model.name!r}: the elemental, "
+                             "continuity and compatibility equations need the System: pass "
+                             "system=, the System the model was derived from")
+        return equations(system, model.tree)
+    raise ModelError("check_equation(): expected a StateModel, System or EquationSet, got "
+                     f"{type(model).__name__}")
+
+
+def _variable_branches(eqs):
+    """Branch variable (and its derivative symbol) -> its branch."""
+    out = {}
+    for b in eqs.variables.across:
+        for z in (eqs.variables.across[b], eqs.variables.through[b]):
+            out[z] = b
+            out[derivative_symbol(z)] = b
+    return out
+
+
+@checked_arguments
+def branch_equation(eqs, what, target):
+    """The :class:`~lineargraph.core.formulation.Equation` of ``target`` of kind ``what``.
+
+    Parameters
+    ----------
+    eqs : EquationSet
+    what : str
+        ``"elemental"``, ``"continuity"`` or ``"compatibility"``.
+    target : str
+        A branch (element, two-port port), a tree branch or a link.
+
+    Returns
+    -------
+    lineargraph.core.formulation.Equation
+
+    Raises
+    ------
+    ModelError
+        Naming ``target`` and the branches that have such an equation.
+
+    Examples
+    --------
+    >>> import lineargraph as lg
+    >>> s = lg.System(); s.voltage_source("Vs", "a"); s.resistor("R", "a")
+    >>> str(branch_equation(s.equations(), "compatibility", "R"))
+    'V_R = V_Vs'
+    """
+    groups = {"elemental": eqs.elemental, "continuity": eqs.continuity,
+              "compatibility": eqs.compatibility}
+    if what not in groups:
+        raise ArgumentError(f"branch_equation(): what={what!r} is not one of "
+                            + ", ".join(map(repr, groups)))
+    owner = _variable_branches(eqs)
+    keyed = {}
+    for e in groups[what]:
+        key = owner.get(e.eq.lhs, e.source) if what == "elemental" else e.source
+        keyed[key] = e
+    target = str(target)
+    if target in keyed:
+        return keyed[target]
+    ports = [k for k, e in keyed.items() if e.source == target]
+    where = {"elemental": "branches with an elemental equation",
+             "continuity": "tree branches (but across sources)",
+             "compatibility": "links (but through sources)"}[what]
+    if ports:
+        raise ModelError(f"{target!r} has {len(ports)} {what} equations, one per port: give the "
+                         "port, " + " or ".join(map(repr, ports)))
+    raise ModelError(f"{target!r} has no {what} equation; the {where}: " + ", ".join(keyed))
+
+
+def _check_branch_equation(model, target, student, what, system):
+    eqs = _equation_set(model, system)
+    eq = branch_equation(eqs, what, target)
+    subject, derived = eq.eq.lhs, eq.eq.rhs
+    field = f"{what} equation of {target}"
+    table = {z.name: z for e in eqs.elemental + eqs.continuity + eqs.compatibility + eqs.sources
+             for z in e.eq.free_symbols}
+    v = eqs.variables
+    table.update({z.name: z for z in list(v.across.values()) + list(v.through.values())
+                  + list(v.inputs)})
+    given = _read(student, field, table)
+    if isinstance(given, sp.Equality):
+        rel = sp.expand(given.lhs - given.rhs)
+        if subject not in rel.free_symbols:
+            diff = TermDifference(subject, "missing", sp.Integer(1), sp.Integer(0))
+            return EquationCheck(subject, False, derived, given.rhs, (diff,), what, str(target))
+        c = sp.diff(rel, subject)
+        if subject in c.free_symbols:
+            raise ParseError(f"{field}: {subject} appears nonlinearly in {student!r}")
+        given = sp.cancel(-(rel - c * subject) / c)
+    # a source's variable is its input (V_Vs = Vs): either name is right
+    inputs = {e.eq.lhs: e.eq.rhs for e in eqs.sources}
+    derived, given = derived.xreplace(inputs), given.xreplace(inputs)
+    if sp.cancel(sp.together(derived - given)) == 0:
+        return EquationCheck(subject, True, derived, given, (), what, str(target))
+    gens = sorted((z for z in (derived.free_symbols | given.free_symbols)
+                   if z in set(_variable_branches(eqs)) | set(v.inputs)), key=str)
+    return EquationCheck(subject, False, derived, given, _differences(derived, given, gens),
+                         what, str(target))
