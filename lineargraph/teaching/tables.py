@@ -56,6 +56,10 @@ def _latex_escape(text):
     return out
 
 
+def _md_escape(text):
+    return str(text).replace("*", r"\*").replace("|", r"\|")
+
+
 def _html_escape(text):
     return (str(text).replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;"))
 
@@ -107,10 +111,12 @@ class Table:
         return "\n".join(out)
 
     def to_markdown(self):
-        """A GitHub-flavoured Markdown table with the title in bold."""
-        out = [f"**{self.title}**", "", "| " + " | ".join(map(str, self.headers)) + " |",
+        """A GitHub-flavoured Markdown table with the title in bold; ``*``
+        and ``|`` in a cell are escaped (a unit ``N*m*s/rad`` is not emphasis)."""
+        out = [f"**{_md_escape(self.title)}**", "",
+               "| " + " | ".join(map(_md_escape, self.headers)) + " |",
                "|" + "|".join("---" for _ in self.headers) + "|"]
-        out += ["| " + " | ".join(str(c) for c in r) + " |" for r in self.rows]
+        out += ["| " + " | ".join(_md_escape(c) for c in r) + " |" for r in self.rows]
         return "\n".join(out)
 
     def to_latex(self):
@@ -320,6 +326,8 @@ def element_table(system, **kwargs):
             par = name
             if name in vals:
                 val = _fmt(vals[name])
+            elif isinstance(el.value, sp.Float):
+                val = _fmt(float(el.value))
             elif el.value is not None:
                 val = sp.sstr(el.value)
             else:
