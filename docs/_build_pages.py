@@ -40,6 +40,8 @@ MODULES = [
     ("lineargraph.units", "Units and dimensions"),
     ("lineargraph.teaching", "Teaching views: tables, traces, drawings"),
     ("lineargraph.teaching.bondgraph", "Bond graphs"),
+    ("lineargraph.teaching.exercises", "Exercises with automatic feedback"),
+    ("lineargraph.teaching.live", "Live parameters"),
     ("lineargraph.core.generators", "Generators of test networks"),
     ("lineargraph.exceptions", "Exceptions"),
     ("lineargraph.cli", "The command line"),

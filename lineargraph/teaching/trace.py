@@ -308,8 +308,9 @@ class TermDifference:
     """One term where a student's expression differs from the derived one.
 
     ``kind`` is ``"missing"`` (derived has it, student not), ``"extra"``
-    (student has it, derived not), ``"sign"`` (both, opposite coefficients)
-    or ``"wrong"`` (both, other coefficient).  ``term`` is the monomial in
+    (student has it, derived not), ``"sign"`` (both, opposite coefficients),
+    ``"wrong"`` (both, other coefficient) or ``"absent"`` (the student's
+    equation lacks ``term``, the variable the derived equation gives).  ``term`` is the monomial in
     the variables (states and inputs for a state equation, branch
     variables and inputs for the other equations; ``1`` for a constant
     term).
@@ -326,6 +327,9 @@ class TermDifference:
             return f"{t} is missing: derived coefficient {sp.sstr(self.derived)}"
         if self.kind == "extra":
             return f"{t} should not be there: given coefficient {sp.sstr(self.student)}"
+        if self.kind == "absent":
+            return (f"{sp.sstr(self.term)} does not appear in the answer: this equation "
+                    f"gives {sp.sstr(self.term)}")
         if self.kind == "sign":
             return (f"the sign of {t} is wrong: derived {sp.sstr(self.derived)}, "
                     f"given {sp.sstr(self.student)}")
@@ -640,7 +644,7 @@ def _check_branch_equation(model, target, student, what, system):
     if isinstance(given, sp.Equality):
         rel = sp.expand(given.lhs - given.rhs)
         if subject not in rel.free_symbols:
-            diff = TermDifference(subject, "missing", sp.Integer(1), sp.Integer(0))
+            diff = TermDifference(subject, "absent", sp.Integer(1), sp.Integer(0))
             return EquationCheck(subject, False, derived, given.rhs, (diff,), what, str(target))
         c = sp.diff(rel, subject)
         if subject in c.free_symbols:

@@ -230,3 +230,26 @@ def test_cli_exercises_errors_are_one_line(tmp_path, capsys):
     one_error_line(capsys, "-o", "file.txt")
     assert main(["exercises", "no_such_model", "-o", str(tmp_path)]) == 2
     one_error_line(capsys, "no_such_model")
+
+
+def test_check_equation_checks_the_other_equations_from_any_source():
+    from lineargraph.teaching.trace import check_equation
+
+    s = piston_system()
+    m, eqs = s.state_model(), s.equations()
+    # the piston's law at port 1 (a gyrator of modulus 1/A): U = Q/A, written Q = A U
+    for src, kw in ((s, {}), (eqs, {}), (m, {"system": s})):
+        r = check_equation(src, "pst_1", "Q_pst_2 = A*U_pst_1", what="elemental", **kw)
+        assert r, r.message
+    # port 2: P = -F/A; port 1's law given for it does not contain P_pst_2
+    r = check_equation(s, "pst_2", "Q_pst_2 = A*U_pst_1", what="elemental")
+    assert [d.kind for d in r.differences] == ["absent"]
+    assert "P_pst_2 does not appear in the answer" in r.message
+    with pytest.raises(lg.ModelError, match="pass system="):
+        check_equation(m, "pst_1", "Q_pst_2 = A*U_pst_1", what="elemental")
+    with pytest.raises(lg.ArgumentError, match="'loop'"):
+        check_equation(s, "b", "0", what="loop")
+    # the damper's law with the mass's velocity for its own: F_b = b U_b
+    r = check_equation(s, "b", "U_m = F_b/b", what="elemental")
+    assert not r and [(str(d.term), d.kind) for d in r.differences] == [("U_b", "missing"),
+                                                                       ("U_m", "extra")]

@@ -108,3 +108,20 @@ def test_dependent_storage_with_states_is_named_on_its_own_line():
     assert sp.simplify(m.observed[x["Omega_J1"]] - x["n"] * x["U_m"] / x["rho"]) == 0
     # no dependent storage: nothing said
     assert dependent_storage_text(rc().state_model()) == ""
+
+
+def test_markdown_tables_escape_units_and_print_numbers():
+    from lineargraph.teaching.tables import element_table
+
+    s = lg.System("shaft")
+    s.torque_source("Ts", "w", value=0.1)
+    s.rot_damper("B", "w", value=0.5)
+    t = element_table(s)
+    assert t.rows[0][6] == "0.1"   # a source's number, not sympy's 0.100000000000000
+    md = t.to_markdown()
+    assert r"| B | rot\_damper" not in md and r"N\*m\*s/rad" in md and r"| N\*m |" in md
+    # rendered, the unit reads N*m*s/rad (no emphasis)
+    from markdown_it import MarkdownIt
+
+    html = MarkdownIt("commonmark").enable("table").render(md)
+    assert "N*m*s/rad" in html and "<em>" not in html
