@@ -382,10 +382,23 @@ def equations_text(eqset):
 
 
 def equations_latex(eqset):
-    """LaTeX of an equation set, one ``aligned`` block per group (every
-    symbol written by :func:`symbol_latex`)."""
+    r"""LaTeX of an equation set, one ``aligned`` block per group (every
+    symbol written by :func:`symbol_latex`), the last the sources'
+    (``V_{Vs} = Vs``: each source's variable is its input).
+
+    Examples
+    --------
+    >>> import lineargraph as lg
+    >>> s = lg.System(); s.voltage_source("Vs", "a"); s.resistor("R", "a")
+    >>> print(equations_latex(s.equations()))
+    \begin{aligned}V_{R} &= R i_{R}\end{aligned}
+    \begin{aligned}\end{aligned}
+    \begin{aligned}V_{R} &= V_{\mathit{Vs}}\end{aligned}
+    \begin{aligned}V_{\mathit{Vs}} &= \mathit{Vs}\end{aligned}
+    """
     blocks = []
-    for group in (eqset.elemental, eqset.continuity, eqset.compatibility):
+    groups = (eqset.elemental, eqset.continuity, eqset.compatibility)
+    for group in groups + ((eqset.sources,) if eqset.sources else ()):
         rows = _rows(group, _names([e.eq for e in group]))
         blocks.append(r"\begin{aligned}" + r" \\ ".join(rows) + r"\end{aligned}")
     return "\n".join(blocks)

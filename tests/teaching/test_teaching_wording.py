@@ -125,3 +125,11 @@ def test_markdown_tables_escape_units_and_print_numbers():
 
     html = MarkdownIt("commonmark").enable("table").render(md)
     assert "N*m*s/rad" in html and "<em>" not in html
+
+
+def test_equations_latex_states_the_sources_too():
+    from lineargraph.core.printing import equations_latex
+
+    blocks = equations_latex(rc().equations()).splitlines()
+    assert len(blocks) == 4 and blocks[2].count("V_{\\mathit{Vs}}") == 1
+    assert blocks[3] == r"\begin{aligned}V_{\mathit{Vs}} &= \mathit{Vs}\end{aligned}"
