@@ -330,7 +330,12 @@ def live(system, t_end, *, params=None, outputs=None, ranges=None):
         plot.value = _png(lv.figure(st))
         tail = ", ".join(f"{k} = {_num(v)}" for k, v in st.inputs.items())
         equations.value = ("$$" + st.equations_latex() + "$$"
-                           + (f"<p>inputs: {_escape(tail)}</p>" if tail else ""))
+                           + (f"<p>inputs: {_escape(tail)}</p>" if tail else "") + note)
+
+    fr = friction_elements(lv.system) if isinstance(lv.system, System) else {}
+    note = ("" if not fr else
+            f"<p>{_escape(', '.join(fr))}: friction, sticking and slipping in the simulation; "
+            "the equations are those of sliding, the friction force an input.</p>")
 
     for s in sliders.values():
         s.observe(redraw, names="value")

@@ -113,3 +113,12 @@ def test_missing_nbformat_names_the_extra(monkeypatch):
     monkeypatch.setitem(sys.modules, "nbformat", None)
     with pytest.raises(lg.MissingExtraError, match=r"lineargraph\[teaching\]"):
         write_notebook(exs, "x.ipynb")
+
+
+def test_the_robot_widget_says_the_equations_are_the_sliding_ones():
+    pytest.importorskip("ipywidgets")
+    w = live(ROBOT, 0.01, params=["K"])
+    assert "Fc: friction, sticking and slipping in the simulation" in w.equations.value
+    assert "inputs: Vs = 5, Fc = 12, Ps = 1.5e+05" in w.equations.value
+    rc_widget = live(rc(Vs=1.0, R=10.0, C=1e-3), 0.1)
+    assert "friction" not in rc_widget.equations.value
