@@ -164,7 +164,9 @@ def dependent_storage_text(model):
     the sources and the other storage elements (an across-storage element
     in a loop of across sources and other A-types, a through-storage one in
     a cut-set of through sources and other T-types); the text names each,
-    its variable and what sets it, from ``model.observed``.
+    the physical variable that is not a state and what sets it (the sources
+    and states ``model.observed`` expresses it in), elements set alike
+    together.
 
     Parameters
     ----------
@@ -182,33 +184,42 @@ def dependent_storage_text(model):
     >>> s = lg.System("IL"); s.current_source("Is", "a"); s.inductor("L", "a", "b")
     >>> s.resistor("R", "b")
     >>> dependent_storage_text(s.state_model())
-    'L is dependent storage: its current i_L = Is is set by the source Is'
+    'L is dependent storage: its current is set by the source Is'
+    >>> s = lg.load_model("dc_motor_rack_pinion")
+    >>> dependent_storage_text(s.state_model())
+    'J1 and J2 are dependent storage: their angular velocities are set by the state U_m'
     """
     tree, v = getattr(model, "tree", None), getattr(model, "variables", None)
     if tree is None or v is None or not tree.dependent:
         return ""
     inputs, states = set(model.inputs), set(model.states)
-    parts = []
+    groups = {}   # (variable word, what sets it) -> elements
     for b in tree.dependent:
         var = v.through[b] if tree.etypes[b].name == "T" else v.across[b]
         expr = model.observed.get(var)
-        text = f"its {_variable_word(var)} {var}"
-        if expr is None:
-            parts.append(f"{b} ({text} follows from the other storage elements)")
-            continue
-        text += f" = {sp.sstr(expr)}"
-        ins = sorted((str(u) for u in expr.free_symbols & inputs))
-        sts = sorted((str(x) for x in expr.free_symbols & states))
+        free = expr.free_symbols if expr is not None else set()
+        ins = sorted(str(u) for u in free & inputs)
+        sts = sorted(str(x) for x in free & states)
         why = []
         if ins:
             why.append(("the source " if len(ins) == 1 else "the sources ") + ", ".join(ins))
         if sts:
             why.append(("the state " if len(sts) == 1 else "the states ") + ", ".join(sts))
-        text += (" is set by " + " and ".join(why)) if why else " is fixed"
-        parts.append((b, text))
-    if len(parts) == 1:
-        return f"{parts[0][0]} is dependent storage: {parts[0][1]}"
-    return "dependent storage: " + "; ".join(f"{b} ({text})" for b, text in parts)
+        if expr is None:
+            cause = "follows from the other storage elements"
+        else:
+            cause = ("is set by " + " and ".join(why)) if why else "is fixed"
+        groups.setdefault((_variable_word(var), cause), []).append(b)
+    parts = []
+    for (word, cause), names in groups.items():
+        if len(names) == 1:
+            parts.append(f"{names[0]} is dependent storage: its {word} {cause}")
+        else:
+            plural = word[:-1] + "ies" if word.endswith("y") else word + "s"
+            cause = cause.replace("is set", "are set").replace("follows", "follow")
+            who = ", ".join(names[:-1]) + " and " + names[-1]
+            parts.append(f"{who} are dependent storage: their {plural} {cause}")
+    return "; ".join(parts)
 
 
 def model_text(model):
@@ -225,7 +236,7 @@ def model_text(model):
     >>> s = lg.System("IL"); s.current_source("Is", "a"); s.inductor("L", "a", "b")
     >>> s.resistor("R", "b")
     >>> print(model_text(s.state_model()))
-    State model of 'IL': order 0: no states (L is dependent storage: its current i_L = Is is set by the source Is), inputs Is
+    State model of 'IL': order 0: no states (L is dependent storage: its current is set by the source Is), inputs Is
     """
     dep = dependent_storage_text(model)
     if model.order:

@@ -88,8 +88,10 @@ def test_order_zero_names_the_dependent_storage_and_what_sets_it():
     first = str(m).splitlines()[0]
     assert "states ," not in first
     assert first == ("State model of 'Is-L-R': order 0: no states (L is dependent storage: "
-                     "its current i_L = Is is set by the source Is), inputs Is")
+                     "its current is set by the source Is), inputs Is")
     assert model_text(m) == str(m)
+    # what sets it is the model's own relation: i_L = Is
+    assert m.observed[sp.Symbol("i_L")] == sp.Symbol("Is")
 
 
 def test_dependent_storage_with_states_is_named_on_its_own_line():
@@ -100,14 +102,27 @@ def test_dependent_storage_with_states_is_named_on_its_own_line():
     assert set(m.tree.dependent) == {"J1", "J2"}
     dep = dependent_storage_text(m)
     assert lines[1] == f"  ({dep})"
+    assert dep == ("J1 and J2 are dependent storage: their angular velocities are set by "
+                   "the state U_m")
     x = m.symbols()
-    # the relations printed are the model's own: Omega_J1 = n U_m / rho
-    for b in ("J1", "J2"):
-        expr = m.observed[x[f"Omega_{b}"]]
-        assert f"its angular velocity Omega_{b} = {sp.sstr(expr)} is set by the state U_m" in dep
+    # the relations behind the words: Omega_J1 = n U_m / rho, Omega_J2 = U_m / rho
     assert sp.simplify(m.observed[x["Omega_J1"]] - x["n"] * x["U_m"] / x["rho"]) == 0
+    assert sp.simplify(m.observed[x["Omega_J2"]] - x["U_m"] / x["rho"]) == 0
     # no dependent storage: nothing said
     assert dependent_storage_text(rc().state_model()) == ""
+
+
+def test_dependent_storage_set_by_different_things_is_said_per_element():
+    s = lg.System("two")
+    s.current_source("Is", "a"); s.inductor("L1", "a", "b"); s.resistor("R", "b")
+    s.voltage_source("Vs", "c"); s.capacitor("C1", "c"); s.resistor("R2", "c")
+    s.gyrator("g", ("b", "gnd_e"), ("d", "gnd_e"), 2.0)
+    s.capacitor("C2", "d")
+    m = s.state_model()
+    dep = dependent_storage_text(m)
+    assert set(m.tree.dependent) == {"L1", "C1"}
+    assert "L1 is dependent storage: its current is set by the source Is" in dep
+    assert "C1 is dependent storage: its voltage is set by the source Vs" in dep
 
 
 def test_markdown_tables_escape_units_and_print_numbers():
