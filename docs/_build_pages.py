@@ -41,6 +41,8 @@ MODULES = [
     ("lineargraph.teaching", "Teaching views: tables, traces, drawings"),
     ("lineargraph.teaching.bondgraph", "Bond graphs"),
     ("lineargraph.core.components", "Components: subsystems with ports"),
+    ("lineargraph.teaching.exercises", "Exercises with automatic feedback"),
+    ("lineargraph.teaching.live", "Live parameters"),
     ("lineargraph.core.generators", "Generators of test networks"),
     ("lineargraph.exceptions", "Exceptions"),
     ("lineargraph.cli", "The command line"),
