@@ -628,6 +628,10 @@ def describe(model, *, params=None, inputs=None, outputs=None, x0=None):
                          "source); an exported model cannot take input derivatives")
     pnames = sorted(s.name for s in used)
     values = resolve_parameters(pnames, defaults, params, where=where, rules=base.rules)
+    if hybrid is not None:  # Fs >= Fc with the values given (Fs follows Fc if undeclared)
+        for n, (_, fs) in friction.limits(system, params).items():
+            if f"{n}_static" in values:
+                values[f"{n}_static"] = fs
     # quantities
     branches = dict(zip(base.states, base.state_branches)) if base.state_branches else {}
     x0v = _start_values(x0, states, where)

@@ -310,6 +310,9 @@ class _Engine:
         p = resolve_parameters(sorted(self.param_names), None, params,
                                where=f"model {self.base.name!r}", allow_missing=True,
                                rules=self.base.rules)
+        if self.hybrid is not None:  # Fs >= Fc with the values given (Fs follows Fc if undeclared)
+            for n, (_, fs) in friction.limits(self.hybrid.system, p).items():
+                p.setdefault(f"{n}_static", fs)
         vals = {}
         for name in self.input_names:
             v = inputs.get(name, self.base.input_values.get(name))

@@ -67,7 +67,7 @@ from ..numeric import cache
 from ..core.reduction import StateModel, state_model
 from ..core.classification import derivative_symbol
 
-__all__ = ["FrictionSpec", "attach", "mark", "elements", "HybridModel",
+__all__ = ["FrictionSpec", "attach", "mark", "elements", "limits", "HybridModel",
            "friction_law"]
 
 
@@ -210,6 +210,59 @@ def elements(system):
         f = el.friction
         out[name] = FrictionSpec(name, fc, f.static_limit(name, fc), f.viscous,
                                  f.stribeck_velocity, f.smooth)
+    return out
+
+
+@checked_arguments
+def limits(system, params):
+    """The Coulomb level and static limit of every friction element of
+    ``system`` with the values ``params`` (by name: ``Ffr``,
+    ``Ffr_static``) overriding the declared ones, checked ``Fs >= Fc``.
+
+    A static limit that was not declared follows the Coulomb level.
+
+    Parameters
+    ----------
+    system : System
+        The system.
+    params : mapping
+        Values by name overriding the declared ones.
+
+    Returns
+    -------
+    dict
+        Element name -> ``(Fc, Fs)``.
+
+    Raises
+    ------
+    ParameterError
+        Naming the element when the static limit is below the Coulomb level.
+
+    Examples
+    --------
+    >>> import lineargraph as lg
+    >>> s = lg.System(); s.mass("m", "v", value=1.0); s.friction("Ffr", "v", value=2.0, Fs=3.0)
+    >>> limits(s, {"Ffr": 2.5})
+    {'Ffr': (2.5, 3.0)}
+    >>> limits(s, {"Ffr": 4.0})
+    Traceback (most recent call last):
+    ...
+    lineargraph.exceptions.ParameterError: friction 'Ffr': static limit Ffr_static=3 is below the Coulomb level Ffr=4
+    """
+    out = {}
+    for n, spec in elements(system).items():
+        fc = float(params.get(n, spec.coulomb))
+        key = f"{n}_static"
+        if key in params:
+            fs = float(params[key])
+        elif system.elements[n].friction.static is None:
+            fs = fc
+        else:
+            fs = spec.static
+        if fs < fc:
+            raise ParameterError(f"friction {n!r}: static limit {key}={fs:g} is below the "
+                                 f"Coulomb level {n}={fc:g}")
+        out[n] = (fc, fs)
     return out
 
 

@@ -237,3 +237,24 @@ def test_friction_between_two_moving_bodies_against_a_hand_integration():
     X = np.array([at(tt) for tt in r.t])
     for j, name in enumerate(["U_m1", "U_m2"]):
         assert np.max(np.abs(r[name] - X[:, j])) < 1e-6 * np.ptp(X[:, j])
+
+
+def test_params_keep_the_static_limit_above_the_coulomb_level():
+    """``params=`` is checked as ``set_values`` checks: ``Fs >= Fc``; a static
+    limit that was not declared follows the Coulomb level."""
+    from lineargraph.export.hybrid import describe
+
+    s = lg.load_model("eversion_robot")  # Fc = 11.999, Fs = 12.999
+    with pytest.raises(lg.ParameterError, match="'Fc'.*Fc_static=12.999.*below.*Fc=14"):
+        lg.simulate(s, 0.01, params={"Fc": 14.0})
+    with pytest.raises(lg.ParameterError, match="'Fc'.*Fc_static=5"):
+        lg.simulate(s, 0.01, params={"Fc_static": 5.0})
+    with pytest.raises(lg.ParameterError, match="'Fc'.*below"):
+        describe(s, params={"Fc": 14.0})
+    # undeclared Fs: it is Fc, also when Fc is given (a block pushed by 1.5 N, Fc 1 -> 2)
+    b = lg.System("block"); b.force_source("F", "v", value=1.5); b.mass("m", "v", value=1.0)
+    lg.friction.attach(b, "Ffr", "v", Fc=1.0)
+    assert lg.simulate(b, 1.0)["U_m"][-1] == pytest.approx(0.5, rel=1e-6)
+    assert np.all(lg.simulate(b, 1.0, params={"Ffr": 2.0})["U_m"] == 0.0)
+    d = describe(b, params={"Ffr": 2.0})
+    assert {p.name: p.value for p in d.parameters}["Ffr_static"] == 2.0
