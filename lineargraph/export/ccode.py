@@ -106,11 +106,15 @@ def c_expression(expr, names, where):
 
 
 def _block(exprs, targets, names, where):
-    """C statements assigning ``exprs`` to ``targets``, after cse."""
+    """C statements assigning ``exprs`` to ``targets``, after cse (``where``:
+    one text per expression, naming it in an error)."""
     exprs = [sp.sympify(e) for e in exprs]
     if not exprs:
         return ["    (void)t; (void)x; (void)u; (void)p; (void)dir;"]
+    for e, w in zip(exprs, where):  # an unprintable expression is named as written
+        c_expression(e, names, w)
     reps, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("c_"), optimizations=None)
+    where = ", ".join(dict.fromkeys(where))
     local = dict(names)
     lines = ["    (void)t; (void)x; (void)u; (void)p; (void)dir;"]
     for s, e in reps:
@@ -218,7 +222,8 @@ def model_c(desc):
     body = []
     for i, q in enumerate(desc.inputs):
         if q.signal is not None:
-            body.append(f"    u[{i}] = {c_expression(q.signal, names, f'signal of input {q.name!r}')};")
+            where = f"signal of input {q.name!r}"
+            body.append(f"    u[{i}] = {c_expression(q.signal, names, where)};")
     out += ["static void lg_signals(double t, const double *p, double *u) {",
             "    (void)t; (void)p; (void)u;", *body, "}", ""]
 
@@ -234,14 +239,15 @@ def model_c(desc):
         mname = f"the mode with {sorted(stuck)} stuck" if nf else "the model"
         parts = {
             "derivatives": (m.derivatives, [f"out[{i}]" for i in range(nx)],
-                            f"{mname}, derivatives of the states"),
+                            [f"{mname}, d{q.name}/dt" for q in desc.states]),
             "outputs": (m.outputs, [f"out[{i}]" for i in range(ny)],
-                        f"{mname}, outputs {', '.join(q.name for q in desc.outputs)}")}
+                        [f"{mname}, output {q.name}" for q in desc.outputs])}
         J = m.jacobian(xs) if nx else sp.zeros(0, 0)
         parts["jacobian"] = ([J[i, j] for i in range(nx) for j in range(nx)],
                              [f"out[{i * nx + j}]" for i in range(nx) for j in range(nx)],
-                             f"{mname}, Jacobian")
-        g, gt, forces, ft, vel, vt = [], [], [], [], [], []
+                             [f"{mname}, Jacobian of d{q.name}/dt" for q in desc.states
+                              for _ in range(nx)])
+        g, gt, forces, ft, vel, vt, gw, fw, vw = [], [], [], [], [], [], [], [], []
         plus = {f.name: 1 for f in desc.friction}
         evs = {(e.element, e.kind): e for e in desc.events(stuck, plus)}
         for i, f in enumerate(desc.friction):
@@ -249,19 +255,23 @@ def model_c(desc):
                 g += [evs[f.name, "break+"].guard, evs[f.name, "break-"].guard]
                 forces.append(m.force[f.name])
                 ft.append(f"out[{i}]")
+                gw += [f"{mname}, break-away guards of friction element {f.name!r}"] * 2
+                fw.append(f"{mname}, constraint force of friction element {f.name!r}")
             else:
                 # the stop guard for dir = +1 is the velocity; for either direction dir*velocity
                 g += [f.direction * evs[f.name, "stop"].guard, sp.Integer(1)]
                 vel.append(m.velocity[f.name])
                 vt.append(f"out[{i}]")
+                gw += [f"{mname}, stop guard of friction element {f.name!r}"] * 2
+                vw.append(f"{mname}, velocity of friction element {f.name!r}")
             gt += [f"out[{2 * i}]", f"out[{2 * i + 1}]"]
-        parts["guards"] = (g, gt, f"{mname}, event indicators of the friction elements")
-        parts["forces"] = (forces, ft, f"{mname}, constraint forces of the stuck elements")
-        parts["velocities"] = (vel, vt, f"{mname}, velocities of the sliding elements")
+        parts["guards"] = (g, gt, gw)
+        parts["forces"] = (forces, ft, fw)
+        parts["velocities"] = (vel, vt, vw)
         held = list(m.held.items())
         hidx = {s: i for i, s in enumerate(xs)}
         parts["held"] = ([e for _, e in held], [f"out[{hidx[s]}]" for s, _ in held],
-                         f"{mname}, held states")
+                         [f"{mname}, held value of {s}" for s, _ in held])
         for what, (exprs, targets, where) in parts.items():
             fname = f"lg_{what}_{k}"
             out += [f"static void {fname}{sig} {{", *_block(exprs, targets, names, where),

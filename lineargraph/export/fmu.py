@@ -27,6 +27,7 @@ from xml.sax.saxutils import quoteattr
 
 import sympy as sp
 
+from .. import __version__
 from .._api import checked_arguments
 from ..exceptions import ArgumentError, ModelError, UnitError
 from ..core.quantities import dimension
@@ -146,6 +147,10 @@ def _variables(desc):
                      dict(causality="parameter", variability="fixed", initial="exact"),
                      dict(unit=q.unit, start=repr(float(q.value))), q.description))
     if desc.is_hybrid:
+        rows.append(("Real", "last_event_time", 2 * nx + nu + ny + len(desc.parameters),
+                     dict(causality="output", variability="discrete", initial="calculated"),
+                     dict(unit="s"), "time of the last stick/slip event (the start time "
+                                     "before the first)"))
         rows.append(("Integer", "mode_switches", 0, dict(causality="output",
                                                          variability="discrete",
                                                          initial="calculated"), {},
@@ -165,12 +170,7 @@ def _dependencies(desc, exprs_of_mode, index):
             continue
         for e in exprs_of_mode(m):
             syms |= sp.sympify(e).free_symbols
-    sig_params = set()
-    for q in desc.inputs:
-        if q.signal is not None and q.symbol in syms:
-            sig_params.add(q.symbol)
-    return " ".join(str(index[s]) for s in sorted(syms - sig_params, key=lambda s: index.get(s, 0))
-                    if s in index)
+    return " ".join(str(k) for k in sorted(index[s] for s in syms if s in index))
 
 
 def model_description_xml(desc, identifier, guid, interface):
@@ -185,7 +185,6 @@ def model_description_xml(desc, identifier, guid, interface):
         if "unit" in child and not units.get(child["unit"]):
             del child["unit"]
     units = {u: d for u, d in units.items() if d}
-    from .. import __version__
     a = quoteattr
     nf = len(desc.friction)
     lines = ['<?xml version="1.0" encoding="UTF-8"?>',
@@ -234,17 +233,15 @@ def model_description_xml(desc, identifier, guid, interface):
     lines.append("  <ModelStructure>")
     if out_rows:
         lines.append("    <Outputs>")
-        real_out = {r[1]: j for j, r in enumerate(rows) if r[3].get("causality") == "output"
-                    and r[0] == "Real"}
+        ynames = [q.name for q in desc.outputs]
         for k in out_rows:
             r = rows[k - 1]
-            if r[0] == "Real":
-                j = [q.name for q in desc.outputs].index(r[1])
+            if r[3]["variability"] == "continuous":
+                j = ynames.index(r[1])
                 dep = _dependencies(desc, lambda m, j=j: [m.outputs[j]], index)
                 lines.append(f'      <Unknown index="{k}" dependencies="{dep}"/>')
-            else:
+            else:  # the discrete outputs change at events only
                 lines.append(f'      <Unknown index="{k}" dependencies=""/>')
-        del real_out
         lines.append("    </Outputs>")
     if nx:
         lines.append("    <Derivatives>")
@@ -287,6 +284,25 @@ def _compile(cc, src_dir, out):
     if proc.returncode != 0:
         return f"{' '.join(cmd)} failed:\n{proc.stderr.strip()[:2000]}"
     return None
+
+
+_BINARIES = {}  # (compiler, sources) -> the library: one compilation per process
+
+
+def _binary(cc, identifier, files, name):
+    sources = tuple(sorted((k, v) for k, v in files.items() if k.startswith("sources/")))
+    key = (cc, identifier, hashlib.sha256(repr(sources).encode()).hexdigest())
+    if key not in _BINARIES:
+        with tempfile.TemporaryDirectory() as tmp:
+            src = pathlib.Path(tmp)
+            for k, text in sources:
+                (src / k[len("sources/"):]).write_text(text)
+            lib = src / f"{identifier}{_library_suffix()}"
+            err = _compile(cc, src, lib)
+            if err:
+                raise ModelError(f"model {name!r}: compiling the FMU's C failed: {err}")
+            _BINARIES[key] = lib.read_bytes()
+    return _BINARIES[key]
 
 
 @checked_arguments
@@ -346,8 +362,8 @@ def fmu_from_description(desc, path, *, interface="me", compile=True, overwrite=
         raise ArgumentError(f"to_fmu(): the folder {str(path.parent)!r} of path does not exist")
     identifier = c_identifier(desc.name)
     code = model_c(desc)
-    guid = "{" + str(uuid.UUID(hashlib.sha256(
-        (interface + identifier + code).encode()).hexdigest()[:32])) + "}"
+    # the C serves both interfaces: one GUID (and one binary) for the ME and the CS FMU
+    guid = "{" + str(uuid.UUID(hashlib.sha256((identifier + code).encode()).hexdigest()[:32])) + "}"
     code += f'#define LG_GUID "{guid}"\n'
     xml = model_description_xml(desc, identifier, guid, interface)
     pkg = resources.files("lineargraph.export") / "fmi2"
@@ -363,16 +379,7 @@ def fmu_from_description(desc, path, *, interface="me", compile=True, overwrite=
                           f"clang); {str(path)!r} is a source-only FMU: compile "
                           f"sources/{_RUNTIME} on the importing side", FMUWarning, stacklevel=3)
         else:
-            with tempfile.TemporaryDirectory() as tmp:
-                src = pathlib.Path(tmp)
-                for name, text in files.items():
-                    if name.startswith("sources/"):
-                        (src / name[8:]).write_text(text)
-                lib = src / f"{identifier}{_library_suffix()}"
-                err = _compile(cc, src, lib)
-                if err:
-                    raise ModelError(f"model {desc.name!r}: compiling the FMU's C failed: {err}")
-                binary = lib.read_bytes()
+            binary = _binary(cc, identifier, files, desc.name)
     tmp_path = path.with_name(path.name + ".part")
     with zipfile.ZipFile(tmp_path, "w", zipfile.ZIP_DEFLATED) as z:
         for name, text in files.items():

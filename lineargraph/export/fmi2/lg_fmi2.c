@@ -38,6 +38,7 @@
 #define VR_Y (VR_U + LG_NU)
 #define VR_P (VR_Y + LG_NY)
 #define VR_END (VR_P + LG_NP)
+#define VR_TEVENT VR_END /* the time of the last stick/slip event (with friction elements) */
 /* Integer: 0 the number of mode switches, 1..LG_NF the stuck flags */
 
 #define A1(n) ((n) > 0 ? (n) : 1)
@@ -61,6 +62,7 @@ typedef struct {
     double t_release;
     int mode;
     int switches;
+    double t_event;
     double rtol;
     /* Co-Simulation integrator */
     double h;
@@ -172,6 +174,7 @@ static int apply_event(LG *c, double t, int elem, int kind) {
     if (kind != 0 && !stuck[elem]) { c->released_now[elem] = 1; c->t_release = t; }
     for (i = 0; i < LG_NF; i++) { c->stuck[i] = stuck[i]; c->dir[i] = dir[i]; }
     c->switches++;
+    c->t_event = t;
     lg_log(c, fmi2OK, "logEvents", "t=%.17g: %s %s", t, LG_FRICTION_NAMES[elem],
            kind == 0 ? "stops" : kind > 0 ? "breaks away (+)" : "breaks away (-)");
     return 1;
@@ -184,6 +187,7 @@ static int start_mode(LG *c) {
     double dir[NFA];
     c->mode = 0;
     c->switches = 0;
+    c->t_event = c->t;
     if (LG_NF == 0) return 1;
     if (!check_mode(c, 0)) return 0;
     for (i = 0; i < LG_NF; i++) { c->dir[i] = 1.0; c->released_now[i] = 0; }
@@ -300,6 +304,7 @@ static fmi2Status get_real(LG *c, fmi2ValueReference vr, fmi2Real *v) {
         return fmi2OK;
     }
     if (vr < VR_END) { *v = c->p[vr - VR_P]; return fmi2OK; }
+    if (vr == VR_TEVENT && LG_NF > 0) { *v = c->t_event; return fmi2OK; }
     return lg_fail(c, "fmi2GetReal: unknown value reference %s", "");
 }
 
