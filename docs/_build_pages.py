@@ -41,6 +41,7 @@ MODULES = [
     ("lineargraph.teaching", "Teaching views: tables, traces, drawings"),
     ("lineargraph.teaching.bondgraph", "Bond graphs"),
     ("lineargraph.core.generators", "Generators of test networks"),
+    ("lineargraph.export.fmu", "FMU export (FMI 2.0 Model Exchange and Co-Simulation)"),
     ("lineargraph.exceptions", "Exceptions"),
     ("lineargraph.cli", "The command line"),
 ]

@@ -22,7 +22,7 @@ PAGES = ["index", "getting_started", "method", "conventions", "formats", "thesis
          "architecture", "_generated/cli", "_generated/api/index",
          "_generated/tutorials/index", "howto/index",
          *(f"howto/{p}" for p in ("derive", "simulate_friction", "close_loop", "analyse",
-                                  "sweep", "estimate", "units", "draw", "export"))]
+                                  "sweep", "estimate", "units", "draw", "export", "fmu"))]
 
 
 @pytest.fixture(scope="module")
