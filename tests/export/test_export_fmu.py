@@ -273,6 +273,32 @@ def test_a_release_with_the_velocity_at_zero_is_no_stop(tmp_path):
 
 
 @needs_cc
+def test_co_simulation_breaks_away_when_the_importer_steps_an_input(tmp_path):
+    """A stuck block whose force input the importer raises above the static
+    limit at a communication point: the FMU breaks it away right there (the
+    guard is <= 0 at the step's start, not crossed inside it), then it stops
+    where lineargraph says."""
+    s = lg.System("pushed")
+    s.force_source("F", "v", value=0.5)
+    s.mass("m", "v", value=1.0); s.damper("b", "v", value=0.5); s.spring("k", "v", value=6.0)
+    lg.friction.attach(s, "Ff", "v", Fc=0.6, Fs=1.0)
+    d = describe(s)
+    signal = np.array([(0.0, 0.5), (1.0, 0.5), (1.0, 2.0), (3.0, 2.0)],
+                      dtype=[("time", float), ("F", float)])
+    tt = np.linspace(0, 3.0, 301)
+    ref = lg.simulate(s, 3.0, inputs={"F": "0.5 + 1.5*Heaviside(t - 1)"}, rtol=1e-10,
+                      atol=1e-12, method="Radau", t_eval=tt)
+    assert [lab for _, lab in ref.events] == ["Ff breaks away (+)", "Ff stops"]
+    res = run(to_fmu(s, tmp_path / "pushed.fmu", interface="cs"), d, 3.0, 1e-8, n=300,
+              input=signal)
+    events = fmu_events(res)
+    assert [k for _, k in events] == [1, 1]
+    for (te, _), (tr, _) in zip(events, ref.events):
+        assert abs(te - tr) < 1e-6, (te, tr)
+    assert_states_agree(res, ref, d, 1e-6)
+
+
+@needs_cc
 def test_an_unavailable_mode_is_an_fmi_error_with_the_message(tmp_path):
     """A friction element on a velocity-driven node cannot stick (a loop of
     across sources): entering that mode (here at the start, the velocity

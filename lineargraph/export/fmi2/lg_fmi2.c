@@ -167,7 +167,11 @@ static int fired(LG *c, const double *g, int *elem, int *kind) {
 static int apply_event(LG *c, double t, int elem, int kind) {
     int stuck[NFA], i;
     double dir[NFA];
-    for (i = 0; i < LG_NF; i++) { stuck[i] = c->stuck[i]; dir[i] = c->dir[i]; c->released_now[i] = 0; }
+    for (i = 0; i < LG_NF; i++) {
+        stuck[i] = c->stuck[i];
+        dir[i] = c->dir[i];
+        if (t != c->t_release) c->released_now[i] = 0; /* a new instant */
+    }
     if (kind == 0) stuck[elem] = 1;
     else { stuck[elem] = 0; dir[elem] = kind > 0 ? 1.0 : -1.0; }
     if (!settle(c, t, c->x, stuck, dir)) return 0;
@@ -623,6 +627,16 @@ fmi2Status fmi2DoStep(fmi2Component comp, fmi2Real t0, fmi2Real H, fmi2Boolean n
     c->t = t0;
     if (n == 0) { c->t = tend; return fmi2OK; }
     if (c->h <= 0) c->h = H > 0 ? H * 1e-3 : 1e-6;
+    if (LG_NF > 0) {  /* the importer may have set inputs: an event at t0 itself */
+        double g[A1(2 * LG_NF)];
+        int elem, kind, k;
+        for (k = 0; k < MAX_EVENT_ITERATIONS; k++) {
+            inputs_at(c, c->t);
+            indicators(c, c->t, c->x, g);
+            if (!fired(c, g, &elem, &kind)) break;
+            if (!apply_event(c, c->t, elem, kind)) return fmi2Error;
+        }
+    }
     while (c->t < tend) {
         double h = c->h, ya[NXA], yb[NXA], yh[NXA], Y1[NS], Y2[NS], Yb[NS], err = 0, tr;
         int i, which, ok;
@@ -664,7 +678,6 @@ fmi2Status fmi2DoStep(fmi2Component comp, fmi2Real t0, fmi2Real H, fmi2Boolean n
                 } else memcpy(ye, ys, sizeof ye);
                 kind = c->stuck[elem] ? (which % 2 == 0 ? 1 : -1) : 0;
                 memcpy(c->x, ye, sizeof ye);
-                for (i = 0; i < LG_NF; i++) c->released_now[i] = 0;
                 if (!apply_event(c, tr, elem, kind)) return fmi2Error;
                 c->t = tr;
                 for (i = 0; i < n; i++) if (fabs(c->x[i]) > c->xmax[i]) c->xmax[i] = fabs(c->x[i]);
