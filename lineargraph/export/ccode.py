@@ -143,12 +143,6 @@ def _names(desc):
     return names
 
 
-def mode_index(desc, stuck):
-    """The mode's number in the C: bit ``i`` set when friction element ``i``
-    (description order) is stuck."""
-    return sum(1 << i for i, f in enumerate(desc.friction) if f.name in stuck)
-
-
 def model_c(desc):
     """The per-model C header (``lg_model.h``) of a description.
 

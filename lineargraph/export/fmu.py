@@ -173,7 +173,7 @@ def _dependencies(desc, exprs_of_mode, index):
     return " ".join(str(k) for k in sorted(index[s] for s in syms if s in index))
 
 
-def model_description_xml(desc, identifier, guid, interface):
+def _model_description_xml(desc, identifier, guid, interface):
     """The ``modelDescription.xml`` text of a description (FMI 2.0)."""
     rows = _variables(desc)
     units = {}
@@ -259,7 +259,7 @@ def model_description_xml(desc, identifier, guid, interface):
     return "\n".join(lines) + "\n"
 
 
-def build_description_xml(identifier):
+def _build_description_xml(identifier):
     """``sources/buildDescription.xml`` (FMI 2.0.4 style)."""
     return ('<?xml version="1.0" encoding="UTF-8"?>\n'
             '<fmiBuildDescription fmiVersion="2.0">\n'
@@ -365,10 +365,10 @@ def fmu_from_description(desc, path, *, interface="me", compile=True, overwrite=
     # the C serves both interfaces: one GUID (and one binary) for the ME and the CS FMU
     guid = "{" + str(uuid.UUID(hashlib.sha256((identifier + code).encode()).hexdigest()[:32])) + "}"
     code += f'#define LG_GUID "{guid}"\n'
-    xml = model_description_xml(desc, identifier, guid, interface)
+    xml = _model_description_xml(desc, identifier, guid, interface)
     pkg = resources.files("lineargraph.export") / "fmi2"
     files = {"modelDescription.xml": xml, "sources/buildDescription.xml":
-             build_description_xml(identifier), "sources/lg_model.h": code}
+             _build_description_xml(identifier), "sources/lg_model.h": code}
     for name in (*_HEADERS, _RUNTIME):
         files[f"sources/{name}"] = (pkg / name).read_text()
     binary = None

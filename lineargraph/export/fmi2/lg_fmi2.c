@@ -63,6 +63,8 @@ typedef struct {
     int mode;
     int switches;
     double t_event;
+    double iter_t; /* events applied at the instant iter_t (a bound on the event iteration) */
+    int iter_n;
     double rtol;
     /* Co-Simulation integrator */
     double h;
@@ -80,8 +82,13 @@ static void lg_log(LG *c, fmi2Status s, const char *cat, const char *fmt, ...) {
     c->cb.logger(c->cb.componentEnvironment, c->name, s, cat, "%s", buf);
 }
 
-static fmi2Status lg_fail(LG *c, const char *fmt, const char *arg) {
-    lg_log(c, fmi2Error, "logStatusError", fmt, arg);
+static fmi2Status lg_fail(LG *c, const char *fmt, ...) {
+    char buf[2048];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(buf, sizeof buf, fmt, ap);
+    va_end(ap);
+    lg_log(c, fmi2Error, "logStatusError", "%s", buf);
     c->state = ST_ERROR;
     return fmi2Error;
 }
@@ -309,7 +316,7 @@ static fmi2Status get_real(LG *c, fmi2ValueReference vr, fmi2Real *v) {
     }
     if (vr < VR_END) { *v = c->p[vr - VR_P]; return fmi2OK; }
     if (vr == VR_TEVENT && LG_NF > 0) { *v = c->t_event; return fmi2OK; }
-    return lg_fail(c, "fmi2GetReal: unknown value reference %s", "");
+    return lg_fail(c, "fmi2GetReal: unknown value reference ");
 }
 
 fmi2Status fmi2GetReal(fmi2Component comp, const fmi2ValueReference vr[], size_t n, fmi2Real v[]) {
@@ -326,18 +333,22 @@ fmi2Status fmi2SetReal(fmi2Component comp, const fmi2ValueReference vr[], size_t
         fmi2ValueReference r = vr[i];
         if (r < VR_DX) {
             if (c->state != ST_INSTANTIATED && c->state != ST_INIT && c->state != ST_CONT)
-                return lg_fail(c, "fmi2SetReal: a state is set at start (%s)", "or in Model Exchange's continuous-time mode");
+                return lg_fail(c, "fmi2SetReal: state value reference %u can be set only before "
+                               "initialization ends (or in Model Exchange's continuous-time mode)",
+                               (unsigned)r);
             c->x[r] = v[i];
         } else if (r >= VR_U && r < VR_Y) {
             if (LG_U_IS_SIGNAL[r - VR_U])
-                return lg_fail(c, "fmi2SetReal: input %s is computed from time inside the FMU", "");
+                return lg_fail(c, "fmi2SetReal: input value reference %u is computed from time inside "
+                               "the FMU", (unsigned)r);
             c->u[r - VR_U] = v[i];
         } else if (r >= VR_P && r < VR_END) {
             if (c->state != ST_INSTANTIATED && c->state != ST_INIT)
-                return lg_fail(c, "fmi2SetReal: parameters are set before the initialization %s", "ends");
+                return lg_fail(c, "fmi2SetReal: parameter value reference %u can be set only before "
+                               "initialization ends", (unsigned)r);
             c->p[r - VR_P] = v[i];
         } else {
-            return lg_fail(c, "fmi2SetReal: value reference %s cannot be set", "");
+            return lg_fail(c, "fmi2SetReal: value reference %u cannot be set", (unsigned)r);
         }
     }
     return fmi2OK;
@@ -349,7 +360,7 @@ fmi2Status fmi2GetInteger(fmi2Component comp, const fmi2ValueReference vr[], siz
     for (i = 0; i < n; i++) {
         if (vr[i] == 0) v[i] = c->switches;
         else if (vr[i] <= LG_NF) v[i] = c->stuck[vr[i] - 1];
-        else return lg_fail(c, "fmi2GetInteger: unknown value reference%s", "");
+        else return lg_fail(c, "fmi2GetInteger: unknown value reference");
     }
     return fmi2OK;
 }
@@ -357,42 +368,42 @@ fmi2Status fmi2GetInteger(fmi2Component comp, const fmi2ValueReference vr[], siz
 fmi2Status fmi2SetInteger(fmi2Component comp, const fmi2ValueReference vr[], size_t n, const fmi2Integer v[]) {
     (void)vr; (void)v;
     if (n == 0) return fmi2OK;
-    return lg_fail((LG *)comp, "fmi2SetInteger: the FMU has no settable Integer%s", "");
+    return lg_fail((LG *)comp, "fmi2SetInteger: the FMU has no settable Integer");
 }
 
 fmi2Status fmi2GetBoolean(fmi2Component comp, const fmi2ValueReference vr[], size_t n, fmi2Boolean v[]) {
     (void)vr; (void)v;
     if (n == 0) return fmi2OK;
-    return lg_fail((LG *)comp, "fmi2GetBoolean: the FMU has no Boolean%s", "");
+    return lg_fail((LG *)comp, "fmi2GetBoolean: the FMU has no Boolean");
 }
 
 fmi2Status fmi2SetBoolean(fmi2Component comp, const fmi2ValueReference vr[], size_t n, const fmi2Boolean v[]) {
     (void)vr; (void)v;
     if (n == 0) return fmi2OK;
-    return lg_fail((LG *)comp, "fmi2SetBoolean: the FMU has no Boolean%s", "");
+    return lg_fail((LG *)comp, "fmi2SetBoolean: the FMU has no Boolean");
 }
 
 fmi2Status fmi2GetString(fmi2Component comp, const fmi2ValueReference vr[], size_t n, fmi2String v[]) {
     (void)vr; (void)v;
     if (n == 0) return fmi2OK;
-    return lg_fail((LG *)comp, "fmi2GetString: the FMU has no String%s", "");
+    return lg_fail((LG *)comp, "fmi2GetString: the FMU has no String");
 }
 
 fmi2Status fmi2SetString(fmi2Component comp, const fmi2ValueReference vr[], size_t n, const fmi2String v[]) {
     (void)vr; (void)v;
     if (n == 0) return fmi2OK;
-    return lg_fail((LG *)comp, "fmi2SetString: the FMU has no String%s", "");
+    return lg_fail((LG *)comp, "fmi2SetString: the FMU has no String");
 }
 
-fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *s) { (void)s; return lg_fail((LG *)c, "fmi2GetFMUstate: not supported%s", ""); }
-fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate s) { (void)s; return lg_fail((LG *)c, "fmi2SetFMUstate: not supported%s", ""); }
-fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *s) { (void)s; return lg_fail((LG *)c, "fmi2FreeFMUstate: not supported%s", ""); }
-fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate s, size_t *n) { (void)s; (void)n; return lg_fail((LG *)c, "fmi2SerializedFMUstateSize: not supported%s", ""); }
-fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate s, fmi2Byte b[], size_t n) { (void)s; (void)b; (void)n; return lg_fail((LG *)c, "fmi2SerializeFMUstate: not supported%s", ""); }
-fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte b[], size_t n, fmi2FMUstate *s) { (void)s; (void)b; (void)n; return lg_fail((LG *)c, "fmi2DeSerializeFMUstate: not supported%s", ""); }
+fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *s) { (void)s; return lg_fail((LG *)c, "fmi2GetFMUstate: not supported"); }
+fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate s) { (void)s; return lg_fail((LG *)c, "fmi2SetFMUstate: not supported"); }
+fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *s) { (void)s; return lg_fail((LG *)c, "fmi2FreeFMUstate: not supported"); }
+fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate s, size_t *n) { (void)s; (void)n; return lg_fail((LG *)c, "fmi2SerializedFMUstateSize: not supported"); }
+fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate s, fmi2Byte b[], size_t n) { (void)s; (void)b; (void)n; return lg_fail((LG *)c, "fmi2SerializeFMUstate: not supported"); }
+fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte b[], size_t n, fmi2FMUstate *s) { (void)s; (void)b; (void)n; return lg_fail((LG *)c, "fmi2DeSerializeFMUstate: not supported"); }
 fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReference u[], size_t nu, const fmi2ValueReference z[], size_t nz, const fmi2Real dv[], fmi2Real dz[]) {
     (void)u; (void)nu; (void)z; (void)nz; (void)dv; (void)dz;
-    return lg_fail((LG *)c, "fmi2GetDirectionalDerivative: not supported%s", "");
+    return lg_fail((LG *)c, "fmi2GetDirectionalDerivative: not supported");
 }
 
 /* ------------------------------------------------------------ Model Exchange */
@@ -412,6 +423,12 @@ fmi2Status fmi2NewDiscreteStates(fmi2Component comp, fmi2EventInfo *info) {
     inputs_at(c, c->t);
     indicators(c, c->t, c->x, g);
     if (!fired(c, g, &elem, &kind)) return fmi2OK;
+    if (c->t != c->iter_t) { c->iter_t = c->t; c->iter_n = 0; }
+    if (++c->iter_n > MAX_EVENT_ITERATIONS) {
+        info->terminateSimulation = fmi2True;
+        return lg_fail(c, "no consistent stick/slip mode at t=%.6g s (the events at this instant "
+                          "do not settle)", c->t);
+    }
     if (!apply_event(c, c->t, elem, kind)) { info->terminateSimulation = fmi2True; return fmi2Error; }
     info->valuesOfContinuousStatesChanged = fmi2True;
     indicators(c, c->t, c->x, g);
@@ -432,14 +449,14 @@ fmi2Status fmi2SetTime(fmi2Component comp, fmi2Real t) { ((LG *)comp)->t = t; re
 
 fmi2Status fmi2SetContinuousStates(fmi2Component comp, const fmi2Real x[], size_t n) {
     LG *c = (LG *)comp;
-    if (n != LG_NX) return lg_fail(c, "fmi2SetContinuousStates: wrong number of states%s", "");
+    if (n != LG_NX) return lg_fail(c, "fmi2SetContinuousStates: wrong number of states");
     memcpy(c->x, x, n * sizeof(double));
     return fmi2OK;
 }
 
 fmi2Status fmi2GetDerivatives(fmi2Component comp, fmi2Real dx[], size_t n) {
     LG *c = (LG *)comp;
-    if (n != LG_NX) return lg_fail(c, "fmi2GetDerivatives: wrong number of states%s", "");
+    if (n != LG_NX) return lg_fail(c, "fmi2GetDerivatives: wrong number of states");
     if (n == 0) return fmi2OK;
     if (!check_mode(c, c->mode)) return fmi2Error;
     inputs_at(c, c->t);
@@ -449,7 +466,7 @@ fmi2Status fmi2GetDerivatives(fmi2Component comp, fmi2Real dx[], size_t n) {
 
 fmi2Status fmi2GetEventIndicators(fmi2Component comp, fmi2Real g[], size_t n) {
     LG *c = (LG *)comp;
-    if (n != 2 * LG_NF) return lg_fail(c, "fmi2GetEventIndicators: wrong number of indicators%s", "");
+    if (n != 2 * LG_NF) return lg_fail(c, "fmi2GetEventIndicators: wrong number of indicators");
     if (n == 0) return fmi2OK;
     inputs_at(c, c->t);
     indicators(c, c->t, c->x, g);
@@ -458,7 +475,7 @@ fmi2Status fmi2GetEventIndicators(fmi2Component comp, fmi2Real g[], size_t n) {
 
 fmi2Status fmi2GetContinuousStates(fmi2Component comp, fmi2Real x[], size_t n) {
     LG *c = (LG *)comp;
-    if (n != LG_NX) return lg_fail(c, "fmi2GetContinuousStates: wrong number of states%s", "");
+    if (n != LG_NX) return lg_fail(c, "fmi2GetContinuousStates: wrong number of states");
     memcpy(x, c->x, n * sizeof(double));
     return fmi2OK;
 }
@@ -623,7 +640,7 @@ fmi2Status fmi2DoStep(fmi2Component comp, fmi2Real t0, fmi2Real H, fmi2Boolean n
     double tend = t0 + H;
     long guard_steps = 0;
     (void)noSet;
-    if (c->state != ST_STEP) return lg_fail(c, "fmi2DoStep: not in step mode (initialize first)%s", "");
+    if (c->state != ST_STEP) return lg_fail(c, "fmi2DoStep: not in step mode (initialize first)");
     c->t = t0;
     if (n == 0) { c->t = tend; return fmi2OK; }
     if (c->h <= 0) c->h = H > 0 ? H * 1e-3 : 1e-6;
@@ -640,11 +657,11 @@ fmi2Status fmi2DoStep(fmi2Component comp, fmi2Real t0, fmi2Real H, fmi2Boolean n
     while (c->t < tend) {
         double h = c->h, ya[NXA], yb[NXA], yh[NXA], Y1[NS], Y2[NS], Yb[NS], err = 0, tr;
         int i, which, ok;
-        if (++guard_steps > 100000000L) return lg_fail(c, "fmi2DoStep: too many steps%s", "");
+        if (++guard_steps > 100000000L) return lg_fail(c, "fmi2DoStep: too many steps");
         if (!check_mode(c, c->mode)) return fmi2Error;
         if (c->t + h >= tend || tend - (c->t + h) < 1e-12 * fabs(tend)) h = tend - c->t;
         if (h < 1e-15 * (fabs(c->t) > 1 ? fabs(c->t) : 1.0))
-            return lg_fail(c, "fmi2DoStep: the step size underflowed (the model is too stiff for the tolerance)%s", "");
+            return lg_fail(c, "fmi2DoStep: the step size underflowed (the model is too stiff for the tolerance)");
         memcpy(ya, c->x, sizeof ya);
         ok = radau_step(c, c->t, ya, h, yb, Yb)            /* one full step */
              && radau_step(c, c->t, ya, h / 2, yh, Y1)       /* two halves */
@@ -697,16 +714,16 @@ fmi2Status fmi2DoStep(fmi2Component comp, fmi2Real t0, fmi2Real H, fmi2Boolean n
     return fmi2OK;
 }
 
-fmi2Status fmi2CancelStep(fmi2Component c) { return lg_fail((LG *)c, "fmi2CancelStep: not supported%s", ""); }
+fmi2Status fmi2CancelStep(fmi2Component c) { return lg_fail((LG *)c, "fmi2CancelStep: not supported"); }
 fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Integer o[], const fmi2Real v[]) {
     (void)vr; (void)o; (void)v;
     if (n == 0) return fmi2OK;
-    return lg_fail((LG *)c, "fmi2SetRealInputDerivatives: not supported%s", "");
+    return lg_fail((LG *)c, "fmi2SetRealInputDerivatives: not supported");
 }
 fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Integer o[], fmi2Real v[]) {
     (void)vr; (void)o; (void)v;
     if (n == 0) return fmi2OK;
-    return lg_fail((LG *)c, "fmi2GetRealOutputDerivatives: not supported%s", "");
+    return lg_fail((LG *)c, "fmi2GetRealOutputDerivatives: not supported");
 }
 fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind s, fmi2Status *v) { (void)c; (void)s; *v = fmi2OK; return fmi2OK; }
 fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi2Real *v) {
