@@ -35,7 +35,7 @@ from .ccode import c_identifier, model_c
 from .hybrid import ModelDescription, describe
 
 __all__ = ["to_fmu", "fmu_from_description", "FMUWarning", "platform_tag", "find_compiler",
-           "COMPILER_ENV"]
+           "output_names", "COMPILER_ENV"]
 
 #: environment variable naming the C compiler to use (empty: none, a source-only FMU)
 COMPILER_ENV = "LINEARGRAPH_CC"
@@ -113,6 +113,35 @@ def _derivative_unit(unit):
 
 
 # ------------------------------------------------------------------ the XML
+_DISCRETE = {"last_event_time", "mode_switches"}
+
+
+def output_names(desc):
+    """The FMU's names of the description's outputs: an output's own name, with
+    ``_out`` appended while it is the name of a state, its derivative, an input,
+    a parameter or one of the FMU's discrete outputs (``i_L`` as an output of
+    a model whose state it is: ``i_L_out``).
+
+    >>> import lineargraph as lg
+    >>> from lineargraph.export.hybrid import describe
+    >>> s = lg.System("RC"); s.voltage_source("Vs", "a", value=1.0)
+    >>> s.resistor("R", "a", "b", 1e3); s.capacitor("C", "b", value=1e-6)
+    >>> output_names(describe(s, outputs=["V_C", "i_R"]))
+    ['V_C_out', 'i_R']
+    """
+    taken = {q.name for q in (*desc.states, *desc.inputs, *desc.parameters)}
+    taken |= {f"der({q.name})" for q in desc.states} | _DISCRETE
+    taken |= {f"{f.name}_stuck" for f in desc.friction}
+    out = []
+    for q in desc.outputs:
+        name = q.name
+        while name in taken:
+            name += "_out"
+        taken.add(name)
+        out.append(name)
+    return out
+
+
 def _variables(desc):
     """(name, vr, type, attrs, child attrs, description) in ModelVariables order."""
     nx, nu, ny = len(desc.states), len(desc.inputs), len(desc.outputs)
@@ -137,11 +166,12 @@ def _variables(desc):
                                                            initial="calculated"),
                          dict(unit=q.unit), f"{q.description}: {q.signal} (computed from time "
                                             "inside the FMU)"))
-    for i, q in enumerate(desc.outputs):
-        rows.append(("Real", q.name, 2 * nx + nu + i, dict(causality="output",
-                                                            variability="continuous",
-                                                            initial="calculated"),
-                     dict(unit=q.unit), q.description))
+    for i, (q, name) in enumerate(zip(desc.outputs, output_names(desc))):
+        text = q.description if name == q.name else f"{q.description} {q.name}"
+        rows.append(("Real", name, 2 * nx + nu + i, dict(causality="output",
+                                                         variability="continuous",
+                                                         initial="calculated"),
+                     dict(unit=q.unit), text))
     for i, q in enumerate(desc.parameters):
         rows.append(("Real", q.name, 2 * nx + nu + ny + i,
                      dict(causality="parameter", variability="fixed", initial="exact"),
@@ -191,7 +221,7 @@ def _model_description_xml(desc, identifier, guid, interface):
              f'<fmiModelDescription fmiVersion="2.0" modelName={a(desc.name)} guid={a(guid)}',
              f'  description={a(f"{desc.name}, exported by lineargraph")}',
              f'  generationTool={a(f"lineargraph {__version__}")}',
-             f'  variableNamingConvention="structured" numberOfEventIndicators="{2 * nf}">']
+             f'  variableNamingConvention="flat" numberOfEventIndicators="{2 * nf}">']
     src = '    <SourceFiles>\n      <File name="lg_fmi2.c"/>\n    </SourceFiles>'
     if interface == "me":
         lines += [f'  <ModelExchange modelIdentifier={a(identifier)} '
@@ -233,7 +263,7 @@ def _model_description_xml(desc, identifier, guid, interface):
     lines.append("  <ModelStructure>")
     if out_rows:
         lines.append("    <Outputs>")
-        ynames = [q.name for q in desc.outputs]
+        ynames = output_names(desc)
         for k in out_rows:
             r = rows[k - 1]
             if r[3]["variability"] == "continuous":

@@ -204,6 +204,30 @@ def test_co_simulation_in_one_communication_step_honours_its_tolerance(exported)
     assert errs[1] < errs[0] / 100
 
 
+@needs_cc
+def test_outputs_are_fmi_outputs_with_their_dependencies(tmp_path):
+    """Output expressions (the friction force, a difference, a state) are FMI
+    outputs of every mode, named as simulate names them (a state's name
+    taken: ``_out``), and integrate to simulate's outputs."""
+    obj = load_simulation("eversion_robot")
+    outs = ["F_Fc", "U_m_ge - U_m_ac", "i_L"]
+    path = to_fmu(obj, tmp_path / "outs.fmu", outputs=outs)
+    assert validate_fmu(str(path)) == []
+    md = read_model_description(str(path))
+    deps = {o.variable.name: {x.name for x in o.dependencies} for o in md.outputs}
+    # F_Fc: Fc*Fc_dir sliding, A*Ps + F_K stuck
+    assert deps["F_Fc"] == {"F_K", "Ps"} and deps["U_m_ge - U_m_ac"] == {"U_m_ac", "U_m_ge"}
+    assert deps["i_L_out"] == {"i_L"}
+    assert {v.name: v.unit for v in md.modelVariables}["F_Fc"] == "N"
+    tt = np.linspace(0, 0.05, N + 1)
+    ref = lg.simulate(obj, 0.05, outputs=outs, rtol=1e-10, atol=1e-12, method="Radau",
+                      t_eval=tt)
+    res = at(simulate_fmu(str(path), stop_time=0.05, relative_tolerance=1e-10,
+                          output_interval=1e-4), tt)
+    for name, expr in zip(["F_Fc", "U_m_ge - U_m_ac", "i_L_out"], outs):
+        assert np.max(np.abs(res[name] - ref[expr])) / np.ptp(ref[expr]) < 1e-6, name
+
+
 # ------------------------------------------------------------ parameters, events
 def test_parameters_set_at_start_act_as_simulate_params(exported):
     e = exported["eversion_robot"]
