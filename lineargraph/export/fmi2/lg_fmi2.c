@@ -226,17 +226,17 @@ fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2String guid, f
                               const fmi2CallbackFunctions *cb, fmi2Boolean visible, fmi2Boolean logging) {
     LG *c;
     (void)location; (void)visible;
-    if (!cb || !cb->allocateMemory || !cb->freeMemory) return NULL;
+    if (!cb) return NULL;  /* memory: the C library's (canNotUseMemoryManagementFunctions) */
     if (!guid || strcmp(guid, LG_GUID) != 0) {
         if (cb->logger)
             cb->logger(cb->componentEnvironment, name, fmi2Error, "logStatusError",
                        "the GUID %s is not this FMU's (%s)", guid ? guid : "(null)", LG_GUID);
         return NULL;
     }
-    c = (LG *)cb->allocateMemory(1, sizeof(LG));
+    c = (LG *)calloc(1, sizeof(LG));
     if (!c) return NULL;
-    memset(c, 0, sizeof *c);
-    c->name = (char *)cb->allocateMemory(strlen(name ? name : "") + 1, 1);
+    c->name = (char *)calloc(strlen(name ? name : "") + 1, 1);
+    if (!c->name) { free(c); return NULL; }
     strcpy(c->name, name ? name : "");
     c->type = type;
     c->cb = *cb;
@@ -252,8 +252,8 @@ fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2String guid, f
 void fmi2FreeInstance(fmi2Component comp) {
     LG *c = (LG *)comp;
     if (!c) return;
-    c->cb.freeMemory(c->name);
-    c->cb.freeMemory(c);
+    free(c->name);
+    free(c);
 }
 
 fmi2Status fmi2SetupExperiment(fmi2Component comp, fmi2Boolean tolDefined, fmi2Real tol,
