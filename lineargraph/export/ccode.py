@@ -187,6 +187,13 @@ def model_c(desc):
            f"#define LG_NX {nx}", f"#define LG_NU {nu}", f"#define LG_NY {ny}",
            f"#define LG_NP {np_}", f"#define LG_NF {nf}", f"#define LG_NMODES {nmodes}",
            f"#define LG_MODEL_NAME {_c_string(desc.name)}", ""]
+    for arr_name, qs in (("x", desc.states), ("u", desc.inputs), ("p", desc.parameters)):
+        for i, q in enumerate(qs):
+            text = f"{q.name}{' [' + q.unit + ']' if q.unit else ''}: {q.description}"
+            out.append(f"/* {arr_name}[{i}] {text.replace('*/', '* /')} */")
+    for i, f in enumerate(desc.friction):
+        out.append(f"/* dir[{i}] sliding direction of friction element {f.name!r} */")
+    out.append("")
 
     def arr(name, vals, ctype="double", fmt=_c_double):
         vals = list(vals) or [0]
