@@ -44,6 +44,7 @@ MODULES = [
     ("lineargraph.teaching.exercises", "Exercises with automatic feedback"),
     ("lineargraph.teaching.live", "Live parameters"),
     ("lineargraph.core.generators", "Generators of test networks"),
+    ("lineargraph.export.fmu", "FMU export (FMI 2.0 Model Exchange and Co-Simulation)"),
     ("lineargraph.exceptions", "Exceptions"),
     ("lineargraph.cli", "The command line"),
 ]

@@ -23,7 +23,7 @@ PAGES = ["index", "getting_started", "method", "conventions", "formats", "thesis
          "_generated/tutorials/index", "howto/index",
          *(f"howto/{p}" for p in ("derive", "simulate_friction", "close_loop", "analyse",
                                   "sweep", "estimate", "units", "draw", "export", "subsystems",
-                                  "teach"))]
+                                  "teach", "fmu"))]
 
 
 @pytest.fixture(scope="module")
