@@ -268,9 +268,39 @@ def notebooks(out, root):
     for f in names:
         shutil.copyfile(os.path.join(src, f), os.path.join(dest, f))
     with open(os.path.join(out, "tutorials", "index.md"), "w") as fh:
-        fh.write("# Tutorials\n\nThe lessons of `examples/`, executed when this site was built.\n\n"
+        fh.write("# Tutorials\n\nThe lessons of `examples/`, executed when this site was built: "
+                 "a course path. Lessons 1-7 teach the linear-graph method on textbook systems "
+                 "(an RLC circuit, mechanics, a model of your own from a description in words, "
+                 "two-ports and their sign conventions, electromechanical transducers, fluid and "
+                 "thermal systems, frequency response and modes); lessons 8-10 are the capstone, "
+                 "the thesis' robot (the DC motor drive of chapter 3, the eversion robot with "
+                 "stick-slip friction of chapter 4, the velocity loop of chapter 6). Each ends with "
+                 "a *Try it* section.\n\n"
                  "```{toctree}\n:maxdepth: 1\n\n" + "".join(f"{f[:-6]}\n" for f in names)
                  + "```\n")
+
+
+def kernel(root):
+    """Write a ``python3`` kernelspec that runs this interpreter with ``root``
+    first on PYTHONPATH (so notebooks execute with this checkout's
+    lineargraph, whatever other kernels the machine has) and return the
+    directory holding its ``kernels/`` folder (for JUPYTER_PATH, or the
+    ``kernel_dirs`` of a kernelspec manager: ``<dir>/kernels``)."""
+    import json
+    import sys
+    import tempfile
+
+    where = tempfile.mkdtemp(prefix="lineargraph-kernel-")
+    spec = os.path.join(where, "kernels", "python3")
+    os.makedirs(spec)
+    path = os.pathsep.join(filter(None, [root, os.environ.get("PYTHONPATH")]))
+    with open(os.path.join(spec, "kernel.json"), "w") as fh:
+        json.dump({"argv": [sys.executable, "-m", "ipykernel_launcher", "-f",
+                            "{connection_file}"],
+                   "display_name": "Python 3 (lineargraph)", "language": "python",
+                   "env": {"MPLBACKEND": "module://matplotlib_inline.backend_inline",
+                           "PYTHONPATH": path}}, fh)
+    return where
 
 
 def write_all(out, root):

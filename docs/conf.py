@@ -10,10 +10,8 @@ conventions pages (made by the package) and copies of the notebooks of
 ``examples/`` (executed by myst-nb during the build).
 """
 
-import json
 import os
 import sys
-import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
@@ -68,18 +66,9 @@ html_static_path = []
 
 
 def _kernel():
-    """A ``python3`` kernelspec that runs this interpreter, first on JUPYTER_PATH,
-    with the repository on PYTHONPATH: the notebooks execute with this build's
-    lineargraph, whatever other kernels the machine has."""
-    root = tempfile.mkdtemp(prefix="lineargraph-docs-kernel-")
-    spec = os.path.join(root, "kernels", "python3")
-    os.makedirs(spec)
-    with open(os.path.join(spec, "kernel.json"), "w") as fh:
-        json.dump({"argv": [sys.executable, "-m", "ipykernel_launcher", "-f",
-                            "{connection_file}"],
-                   "display_name": "Python 3 (lineargraph docs)", "language": "python",
-                   "env": {"MPLBACKEND": "module://matplotlib_inline.backend_inline"}}, fh)
-    os.environ["JUPYTER_PATH"] = os.pathsep.join(filter(None, [root,
+    """The kernel the notebooks run in (:func:`_build_pages.kernel`), first
+    on JUPYTER_PATH, with the repository on PYTHONPATH."""
+    os.environ["JUPYTER_PATH"] = os.pathsep.join(filter(None, [_build_pages.kernel(ROOT),
                                                                os.environ.get("JUPYTER_PATH")]))
     os.environ["PYTHONPATH"] = os.pathsep.join(filter(None, [ROOT,
                                                              os.environ.get("PYTHONPATH")]))

@@ -1,4 +1,4 @@
-"""Textbook: two inertias joined by an ideal gear, dependent storage (lesson 02).
+"""Textbook: two inertias joined by an ideal gear, dependent storage (lesson 04).
 
 The gear (a transformer of ratio ``n``: the input shaft turns ``n`` times
 as fast as the output shaft) ties the two speeds, so the two inertias

@@ -1,4 +1,4 @@
-"""Textbook: a heater in a room that loses heat to the outside air (lesson 03).
+"""Textbook: a heater in a room that loses heat to the outside air (lesson 06).
 
 States the heater's and the room's temperatures ``Theta_Ch`` and
 ``Theta_Cr`` (K); the outside air is a temperature source ``T0`` of

@@ -1,4 +1,4 @@
-"""Textbook: two tanks joined by a pipe, filled by a constant inflow (lesson 03).
+"""Textbook: two tanks joined by a pipe, filled by a constant inflow (lesson 06).
 
 States the tank pressures ``P_C1`` and ``P_C2``; in steady state
 ``P_C2 = Rout*Qin`` and ``P_C1 = (R12 + Rout)*Qin``.
