@@ -66,6 +66,7 @@ from .elements import KINDS, Element, EnergyType, Friction, friction_number
 from ..exceptions import (ElementError, LineargraphError, ParameterError, ParseError,
                           TopologyError, UnitError)
 from .parsing import FUNCTIONS, IDENTIFIER, REFUSED_NAMES, expr_text, parse_expr, to_expr
+from .printing import kind_phrase
 from .parameters import checked_range
 from .quantities import dimension, parameter_unit, to_si
 from .classification import variables
@@ -325,7 +326,7 @@ def _one_port(kind: str) -> Callable[..., None]:
     method.__name__ = kind
     method.__qualname__ = f"System.{kind}"
     unit = k.param_unit
-    method.__doc__ = f"""Add a {kind.replace('_', ' ')} ({k.etype.name}-type, {k.domain}): {k.description}.
+    method.__doc__ = f"""Add {kind_phrase(kind)} ({k.etype.name}-type, {k.domain}): {k.description}.
 
     Parameters
     ----------
