@@ -13,6 +13,7 @@ import ast
 import functools
 import json
 import os
+import re
 import sys
 
 import nbformat
@@ -147,7 +148,9 @@ _probe = dict(stick_force=str(stick.express("F_Fc")), stick_states=stick.states,
     F_forward=np.unique(np.round(F[U > 0], 9)), events=len(r.events),
     U_zero=bool(np.all(U[stuck] == 0)), smooth_stuck=int((rs["U_m_ge"] == 0).sum()),
     smooth_min=float(np.abs(rs["U_m_ge"][rs.t > 2]).min()), static=spec.static,
-    coulomb=spec.coulomb, panels=len(fig.axes),
+    coulomb=spec.coulomb, panels=len(fig.axes), sliders=list(w.sliders),
+    soft_events=len(soft.result.events), soft_FK=soft.result["F_K"][-1],
+    soft_dFK=str(soft.equations[2].rhs),
     ylabels=[ax.get_ylabel() for ax in fig.axes])""",
     "10_velocity_control.ipynb": """
 _probe = dict(needed={k: needed(k) for k in ("thesis", "feasible")}, e=r["e_Vs"][-1],
@@ -175,6 +178,9 @@ def _plain(v):
     if isinstance(v, (int, float, _np.integer, _np.floating)):
         return float(v)
     return str(v)
+_probe.update(ex_ok=[bool(_t.check(_t.solution_text)) for _t in tasks], n_tasks=len(tasks),
+              planted=feedback.message, planted_right=bool(feedback),
+              placeholder=str(tasks[-1].check("...")))
 print("PROBE" + _json.dumps(_plain(_probe)))
 """
 
@@ -182,7 +188,7 @@ print("PROBE" + _json.dumps(_plain(_probe)))
 @functools.lru_cache(maxsize=None)
 def run(name):
     """Execute a lesson with its probe cell; return (executed notebook, probe)."""
-    nbclient = pytest.importorskip("nbclient")
+    import nbclient
     from jupyter_client.kernelspec import KernelSpecManager
     from jupyter_client.manager import KernelManager
 
@@ -197,10 +203,19 @@ def run(name):
     km = KernelManager(kernel_name="python3", kernel_spec_manager=ksm)
     client = nbclient.NotebookClient(nb, km=km, timeout=300,
                                      resources={"metadata": {"path": EXAMPLES}})
-    client.execute()
+    try:
+        client.execute()
+    finally:
+        if km.has_kernel:
+            km.shutdown_kernel(now=True)
     text = "".join(o.get("text", "") for o in nb.cells[-1].outputs if o.output_type == "stream")
     line = next(ln for ln in text.splitlines() if ln.startswith("PROBE"))
     return nb, json.loads(line[5:])
+
+
+def names_term(message, name):
+    """The feedback names the term in ``name`` (its coefficient or sign)."""
+    return re.search(rf"(term in|coefficient of) {name}\b", message) is not None
 
 
 def cplx(pairs):
@@ -231,6 +246,50 @@ def test_lesson_runs_cleanly(name):
     assert figures >= 2, f"{name}: {figures} figures"
 
 
+# ------------------------------------------------------------ exercises
+#: The term each lesson's planted mistake gets wrong, as its feedback names it.
+PLANTED = {
+    "01_rlc_circuit.ipynb": ["the sign of the term in V_C is wrong"],
+    "02_mechanics.ipynb": ["the sign of the term in U_m2 is wrong"],
+    "03_your_own_model.ipynb": ["the term in F_kt is missing"],
+    "04_two_ports.ipynb": ["the sign of the term in i_motor_1 is wrong"],
+    "05_transducers.ipynb": ["the coefficient of Q_cone_2 is wrong: derived 1/A, given A"],
+    "06_fluid_thermal.ipynb": ["the term in To is missing", "coefficient of Theta_C2 is wrong"],
+    "07_frequency_response_modes.ipynb": ["the sign of the term in U_m1 is wrong",
+                                          "the sign of the term in U_m2 is wrong"],
+    "08_dc_motor_rack_pinion.ipynb": ["the coefficient of i_L is wrong", "J1*n**2"],
+    "09_eversion_robot.ipynb": ["the coefficient of U_m_ge is wrong", "A**2*Rf"],
+    "10_velocity_control.ipynb": ["the coefficient of U_m_ac is wrong: derived -Kt*n/(L*rho)"],
+}
+
+
+@pytest.mark.parametrize("name", NOTEBOOKS)
+def test_lesson_exercises(name):
+    """Every exercise of the lesson accepts its own solution; the planted
+    mistake is refused, naming the wrong term; an empty answer cell says so."""
+    _, p = run(name)
+    assert p["n_tasks"] >= 2 and all(p["ex_ok"]), p["ex_ok"]
+    assert not p["planted_right"]
+    assert p["planted"].startswith("wrong: ")
+    for words in PLANTED[name]:
+        assert words in p["planted"], p["planted"]
+    assert p["placeholder"].startswith("no answer yet")
+    md = "\n".join(sources(name, "markdown"))
+    assert "## Exercises" in md
+
+
+def test_live_parameters_in_the_robot_lesson():
+    import lineargraph as lg
+
+    _, p = run("09_eversion_robot.ipynb")
+    assert p["sliders"] == ["Fc", "Fc_static", "K", "Ps"]
+    assert float(sp.expand(sp.sympify(p["soft_dFK"])).coeff(sp.Symbol("U_m_ac"))) == 500.0
+    ref = lg.simulate(lg.load_model(os.path.join(ROOT, "models", "eversion_robot.py")), 5.0,
+                      params={"K": 500.0})
+    assert p["soft_FK"] == pytest.approx(ref["F_K"][-1], rel=1e-6)
+    assert p["soft_events"] == len(ref.events) < p["events"]
+
+
 # ------------------------------------------------------- lesson 1: RLC
 def test_01_rlc():
     _, p = run("01_rlc_circuit.ipynb")
@@ -243,7 +302,7 @@ def test_01_rlc():
                                            abs=0.3)
     assert p["settling"] == pytest.approx(4 * 2 * L / R, rel=0.1)
     assert "equivalent to the derived" in p["ok"]
-    assert "not equivalent" in p["slip"] and "term in V_C" in p["slip"]
+    assert "not equivalent" in p["slip"] and names_term(p["slip"], "V_C")
     assert p["integral"] == p["states"] == ["L", "C"]
 
 
@@ -262,7 +321,7 @@ def test_02_mechanics():
     assert p["states3"] == ["Omega_J1", "T_Ks", "Omega_J2"]
     close_eig(p["eig3"], [[0, -1 / J1, 0], [Ks, 0, -Ks], [0, 1 / J2, -B / J2]])
     assert p["W2_end"] == pytest.approx(0.01 / B, rel=0.02)
-    assert "missing term in Omega_J2" in p["slip"]
+    assert names_term(p["slip"], "Omega_J2") and "missing" in p["slip"]
 
 
 # ------------------------------------------------------- lesson 3: quarter car
@@ -284,7 +343,7 @@ def test_03_your_own_model():
     A, Bu = quarter_car_matrices()
     close_eig(p["eig"], A)
     close_eig(p["eig_flipped"], A)
-    assert "term in U_ms" in p["slip"] and "term in U_mu" in p["slip"]
+    assert names_term(p["slip"], "U_ms") and names_term(p["slip"], "U_mu")
     # the flipped spring: its force and every equation that holds it change sign
     assert sp.sympify(p["rhs_flipped"]["F_ks"]) == -sp.sympify(p["rhs"]["F_ks"])
     F_ks = sp.Symbol("F_ks")
@@ -309,7 +368,7 @@ def test_04_two_ports():
     J1, B1, n, J2, B2 = 0.01, 0.001, 5.0, 0.2, 0.05
     assert p["gear_tau"] == pytest.approx([(J1 * n ** 2 + J2) / (B1 * n ** 2 + B2)])
     assert p["dependent"] == p["c_derivative"] == ["J1"]
-    assert "term in Omega_J2" in p["gear_slip"] and "J1 + J2" in p["gear_slip"]
+    assert names_term(p["gear_slip"], "Omega_J2") and "given (-B1*n**2 - B2)/(J1 + J2)" in p["gear_slip"]
     assert p["rack_dependent"] == ["m"]
     R, L, Kt, J, B = 1.0, 1e-3, 0.05, 1e-4, 1e-5
     close_eig(p["motor_eig"], [[-R / L, -Kt / L], [Kt / J, -B / J]])
@@ -334,7 +393,7 @@ def test_05_transducers():
     assert p["fpeak"] == pytest.approx(np.sqrt(Km / Mm) / (2 * np.pi), rel=0.02)
     assert p["Zpeak"] == pytest.approx(Re + Bl ** 2 / (Bm + A ** 2 * Ra), rel=0.02)
     assert "equivalent to the derived" in p["ok"]
-    assert "term in U_Mm" in p["slip"] and "A**2*Ra" in p["slip"]
+    assert names_term(p["slip"], "U_Mm") and "A**2*Ra" in p["slip"]
     # linear graph: the coil a transformer, the cone a gyrator; bond graph: GY and TF
     rows = {line.split()[0]: line.split() for line in p["analogy"].splitlines()[3:]}
     assert rows["coil"][-2:] == ["transformer", "GY"] and rows["cone"][-2:] == ["gyrator", "TF"]
