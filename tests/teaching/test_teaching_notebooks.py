@@ -185,29 +185,46 @@ print("PROBE" + _json.dumps(_plain(_probe)))
 """
 
 
+_KERNEL = []  # one kernel for every lesson of the session: each starts with %reset -f
+
+
+def kernel_manager():
+    """The shared kernel (:func:`_build_pages.kernel`: this interpreter, this checkout)."""
+    if not _KERNEL:
+        from jupyter_client.kernelspec import KernelSpecManager
+        from jupyter_client.manager import KernelManager
+
+        sys.path.insert(0, os.path.join(ROOT, "docs"))
+        try:
+            import _build_pages
+        finally:
+            sys.path.remove(os.path.join(ROOT, "docs"))
+        ksm = KernelSpecManager(kernel_dirs=[os.path.join(_build_pages.kernel(ROOT), "kernels")])
+        km = KernelManager(kernel_name="python3", kernel_spec_manager=ksm)
+        km.start_kernel(cwd=EXAMPLES)
+        _KERNEL.append(km)
+    return _KERNEL[0]
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _shut_the_kernel_down():
+    yield
+    while _KERNEL:
+        _KERNEL.pop().shutdown_kernel(now=True)
+
+
 @functools.lru_cache(maxsize=None)
 def run(name):
-    """Execute a lesson with its probe cell; return (executed notebook, probe)."""
+    """Execute a lesson top to bottom (its namespace emptied first) with its
+    probe cell; return (executed notebook, probe)."""
     import nbclient
-    from jupyter_client.kernelspec import KernelSpecManager
-    from jupyter_client.manager import KernelManager
 
-    sys.path.insert(0, os.path.join(ROOT, "docs"))
-    try:
-        import _build_pages
-    finally:
-        sys.path.remove(os.path.join(ROOT, "docs"))
     nb = nbformat.read(os.path.join(EXAMPLES, name), as_version=4)
+    nb.cells.insert(0, nbformat.v4.new_code_cell("%reset -f"))
     nb.cells.append(nbformat.v4.new_code_cell(PROBES[name] + "\n" + DUMP))
-    ksm = KernelSpecManager(kernel_dirs=[os.path.join(_build_pages.kernel(ROOT), "kernels")])
-    km = KernelManager(kernel_name="python3", kernel_spec_manager=ksm)
-    client = nbclient.NotebookClient(nb, km=km, timeout=300,
+    client = nbclient.NotebookClient(nb, km=kernel_manager(), timeout=300,
                                      resources={"metadata": {"path": EXAMPLES}})
-    try:
-        client.execute()
-    finally:
-        if km.has_kernel:
-            km.shutdown_kernel(now=True)
+    client.execute()
     text = "".join(o.get("text", "") for o in nb.cells[-1].outputs if o.output_type == "stream")
     line = next(ln for ln in text.splitlines() if ln.startswith("PROBE"))
     return nb, json.loads(line[5:])
