@@ -925,6 +925,10 @@ def _bg_layout(bg, half):
     return pos, routes
 
 
+#: points between the stacked lines of a label (a modulus above its TF or GY):
+#: rendered glyphs may reach past the measured line height
+_LINE_GAP = 2.0
+
 def draw_bond_graph(bg, causality=None, ax=None, **kwargs):
     """Draw a bond graph: elements as labels, bonds as half-arrows, causal strokes.
 
@@ -983,7 +987,8 @@ def draw_bond_graph(bg, causality=None, ax=None, **kwargs):
               for t, role in _bg_lines(bg, n)]
         lines[n] = ls
         pad = _PAD + (3.0 if bg.elements[n].kind in ("0", "1") else 0.0)  # room for the strokes
-        half[n] = (max(s[0] for _, _, s in ls) / 2 + pad, sum(s[1] for _, _, s in ls) / 2 + pad)
+        half[n] = (max(s[0] for _, _, s in ls) / 2 + pad,
+                   (sum(s[1] for _, _, s in ls) + _LINE_GAP * (len(ls) - 1)) / 2 + pad)
     pos, routes = _bg_layout(bg, half)
     xs0 = min(pos[n][0] - half[n][0] for n in pos) - 12
     xs1 = max(pos[n][0] + half[n][0] for n in pos) + 12
@@ -1011,13 +1016,13 @@ def draw_bond_graph(bg, causality=None, ax=None, **kwargs):
         color = BG_COLORS[e.kind]
         ax.add_patch(Rectangle((x - hw, y - hh), 2 * hw, 2 * hh, fc="white", ec="none",
                                zorder=2, gid=f"bgbox:{n}"))
-        yt = y + sum(s[1] for _, _, s in lines[n]) * k / 2
+        yt = y + (sum(s[1] for _, _, s in lines[n]) + _LINE_GAP * (len(lines[n]) - 1)) * k / 2
         for t, role, (_, h) in lines[n]:
             ax.text(x, yt - h * k / 2, t, ha="center", va="center", fontsize=_size(role) * f,
                     color=color, zorder=3, gid=f"bg:{n}" if role == "label" else f"bgmod:{n}",
                     fontweight="bold" if e.kind in ("0", "1") else "normal",
                     style="italic" if role == "modulus" else "normal")
-            yt -= h * k
+            yt -= (h + _LINE_GAP) * k
     for _, _, key, d in g.edges(keys=True, data=True):
         tl, hd = d["tail"], d["head"]
         if key in routes:  # down from the tail's box, along below the spine, up into the head's

@@ -119,7 +119,11 @@ def _display(ax, line):
 
 @pytest.mark.parametrize("name", sorted(SYSTEMS))
 def test_bond_graph_geometry(name):
-    s = SYSTEMS[name]()
+    check_bond_graph(SYSTEMS[name](), name)
+
+
+def check_bond_graph(s, name):
+    """Every check of the bond-graph drawing of system ``s``."""
     bg = bond_graph(s)
     c = assign_causality(bg)
     fig = draw_bond_graph(bg, c)
@@ -262,7 +266,11 @@ def expected_legend(s, tree, shown):
 
 @pytest.mark.parametrize("name", sorted(SYSTEMS))
 def test_linear_graph_geometry(name):
-    s = SYSTEMS[name]()
+    check_linear_graph(SYSTEMS[name](), name)
+
+
+def check_linear_graph(s, name):
+    """Every check of the linear-graph drawing (all views) of system ``s``."""
     tree = s.normal_tree()
     fig = draw(s)
     r = rendered(fig)

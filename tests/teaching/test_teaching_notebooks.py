@@ -181,7 +181,26 @@ def _plain(v):
 _probe.update(ex_ok=[bool(_t.check(_t.solution_text)) for _t in tasks], n_tasks=len(tasks),
               planted=feedback.message, planted_right=bool(feedback),
               placeholder=str(tasks[-1].check("...")))
+import lineargraph as _lg
+_probe["systems"] = {}
+for _i, _v in enumerate(_lg.System._made_in_lesson):  # every System the lesson declared
+    _j = _v.to_json()
+    if _j not in _probe["systems"].values():
+        _probe["systems"][f"{_i}:{_v.name}"] = _j
 print("PROBE" + _json.dumps(_plain(_probe)))
+"""
+
+
+#: the first cell (not stored in the lesson): every System the lesson
+#: declares (in a function too) is recorded, for the drawing checks
+RECORD = """
+import lineargraph as _lg
+if not hasattr(_lg.System, "_made_in_lesson"):  # once per kernel (%reset -f empties globals)
+    def _recording_init(self, *a, _init=_lg.System.__init__, _cls=_lg.System, **k):
+        _init(self, *a, **k)
+        _cls._made_in_lesson.append(self)
+    _lg.System.__init__ = _recording_init
+_lg.System._made_in_lesson = []
 """
 
 
@@ -220,7 +239,7 @@ def run(name):
     import nbclient
 
     nb = nbformat.read(os.path.join(EXAMPLES, name), as_version=4)
-    nb.cells.insert(0, nbformat.v4.new_code_cell("%reset -f"))
+    nb.cells.insert(0, nbformat.v4.new_code_cell("%reset -f\n" + RECORD))
     nb.cells.append(nbformat.v4.new_code_cell(PROBES[name] + "\n" + DUMP))
     client = nbclient.NotebookClient(nb, km=kernel_manager(), timeout=300,
                                      resources={"metadata": {"path": EXAMPLES}})
@@ -293,6 +312,30 @@ def test_lesson_exercises(name):
     assert p["placeholder"].startswith("no answer yet")
     md = "\n".join(sources(name, "markdown"))
     assert "## Exercises" in md
+
+
+@pytest.mark.parametrize("name", NOTEBOOKS)
+def test_lesson_drawings(name):
+    """The drawings of every system a lesson builds pass the checks of
+    tests/teaching/test_drawing_geometry.py (bonds on their boxes, strokes
+    and half-arrows attached, no overlapping texts, no label on an arrow,
+    the legend of what is drawn, dependent storage marked)."""
+    import lineargraph as lg
+    from test_drawing_geometry import check_bond_graph, check_linear_graph
+
+    _, p = run(name)
+    assert p["systems"], f"{name}: no System in the lesson's namespace"
+    checked = 0
+    for var, text in p["systems"].items():
+        s = lg.System.from_json(text)
+        try:
+            s.normal_tree()
+        except lg.LineargraphError:
+            continue  # a system shown as a mistake, or one being built step by step
+        check_linear_graph(s, f"{name}:{var}")
+        check_bond_graph(s, f"{name}:{var}")
+        checked += 1
+    assert checked, f"{name}: no valid System drawn"
 
 
 def test_live_parameters_in_the_robot_lesson():
