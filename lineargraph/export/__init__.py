@@ -5,6 +5,76 @@ Every exporter reads one plain description of the model
 with values and units, and for a system with friction every stick/slip
 mode with its event indicators) and writes it in another tool's terms;
 none of them derives anything itself.
+
+:data:`EXPORTERS` is the table the ``lineargraph export --to FORMAT``
+command dispatches through: format -> (module, function, fixed keywords).
+The modules are imported when an export runs (``import lineargraph.export``
+stays light: no sympy).
 """
 
-__all__: list = []  # each exporter adds its entry point here
+import importlib
+
+__all__ = ["EXPORTERS", "exporter", "to_matlab"]
+
+#: format -> (module, function, keywords it is called with); every function is
+#: ``fn(model, path, *, params=None, inputs=None, outputs=None, x0=None,
+#: overwrite=False, **keywords)``
+EXPORTERS = {
+    "fmu": ("lineargraph.export.fmu", "to_fmu", {"interface": "me"}),
+    "fmu-cs": ("lineargraph.export.fmu", "to_fmu", {"interface": "cs"}),
+    "matlab": ("lineargraph.export.matlab", "to_matlab", {}),
+}
+
+
+def exporter(fmt):
+    """The export function of a format of :data:`EXPORTERS`, with its fixed
+    keywords bound.
+
+    Parameters
+    ----------
+    fmt : str
+        ``"fmu"``, ``"fmu-cs"`` or ``"matlab"``.
+
+    Returns
+    -------
+    callable
+        ``fn(model, path, **kwargs)``.
+
+    Raises
+    ------
+    ArgumentError
+        An unknown format, naming the known ones.
+
+    Examples
+    --------
+    >>> exporter("matlab").__name__
+    'to_matlab'
+    >>> exporter("pdf")
+    Traceback (most recent call last):
+    ...
+    lineargraph.exceptions.ArgumentError: unknown export format 'pdf'; the formats are fmu, fmu-cs, matlab
+    """
+    from functools import partial, update_wrapper
+
+    from ..exceptions import ArgumentError
+
+    if fmt not in EXPORTERS:
+        raise ArgumentError(f"unknown export format {fmt!r}; the formats are "
+                            + ", ".join(EXPORTERS))
+    module, name, fixed = EXPORTERS[fmt]
+    try:
+        fn = getattr(importlib.import_module(module), name)
+    except ModuleNotFoundError as exc:
+        if exc.name != module:
+            raise
+        raise ArgumentError(f"export format {fmt!r}: {module} is not in this installation of "
+                            "lineargraph") from None
+    return update_wrapper(partial(fn, **fixed), fn) if fixed else fn
+
+
+def __getattr__(name):
+    if name == "to_matlab":
+        from .matlab import to_matlab
+
+        return to_matlab
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -198,9 +198,10 @@ class Event:
     ----------
     indicator : sympy.Expr
         The expression whose zero crossing is the event.
-    direction : int
+    direction : int or sympy.Expr
         ``+1``: crossing upwards, ``-1``: downwards (the mode's directions
-        folded in).
+        folded in); ``-<name>_dir`` when the events were asked for with the
+        direction symbol (:meth:`ModelDescription.events`).
     element : str
         The friction element.
     kind : str
@@ -291,11 +292,30 @@ class ModelDescription:
         stuck : set of str
             The stuck elements.
         dirs : mapping, optional
-            Sliding element -> direction (+1 or -1); 1 when not given.
+            Sliding element -> direction (+1 or -1); 1 when not given.  A
+            direction may also be the element's direction symbol
+            (:attr:`FrictionElement.direction`), for an exporter that writes
+            the mode logic with the direction as a variable: the stop
+            event's ``direction`` is then that symbol's negative, and its
+            :attr:`Event.guard` ``direction_symbol * velocity``.
 
         Returns
         -------
         list of Event
+
+        Examples
+        --------
+        >>> import lineargraph as lg
+        >>> s = lg.System("block"); s.force_source("F", "v", value=1.0)
+        >>> s.mass("m", "v", value=2.0)
+        >>> lg.friction.attach(s, "Ffr", "v", Fc=0.5, Fs=0.8)
+        >>> d = describe(s)
+        >>> [(e.kind, e.guard) for e in d.events(dirs={"Ffr": -1})]
+        [('stop', -U_m)]
+        >>> [(e.kind, e.guard) for e in d.events(dirs={"Ffr": d.friction[0].direction})]
+        [('stop', Ffr_dir*U_m)]
+        >>> [(e.kind, e.guard) for e in d.events({"Ffr"})]
+        [('break+', -F + Ffr_static), ('break-', F + Ffr_static)]
         """
         mode = self.mode(stuck)
         dirs = dict(dirs or {})
@@ -307,7 +327,8 @@ class ModelDescription:
                 out.append(Event(F + f.static, -1, f.name, "break-"))
             else:
                 d = dirs.get(f.name, 1)
-                out.append(Event(mode.velocity[f.name], -int(d), f.name, "stop"))
+                d = -d if d == f.direction else -int(d)
+                out.append(Event(mode.velocity[f.name], d, f.name, "stop"))
         return out
 
     # ------------------------------------------------ the mode logic, on numbers
