@@ -9,7 +9,7 @@ controller builders are submodules.
 """
 
 from . import controllers, design, estimation, studies
-from .interop import to_control, to_scipy
+from .interop import to_control, to_scipy, to_sympy
 from .linearization import OperatingPoint, linearize, operating_point
 from .lti_analysis import (LTI, Controllability, FrequencyResponse, Modes, bode_plot,
                            controllability, eigenvalues, frequency_response, impulse_response, lti,
@@ -22,6 +22,6 @@ __all__ = [
     "eigenvalues", "stiffness_ratio", "transfer_function", "transfer_matrix",
     "step_response", "impulse_response", "FrequencyResponse", "frequency_response",
     "bode_plot", "steady_state_gain", "Controllability", "controllability", "to_control",
-    "to_scipy", "parameter_values", "step_info", "symbolic_matrices", "name_index",
+    "to_scipy", "to_sympy", "parameter_values", "step_info", "symbolic_matrices", "name_index",
     "controllers", "design", "estimation", "studies",
 ]

@@ -247,7 +247,7 @@ def stiffness_ratio(model, params=None, *, values=None):
 
 # --------------------------------------------------------- transfer functions
 @checked_arguments
-def transfer_matrix(model, *, params=None, inputs=None, outputs=None, values=None):
+def transfer_matrix(model, *, params=None, inputs=None, outputs=None, values=None, exact=False):
     """The symbolic transfer matrix ``C (sI - A)^-1 B + D`` in :data:`s`,
     each entry cancelled.
 
@@ -262,6 +262,11 @@ def transfer_matrix(model, *, params=None, inputs=None, outputs=None, values=Non
         Names (default all).
     values : dict, optional
         Deprecated alias of ``params``.
+    exact : bool
+        With ``params`` (StateModel only): substitute each value as the
+        exact rational number its float is, so that the elimination and the
+        cancellation are exact (rational coefficients, no rounding); the
+        fast way to the symbolic transfer function's numbers.
 
     Returns
     -------
@@ -275,6 +280,8 @@ def transfer_matrix(model, *, params=None, inputs=None, outputs=None, values=Non
     >>> m = sy.state_model(outputs=["V_C"])
     >>> transfer_matrix(m), transfer_matrix(lti(m))
     (Matrix([[1/(C*R*s + 1)]]), Matrix([[1/(s + 1)]]))
+    >>> transfer_matrix(m, params={"C": 0.1}, exact=True)
+    Matrix([[5/(s + 5)]])
     """
     params = params_alias("transfer_matrix", params, values)
     if isinstance(model, LTI):
@@ -290,6 +297,8 @@ def transfer_matrix(model, *, params=None, inputs=None, outputs=None, values=Non
         numeric = params is not None
         if numeric:
             pv = parameter_values(model, params, allow_missing=True)
+            if exact:
+                pv = {k: sp.Rational(v) for k, v in pv.items()}
             A, B, C, D = (M.xreplace(pv) for M in (A, B, C, D))
     where = repr(model_name(model))
     ii = list(range(len(ins))) if inputs is None else \

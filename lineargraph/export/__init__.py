@@ -12,7 +12,11 @@ The modules are imported when an export runs (``import lineargraph.export``
 stays light: no sympy).
 """
 
+from functools import partial, update_wrapper
 import importlib
+
+from .._api import checked_arguments
+from ..exceptions import ArgumentError
 
 __all__ = ["EXPORTERS", "exporter", "to_matlab"]
 
@@ -26,6 +30,7 @@ EXPORTERS = {
 }
 
 
+@checked_arguments
 def exporter(fmt):
     """The export function of a format of :data:`EXPORTERS`, with its fixed
     keywords bound.
@@ -54,10 +59,6 @@ def exporter(fmt):
     ...
     lineargraph.exceptions.ArgumentError: unknown export format 'pdf'; the formats are fmu, fmu-cs, matlab
     """
-    from functools import partial, update_wrapper
-
-    from ..exceptions import ArgumentError
-
     if fmt not in EXPORTERS:
         raise ArgumentError(f"unknown export format {fmt!r}; the formats are "
                             + ", ".join(EXPORTERS))
@@ -73,8 +74,6 @@ def exporter(fmt):
 
 
 def __getattr__(name):
-    if name == "to_matlab":
-        from .matlab import to_matlab
-
-        return to_matlab
+    if name == "to_matlab":  # loaded on first use: the package import stays light
+        return importlib.import_module(".matlab", __name__).to_matlab
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
