@@ -38,6 +38,13 @@ Subcommands
     :func:`lineargraph.core.parsing.parse_expr`), ``dc_gains``
     (``{output: {input: float}}``, or null when ``A`` is singular, then
     ``dc_gain_error``) and ``files`` (the images written).
+``lineargraph export MODEL --to fmu|fmu-cs|matlab -o PATH [--param NAME=VALUE ...] [--input NAME=EXPR ...] [--x0 NAME=VALUE ...] [--outputs EXPR ...] [--parameter-set NAME] [--force]``
+    Export what ``simulate`` would run (the model file's SIMULATE entry,
+    with the same ``--param``, ``--input``, ``--x0`` and ``--outputs``) to
+    another tool (:data:`lineargraph.export.EXPORTERS`): an FMU (FMI 2.0
+    Model Exchange, ``fmu-cs`` Co-Simulation) or a folder of MATLAB/Octave
+    functions (:func:`lineargraph.export.to_matlab`).  An existing PATH is
+    refused without ``--force``.
 ``lineargraph models``
     List the models that ship with the package, one line each
     (:func:`lineargraph.builtin_models`).
@@ -70,6 +77,7 @@ import re
 import sys
 
 from . import __version__
+from .export import EXPORTERS, exporter
 from .exceptions import (AnalysisError, ArgumentError, LineargraphError, ModelError, ParameterError,
                          SimulationError, UnitError)
 
@@ -439,35 +447,19 @@ def _inputs(system, items):
     return out
 
 
-#: The budgets of simulate() and the flags that set them.
-_BUDGET_FLAGS = {"max_steps": "--max-steps", "max_wall_time": "--max-wall-time"}
-
-
-def _simulate(args):
-    # the driver imports scipy: loaded when a simulation runs, not to build the parser
+def _run_model(args):
+    """What ``simulate`` and ``export`` run: the model file's SIMULATE entry (a
+    closed loop ...) or its system, with ``--param`` (set on a system with its
+    units; the numbers for ``params=`` of anything else), ``--input``, ``--x0``
+    and ``--outputs`` checked, each error naming its flag.  Returns
+    ``(model, params or None, inputs, x0)``."""
     from .core.io import load_simulation
     from .core.system import System
-    from .sim.driver import budget_error, simulate, unit_of
 
-    # the grid flags and output files are checked before the model is loaded and simulated
-    if args.dt is not None and not (math.isfinite(args.dt) and args.dt > 0):
-        raise ArgumentError(f"--dt {args.dt}: the grid step must be a positive number of seconds")
-    if args.n_points is not None and args.n_points < 2:
-        raise ArgumentError(f"--n-points {args.n_points}: the grid needs at least 2 points")
-    if args.csv:
-        _check_output(args.csv, "--csv")
-    if args.plot:
-        _check_output(args.plot, "--plot", _image_formats())
-    outs = []
-    if args.out:
-        formats = {f: "the plot" for f in _image_formats()}
-        formats["csv"] = "the CSV"
-        outs = _check_outputs(args.out, "--out", formats)
-    # what the model file says to simulate (its SIMULATE entry: a closed loop ...), else its system
     system = load_simulation(args.model, args.parameter_set)
     if isinstance(system, System):
         params, sim_params = _apply_params(system, args.param), None
-    else:  # a closed loop or a model: the values (numbers) go to simulate(params=)
+    else:  # a closed loop or a model: the values (numbers) go to params=
         sim_params = _parse_assignments(args.param)
         bad = sorted(k for k, v in sim_params.items() if isinstance(v, str))
         if bad:
@@ -486,6 +478,32 @@ def _simulate(args):
             x0[name] = _number("--x0", name, text)
     if args.outputs:
         _with_outputs(system.state_model(), args.outputs)  # each expression checked, named
+    return system, sim_params, inputs, x0
+
+
+#: The budgets of simulate() and the flags that set them.
+_BUDGET_FLAGS = {"max_steps": "--max-steps", "max_wall_time": "--max-wall-time"}
+
+
+def _simulate(args):
+    # the driver imports scipy: loaded when a simulation runs, not to build the parser
+    from .sim.driver import budget_error, simulate, unit_of
+
+    # the grid flags and output files are checked before the model is loaded and simulated
+    if args.dt is not None and not (math.isfinite(args.dt) and args.dt > 0):
+        raise ArgumentError(f"--dt {args.dt}: the grid step must be a positive number of seconds")
+    if args.n_points is not None and args.n_points < 2:
+        raise ArgumentError(f"--n-points {args.n_points}: the grid needs at least 2 points")
+    if args.csv:
+        _check_output(args.csv, "--csv")
+    if args.plot:
+        _check_output(args.plot, "--plot", _image_formats())
+    outs = []
+    if args.out:
+        formats = {f: "the plot" for f in _image_formats()}
+        formats["csv"] = "the CSV"
+        outs = _check_outputs(args.out, "--out", formats)
+    system, sim_params, inputs, x0 = _run_model(args)
     try:
         r = simulate(system, args.t_end, x0=x0 or None, inputs=inputs or None, params=sim_params,
                      outputs=list(args.outputs) or None, max_steps=args.max_steps,
@@ -515,6 +533,29 @@ def _simulate(args):
             _write(path, "--out", what, r.to_csv, path)
         else:
             _write(path, "--out", what, r.plot, path=path)
+    return 0
+
+
+# ------------------------------------------------------------------- export
+def _export(args):
+    try:
+        fn = exporter(args.to)
+    except ArgumentError as exc:
+        raise ArgumentError(f"--to {args.to}: {exc}") from None
+    out = args.out
+    where = f"-o {out!r}"
+    if os.path.exists(out) and not args.force:
+        raise ArgumentError(f"{where}: exists; give --force to overwrite it")
+    parent = os.path.dirname(os.path.abspath(out))
+    if not os.path.isdir(parent):
+        raise ArgumentError(f"{where}: no directory {os.path.dirname(out) or parent!r}")
+    system, params, inputs, x0 = _run_model(args)
+    try:
+        fn(system, out, params=params, inputs=inputs or None, outputs=list(args.outputs) or None,
+           x0=x0 or None, overwrite=args.force)
+    except OSError as exc:
+        raise ArgumentError(f"{where}: cannot write the {args.to} export: {exc}") from None
+    print(f"wrote {out}")
     return 0
 
 
@@ -847,6 +888,24 @@ def build_parser():
     a.add_argument("-o", "--out", default=None, metavar="FILE",
                    help="write the output to FILE instead of the standard output")
     a.set_defaults(func=_analyze)
+
+    x = command("export", "export a model to another tool: an FMU (Model Exchange or "
+                "Co-Simulation) or a MATLAB/Octave folder")
+    common(x)
+    x.add_argument("--to", required=True, metavar="FORMAT",
+                   help="the format: " + ", ".join(EXPORTERS) + " (fmu: FMI 2.0 Model "
+                   "Exchange, fmu-cs: Co-Simulation, matlab: a folder of .m functions)")
+    x.add_argument("-o", "--out", required=True, metavar="PATH",
+                   help="the file (an FMU) or folder (MATLAB) to write")
+    x.add_argument("--param", action="append", metavar="NAME=VALUE",
+                   help="override a parameter or constant input: a number (SI) or a number with a unit, R='100 mohm' (repeatable)")
+    x.add_argument("--x0", action="append", default=[], metavar="NAME=VALUE",
+                   help="initial value of a state, by name; the others start at 0 (repeatable)")
+    x.add_argument("--input", action="append", default=[], metavar="NAME=EXPR",
+                   help="an input as an expression of t, e.g. 'Vs=5*sin(2*pi*t)' (repeatable)")
+    outputs(x)
+    x.add_argument("--force", action="store_true", help="overwrite an existing PATH")
+    x.set_defaults(func=_export)
 
     m = command("models", "list the models that ship with the package")
     m.set_defaults(func=_models)

@@ -68,8 +68,8 @@ def exporter(fmt):
     except ModuleNotFoundError as exc:
         if exc.name != module:
             raise
-        raise ArgumentError(f"export format {fmt!r}: {module} is not in this installation of "
-                            "lineargraph") from None
+        raise ArgumentError(f"export format {fmt!r} needs {module}, which is not in this "
+                            "installation of lineargraph") from None
     return update_wrapper(partial(fn, **fixed), fn) if fixed else fn
 
 

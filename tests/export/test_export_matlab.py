@@ -6,11 +6,6 @@ Octave (Debian's ``octave`` package) is needed for the runs; without it
 these tests skip, saying so, unless ``LINEARGRAPH_REQUIRE_OCTAVE=1`` (set by
 ``.ci/run``), where they fail."""
 
-import os
-import pathlib
-import shutil
-import subprocess
-
 import numpy as np
 import pytest
 import sympy as sp
@@ -22,6 +17,7 @@ from lineargraph.export import to_matlab
 from lineargraph.export.hybrid import describe
 from lineargraph.export.matlab import matlab_names
 
+from helpers import ident, octave_cli, octave_eval, run_in_octave
 from test_export_hybrid import two_blocks
 
 RTOL, ATOL = 1e-10, 1e-12
@@ -29,42 +25,7 @@ RTOL, ATOL = 1e-10, 1e-12
 
 @pytest.fixture(scope="module")
 def octave():
-    exe = shutil.which("octave-cli") or shutil.which("octave")
-    if exe is None:
-        why = ("Octave is not installed (apt-get install octave): the exported MATLAB folders "
-               "are not run")
-        if os.environ.get("LINEARGRAPH_REQUIRE_OCTAVE") == "1":
-            pytest.fail(why + ", and LINEARGRAPH_REQUIRE_OCTAVE=1")
-        pytest.skip(why)
-    return exe
-
-
-def ident(folder):
-    (run,) = pathlib.Path(folder).glob("*_run.m")
-    return run.name[:-len("_run.m")]
-
-
-def octave_eval(octave, folder, code, timeout=600):
-    r = subprocess.run([octave, "-q", "--no-gui", "--norc", "--no-window-system", "--eval", code],
-                       cwd=folder, capture_output=True, text=True, timeout=timeout)
-    assert r.returncode == 0, r.stderr
-    return r.stdout
-
-
-def run_in_octave(octave, folder, t_end, rtol=RTOL, atol=ATOL):
-    """The exported driver's trajectory (t, states and outputs) and events,
-    read back from the CSV files it writes."""
-    i = ident(folder)
-    out = octave_eval(octave, folder, f"[t, x, y, ev, info] = {i}_run({t_end!r}, [], [], "
-                      f"struct('RelTol', {rtol!r}, 'AbsTol', {atol!r}, 'csv', 'out')); "
-                      "printf('%s %d\\n', info.solver, info.stiff);")
-    solver, stiff = out.split()[-2:]
-    X = np.loadtxt(pathlib.Path(folder) / "out_trajectory.csv", delimiter=",", skiprows=1,
-                   ndmin=2)
-    rows = (pathlib.Path(folder) / "out_events.csv").read_text().splitlines()
-    assert rows[0] == "t [s],element,kind"
-    events = [(float(a), b, c) for a, b, c in (r.split(",") for r in rows[1:])]
-    return X, events, solver, stiff == "1"
+    return octave_cli()
 
 
 def agree(octave, folder, obj, t_end, *, outputs=None, rtol=RTOL, atol=ATOL, min_events=0):
