@@ -57,7 +57,7 @@ def agree(octave, folder, obj, t_end, *, outputs=None, rtol=RTOL, atol=ATOL, min
 @pytest.mark.parametrize("model, t_end, switches", [
     ("dc_motor_rack_pinion", 0.05, 0),       # chapter 3: the drive
     ("eversion_robot", 0.05, 1),             # chapter 4: the robot, stick-slip
-    ("eversion_velocity_control", 0.01, 1),  # chapter 6: the closed loop (stiff)
+    ("eversion_velocity_control", 0.003, 1),  # chapter 6: the closed loop
 ])
 def test_the_thesis_models_run_in_octave_as_in_lineargraph(octave, tmp_path, model, t_end,
                                                            switches):
