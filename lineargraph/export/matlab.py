@@ -560,7 +560,7 @@ class _Writer:
             "  [te, k] = min(te); k = ie(k);",
             "  before = find(ts < te & ts >= t0);",
             "  ta = ts(before(end)); xa = xs(before(end), :).';",
-            "  [te, xe] = locate(f, g, k, ta, xa, te, t_end, rtol, atol);",
+            "  [te, xe] = locate(solver, f, g, k, ta, xa, te, t_end, rtol, atol);",
             "  t = [t; ts(before(2:end)); te]; x = [x; xs(before(2:end), :); xe.'];",
             "  modes = [modes; repmat({mode}, numel(before), 1)];",
             "  el = ceil(k / 2);",
@@ -585,24 +585,25 @@ class _Writer:
             "end",
             "end",
             "",
-            "function [tb, xb] = locate(f, g, k, ta, xa, te, t_end, rtol, atol)",
+            "function [tb, xb] = locate(solver, f, g, k, ta, xa, te, t_end, rtol, atol)",
             "% The zero of guard k between ta (before the event) and the solver's event time",
-            "% te, by the Illinois method, the states integrated from ta with ode45.",
+            "% te, by the Illinois method, the states integrated from ta by the solver.",
             "o = odeset('RelTol', rtol, 'AbsTol', atol);",
             "ga = guard(g, k, ta, xa);",
-            "tb = te; xb = advance(f, ta, xa, tb, o); gb = guard(g, k, tb, xb);",
+            "xe = advance(solver, f, ta, xa, te, o);",
+            "tb = te; xb = xe; gb = guard(g, k, tb, xb);",
             "grow = 0;",
-            "while gb > 0 && tb < t_end && grow < 60",
+            "while gb > 0 && tb < t_end && grow < 60  % the zero is past te: bracket it",
             "  tb = min(t_end, tb + max(te - ta, 1e-12) * 2 ^ grow); grow = grow + 1;",
-            "  xb = advance(f, ta, xa, tb, o); gb = guard(g, k, tb, xb);",
+            "  xb = advance(solver, f, ta, xa, tb, o); gb = guard(g, k, tb, xb);",
             "end",
-            "if gb > 0, return; end",
+            "if gb > 0, tb = te; xb = xe; return; end  % no zero found: the solver's event",
             "lo = ta; glo = ga; side = 0;",
             "for it = 1:100",
             "  if tb - lo <= 4 * eps(max(1, abs(tb))), break; end",
             "  tc = tb - gb * (tb - lo) / (gb - glo);",
             "  if ~(tc > lo && tc < tb), tc = (lo + tb) / 2; end",
-            "  xc = advance(f, ta, xa, tc, o); gc = guard(g, k, tc, xc);",
+            "  xc = advance(solver, f, ta, xa, tc, o); gc = guard(g, k, tc, xc);",
             "  if gc > 0",
             "    lo = tc; glo = gc;",
             "    if side == -1, gb = gb / 2; end",
@@ -616,9 +617,9 @@ class _Writer:
             "end",
             "end",
             "",
-            "function x1 = advance(f, ta, xa, t1, o)",
+            "function x1 = advance(solver, f, ta, xa, t1, o)",
             "if t1 <= ta, x1 = xa; return; end",
-            "[~, xs] = ode45(f, [ta, t1], xa, o);",
+            "[~, xs] = feval(solver, f, [ta, t1], xa, o);",
             "x1 = xs(end, :).';",
             "end",
             "",
@@ -629,7 +630,7 @@ class _Writer:
             "",
             "function write_csv(prefix, t, x, y, events)",
             "fid = fopen([prefix, '_trajectory.csv'], 'w');",
-            f"fprintf(fid, '%s\\n', '{','.join(['t [s]'] + [f'{q.name} [{q.unit}]' if q.unit else q.name for q in (*d.states, *d.outputs)])}');",
+            f"fprintf(fid, '%s\\n', '{self.csv_header()}');",
             "fprintf(fid, [repmat('%.17g,', 1, size(x, 2) + size(y, 2)), '%.17g\\n'], [t, x, y].');",
             "fclose(fid);",
             "fid = fopen([prefix, '_events.csv'], 'w');",
@@ -641,6 +642,14 @@ class _Writer:
             "end",
         ]
         return lines
+
+    def csv_header(self):
+        """The trajectory CSV's header: ``t [s]``, each state and output with
+        its unit (a name with a comma quoted)."""
+        cols = ["t [s]"] + [f"{q.name} [{q.unit}]" if q.unit else q.name
+                            for q in (*self.d.states, *self.d.outputs)]
+        cols = [f'"{c}"' if "," in c else c for c in cols]
+        return ",".join(cols).replace("'", "''")
 
     def contents(self):
         i, d = self.id, self.d

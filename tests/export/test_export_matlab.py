@@ -84,8 +84,12 @@ def test_the_driver_calls_a_long_run_of_the_drive_stiff(octave, tmp_path):
 
 def test_two_friction_elements_stick_and_slip_in_octave(octave, tmp_path):
     """Four modes, break-away in both directions, outputs in every mode."""
-    _, events, _, _ = agree(octave, tmp_path / "m", two_blocks(), 6.0,
-                            outputs=["U_m1 - U_m2", "F_k*U_m1"], min_events=8)
+    folder, events, _, _ = agree(octave, tmp_path / "m", two_blocks(), 6.0,
+                                 outputs=["U_m1 - U_m2", "F_k*U_m1", "Max(U_m1, U_m2)"],
+                                 min_events=8)
+    header = (folder / "out_trajectory.csv").read_text().splitlines()[0]
+    assert header == ('t [s],U_m1 [m/s],U_m2 [m/s],F_k [N],U_m1 - U_m2,F_k*U_m1,'
+                      '"Max(U_m1, U_m2)"')
     assert {k for _, _, k in events} == {"stop", "break+", "break-"}
     assert {e for _, e, _ in events} == {"Fg", "Fr"}
 
