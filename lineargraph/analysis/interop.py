@@ -268,7 +268,7 @@ def to_sympy(model, kind="ss", params=None, *, inputs=None, outputs=None):
     >>> to_sympy(s, "tf")
     TransferFunction(1, C*R*s + 1, s)
     >>> to_sympy(s, "tf", params={"C": 0.25}).to_expr()
-    1.0/(0.5*s + 1.0)
+    2.0/(1.0*s + 2.0)
     >>> to_sympy(s).A
     Matrix([[-1/(C*R)]])
     """

@@ -280,8 +280,8 @@ def transfer_matrix(model, *, params=None, inputs=None, outputs=None, values=Non
     >>> m = sy.state_model(outputs=["V_C"])
     >>> transfer_matrix(m), transfer_matrix(lti(m))
     (Matrix([[1/(C*R*s + 1)]]), Matrix([[1/(s + 1)]]))
-    >>> transfer_matrix(m, params={"C": 0.1}, exact=True)
-    Matrix([[5/(s + 5)]])
+    >>> transfer_matrix(m, params={"C": 0.25}, exact=True)
+    Matrix([[2/(s + 2)]])
     """
     params = params_alias("transfer_matrix", params, values)
     if isinstance(model, LTI):
