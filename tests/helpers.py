@@ -48,3 +48,98 @@ def one_error_line(capsys, *names):
 
 def same(a, b):
     return sp.simplify(sp.sympify(a) - sp.sympify(b)) == 0
+
+
+def stored_energy(system, element, model):
+    """The energy stored in storage ``element`` of ``system`` as an
+    expression of the states and inputs of ``model`` (from its
+    ``observed``): ``p a^2/2`` (A-type), ``p f^2/2`` (inductor,
+    inertance), ``f^2/(2 k)`` (spring), and for nonlinear storage the
+    integral of its law, ``W(e) = int_0^e phi``, at its energy variable
+    (its state, or for dependent storage the inverse of its law at its
+    across or through variable)."""
+    import lineargraph as lg
+    from lineargraph.core.elements import KINDS
+
+    el = system.elements[element]
+    (b,) = el.branches
+    dom = lg.DOMAINS[system.branch(b)[2]["domain"]]
+    a = model.observed[sp.Symbol(dom.across_name(b))]
+    f = model.observed[sp.Symbol(dom.through_name(b))]
+    if el.state is not None:
+        e, z = sp.Symbol(el.state), sp.Dummy("z")
+        W = sp.integrate(el.law[1].xreplace({e: z}), (z, 0, e))
+        if b in model.tree.dependent:
+            x = a if el.kind.name == "nonlinear_A" else f
+            W = W.xreplace({e: el.kind.law.inverse(el, z).xreplace({z: x})})
+        return W
+    p = el.param
+    if el.etype.value == "A":
+        return p * a ** 2 / 2
+    if KINDS[el.kind.name].inverse:  # spring: df/dt = k a
+        return f ** 2 / (2 * p)
+    return p * f ** 2 / 2
+
+
+def energy_terms(system, model):
+    """(stored, dissipated power, supplied power, total branch power) as
+    sympy expressions of states and inputs, from ``model.observed``: the
+    stored energy of every storage element (:func:`stored_energy`,
+    dependent storage included), the power ``a*f`` of the D-type branches,
+    ``-a*f`` of the sources, and the sum of ``a*f`` over every branch."""
+    import lineargraph as lg
+
+    obs = model.observed
+    stored, p_diss, p_sup, total = (sp.Integer(0),) * 4
+    for u, v, k, d in system.graph.edges(keys=True, data=True):
+        dom = lg.DOMAINS[d["domain"]]
+        power = obs[sp.Symbol(dom.across_name(k))] * obs[sp.Symbol(dom.through_name(k))]
+        total += power
+        et = d["etype"]
+        if et in ("A", "T"):
+            stored += stored_energy(system, d["element"], model)
+        elif et == "D":
+            p_diss += power
+        elif et in ("SA", "ST"):
+            p_sup -= power
+    return stored, p_diss, p_sup, total
+
+
+def energy_balance_error(system, model, values, inputs, x0, t_end, n=41):
+    """The largest ``|stored(t) - stored(0) + dissipated(t) - supplied(t)|``
+    (relative to the energies' scale) on a trajectory of ``model``: its
+    state equations integrated with the dissipated and supplied powers
+    (scipy ``solve_ivp``, DOP853, rtol 1e-11), ``values`` the parameters
+    (symbol to number), ``inputs`` the inputs (symbol to an expression of
+    ``t``).  Also returns the smallest dissipated energy seen (never
+    negative for a passive system)."""
+    import numpy as np
+    from scipy.integrate import solve_ivp
+
+    from lineargraph.core.classification import t as T
+
+    stored, p_diss, p_sup, _ = energy_terms(system, model)
+    sub = {**values, **inputs}
+    xs = list(model.states)
+    f_rhs = sp.lambdify((T, xs), [e.xreplace(sub) for e in model.rhs], "numpy")
+    f_diss = sp.lambdify((T, xs), p_diss.xreplace(sub), "numpy")
+    f_sup = sp.lambdify((T, xs), p_sup.xreplace(sub), "numpy")
+    f_stored = sp.lambdify((T, xs), stored.xreplace(sub), "numpy")
+
+    def rhs(t, y):
+        x = y[:-2]
+        return [*f_rhs(t, x), f_diss(t, x), f_sup(t, x)]
+
+    sol = solve_ivp(rhs, (0.0, t_end), [*x0, 0.0, 0.0], method="DOP853", rtol=1e-11,
+                    atol=1e-13, dense_output=True)
+    assert sol.success, sol.message
+    e0 = float(f_stored(0.0, x0))
+    worst, least = 0.0, 0.0
+    for t in np.linspace(0, t_end, n):
+        y = sol.sol(t)
+        e = float(f_stored(t, y[:-2]))
+        diss, sup = y[-2], y[-1]
+        scale = max(1.0, abs(e0), abs(diss), abs(sup))
+        worst = max(worst, abs(e - e0 + diss - sup) / scale)
+        least = min(least, diss)
+    return worst, least

@@ -119,6 +119,19 @@ KWARGS_CALLS = {
         lambda kw: lg.System().add("resistor", "R", "a", "b", **kw),
     "lineargraph.core.system.System.nonlinear":
         lambda kw: lg.System().nonlinear("d", "v", domain="translational", through="a", **kw),
+    "lineargraph.core.system.System.nonlinear_storage":
+        lambda kw: lg.System().nonlinear_storage("k", "v", type="T", domain="translational",
+                                                 law="x", **kw),
+    "lineargraph.core.system.System.nonlinear_spring":
+        lambda kw: lg.System().nonlinear_spring("k", "v", force="x", **kw),
+    "lineargraph.core.system.System.nonlinear_torsional_spring":
+        lambda kw: lg.System().nonlinear_torsional_spring("k", "w", torque="theta", **kw),
+    "lineargraph.core.system.System.nonlinear_inductor":
+        lambda kw: lg.System().nonlinear_inductor("L", "a", current="lambda_L", **kw),
+    "lineargraph.core.system.System.nonlinear_capacitor":
+        lambda kw: lg.System().nonlinear_capacitor("C", "a", voltage="q", **kw),
+    "lineargraph.core.system.System.nonlinear_tank":
+        lambda kw: lg.System().nonlinear_tank("tank", "p", pressure="V", **kw),
     "lineargraph.core.system.System.across_source":
         lambda kw: lg.System().across_source("Vs", "a", domain="electrical", **kw),
     "lineargraph.core.system.System.through_source":
@@ -398,6 +411,9 @@ def test_parameters_are_documented(qualname):
 VALUES_NOT_OVERRIDES = {
     "lineargraph.core.system.System.set_values": "sets the system's own stored values",
     "lineargraph.core.system.System.nonlinear": "the element declaration's values",
+    **{f"lineargraph.core.system.System.{m}": "the element declaration's values"
+       for m in ("nonlinear_storage", "nonlinear_spring", "nonlinear_torsional_spring",
+                 "nonlinear_inductor", "nonlinear_capacitor", "nonlinear_tank")},
     "lineargraph.core.generators.rlc_ladder": "how to choose the stored values",
     "lineargraph.core.generators.msd_chain": "how to choose the stored values",
     "lineargraph.analysis.design.with_values": "the copy's stored values",

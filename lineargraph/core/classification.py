@@ -21,7 +21,7 @@ Examples
 (1, 3, 3, 2)
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from types import MappingProxyType
 
 import sympy as sp
@@ -100,6 +100,13 @@ class Variables:
     inputs : tuple of sympy.Symbol
         One per source, named after it.
     counts : Counts
+    energy : mapping
+        The branch of every nonlinear storage element to its energy
+        variable's symbol (its state when it is not dependent storage).
+    tracked : tuple of (sympy.Symbol, str)
+        The tracked states (:meth:`lineargraph.System.track`) and the
+        branch whose across variable each integrates; states after
+        ``states``.
     """
 
     across: MappingProxyType
@@ -111,9 +118,14 @@ class Variables:
     inputs: tuple
     input_branches: tuple
     counts: Counts
+    energy: MappingProxyType = field(default_factory=lambda: MappingProxyType({}))
+    tracked: tuple = ()
 
     def energy_variable(self, branch, etype):
-        """The across symbol of an A-type branch, the through of a T-type."""
+        """The across symbol of an A-type branch, the through of a T-type
+        (a nonlinear storage element's: its energy variable)."""
+        if branch in self.energy:
+            return self.energy[branch]
         return self.across[branch] if etype is EnergyType.A else self.through[branch]
 
 
@@ -139,7 +151,10 @@ def variables(system, tree=None):
     in_tree = set(tree.tree)
     primary = tuple(across[b] if b in in_tree else through[b] for b in order)
     secondary = tuple(through[b] if b in in_tree else across[b] for b in order)
-    states = tuple(across[b] if tree.etypes[b] is EnergyType.A else through[b] for b in tree.states)
+    energy = {el.branches[0]: sp.Symbol(el.state) for el in system.elements.values()
+              if el.state is not None}
+    states = tuple(energy[b] if b in energy else across[b] if tree.etypes[b] is EnergyType.A
+                   else through[b] for b in tree.states)
     src = [b for b in order if tree.etypes[b].is_source]
     inputs = tuple(sp.Symbol(system.graph.edges[(*tree.ends[b], b)]["element"]) for b in src)
     n_sa = sum(tree.etypes[b] is EnergyType.ACROSS_SOURCE for b in order)
@@ -153,5 +168,7 @@ def variables(system, tree=None):
                     order=len(states), n_elemental=B - n_sa - n_st,
                     n_continuity=len(tree.tree) - n_sa, n_compatibility=len(tree.links) - n_st,
                     n_tree=len(tree.tree), n_links=len(tree.links))
+    tracked = tuple((sp.Symbol(x), b) for x, b in system.tracked.items())
     return Variables(MappingProxyType(across), MappingProxyType(through), primary, secondary,
-                     states, tuple(tree.states), inputs, tuple(src), counts)
+                     states, tuple(tree.states), inputs, tuple(src), counts,
+                     MappingProxyType(energy), tracked)

@@ -70,7 +70,8 @@ from ..exceptions import ParameterError
 if TYPE_CHECKING:
     import sympy as sp
 
-__all__ = ["EnergyType", "ElementKind", "KINDS", "Element", "Friction", "PRIORITY"]
+__all__ = ["EnergyType", "ElementKind", "KINDS", "Element", "Friction", "PRIORITY",
+           "ENERGY_VARIABLES"]
 
 
 class EnergyType(Enum):
@@ -184,6 +185,12 @@ KINDS = {
         _k("thermal_resistance", "thermal", D, False, "K/W", "thermal resistance Rt: Theta = Rt q"),
         _k("nonlinear", None, D, False, None, "nonlinear dissipator: f = g(a) or a = h(f)",
            laws.NONLINEAR),
+        _k("nonlinear_A", None, A, False, None,
+           "nonlinear A-type storage: de/dt = f, a = phi(e) (e: charge, momentum, volume, heat)",
+           laws.NONLINEAR_A),
+        _k("nonlinear_T", None, T, False, None,
+           "nonlinear T-type storage: de/dt = a, f = phi(e) (e: flux linkage, displacement, "
+           "angle, pressure momentum)", laws.NONLINEAR_T),
         _k("across_source", None, EnergyType.ACROSS_SOURCE, False, None, "ideal across source: a = u(t)"),
         _k("through_source", None, EnergyType.THROUGH_SOURCE, False, None, "ideal through source: f = u(t)"),
         _k("transformer", None, EnergyType.TRANSFORMER, False, None, "a1 = N a2, f2 = -N f1"),
@@ -198,6 +205,25 @@ KINDS = {
 }
 assert all(k.domain is None or k.domain in DOMAINS for k in KINDS.values())
 assert all(d in DOMAINS for k in KINDS.values() for d in k.domains or ())
+
+
+#: The energy variable of a storage element by domain and energy type
+#: (``"A"``: the integral of the through variable, ``"T"``: of the across
+#: variable): ``(prefix of its state symbol, name, SI unit)``; a nonlinear
+#: storage element's state is ``prefix_name`` (:meth:`lineargraph.System.nonlinear_storage`),
+#: and its law is written in ``prefix`` or that name.
+ENERGY_VARIABLES = {
+    ("electrical", "A"): ("q", "charge", "C"),
+    ("electrical", "T"): ("lambda", "flux linkage", "Wb"),
+    ("translational", "A"): ("p", "momentum", "kg*m/s"),
+    ("translational", "T"): ("x", "displacement", "m"),
+    ("rotational", "A"): ("h", "angular momentum", "kg*m^2/s"),
+    ("rotational", "T"): ("theta", "angle", "rad"),
+    ("fluid", "A"): ("V", "volume", "m^3"),
+    ("fluid", "T"): ("Gamma", "pressure momentum", "Pa*s"),
+    ("thermal", "A"): ("H", "heat", "J"),
+}
+assert {d for d, _ in ENERGY_VARIABLES} == set(DOMAINS)
 
 
 def friction_number(element, what, v, positive=False):
@@ -352,6 +378,12 @@ class Element:
         For a piston: its area symbol (``param`` is the modulus ``1/area``).
     friction : Friction or None
         For a friction element: its friction data.
+    state : str or None
+        For a nonlinear storage element: the name of its state, the
+        energy variable its law ``("storage", phi)`` is written in.
+    modulated : bool
+        For a two-port: True when its modulus may be an expression of
+        states and inputs (a modulated transformer or gyrator, MTF/MGY).
     """
 
     name: str
@@ -362,6 +394,8 @@ class Element:
     law: tuple[str, sp.Expr] | None = None
     area: sp.Symbol | None = None
     friction: Friction | None = None
+    state: str | None = None
+    modulated: bool = False
 
     @property
     def etype(self) -> EnergyType:

@@ -108,7 +108,9 @@ class EquationSet:
 
 
 def _symbol(v, var):
-    sym = (v.across if var.which in ("a", "da") else v.through)[var.branch]
+    w = var.which
+    sym = (v.energy if w in ("e", "de") else v.across if w in ("a", "da") else v.through)[
+        var.branch]
     return derivative_symbol(sym) if var.is_derivative else sym
 
 

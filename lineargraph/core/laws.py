@@ -15,7 +15,9 @@ law object (:attr:`ElementKind.law`).  A law object gives
 
 A variable is named by a :class:`Var`: ``Var("a", b)`` / ``Var("f", b)``
 the across / through variable of branch ``b``, ``Var("da", b)`` /
-``Var("df", b)`` their time derivatives.  A linear causal equation is a sum
+``Var("df", b)`` their time derivatives; ``Var("e", b)`` / ``Var("de", b)``
+the energy variable of a nonlinear storage element (its state: charge,
+momentum, volume, flux linkage, displacement, angle) and its derivative.  A linear causal equation is a sum
 of terms ``(coefficient, Var)``, the coefficient computed from the
 element's parameter ``p`` by plain arithmetic, so it is a sympy expression
 when ``p`` is the parameter symbol and a float when ``p`` is its value.  A
@@ -39,6 +41,10 @@ nonlinear, through  ``f = g(a)``        ``0 = f - g(a)`` for ``a`` /
                                         ``f = g(a)``
 nonlinear, across   ``a = h(f)``        ``a = h(f)`` /
                                         ``0 = a - h(f)`` for ``f``
+:data:`NONLINEAR_A` ``de/dt = f``,      state ``de/dt = f``, ``a = phi(e)`` /
+                    ``a = phi(e)``      dependent ``f = de/dt``, ``e = phi^-1(a)``
+:data:`NONLINEAR_T` ``de/dt = a``,      dependent ``a = de/dt``, ``e = phi^-1(f)`` /
+                    ``f = phi(e)``      state ``de/dt = a``, ``f = phi(e)``
 :data:`TRANSFORMER` ``a1 = N a2``,      port 1 in the tree: ``a1 = N a2``,
                     ``f2 = -N f1``      ``f2 = -N f1``; port 2 in the tree:
                                         ``a2 = a1/N``, ``f1 = -f2/N``
@@ -65,14 +71,18 @@ from typing import NamedTuple
 
 import sympy as sp
 
+from ..exceptions import ModelError
+
 __all__ = ["Var", "CausalEquation", "Law", "LinearOnePort", "NonlinearDissipator",
-           "Transformer", "Gyrator", "CAPACITIVE", "INDUCTIVE", "STIFFNESS", "RESISTIVE",
-           "CONDUCTIVE", "NONLINEAR", "TRANSFORMER", "GYRATOR"]
+           "NonlinearStorage", "Transformer", "Gyrator", "CAPACITIVE", "INDUCTIVE",
+           "STIFFNESS", "RESISTIVE", "CONDUCTIVE", "NONLINEAR", "NONLINEAR_A", "NONLINEAR_T",
+           "TRANSFORMER", "GYRATOR"]
 
 
 class Var(NamedTuple):
-    """A branch variable: ``which`` is ``"a"``, ``"f"`` (across, through) or
-    ``"da"``, ``"df"`` (their time derivatives); ``branch`` the branch key.
+    """A branch variable: ``which`` is ``"a"``, ``"f"`` (across, through),
+    ``"e"`` (a nonlinear storage element's energy variable) or ``"da"``,
+    ``"df"``, ``"de"`` (their time derivatives); ``branch`` the branch key.
 
     >>> Var("da", "C").derivative_of
     Var(which='a', branch='C')
@@ -83,7 +93,7 @@ class Var(NamedTuple):
 
     @property
     def is_derivative(self):
-        return self.which in ("da", "df")
+        return self.which in ("da", "df", "de")
 
     @property
     def derivative_of(self):
@@ -115,6 +125,11 @@ class CausalEquation:
         ``"state"`` (a state's derivative from its elemental law),
         ``"dependent"`` (a dependent storage element's primary variable, from
         the derivative of its energy variable) or ``"algebraic"``.
+    energy : sympy.Expr or None
+        For a ``"dependent"`` equation whose energy variable is not the
+        plain variable its derivative term names (nonlinear storage): the
+        energy variable in the branch symbols of ``symbols`` (the inverse
+        of its law, ``e = phi^-1(a)``).
 
     Examples
     --------
@@ -130,10 +145,20 @@ class CausalEquation:
     symbols: tuple = ()
     implicit: bool = False
     role: str = "algebraic"
+    energy: object = None
 
     @property
     def linear(self):
         return self.terms is not None
+
+    def energy_value(self, value):
+        """The energy variable of a ``"dependent"`` equation with every
+        variable replaced by ``value(var)``: its ``energy`` expression, or
+        the variable whose derivative its one term is."""
+        if self.energy is None:
+            ((_, d),) = self.terms
+            return value(d.derivative_of)
+        return self.energy.xreplace({s: value(v) for s, v in self.symbols})
 
     def rhs(self, value):
         """The right-hand side with every variable replaced by ``value(var)``
@@ -273,6 +298,84 @@ class NonlinearDissipator(Law):
 
 #: Nonlinear dissipator (kind ``nonlinear``).
 NONLINEAR = NonlinearDissipator()
+
+
+class NonlinearStorage(Law):
+    """Nonlinear storage: the element's energy variable ``e`` is its state
+    (an A-type element's ``e = integral of f``: charge, momentum, volume,
+    heat; a T-type's ``e = integral of a``: flux linkage, displacement,
+    angle, pressure momentum), and its law, given per element
+    (:attr:`Element.law`, ``("storage", phi)`` written in the state symbol
+    :attr:`Element.state`), is ``a = phi(e)`` (A-type) or ``f = phi(e)``
+    (T-type).
+
+    Placed as a state (an A-type tree branch, a T-type link) it gives
+    ``de/dt = f`` (``a``) and its primary variable ``a = phi(e)``
+    (``f = phi(e)``).  Placed as dependent storage it gives its primary
+    variable ``f = de/dt`` (``a = de/dt``) with the energy variable
+    ``e = phi^-1(a)`` (``phi^-1(f)``): the inverse of its law, which must be
+    unique (a :class:`~lineargraph.exceptions.ModelError` naming the
+    element otherwise).
+
+    >>> import lineargraph as lg
+    >>> s = lg.System(); s.force_source("F", "v"); s.mass("m", "v")
+    >>> s.nonlinear_spring("k", "v", force="k1*x + k3*x**3")
+    >>> el, v = s.elements["k"], s.variables()
+    >>> [str(c) for c in NONLINEAR_T.causal(el.branches, (False,), None, el, v.across, v.through)]
+    ['de(k) = a(k)', 'f(k) = e(k)**3*k3 + e(k)*k1']
+    """
+
+    linear = False
+
+    def __init__(self, etype):
+        self.etype = etype
+        self.name = f"nonlinear storage {etype}"
+
+    def causal(self, branches, in_tree, p, element=None, across=None, through=None):
+        (b,), (tb,) = branches, in_tree
+        own, other = ("a", "f") if self.etype == "A" else ("f", "a")
+        e = sp.Symbol(element.state)
+        syms = ((e, Var("e", b)),)
+        if tb == (self.etype == "A"):  # a state
+            return (CausalEquation(Var("de", b), ((1, Var(other, b)),), role="state"),
+                    CausalEquation(Var(own, b), expr=element.law[1], symbols=syms))
+        x = (across if own == "a" else through)[b]
+        inverse = self.inverse(element, x)
+        return (CausalEquation(Var(other, b), ((1, Var("de", b)),), role="dependent",
+                               energy=inverse, symbols=((x, Var(own, b)),)),)
+
+    def inverse(self, element, x):
+        """The energy variable of ``element`` as a function of ``x`` (its
+        across or through symbol), the unique solution of its law; a
+        :class:`ModelError` naming the element when there is none or several."""
+        e = sp.Symbol(element.state)
+        law = element.law[1]
+        var = "across" if self.etype == "A" else "through"
+        try:
+            sols = sp.solve(sp.Eq(x, law), e, dict=True)
+        except (NotImplementedError, ValueError, TypeError):
+            sols = None
+        if sols:  # the variables are real: a branch through the complex plane is none
+            sols = [d for d in sols if not d.get(e, sp.I).has(sp.I)]
+        if not sols or len(sols) != 1 or e not in sols[0]:
+            found = "no" if not sols else f"{len(sols)}"
+            raise ModelError(
+                f"nonlinear storage element {element.name!r}: the normal tree makes it dependent "
+                f"storage, which needs its energy variable {e} as a function of its {var} "
+                f"variable {x}, but its law {x} = {law} is not invertible (sympy finds {found} "
+                "real solutions); give the other storage element on its loop or cut-set a series "
+                "dissipator, or a law with a unique inverse")
+        return sols[0][e]
+
+    def elemental(self, branches, p, element, value):
+        tb = self.etype == "A"  # the state placement
+        return tuple(_eq(c, value) for c in self.causal(branches, (tb,), p, element))
+
+
+#: Nonlinear A-type storage (kind ``nonlinear_A``): ``de/dt = f``, ``a = phi(e)``.
+NONLINEAR_A = NonlinearStorage("A")
+#: Nonlinear T-type storage (kind ``nonlinear_T``): ``de/dt = a``, ``f = phi(e)``.
+NONLINEAR_T = NonlinearStorage("T")
 
 
 class Transformer(Law):

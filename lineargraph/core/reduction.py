@@ -364,7 +364,7 @@ def _derive(system, eqs, outputs, constant_inputs=frozenset()):
             continue
         if c.role == "dependent":
             ((_, d),) = c.terms
-            dsym[c.target.branch] = (eqs.symbol(d), d.derivative_of, name)
+            dsym[c.target.branch] = (eqs.symbol(d), c, name)
         unknown[eqs.symbol(c.target)] = ("i" if c.implicit else "x", c.rhs(value), name)
 
     sol = _solve_algebraic(unknown, known, system)
@@ -375,6 +375,10 @@ def _derive(system, eqs, outputs, constant_inputs=frozenset()):
     xs = list(v.states)
     us = list(v.inputs)
     h = {x: sub(state_rhs[x]) for x in xs}
+    for x, b in v.tracked:  # a tracked state: the integral of its branch's across variable
+        xs.append(x)
+        h[x] = sub(A_expr[b])
+    _check_states_used(system, v, xs)
 
     # dependent storage
     if dsym:
@@ -383,8 +387,12 @@ def _derive(system, eqs, outputs, constant_inputs=frozenset()):
         udots = {u: sp.Integer(0) if u.name in constant_inputs else derivative_symbol(u)
                  for u in us}
         cons = []
-        for D, energy, name in dsym.values():
-            g = sub(value(energy))
+        for D, c, name in dsym.values():
+            # the energy variable in states and inputs; its derivative by the chain
+            # rule over every state it depends on (a modulated two-port's modulus
+            # brings the tracked states in: the state-dependent term of the
+            # reflected storage)
+            g = sub(c.energy_value(value))
             for Dk in sorted(g.free_symbols & set(Ds), key=lambda d: d.name):
                 # a derivative may appear only in terms that cancel (two parallel
                 # ports of a transformer and a gyrator): then g does not depend on it
@@ -423,7 +431,8 @@ def _derive(system, eqs, outputs, constant_inputs=frozenset()):
     params -= {derivative_symbol(u) for u in us}
     input_values = source_values(system, [u.name for u in us], system.values)
     model = StateModel(
-        name=system.name, states=tuple(xs), state_branches=tuple(tree.states), inputs=tuple(us),
+        name=system.name, states=tuple(xs),
+        state_branches=tuple(tree.states) + tuple(b for _, b in v.tracked), inputs=tuple(us),
         parameters=tuple(sorted(params, key=lambda s: s.name)), rhs=rhs, outputs=(),
         output_exprs=(), observed=observed,
         values=MappingProxyType({k: val for k, val in system.values.items()
@@ -433,6 +442,31 @@ def _derive(system, eqs, outputs, constant_inputs=frozenset()):
     if outputs:
         model = model.with_outputs(outputs)
     return model
+
+
+def _check_states_used(system, v, xs):
+    """Refuse a modulus or a storage law that uses the energy variable of a
+    nonlinear storage element the normal tree makes dependent (so it is no
+    state): a :class:`ModelError` naming the element."""
+    missing = set(v.energy.values()) - set(xs)
+    if not missing:
+        return
+    owner = {sp.Symbol(el.state): name for name, el in system.elements.items()
+             if el.state is not None}
+    for name, el in system.elements.items():
+        used = set()
+        if el.modulated:
+            used |= el.param.free_symbols
+        if el.state is not None:
+            used |= el.law[1].free_symbols - {sp.Symbol(el.state)}
+        bad = sorted(used & missing, key=str)
+        if bad:
+            what = "modulus" if el.modulated else "law"
+            raise ModelError(
+                f"element {name!r}: its {what} uses {bad[0]}, the energy variable of "
+                f"nonlinear storage element {owner[bad[0]]!r}, which the normal tree makes "
+                "dependent storage, so it is not a state; keep that element in its state "
+                "placement (keep_in_tree / keep_in_links) or track the integral instead")
 
 
 def _solve_algebraic(eqs, known, system):

@@ -24,14 +24,18 @@ two-port's port 1):
 
 ``param``    the parameter as an expression string (None for sources)
 ``value``    for a source, its value as an expression string (or None)
-``law``      for a nonlinear dissipator, ``"through"`` or ``"across"``
+``law``      for a nonlinear dissipator, ``"through"`` or ``"across"``; for
+             nonlinear storage ``"storage"``
 ``law_expr`` the nonlinear law as an expression string
+``state``    for nonlinear storage, the name of its state (energy variable)
+``modulated`` for a modulated transformer or gyrator, ``True``
 ``area``     for a piston, the name of its area symbol (``param`` is ``1/area``)
 ``friction`` for a friction element, its data ``{"Fs", "Bv", "vs", "smooth"}``
 
 Node attribute ``domain`` holds each node's domain name.  Graph attribute
 ``name`` is the system's name, ``units`` its declared units
-(:func:`lineargraph.units.declare`); the parameter values, reference nodes
+(:func:`lineargraph.units.declare`), ``tracked`` its tracked states
+(:meth:`System.track`: state name to branch key); the parameter values, reference nodes
 and tree requests are attributes of the :class:`System`.
 
 Examples
@@ -62,7 +66,7 @@ import networkx as nx
 import sympy as sp
 
 from .domains import DOMAINS, domain_of_ground, get_domain
-from .elements import KINDS, Element, EnergyType, Friction, friction_number
+from .elements import ENERGY_VARIABLES, KINDS, Element, EnergyType, Friction, friction_number
 from ..exceptions import (ElementError, LineargraphError, ParameterError, ParseError,
                           TopologyError, UnitError)
 from .parsing import FUNCTIONS, IDENTIFIER, REFUSED_NAMES, expr_text, parse_expr, to_expr
@@ -90,17 +94,19 @@ FORMAT = "lineargraph-system"
 #: The versions of the saved format this package reads (it writes the last).
 VERSIONS = (1,)
 #: Element data fields of an edge (on the element's first branch).
-_DATA_FIELDS = ("param", "value", "law", "law_expr", "area", "friction")
+_DATA_FIELDS = ("param", "value", "law", "law_expr", "area", "friction", "state", "modulated")
 #: The element data fields a saved element may have, by kind or energy type
 #: (``piston_area``: older files' piston, a gyrator; ``friction``: older
 #: files' friction element, a through source).
 _KIND_FIELDS = {
     "nonlinear": {"law", "law_expr"}, "friction": {"value", "friction"},
-    "through_source": {"value", "friction"}, "gyrator": {"param", "area", "piston_area"},
+    "nonlinear_A": {"law", "law_expr", "state"}, "nonlinear_T": {"law", "law_expr", "state"},
+    "through_source": {"value", "friction"},
+    "gyrator": {"param", "area", "piston_area", "modulated"},
     "piston": {"param", "area", "piston_area"},
     EnergyType.ACROSS_SOURCE: {"value"}, EnergyType.THROUGH_SOURCE: {"value"},
     EnergyType.A: {"param"}, EnergyType.T: {"param"}, EnergyType.D: {"param"},
-    EnergyType.TRANSFORMER: {"param"}, EnergyType.GYRATOR: {"param"},
+    EnergyType.TRANSFORMER: {"param", "modulated"}, EnergyType.GYRATOR: {"param", "modulated"},
 }
 
 _GROUNDED = {"mass", "inertia", "fluid_capacitance", "thermal_capacitance"}
@@ -241,14 +247,39 @@ def _claims(name, kind, branches, data):
         else:  # unknown domain: every name its variables may get
             out += [(f"{x}_{key}", "branch", "branch variable name" + port)
                     for x in _BRANCH_LETTERS]
+    state = data.get("state")
+    if state is not None:  # nonlinear storage: its state, and a law that may use others
+        out.append((state, "state", "state (energy variable)"))
     for field, skip in (("param", ()), ("law_expr", _LAW_VARIABLES), ("value", ("t",))):
         text = data.get(field)
         if text is not None:
-            out += [(sym, "parameter", "parameter symbol") for sym in _symbol_names(text)
-                    if sym not in skip]
+            # a modulated two-port's modulus and a storage law may use states and inputs
+            role, phrase = (("modulus", "modulus symbol") if data.get("modulated") else
+                            ("modulus", "law symbol") if state is not None and field == "law_expr"
+                            else ("parameter", "parameter symbol"))
+            out += [(sym, role, phrase) for sym in _symbol_names(text)
+                    if sym not in skip and sym != state]
     if kind == "friction":
         out += [(n, "friction", "friction parameter") for n in Friction.symbol_names(name)]
     return out
+
+
+#: The roles a modulus or storage-law symbol may share a name with: it is a
+#: parameter, a state (tracked, or a nonlinear storage element's) or an input.
+_MODULUS_SHARES = {"modulus", "parameter", "state", "input"}
+
+
+def _clash_hint(role1, role2):
+    """What to do about a clash of the roles ``role1`` and ``role2``."""
+    roles = {role1, role2}
+    if roles == {"parameter", "state"}:
+        return ("; a two-port's modulus that depends on a state needs modulated=True, and "
+                "a state is no parameter")
+    if "modulus" in roles:
+        return ("; a modulus or storage law may use states, inputs and parameters, and a "
+                "branch variable is none of these (System.track makes the integral of an "
+                "across variable a state)")
+    return ""
 
 
 def _shareable(role1, owner1, role2, owner2, params):
@@ -257,6 +288,8 @@ def _shareable(role1, owner1, role2, owner2, params):
     element's own (``params``: the owners that claim it as a parameter)."""
     roles = {role1, role2}
     if roles == {"parameter"}:
+        return True
+    if "modulus" in roles and roles <= _MODULUS_SHARES:
         return True
     if roles == {"name", "parameter"}:
         return (owner1 if role1 == "name" else owner2) in params
@@ -345,6 +378,56 @@ def _one_port(kind: str) -> Callable[..., None]:
     >>> s.{kind}("X", "n1", "{DOMAINS[k.domain].ground}")
     >>> s.graph.edges["n1", "{DOMAINS[k.domain].ground}", "X"]["etype"]
     '{k.etype.value}'
+    """
+    return method
+
+
+def _nonlinear_storage(method_name: str, etype: str, domain: str, keyword: str,
+                       example: str) -> Callable[..., None]:
+    """The DSL alias ``method_name`` of :meth:`System.nonlinear_storage` for
+    one domain and energy type, its law given as the keyword ``keyword``
+    (``System.nonlinear_spring(..., force=...)`` ...)."""
+    prefix, what, unit = ENERGY_VARIABLES[(domain, etype)]
+    d = DOMAINS[domain]
+    gives = d.across if etype == "A" else d.through
+
+    def method(self: System, name: str, n1: Node, n2: Node | None = None, *,
+               state: str | None = None, values: Mapping[str, Value] | None = None,
+               **kwargs: Any) -> None:
+        law = kwargs.pop(keyword, None)
+        check_kwargs(method, kwargs)
+        if law is None:
+            raise ElementError(f"element {name!r}: {method_name} needs {keyword}=, its law")
+        self.nonlinear_storage(name, n1, n2, type=etype, law=law, domain=domain, state=state,
+                               values=values)
+
+    method.__name__ = method_name
+    method.__qualname__ = f"System.{method_name}"
+    method.__doc__ = f"""Add a nonlinear {method_name[10:].replace('_', ' ')} ({etype}-type, {domain}):
+    its state is its {what} ``{prefix}_name`` ({unit}), and ``{keyword}=`` gives its {gives}
+    as a function of it (written in ``{prefix}`` or the state's name); see
+    :meth:`nonlinear_storage`.
+
+    Parameters
+    ----------
+    name : str
+        Element name and branch key.
+    n1, n2 : str
+        Nodes; ``n2`` defaults to ``{d.ground}``.
+    {keyword} : str or sympy expression
+        The law, e.g. ``"{example}"``.
+    state : str, optional
+        The state's name (default ``{prefix}_name``).
+    values : dict, optional
+        Values of the law's parameters by name.
+
+    Examples
+    --------
+    >>> import lineargraph as lg
+    >>> s = lg.System()
+    >>> s.{method_name}("X", "n1", "{d.ground}", {keyword}="{example}")
+    >>> s.elements["X"].state, s.elements["X"].kind.name
+    ('{prefix}_X', 'nonlinear_{etype}')
     """
     return method
 
@@ -469,7 +552,8 @@ class System:
         fr = d.get("friction")
         return Element(name, KINDS[d["kind"]], keys, param=expr("param"), value=expr("value"),
                        law=law, area=expr("area"),
-                       friction=None if fr is None else Friction.from_fields(name, **fr))
+                       friction=None if fr is None else Friction.from_fields(name, **fr),
+                       state=d.get("state"), modulated=bool(d.get("modulated")))
 
     @property
     def branches(self) -> list[str]:
@@ -526,8 +610,9 @@ class System:
         for _, _, d in new.graph.edges(data=True):
             if d.get("friction") is not None:
                 d["friction"] = dict(d["friction"])
-        if "units" in new.graph.graph:
-            new.graph.graph["units"] = dict(new.graph.graph["units"])
+        for key in ("units", "tracked"):
+            if key in new.graph.graph:
+                new.graph.graph[key] = dict(new.graph.graph[key])
         new._branch_keys = dict(self._branch_keys)
         new._ends = dict(self._ends)
         new._names = {k: dict(v) for k, v in self._names.items()}
@@ -663,12 +748,13 @@ class System:
                 for o2, (r2, p2) in entries[i + 1:]:
                     if _shareable(r1, o1, r2, o2, params):
                         continue
-                    here = f"{kind.replace('_', ' ')} {owner!r}: its {p1} {name}"
+                    here = f"{kind.replace('_', ' ')} {owner.lstrip('@')!r}: its {p1} {name}"
                     if o2 == owner:
                         raise ElementError(f"{here} is also its {p2}")
                     other = self._claims[o2][0].replace("_", " ")
-                    raise ElementError(f"{here} is the {p2} of {other} {o2!r} (a name has one "
-                                       "role in a model: rename one of them)")
+                    raise ElementError(f"{here} is the {p2} of {other} {o2.lstrip('@')!r} (a "
+                                       "name has one role in a model: rename one of them"
+                                       f"{_clash_hint(r1, r2)})")
 
     def _set_claims(self, owner, kind, claims):
         """Replace the claims of element ``owner`` of kind ``kind`` in the
@@ -807,6 +893,16 @@ class System:
     rot_damper = _one_port("rot_damper")
     fluid_resistance = _one_port("fluid_resistance")
     thermal_resistance = _one_port("thermal_resistance")
+    nonlinear_spring = _nonlinear_storage("nonlinear_spring", "T", "translational", "force",
+                                          "k1*x + k3*x**3")
+    nonlinear_torsional_spring = _nonlinear_storage("nonlinear_torsional_spring", "T",
+                                                    "rotational", "torque", "K*sin(theta)")
+    nonlinear_inductor = _nonlinear_storage("nonlinear_inductor", "T", "electrical", "current",
+                                            "I0*sinh(lambda_X/L0)")
+    nonlinear_capacitor = _nonlinear_storage("nonlinear_capacitor", "A", "electrical",
+                                             "voltage", "q/C0 + c3*q**3")
+    nonlinear_tank = _nonlinear_storage("nonlinear_tank", "A", "fluid", "pressure",
+                                        "rho*g*h0*(V/V0)**(1/3)")
 
     def nonlinear(self, name: str, n1: Node, n2: Node | None = None, *,
                   domain: str | None = None, through: Value | None = None,
@@ -868,6 +964,106 @@ class System:
             self._claim(n2, dom, name)
         self._register(name, "nonlinear", [(n1, n2, name, dom.name if dom else None)],
                        {"law": which, "law_expr": text})
+        try:
+            checked = {k: self._checked_value(k, v, name, False)
+                       for k, v in (values or {}).items() if v is not None}
+        except Exception:
+            self.remove(name)
+            raise
+        self._values.update(checked)
+
+    def nonlinear_storage(self, name: str, n1: Node, n2: Node | None = None, *,
+                          type: str, law: Value, domain: str | None = None,
+                          state: str | None = None, var: str | None = None,
+                          values: Mapping[str, Value] | None = None, **kwargs: Any) -> None:
+        """Add a nonlinear storage element: its energy variable is its state.
+
+        An A-type element (``type="A"``) stores the integral of its through
+        variable, ``e = integral of f`` (charge, momentum, volume, heat),
+        and ``law`` gives its across variable ``a = phi(e)``; a T-type
+        element stores the integral of its across variable, ``e = integral
+        of a`` (flux linkage, displacement, angle, pressure momentum), and
+        ``law`` gives its through variable ``f = phi(e)``.  The normal tree
+        treats it as a linear storage element of its type; as dependent
+        storage its law must have a unique inverse (else a
+        :class:`~lineargraph.exceptions.ModelError` naming it).
+
+        Parameters
+        ----------
+        name : str
+            Element name and branch key.
+        n1, n2 : str
+            Nodes; ``n2`` defaults to the domain's reference node (an A-type
+            element other than electrical connects to it).
+        type : {"A", "T"}
+            Its energy type.
+        law : str or sympy expression
+            ``phi``, written in ``var`` (or the state's name); its other
+            symbols are parameters, inputs or states (:meth:`state_names`).
+        domain : str, optional
+            The domain (default: inferred from the nodes).
+        state : str, optional
+            The state's name (default ``prefix_name``, the prefix of
+            :data:`lineargraph.core.elements.ENERGY_VARIABLES`: ``q_C``,
+            ``p_m``, ``V_tank``, ``lambda_L``, ``x_k``, ``theta_k`` ...).
+        var : str, optional
+            The symbol ``law`` writes the energy variable as (default: that
+            prefix, e.g. ``x``; ``lambda`` being a Python keyword, an
+            inductor's law is written in its state's name or another ``var``).
+        values : dict, optional
+            Values of the law's parameters by name.
+
+        Examples
+        --------
+        A tank whose pressure grows with the square of its volume:
+
+        >>> import lineargraph as lg
+        >>> s = lg.System(); s.flow_source("Qs", "p")
+        >>> s.nonlinear_storage("tank", "p", type="A", law="c*V**2")
+        >>> [str(e) for e in s.equations().elemental]
+        ['dV_tank/dt = Q_tank', 'P_tank = V_tank**2*c']
+        >>> s.state_model().rhs
+        (Qs,)
+        """
+        check_kwargs(self.nonlinear_storage, kwargs)
+        _check_name(name)
+        if type not in ("A", "T"):
+            raise ElementError(f"element {name!r}: type= must be 'A' or 'T', got {type!r}")
+        n1 = _node(n1, name)
+        dom = self._infer_domain([n1] + ([] if n2 is None else [_node(n2, name)]), domain, name)
+        if dom is None:
+            raise ElementError(f"element {name!r}: the domain of nonlinear storage must be "
+                               "known (its state is named by it): pass domain=")
+        if type == "T" and dom.name == "thermal":
+            raise ElementError(f"element {name!r}: the thermal domain has no T-type storage")
+        n2 = dom.ground if n2 is None else _node(n2, name)
+        if n1 == n2:
+            raise TopologyError(f"element {name!r} joins node {n1!r} to itself")
+        if type == "A" and dom.name != "electrical" and not self._is_ground(n2, dom):
+            raise TopologyError(
+                f"element {name!r}: an A-type {dom.name} storage element connects its node to "
+                f"the reference node ({dom.ground!r}, or one declared with System.ground); "
+                f"got {n2!r}")
+        prefix, what, _ = ENERGY_VARIABLES[(dom.name, type)]
+        state = f"{prefix}_{name}" if state is None else state
+        _check_name(state, "state")
+        var = prefix if var is None else var
+        if not isinstance(var, str) or not IDENTIFIER.match(var):
+            raise ElementError(f"element {name!r}: var= must be a symbol name, got {var!r}")
+        expr = to_expr(law, f"element {name!r} law")
+        if expr is None:
+            raise ElementError(f"element {name!r}: law= is required")
+        expr = expr.xreplace({sp.Symbol(var): sp.Symbol(state)})
+        if sp.Symbol("t") in expr.free_symbols:
+            raise ElementError(f"element {name!r}: a storage law must not depend on time t")
+        if sp.Symbol(state) not in expr.free_symbols:
+            raise ElementError(f"element {name!r}: the law {expr} does not depend on the "
+                               f"{what} {var} (or {state}), the element's energy variable")
+        text = _stored(expr, name, "law")
+        self._claim(n1, dom, name)
+        self._claim(n2, dom, name)
+        self._register(name, f"nonlinear_{type}", [(n1, n2, name, dom.name)],
+                       {"law": "storage", "law_expr": text, "state": state})
         try:
             checked = {k: self._checked_value(k, v, name, False)
                        for k, v in (values or {}).items() if v is not None}
@@ -1125,7 +1321,8 @@ class System:
     heat_source = _typed_source("heat_source", "through_source", "thermal")
 
     # ------------------------------------------------------------ two-ports
-    def _two_port(self, kind, name, port1, port2, param, value, domains, data=None):
+    def _two_port(self, kind, name, port1, port2, param, value, domains, data=None,
+                  modulated=False):
         _check_name(name)
         ports = []
         for i, p in enumerate((port1, port2), start=1):
@@ -1149,6 +1346,10 @@ class System:
         expr = to_expr(param if param is not None else name, f"element {name!r} parameter")
         if expr.free_symbols & {sp.Symbol("t")}:
             raise ElementError(f"element {name!r}: a two-port parameter must not depend on time")
+        if not isinstance(modulated, bool):
+            raise ElementError(f"element {name!r}: modulated= must be True or False")
+        if modulated:
+            data = dict(data or {}, modulated=True)
         text = _stored(expr, name, "parameter")
         if expr.is_number and expr.is_zero:  # also 0.0 (sympy: Float(0.0) != 0)
             raise ParameterError(f"element {name!r}: parameter {expr} must not be zero")
@@ -1174,7 +1375,7 @@ class System:
 
     def transformer(self, name: str, port1: Port, port2: Port, ratio: str | None = None, *,
                     value: Value | None = None, domains: Sequence[str] | None = None,
-                    **kwargs: Any) -> None:
+                    modulated: bool = False, **kwargs: Any) -> None:
         """Add an ideal transformer: ``a1 = N*a2`` and ``f2 = -N*f1``.
 
         Parameters
@@ -1190,9 +1391,24 @@ class System:
             Numeric value of the ratio's symbol.
         domains : pair of str, optional
             Domains of the two ports, when their nodes do not tell.
+        modulated : bool, optional
+            True for a modulated transformer (MTF): ``ratio`` may then be an
+            expression of states (:meth:`state_names`: tracked displacements,
+            nonlinear storage states) and inputs, as well as parameters,
+            and the two-port conserves power at every instant.  Without it
+            a ratio naming a state is an :class:`ElementError`.
 
         Examples
         --------
+        A pendulum's lever: the bob's vertical velocity is ``L*sin(theta)``
+        times the pivot's angular velocity (see ``docs/howto/nonlinear.md``):
+
+        >>> import lineargraph as lg
+        >>> s = lg.System(); s.inertia("J", "w"); s.track("theta", of="J")
+        >>> s.transformer("arm", ("y", "gnd_t"), ("w", "gnd_r"), "L*sin(theta)", modulated=True)
+        >>> s.force_source("Fg", "y"); s.state_model().rhs[0]
+        Fg*L*sin(theta)/J
+
         A DC motor, electrical port first: ``V = Kt*Omega``, ``T = -Kt*i``.
 
         >>> import lineargraph as lg
@@ -1202,11 +1418,12 @@ class System:
         ('motor_1', 'motor_2')
         """
         check_kwargs(self.transformer, kwargs)
-        self._two_port("transformer", name, port1, port2, ratio, value, domains)
+        self._two_port("transformer", name, port1, port2, ratio, value, domains,
+                       modulated=modulated)
 
     def gyrator(self, name: str, port1: Port, port2: Port, modulus: str | None = None, *,
                 value: Value | None = None, domains: Sequence[str] | None = None,
-                **kwargs: Any) -> None:
+                modulated: bool = False, **kwargs: Any) -> None:
         """Add an ideal gyrator: ``a1 = G*f2`` and ``a2 = -G*f1``.
 
         Parameters
@@ -1222,6 +1439,9 @@ class System:
             The modulus' value.
         domains : (str, str), optional
             The ports' domains (default: inferred from the nodes).
+        modulated : bool, optional
+            True for a modulated gyrator (MGY): ``modulus`` may then be an
+            expression of states and inputs (see :meth:`transformer`).
 
         Examples
         --------
@@ -1232,7 +1452,8 @@ class System:
         'GY'
         """
         check_kwargs(self.gyrator, kwargs)
-        self._two_port("gyrator", name, port1, port2, modulus, value, domains)
+        self._two_port("gyrator", name, port1, port2, modulus, value, domains,
+                       modulated=modulated)
 
     def piston(self, name: str, mech_port: Port, fluid_port: Port, area: str | None = None, *,
                value: Value | None = None, **kwargs: Any) -> None:
@@ -1293,6 +1514,7 @@ class System:
         if name not in self._branch_keys:
             raise ElementError(f"no element named {name!r}")
         self._set_claims(name, None, ())
+        self._untrack_branches(self._branch_keys[name])
         for k in self._branch_keys.pop(name):
             u, v = self._ends.pop(k)
             self.graph.remove_edge(u, v, k)
@@ -1449,9 +1671,107 @@ class System:
                     names |= {s.name for s in e.law[1].free_symbols} - {"a", "f"}
                 if e.value is not None:
                     names |= {s.name for s in e.value.free_symbols} - {"t"}
-            return frozenset(names - self.input_names())
+            return frozenset(names - self.input_names() - self.state_names())
 
         return set(self.cached("parameter_names", build))
+
+    @checked_arguments
+    def state_names(self) -> set[str]:
+        """Names of the states declared by name: the tracked states
+        (:meth:`track`) and the energy variables of the nonlinear storage
+        elements (:meth:`nonlinear_storage`), as a set.  A modulus or a
+        storage law may use them.
+
+        >>> import lineargraph as lg
+        >>> s = lg.System(); s.force_source("F", "v"); s.mass("m", "v")
+        >>> s.nonlinear_spring("k", "v", force="k1*x**3"); s.track("x_m", of="m")
+        >>> sorted(s.state_names())
+        ['x_k', 'x_m']
+        """
+        return set(self.tracked) | {e.state for e in self.elements.values()
+                                    if e.state is not None}
+
+    @property
+    def tracked(self) -> Mapping[str, str]:
+        """The tracked states (:meth:`track`): a read-only mapping from the
+        state's name to the branch whose across variable it integrates.
+
+        >>> import lineargraph as lg
+        >>> s = lg.System(); s.torque_source("Ts", "w"); s.inertia("J", "w")
+        >>> s.track("theta_J", of="J"); dict(s.tracked)
+        {'theta_J': 'J'}
+        """
+        return MappingProxyType(self.graph.graph.get("tracked", {}))
+
+    @checked_arguments
+    def track(self, name: str, of: str) -> None:
+        """Add the state ``name``, the integral of the across variable of
+        element or branch ``of``: ``d name/dt = <its across variable>``
+        (the displacement of a mass or spring, the angle of an inertia, the
+        flux linkage of an inductor).  Outputs, nonlinear storage laws and
+        the moduli of modulated two-ports may then use ``name``; its
+        initial value is the integration constant (0 unless a simulation's
+        ``x0`` gives another).
+
+        Parameters
+        ----------
+        name : str
+            The state's name; it must not be any other name of the model.
+        of : str
+            An element with one branch, or a branch key (``"T_1"`` for a
+            two-port's port).
+
+        Raises
+        ------
+        ElementError
+            For an unknown element or branch, a two-port named by its
+            element, a nonlinear T-type storage element (its state already
+            is that integral) or a name that clashes (naming both owners).
+
+        Examples
+        --------
+        >>> import lineargraph as lg
+        >>> s = lg.System(); s.force_source("F", "v"); s.mass("m", "v")
+        >>> s.track("x_m", of="m")
+        >>> m = s.state_model(outputs=["x_m"]); m.states, m.rhs
+        ((U_m, x_m), (F/m, U_m))
+        """
+        _check_name(name, "tracked state")
+        if not isinstance(of, str) or (of not in self._branch_keys and of not in self._ends):
+            raise ElementError(f"tracked state {name!r}: of={of!r} names no element or branch; "
+                               f"branches: {', '.join(self.branches)}")
+        branch = of
+        if of in self._branch_keys:
+            keys = self._branch_keys[of]
+            if len(keys) != 1:
+                raise ElementError(f"tracked state {name!r}: element {of!r} has two ports; name "
+                                   f"one of its branches {keys[0]!r}, {keys[1]!r}")
+            branch = keys[0]
+        d = self._edge(branch)
+        if d["kind"] == "nonlinear_T":
+            raise ElementError(f"tracked state {name!r}: the state {d['state']} of nonlinear "
+                               f"storage element {d['element']!r} already is the integral of "
+                               "its across variable")
+        if name in self._branch_keys or name in self.tracked:
+            raise ElementError(f"tracked state {name!r}: the name is already "
+                               + ("an element's" if name in self._branch_keys else "tracked"))
+        owner = "@" + name
+        claims = [(name, "state", "tracked state")]
+        self._check_claims(owner, "tracked_state", claims)
+        self._set_claims(owner, "tracked_state", claims)
+        self.graph.graph["tracked"] = dict(self.tracked, **{name: branch})
+        self._changed()
+
+    def _untrack_branches(self, keys):
+        """Drop the tracked states of the branches ``keys`` (their element goes)."""
+        tracked = dict(self.tracked)
+        for x in [x for x, b in tracked.items() if b in keys]:
+            self._set_claims("@" + x, None, ())
+            del tracked[x]
+        if tracked:
+            self.graph.graph["tracked"] = tracked
+        else:
+            self.graph.graph.pop("tracked", None)
 
     @checked_arguments
     def input_names(self) -> set[str]:
@@ -1611,6 +1931,8 @@ class System:
         }
         if self.graph.graph.get("units"):
             data["graph"]["units"] = dict(self.graph.graph["units"])
+        if self.tracked:
+            data["graph"]["tracked"] = dict(self.tracked)
         for e in data["links"]:
             if e.get("friction") is not None:
                 e["friction"] = dict(e["friction"])
@@ -1804,6 +2126,14 @@ class _Reader:
             s.set_values(vals)
         for name, fields in self.friction.items():
             s.set_friction(name, **fields)
+        tracked = _field(graph, "tracked", "graph", dict, required=False) or {}
+        for x, b in tracked.items():
+            if not isinstance(b, str):
+                raise ParseError(f"graph.tracked: the branch of {x!r} must be a string")
+            try:
+                s.track(x, of=b)
+            except ElementError as exc:
+                raise ElementError(f"saved system, graph.tracked: {exc}") from None
         units = _field(graph, "units", "graph", dict, required=False)
         if units:
             self._units(units)
@@ -1993,8 +2323,11 @@ class _Reader:
                 _symbol_field(area, where, "area" if "area" in e else "piston_area")
                 self._declare(where, "area", lambda: s.piston(name, ports[0], ports[1], area))
             else:
-                self._declare(where, "param", lambda: getattr(s, kind)(name, ports[0], ports[1],
-                                                                        p, domains=doms))
+                modulated = e.get("modulated", False)
+                if not isinstance(modulated, bool):
+                    raise ParseError(f"{where}: field 'modulated' must be true or false")
+                self._declare(where, "param", lambda: getattr(s, kind)(
+                    name, ports[0], ports[1], p, domains=doms, modulated=modulated))
         elif kind in ("across_source", "through_source", "friction"):
             val = _field(e, "value", where, str, required=False)
             val = parse_expr(val, f"{where} field 'value'") if val is not None else None
@@ -2006,6 +2339,14 @@ class _Reader:
                 kind = "through_source"
             self._declare(where, "value", lambda: getattr(s, kind)(name, src, dst, val,
                                                                     domain=dom))
+        elif kind in ("nonlinear_A", "nonlinear_T"):
+            if _field(e, "law", where, str) != "storage":
+                raise ParseError(f"{where}: field 'law' of nonlinear storage must be 'storage'")
+            state = _field(e, "state", where, str)
+            _symbol_field(state, where, "state")
+            law = parse_expr(_field(e, "law_expr", where, str), f"{where} field 'law_expr'")
+            self._declare(where, "law_expr", lambda: s.nonlinear_storage(
+                name, src, dst, type=kind[-1], law=law, domain=dom, state=state))
         elif kind == "nonlinear":
             which = _field(e, "law", where, str)
             if which not in ("through", "across"):

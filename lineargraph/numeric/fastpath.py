@@ -154,6 +154,17 @@ def numeric_state_space(system, outputs=None, params=None, *, keep_in_tree=None,
 
 
 def _numeric_state_space(system, outputs, params, keep_in_tree, keep_in_links, sparse):
+    if system.tracked:  # states the normal tree does not give: the symbolic path has them
+        raise ModelError(
+            f"system {system.name!r}: tracked state {next(iter(system.tracked))} "
+            "(System.track): the numeric fast path derives the normal tree's states only; use "
+            "System.state_model (and LTI.from_model when it is linear)")
+    for el in system.elements.values():
+        if el.modulated:
+            raise ModelError(
+                f"element {el.name!r} is a modulated two-port (its modulus depends on states "
+                "or inputs); the numeric fast path handles linear systems only (use "
+                "System.state_model and linearize it)")
     vals = resolve_parameters(sorted(system.parameter_names()), system.values, params,
                               where=f"system {system.name!r}", also=system.input_names(),
                               allow_missing=True, rules=system.parameter_rules())

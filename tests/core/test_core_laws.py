@@ -146,6 +146,8 @@ def test_every_kind_points_to_its_law():
         "resistor": laws.RESISTIVE, "fluid_resistance": laws.RESISTIVE,
         "thermal_resistance": laws.RESISTIVE, "damper": laws.CONDUCTIVE,
         "rot_damper": laws.CONDUCTIVE, "nonlinear": laws.NONLINEAR,
+        # nonlinear storage: the energy variable is the state
+        "nonlinear_A": laws.NONLINEAR_A, "nonlinear_T": laws.NONLINEAR_T,
         "transformer": laws.TRANSFORMER, "gyrator": laws.GYRATOR,
         # a piston of area A is a gyrator of modulus 1/A (mechanical port first)
         "piston": laws.GYRATOR,

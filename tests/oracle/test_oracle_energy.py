@@ -23,8 +23,9 @@ import pytest
 import sympy as sp
 from scipy.integrate import solve_ivp
 
+from helpers import energy_terms
+
 import lineargraph as lg
-from lineargraph.core.elements import KINDS
 from lineargraph.core.classification import t as T
 
 
@@ -68,33 +69,6 @@ IDS = [f.__name__ for f in SYSTEMS]
 def _values(s, rng):
     names = sorted(s.parameter_names())
     return {sp.Symbol(n): float(rng.uniform(0.5, 2.0)) for n in names}
-
-
-def energy_terms(system, model):
-    """(stored, dissipated power, supplied power, total branch power) as
-    sympy expressions of states and inputs."""
-    obs = model.observed
-    stored, p_diss, p_sup, total = 0, 0, 0, 0
-    for u, v, k, d in system.graph.edges(keys=True, data=True):
-        dom = lg.DOMAINS[d["domain"]]
-        a = obs[sp.Symbol(dom.across_name(k))]
-        f = obs[sp.Symbol(dom.through_name(k))]
-        power = a * f
-        total += power
-        et = d["etype"]
-        if et in ("A", "T"):
-            p = sp.Symbol(d["param"])
-            if et == "A":
-                stored += p * a ** 2 / 2
-            elif KINDS[d["kind"]].inverse:  # spring: df/dt = k a
-                stored += f ** 2 / (2 * p)
-            else:
-                stored += p * f ** 2 / 2
-        elif et == "D":
-            p_diss += power
-        elif et in ("SA", "ST"):
-            p_sup -= power
-    return stored, p_diss, p_sup, total
 
 
 @pytest.mark.parametrize("build", SYSTEMS, ids=IDS)
