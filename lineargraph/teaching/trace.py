@@ -133,7 +133,26 @@ def _substitutions(eqs):
         z, e = eqs.symbol(c.target), c.rhs(eqs.symbol)
         tag = " (dependent storage)" if c.role == "dependent" else ""
         sub[z] = (e, f"elemental equation of {name}{tag}: {_s(sp.Eq(z, e, evaluate=False))}")
+        if c.role == "dependent" and c.energy is not None:  # nonlinear: its law inverted
+            ((_, d),) = c.terms
+            z, e = eqs.symbol(d.derivative_of), c.energy_value(eqs.symbol)
+            sub[z] = (e, f"elemental equation of {name} inverted (its energy variable): "
+                         f"{_s(sp.Eq(z, e, evaluate=False))}")
     return sub
+
+
+def _modulated_terms(system, g, states):
+    """Why the derivative of ``g`` has terms in the states: the moduli of
+    the modulated two-ports that ``g`` holds, as a phrase (or "")."""
+    notes = []
+    for name, el in system.elements.items():
+        if el.modulated:
+            used = sorted(el.param.free_symbols & g.free_symbols & states, key=str)
+            if used and el.param.free_symbols & g.free_symbols:
+                notes.append(f"the terms in d{', d'.join(map(str, used))}/dt come from the "
+                             f"modulus {sp.sstr(el.param)} of modulated two-port {name}, "
+                             "which depends on the state")
+    return (" (" + "; ".join(notes) + ")") if notes else ""
 
 
 def _s(eq):
@@ -143,6 +162,10 @@ def _s(eq):
 def _elemental_step(model, eqs, i):
     b = model.state_branches[i]
     x = model.states[i]
+    if x in {y for y, _ in eqs.variables.tracked}:
+        a = eqs.variables.across[b]
+        return Step(sp.Eq(derivative_symbol(x), a, evaluate=False),
+                    f"tracked state: the integral of the across variable of {b}")
     for name, c in eqs.causal:
         if c.role == "state" and c.target.branch == b:
             return Step(sp.Eq(derivative_symbol(x), c.rhs(eqs.symbol), evaluate=False),
@@ -237,7 +260,8 @@ def derivation(source, state, system=None, keep_in_tree=None, keep_in_links=None
                                       for y in sorted(g.free_symbols, key=str)
                                       if y in sub or y in states or y in inputs
                                       or derivative_symbol(y) in deriv_base])
-                    why.append(f"d/dt of {sp.sstr(z)} = {sp.sstr(g)}")
+                    why.append(f"d/dt of {sp.sstr(z)} = {sp.sstr(g)}"
+                               + _modulated_terms(system, g, states))
             rhs = rhs.xreplace(rep)
             steps.append(Step(sp.Eq(dx, rhs, evaluate=False), "; ".join(why)))
             continue
@@ -253,7 +277,8 @@ def derivation(source, state, system=None, keep_in_tree=None, keep_in_links=None
     if leftover:
         raise ModelError(f"derivation of {x}: variables {sorted(map(str, leftover))} remain")
     final = model.rhs[i]
-    if sp.cancel(sp.together(rhs - final)) != 0:
+    diff = sp.cancel(sp.together(rhs - final))
+    if diff != 0 and sp.simplify(diff) != 0:  # simplify: identities of a nonlinear law
         raise ModelError(f"derivation of {x} ends in {rhs}, which differs from the model's "
                          f"{final}")
     steps.append(Step(sp.Eq(dx, final, evaluate=False), "collect terms in the states and inputs"))

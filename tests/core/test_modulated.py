@@ -209,3 +209,16 @@ def test_numeric_fast_path_refuses_a_modulated_two_port():
     s.damper("b", "v", value=1.0); s.set_values(n=2.0)
     with pytest.raises(ModelError, match=r"'g' is a modulated two-port"):
         lg.numeric_state_space(s)
+
+
+def test_derivation_says_where_the_state_dependent_term_comes_from():
+    from lineargraph.teaching.trace import derivation
+
+    s = dependent_bob()
+    d = derivation(s, "Omega_J")
+    assert sp.simplify(d.final.rhs - s.state_model().rhs[0]) == 0
+    why = [st.reason for st in d.steps if "dtheta/dt" in st.reason]
+    assert len(why) == 1 and "modulus L*sin(theta) of modulated two-port arm" in why[0]
+    t = derivation(s, "theta")
+    assert str(t.steps[0].eq) == "Eq(dtheta/dt, Omega_J)"
+    assert "tracked state" in t.steps[0].reason

@@ -329,3 +329,21 @@ def test_numeric_fast_path_refuses_nonlinear_storage_and_tracking():
     s.track("x_m", of="m")
     with pytest.raises(ModelError, match=r"tracked state x_m"):
         lg.numeric_state_space(s)
+
+
+def test_derivation_of_nonlinear_storage_states():
+    from lineargraph.teaching.trace import derivations
+
+    s = duffing(c=0.3)
+    d = derivations(s)
+    assert [str(x.steps[0].eq) for x in d] == ["Eq(dU_m/dt, F_m/m)", "Eq(dx_k/dt, U_k)"]
+    # dependent nonlinear storage: the derivative of its inverted law
+    s = lg.System()
+    s.velocity_source("Us", "a")
+    s.spring("k2", "a", "b")
+    s.nonlinear_spring("k", "b", force="c1*(exp(x/x0) - 1)")
+    (d,) = derivations(s, keep_in_tree=["k"])
+    assert any("elemental equation of k (dependent storage): U_k = dx_k/dt" in st.reason
+               for st in d.steps)
+    assert any("d/dt of x_k = x0*log((F_k + c1)/c1)" in st.reason for st in d.steps)
+    assert sp.simplify(d.final.rhs - s.state_model(keep_in_tree=["k"]).rhs[0]) == 0
