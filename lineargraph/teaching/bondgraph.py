@@ -97,7 +97,9 @@ class BGElement:
 
     ``name`` is the linear-graph element (or node/branch for junctions),
     ``source`` the linear-graph element it represents (None for junctions),
-    ``param`` its parameter.
+    ``param`` its parameter (a nonlinear C or I: its law, in its energy
+    variable), ``modulated`` True for a modulated TF or GY, drawn and
+    labelled ``MTF`` / ``MGY`` (:attr:`letter`).
     """
 
     id: str
@@ -106,6 +108,12 @@ class BGElement:
     source: str = None
     param: object = None
     domain: str = None
+    modulated: bool = False
+
+    @property
+    def letter(self):
+        """The element's letter as drawn: its kind, ``MTF`` / ``MGY`` when modulated."""
+        return "M" + self.kind if self.modulated else self.kind
 
 
 @dataclass(frozen=True)
@@ -236,7 +244,8 @@ def bond_graph(system, **kwargs):
                 kind = "TF" if same else "GY"
             else:
                 kind = "GY" if same else "TF"
-            eid = add(BGElement(f"{kind}:{name}", kind, name, name, el.param, f"{d1}/{d2}"))
+            eid = add(BGElement(f"{kind}:{name}", kind, name, name, el.param, f"{d1}/{d2}",
+                                el.modulated))
             bond(port_junction(b1), eid, d1)
             bond(eid, port_junction(b2), d2)
             continue
@@ -254,7 +263,8 @@ def bond_graph(system, **kwargs):
         else:
             kind = "Sf" if role == "effort" else "Se"
         kinds[name] = kind
-        eid = add(BGElement(f"{kind}:{name}", kind, name, name, el.param, dom))
+        param = el.law[1] if el.state is not None else el.param  # nonlinear C, I: the law
+        eid = add(BGElement(f"{kind}:{name}", kind, name, name, param, dom))
         j = port_junction(b)
         if et.is_source:
             bond(eid, j, dom)
@@ -721,7 +731,7 @@ def draw_bond_graph(bg, causality=None, ax=None, **kwargs):
               "Se": "#9467bd", "Sf": "#e377c2", "TF": "#8c564b", "GY": "#ff7f0e"}
     for n, (x, y) in pos.items():
         e = bg.elements[n]
-        text = e.kind if e.kind in ("0", "1") else f"{e.kind}:{e.name}"
+        text = e.kind if e.kind in ("0", "1") else f"{e.letter}:{e.name}"
         ax.text(x, y, text, ha="center", va="center", fontsize=9, color=colors[e.kind],
                 gid=f"bg:{n}", zorder=3,
                 bbox=dict(boxstyle="round,pad=0.2", fc="white", ec=colors[e.kind], lw=0.8))
