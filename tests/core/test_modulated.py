@@ -222,3 +222,18 @@ def test_derivation_says_where_the_state_dependent_term_comes_from():
     t = derivation(s, "theta")
     assert str(t.steps[0].eq) == "Eq(dtheta/dt, Omega_J)"
     assert "tracked state" in t.steps[0].reason
+
+
+def test_bond_graph_shows_mtf_mgy_and_nonlinear_c():
+    s = dependent_bob()
+    s.gyrator("gy", ("w", "gnd_r"), ("w2", "gnd_r"), "G0*(1 + theta**2)", modulated=True)
+    s.rot_damper("B", "w2")
+    s.nonlinear_spring("k", "y", force="k1*x + k3*x**3")
+    bg = lg.teaching.bond_graph(s)
+    letters = {e.name: e.letter for e in bg.elements.values() if e.source}
+    assert letters["arm"] == "MTF" and letters["gy"] == "MGY" and letters["k"] == "C"
+    assert bg.elements["C:k"].param == sp.sympify("k1*x_k + k3*x_k**3")
+    from lineargraph.teaching.bondgraph import draw_bond_graph
+
+    texts = {t.get_text() for t in draw_bond_graph(bg).axes[0].texts}
+    assert {"MTF:arm", "MGY:gy", "C:k"} <= texts
