@@ -65,7 +65,7 @@ from dataclasses import dataclass
 import sympy as sp
 
 from ..core.domains import DOMAINS
-from ..core.elements import EnergyType
+from ..core.elements import ENERGY_VARIABLES, EnergyType
 from .._api import checked_arguments, suggest
 from ..core.parsing import expandable, to_expr
 from ..exceptions import LineargraphError, ParameterError, UnitError
@@ -207,6 +207,7 @@ def unit_table(system):
         except UnitError as exc:
             findings.append(Finding("error", name, f"parameter {name!r}: {exc}"))
 
+    states = _state_units(system)
     for el in system.elements.values():
         label = _elem_label(el)
         try:
@@ -214,12 +215,18 @@ def unit_table(system):
         except LineargraphError:
             doms = [None] * len(el.branches)
         dom = DOMAINS.get(doms[0]) if doms and doms[0] else None
-        local = {"t": time_dimension()}
+        local = {"t": time_dimension(), **states}  # a modulus or storage law may use states
         if el.law is not None:
             which, expr = el.law
             if dom is None:
                 continue
-            if which == "through":
+            if which == "storage":  # a = phi(e) (A-type), f = phi(e) (T-type)
+                a_type = el.etype is EnergyType.A
+                target = dimension(dom.across_unit if a_type else dom.through_unit)
+                what = (f"its law {dom.across_name(el.name) if a_type else dom.through_name(el.name)}"
+                        f" = {sp.sstr(expr)} ({dom.across if a_type else dom.through} from the "
+                        f"{ENERGY_VARIABLES[(dom.name, el.etype.value)][1]} {el.state})")
+            elif which == "through":
                 local["a"], target, what = dimension(dom.across_unit), dimension(dom.through_unit), \
                     f"its law f = {sp.sstr(expr)} ({dom.through})"
             else:
@@ -319,6 +326,22 @@ def unit_table(system):
     return table, origin, findings
 
 
+def _state_units(system):
+    """State name to Dimension for the states declared by name: a tracked
+    state (the integral of its branch's across variable) and a nonlinear
+    storage element's energy variable (:data:`ENERGY_VARIABLES`)."""
+    out = {}
+    for x, b in system.tracked.items():
+        dom = DOMAINS.get(system.branch(b)[2].get("domain"))
+        if dom is not None:
+            out[x] = dimension(dom.across_unit) * time_dimension()
+    for el in system.elements.values():
+        if el.state is not None:
+            dom = system.branch(el.branches[0])[2].get("domain")
+            out[el.state] = dimension(ENERGY_VARIABLES[(dom, el.etype.value)][2])
+    return out
+
+
 def _factor_to_si(unit):
     """The factor from ``unit`` to the SI-coherent unit of its dimension."""
     reg = ureg()
@@ -386,6 +409,7 @@ def check_dimensions(system, model=None, outputs=None):
         return findings
     full = dict(table)
     full.update(_branch_units(system))
+    full.update(_state_units(system))
     full["t"] = time_dimension()
     if model is None:
         try:

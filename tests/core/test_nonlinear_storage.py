@@ -347,3 +347,22 @@ def test_derivation_of_nonlinear_storage_states():
                for st in d.steps)
     assert any("d/dt of x_k = x0*log((F_k + c1)/c1)" in st.reason for st in d.steps)
     assert sp.simplify(d.final.rhs - s.state_model(keep_in_tree=["k"]).rhs[0]) == 0
+
+
+def test_units_of_a_nonlinear_law_and_of_its_states():
+    from lineargraph.units import declare
+    from lineargraph.units.dimensions import check_dimensions, dimension, unit_table
+
+    s = duffing(c=0.3)
+    s.track("x_m", of="m")
+    table, _, findings = unit_table(s)
+    assert table["k3"] == dimension("N/m^3") and table["k1"] == dimension("N/m")
+    assert not [f for f in check_dimensions(s, outputs=["k1*x_m"]) if f.level == "error"]
+    # a law whose terms disagree: k1 declared a force, so k1*x is not one
+    s = duffing(c=0.3)
+    declare(s, k1="N")
+    errors = [f for f in check_dimensions(s) if f.level == "error"]
+    assert errors and errors[0].element == "k"
+    # the inductor's flux linkage is in Wb, so lam0 is
+    s = saturating_inductor()
+    assert unit_table(s)[0]["lam0"] == dimension("Wb")
