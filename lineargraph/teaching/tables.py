@@ -325,7 +325,17 @@ def element_table(system, **kwargs):
                 val = "?"
             unit = _source_unit(system, el)
         else:
-            if el.law is not None:
+            states = system.state_names()  # a storage law or modulus may use states
+            if el.state is not None:  # nonlinear storage: its law in its energy variable
+                d = DOMAINS[system.branch(name)[2]["domain"]]
+                own = d.across_name(name) if el.kind.name == "nonlinear_A" else \
+                    d.through_name(name)
+                par = f"{own} = {sp.sstr(el.law[1])}, state {el.state}"
+                syms = sorted((s.name for s in el.law[1].free_symbols if s.name not in states),
+                              key=str)
+                val = ", ".join(f"{s}={_fmt(vals[s])}" if s in vals else f"{s}=?" for s in syms)
+                unit = ""
+            elif el.law is not None:
                 par = f"{el.law[0]} = {sp.sstr(el.law[1])}"
                 syms = sorted((s.name for s in el.law[1].free_symbols) , key=str)
                 syms = [s for s in syms if s not in ("a", "f")]
@@ -334,8 +344,9 @@ def element_table(system, **kwargs):
             else:
                 key = None if el.area is None else el.area.name
                 par = key if key else sp.sstr(el.param)
-                syms = [key] if key else sorted((s.name for s in el.param.free_symbols), key=str)
-                if len(syms) == 1:
+                syms = [key] if key else sorted((s.name for s in el.param.free_symbols
+                                                 if s.name not in states), key=str)
+                if len(syms) == 1 and not el.modulated:
                     val = _fmt(vals[syms[0]]) if syms[0] in vals else "?"
                 else:
                     val = ", ".join(f"{s}={_fmt(vals[s])}" if s in vals else f"{s}=?"
