@@ -366,3 +366,11 @@ def test_units_of_a_nonlinear_law_and_of_its_states():
     # the inductor's flux linkage is in Wb, so lam0 is
     s = saturating_inductor()
     assert unit_table(s)[0]["lam0"] == dimension("Wb")
+
+
+def test_element_table_shows_the_law_in_the_energy_variable():
+    from lineargraph.teaching.tables import element_table
+
+    rows = {r[0]: r for r in element_table(duffing(c=0.3)).rows}
+    assert rows["k"][5] == "F_k = k1*x_k + k3*x_k**3, state x_k"
+    assert rows["k"][6] == "k1=2, k3=0.8"  # the state is no parameter
