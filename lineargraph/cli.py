@@ -169,7 +169,8 @@ def model_json(model, equations=None):
 
     # each derivative symbol dx/dt of a branch variable x, to x
     v = model.variables
-    variable_of = {derivative_symbol(x): x for x in (*v.across.values(), *v.through.values())}
+    variable_of = {derivative_symbol(x): x for x in (*v.across.values(), *v.through.values(),
+                                                     *v.energy.values())}
 
     def mat(m):
         return [[expr_text(x) for x in row] for row in m.tolist()]
@@ -447,7 +448,7 @@ def _simulate(args):
     # the driver imports scipy: loaded when a simulation runs, not to build the parser
     from .core.io import load_simulation
     from .core.system import System
-    from .sim.driver import budget_error, simulate, unit_of
+    from .sim.driver import budget_error, simulate
 
     # the grid flags and output files are checked before the model is loaded and simulated
     if args.dt is not None and not (math.isfinite(args.dt) and args.dt > 0):
@@ -499,7 +500,7 @@ def _simulate(args):
     print(r.message)
     print(f"method: {r.method} ({r.method_info})")
     for n in r.states:
-        print(f"  {n}(t_end) = {r[n][-1]:.6g} {unit_of(n)}")
+        print(f"  {n}(t_end) = {r[n][-1]:.6g} {r.unit(n)}")
     for n in r.outputs:
         print(f"  {n}(t_end) = {r[n][-1]:.6g}")
     for tt, lab in r.events[:20]:

@@ -25,11 +25,11 @@ import sympy as sp
 
 from .domains import DOMAINS
 from .._api import checked_arguments, require_extra
-from .elements import KINDS
+from .elements import ENERGY_VARIABLES, KINDS
 from .parsing import to_expr
 from ..exceptions import UnitError
 
-__all__ = ["ureg", "Dimension", "dimension", "variable_unit", "parameter_unit",
+__all__ = ["ureg", "Dimension", "dimension", "variable_unit", "energy_unit", "parameter_unit",
            "parameter_dimension", "to_si", "dimension_of"]
 
 _UREG = None
@@ -275,6 +275,33 @@ def unit_names():
 
 
 @checked_arguments
+def energy_unit(domain, etype):
+    """SI unit of the energy variable of a storage element of ``domain``:
+    the integral of its through variable (``etype="A"``: charge, momentum,
+    volume, heat) or of its across variable (``"T"``: flux linkage,
+    displacement, angle; also a tracked state, :meth:`lineargraph.System.track`).
+
+    Parameters
+    ----------
+    domain : str
+        Domain name.
+    etype : {"A", "T"}
+        The energy type.
+
+    Examples
+    --------
+    >>> energy_unit("rotational", "T"), energy_unit("fluid", "A"), energy_unit("thermal", "T")
+    ('rad', 'm^3', 'K*s')
+    """
+    entry = ENERGY_VARIABLES.get((domain, etype))
+    if entry is not None:
+        return entry[2]
+    d = DOMAINS.get(domain)
+    if d is None or etype not in ("A", "T"):
+        raise UnitError(f"no energy variable of type {etype!r} in domain {domain!r}")
+    return f"{d.through_unit if etype == 'A' else d.across_unit}*s"
+
+
 def variable_unit(domain, which):
     """SI unit of the ``"across"`` or ``"through"`` variable of ``domain``.
 

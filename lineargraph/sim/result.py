@@ -37,6 +37,7 @@ from ..exceptions import AnalysisError, SimulationError
 from ..numeric import metrics as _metrics
 from ..numeric.lti import name_index
 from ..core.domains import DOMAINS
+from ..core.quantities import energy_unit
 
 __all__ = ["SimulationResult", "unit_of", "step_info"]
 
@@ -505,6 +506,9 @@ class SimulationResult:
             if not uo and not up:
                 return ""
             return f"({uo or '1'})/({up})" if up else f"{uo} per unit of {p}"
+        u = self._named_state_unit(name)
+        if u is not None:
+            return u
         u = unit_of(name)
         if u or self.model is None:
             return u
@@ -512,6 +516,23 @@ class SimulationResult:
             if str(e) == name and unit_of(k):
                 return unit_of(k)
         return ""
+
+    def _named_state_unit(self, name):
+        """The unit of a tracked state or a nonlinear storage element's
+        energy variable of the model (None for another name): their names
+        do not tell it (``V_tank`` is a volume, ``q_C`` a charge)."""
+        v = getattr(self.model, "variables", None)
+        if v is None:
+            return None
+        named = {x.name: (b, "T") for x, b in v.tracked}
+        named.update({x.name: (b, self.model.tree.etypes[b].value)
+                      for b, x in v.energy.items()})
+        if name not in named:
+            return None
+        b, etype = named[name]
+        letter = v.across[b].name[: -len(b) - 1]
+        domain = next(d.name for d in DOMAINS.values() if d.across_letter == letter)
+        return energy_unit(domain, etype)
 
     @checked_arguments
     def label(self, name: str) -> str:

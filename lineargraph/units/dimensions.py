@@ -74,7 +74,8 @@ __all__ = ["declare", "declared_units", "Finding", "unit_table",
            "check_dimensions"]
 
 from ..core.quantities import (ChainedTable, UnknownDimension, dimension, expression_dimension,
-                               infer_dimensions, lookup_dimension, parameter_dimension,
+                               energy_unit, infer_dimensions, lookup_dimension,
+                               parameter_dimension,
                                port_domains, time_dimension, unit_names, ureg)
 
 # ------------------------------------------------------------ declarations
@@ -332,13 +333,13 @@ def _state_units(system):
     storage element's energy variable (:data:`ENERGY_VARIABLES`)."""
     out = {}
     for x, b in system.tracked.items():
-        dom = DOMAINS.get(system.branch(b)[2].get("domain"))
+        dom = system.branch(b)[2].get("domain")
         if dom is not None:
-            out[x] = dimension(dom.across_unit) * time_dimension()
+            out[x] = dimension(energy_unit(dom, "T"))
     for el in system.elements.values():
         if el.state is not None:
             dom = system.branch(el.branches[0])[2].get("domain")
-            out[el.state] = dimension(ENERGY_VARIABLES[(dom, el.etype.value)][2])
+            out[el.state] = dimension(energy_unit(dom, el.etype.value))
     return out
 
 
