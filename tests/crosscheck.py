@@ -23,6 +23,19 @@ every branch variable both ways (solving the descriptor system, and
 ``observed`` map) and compares the characteristic polynomials
 (``det(sE - A) / det(sI - A_model)`` must not depend on ``s``).
 
+Nonlinear storage, tracked states, modulated two-ports and nonlinear
+dissipators (issue 17) are compared at an operating point instead
+(:func:`compare` with ``point=``): the descriptor system is then this
+module's own linearization of the laws there (``phi'(e0)`` of a storage
+law, the product rule ``N0 da2 + a2_0 dN`` of a modulated ratio, written
+from the edge attributes ``law_expr``, ``state`` and ``modulated`` and the
+graph attribute ``tracked``), every unknown of the descriptor gaining the
+energy variables and tracked states; :func:`check_equilibrium` first
+verifies that the point is an equilibrium of the nonlinear descriptor
+equations (every law, Kirchhoff's laws through a least-squares fit of the
+node potentials, every derivative zero), so the engine's operating values
+are checked, not trusted.
+
 Nothing here imports :mod:`lineargraph.core.tree`,
 :mod:`lineargraph.core.reduction`, :mod:`lineargraph.core.formulation` or
 :mod:`lineargraph.core.classification` (the domains of undeclared branches
@@ -59,10 +72,12 @@ def branch_names(domain, key):
     return f"{a}_{key}", f"{f}_{key}"
 
 
-def descriptor(system):
+def descriptor(system, point=None):
     """``(E, A, B, xnames, inputs, params)`` as sympy matrices of the
     parameter symbols; ``xnames`` names every unknown, ``inputs`` the
-    source names."""
+    source names.  With ``point`` (every unknown's and input's operating
+    value by name, numbers) the laws are linearized there, and nonlinear
+    elements are allowed."""
     g = system.graph
     # a source or two-port declared before the element that fixes its nodes'
     # domain has none stored: its domain (only used for the variable names) is
@@ -81,6 +96,12 @@ def descriptor(system):
         idx[("f", k)] = len(xnames); xnames.append(fn)
     for n in nodes:
         idx[("e", n)] = len(xnames); xnames.append(f"e[{n}]")
+    tracked = dict(g.graph.get("tracked", {}))
+    named = [d["state"] for u, v, k, d in edges if d.get("state")] + list(tracked)
+    if named and point is None:
+        raise NotLinear(f"states {named} of nonlinear storage or tracking: give point=")
+    for x in named:
+        idx[("x", x)] = len(xnames); xnames.append(x)
     inputs = [d["element"] for u, v, k, d in edges if d["etype"] in ("SA", "ST")]
     nx_, nu = len(xnames), len(inputs)
     E = sp.zeros(nx_, nx_)
@@ -94,6 +115,27 @@ def descriptor(system):
         return r
 
     params = set()
+
+    def linear_terms(r, expr, own=None):
+        """Add the linearization of ``expr`` at ``point`` to row ``r``: its
+        derivative by every named state and input (``own``: the row's own
+        energy variable, a column too); the rest of its symbols are parameters."""
+        op = {sp.Symbol(k): sp.Float(v) for k, v in point.items()}
+        if own is not None:  # a dissipator's law in its own a and f
+            op.update({sp.Symbol(w): sp.Float(point[xnames[i]]) for w, i in own.items()})
+        for y in sorted(expr.free_symbols, key=str):
+            dy = sp.diff(expr, y).xreplace(op)
+            if y.name in inputs:
+                B[r, inputs.index(y.name)] += dy
+            elif ("x", y.name) in idx:
+                A[r, idx[("x", y.name)]] += dy
+            elif y.name in ("a", "f") and own is not None:
+                A[r, own[y.name]] += dy
+            else:
+                params.add(y)
+        params.update(s_ for s_ in (expr.free_symbols - {sp.Symbol(k) for k in point})
+                      if s_.name not in inputs and s_.name not in ("a", "f"))
+
     # compatibility through potentials
     for u, v, k, d in edges:
         r = new()
@@ -138,6 +180,30 @@ def descriptor(system):
             A[r, idx[("a" if et == "SA" else "f", k)]] = -1
             B[r, inputs.index(name)] = 1
             continue
+        if et in ("TF", "GY") and d0.get("modulated"):
+            if point is None:
+                raise NotLinear(f"modulated two-port {name!r}: give point=")
+            es = sorted(es, key=lambda e: e[3]["port"])
+            (k1, k2) = es[0][2], es[1][2]
+            p = parse_expr(d0["param"], "crosscheck")
+            op = {sp.Symbol(k): sp.Float(v) for k, v in point.items()}
+            p0 = p.xreplace(op)
+            r1, r2 = new(), new()
+            n1, m1 = branch_names(d0["domain"], k1)
+            n2, m2 = branch_names(es[1][3]["domain"], k2)
+            # TF: a1 = N a2, f2 = -N f1; GY: a1 = G f2, a2 = -G f1; each
+            # linearized by the product rule (N0 dx + x0 dN)
+            if et == "TF":
+                rows = ((r1, ("a", k1), ("a", k2), point[n2], 1), (r2, ("f", k2), ("f", k1),
+                                                                    point[m1], -1))
+            else:
+                rows = ((r1, ("a", k1), ("f", k2), point[m2], 1), (r2, ("a", k2), ("f", k1),
+                                                                    point[m1], -1))
+            for r, lhs, other, other0, sign in rows:
+                A[r, idx[lhs]] = -1
+                A[r, idx[other]] += sign * p0
+                linear_terms(r, sign * other0 * p)
+            continue
         if et in ("TF", "GY"):
             es = sorted(es, key=lambda e: e[3]["port"])
             (k1, k2) = es[0][2], es[1][2]
@@ -150,6 +216,22 @@ def descriptor(system):
             else:  # a1 = G f2, a2 = -G f1
                 A[r1, idx[("a", k1)]] = -1; A[r1, idx[("f", k2)]] = p
                 A[r2, idx[("a", k2)]] = -1; A[r2, idx[("f", k1)]] = -p
+            continue
+        if d0["kind"] in ("nonlinear_A", "nonlinear_T", "nonlinear") and point is not None:
+            k = es[0][2]
+            a, f = idx[("a", k)], idx[("f", k)]
+            law = parse_expr(d0["law_expr"], "crosscheck")
+            if d0["kind"] == "nonlinear":  # f = g(a) or a = h(f)
+                r = new()
+                A[r, f if d0["law"] == "through" else a] = -1
+                linear_terms(r, law, own={"a": a, "f": f})
+                continue
+            e = idx[("x", d0["state"])]
+            r1, r2 = new(), new()
+            own, other = (a, f) if d0["kind"] == "nonlinear_A" else (f, a)
+            E[r1, e] = 1; A[r1, other] = 1  # e' = f (A-type), e' = a (T-type)
+            A[r2, own] = -1  # a = phi(e) (A-type), f = phi(e) (T-type)
+            linear_terms(r2, law)
             continue
         law = LAWS.get(d0["kind"])
         if law is None:
@@ -169,8 +251,85 @@ def descriptor(system):
             A[r, a] = -1; A[r, f] = p
         else:  # 0 = -f + p a
             A[r, f] = -1; A[r, a] = p
+    for x, b in tracked.items():  # x' = a_b
+        r = new()
+        E[r, idx[("x", x)]] = 1; A[r, idx[("a", b)]] = 1
     assert row[0] == nx_, (row[0], nx_)
     return E, A, B, xnames, inputs, params
+
+
+def operating_values(system, model, states, inputs, values):
+    """Every branch variable's, named state's and input's value by name at
+    the engine's state and input values ``states``, ``inputs`` (name to
+    number) and parameter ``values``, from ``model.observed``: the point
+    :func:`check_equilibrium` verifies and :func:`compare` linearizes at."""
+    sub = {sp.Symbol(k): sp.Float(v) for k, v in {**states, **inputs, **values}.items()}
+    point = {str(k): float(sp.sympify(e).xreplace(sub)) for k, e in model.observed.items()
+             if not str(k).endswith("/dt")}
+    point.update(states)
+    point.update(inputs)
+    return point
+
+
+def check_equilibrium(system, point, values, tol=1e-9):
+    """Verify that ``point`` (:func:`operating_values`) is an equilibrium of
+    the nonlinear descriptor equations of ``system`` with parameter
+    ``values``: every elemental law holds with every derivative zero, every
+    node's through variables sum to zero, and node potentials exist for
+    the across variables (least squares); raise :class:`Mismatch` naming
+    the first law that fails."""
+    g = system.graph
+    domains, _ = branch_domains(system)
+    vals = {sp.Symbol(k): sp.Float(v) for k, v in {**point, **values}.items()}
+    edges = list(g.edges(keys=True, data=True))
+    av = {k: point[branch_names(d["domain"] or domains[k], k)[0]] for _, _, k, d in edges}
+    fv = {k: point[branch_names(d["domain"] or domains[k], k)[1]] for _, _, k, d in edges}
+    scale = max([1.0] + [abs(x) for x in list(av.values()) + list(fv.values())])
+    res = []
+    nodes = sorted({n for e in edges for n in e[:2]}, key=str)
+    for n in nodes:
+        res.append((f"continuity at node {n}", sum(fv[k] for u, _, k, _ in edges if u == n)
+                    - sum(fv[k] for _, v, k, _ in edges if v == n)))
+    inc = np.zeros((len(edges), len(nodes)))
+    for i, (u, v, k, d) in enumerate(edges):
+        inc[i, nodes.index(u)], inc[i, nodes.index(v)] = 1, -1
+    avec = np.array([av[k] for _, _, k, _ in edges])
+    pot = np.linalg.lstsq(inc, avec, rcond=None)[0]
+    res.append(("compatibility (node potentials)", float(np.max(np.abs(inc @ pot - avec)))
+                if len(edges) else 0.0))
+    for u, v, k, d in edges:
+        kind, et = d["kind"], d["etype"]
+        p = parse_expr(d["param"], "crosscheck").xreplace(vals) if d.get("param") else None
+        if et in ("SA", "ST"):
+            res.append((f"source {k}", (av if et == "SA" else fv)[k] - point[d["element"]]))
+        elif kind in ("nonlinear_A", "nonlinear_T"):
+            law = float(parse_expr(d["law_expr"], "crosscheck").xreplace(vals))
+            own, other = (av, fv) if kind == "nonlinear_A" else (fv, av)
+            res += [(f"law of {k}", own[k] - law), (f"{k}: derivative of its state", other[k])]
+        elif kind == "nonlinear":
+            law = parse_expr(d["law_expr"], "crosscheck").xreplace(
+                {sp.Symbol("a"): av[k], sp.Symbol("f"): fv[k]}).xreplace(vals)
+            res.append((f"law of {k}", (fv if d["law"] == "through" else av)[k] - float(law)))
+        elif et in ("TF", "GY") and d["port"] == 1:
+            k2 = next(k_ for _, _, k_, d_ in edges if d_["element"] == d["element"] and
+                      d_["port"] == 2)
+            if et == "TF":
+                res += [(f"law of {k}", av[k] - float(p) * av[k2]),
+                        (f"law of {k2}", fv[k2] + float(p) * fv[k])]
+            else:
+                res += [(f"law of {k}", av[k] - float(p) * fv[k2]),
+                        (f"law of {k2}", av[k2] + float(p) * fv[k])]
+        elif kind in LAWS:
+            law = LAWS[kind]
+            at_rest = {"C": fv[k], "L": av[k], "K": av[k], "R": av[k] - float(p) * fv[k],
+                       "G": fv[k] - float(p) * av[k]}[law]
+            res.append((f"law of {k}" + (" at rest" if law in "CLK" else ""), at_rest))
+    for x, b in g.graph.get("tracked", {}).items():
+        res.append((f"tracked state {x}: derivative", av[b]))
+    for what, r in res:
+        if abs(r) > tol * scale:
+            raise Mismatch(f"the operating point is no equilibrium of the descriptor "
+                           f"equations: {what} leaves {r:.3g}")
 
 
 def _num(M, vals):
@@ -203,20 +362,30 @@ def engine_matrices(model, vals):
         if rest:
             raise Mismatch(f"observed {sym} = {e} has unexpected symbols {sorted(map(str, rest))}")
         obs[sym.name] = (c, dd, ds)
+    for i, x in enumerate(xs):  # a state named by itself (tracked, nonlinear storage)
+        if x.name not in obs:
+            obs[x.name] = (np.eye(len(xs), dtype=complex)[i], np.zeros(len(us), dtype=complex),
+                           np.zeros(len(us), dtype=complex))
     return Am, Bm, obs
 
 
-def compare(system, model, rng, n_freq=3, rtol=1e-6):
+def compare(system, model, rng, n_freq=3, rtol=1e-6, point=None, values=None):
     """Compare ``model`` (the engine's) with the descriptor system of
     ``system`` at ``n_freq`` random complex frequencies and one random set
     of positive parameter values; raise :class:`Mismatch` on a difference.
+    With ``point`` (:func:`operating_values`, an equilibrium) and the
+    parameter ``values`` (name to number), ``model`` is the engine's
+    linearization there and the descriptor system this module's own.
 
     Returns the number of transfer-function entries compared.
     """
-    E, A, B, xnames, inputs, params = descriptor(system)
+    E, A, B, xnames, inputs, params = descriptor(system, point)
     params |= set(model.parameters)
-    vals = {p: sp.Float(float(np.exp(rng.uniform(np.log(0.3), np.log(3.0))))) for p in
-            sorted(params, key=str)}
+    if values is not None:
+        vals = {p: sp.Float(values[p.name]) for p in sorted(params, key=str)}
+    else:
+        vals = {p: sp.Float(float(np.exp(rng.uniform(np.log(0.3), np.log(3.0))))) for p in
+                sorted(params, key=str)}
     En, An, Bn = _num(E, vals), _num(A, vals), _num(B, vals)
     Am, Bm, obs = engine_matrices(model, vals)
     eng_inputs = [u.name for u in model.inputs]
