@@ -21,7 +21,7 @@ DOCS = ROOT / "docs"
 PAGES = ["index", "getting_started", "method", "conventions", "formats", "thesis",
          "architecture", "_generated/cli", "_generated/api/index",
          "_generated/tutorials/index", "howto/index",
-         *(f"howto/{p}" for p in ("derive", "simulate_friction", "close_loop", "analyse",
+         *(f"howto/{p}" for p in ("derive", "nonlinear", "simulate_friction", "close_loop", "analyse",
                                   "sweep", "estimate", "units", "draw", "export"))]
 
 
