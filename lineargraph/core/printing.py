@@ -195,7 +195,8 @@ def equations_text(eqset):
     """Plain text of an :class:`~lineargraph.core.formulation.EquationSet`, grouped."""
     c = eqset.variables.counts
     out = []
-    for title, group, n in (("Elemental", eqset.elemental, c.n_elemental),
+    # a nonlinear storage element has two elemental equations (its state's and its law)
+    for title, group, n in (("Elemental", eqset.elemental, len(eqset.elemental)),
                             ("Continuity", eqset.continuity, c.n_continuity),
                             ("Compatibility", eqset.compatibility, c.n_compatibility)):
         out.append(f"{title} equations ({n}):")
