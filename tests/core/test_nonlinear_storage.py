@@ -374,3 +374,11 @@ def test_element_table_shows_the_law_in_the_energy_variable():
     rows = {r[0]: r for r in element_table(duffing(c=0.3)).rows}
     assert rows["k"][5] == "F_k = k1*x_k + k3*x_k**3, state x_k"
     assert rows["k"][6] == "k1=2, k3=0.8"  # the state is no parameter
+
+
+def test_equations_text_counts_both_equations_of_nonlinear_storage():
+    from lineargraph.core.printing import equations_text
+
+    text = equations_text(duffing(c=0.3).equations())
+    assert "Elemental equations (4):" in text
+    assert "  dx_k/dt = U_k    [k]" in text and "  F_k = k1*x_k + k3*x_k**3    [k]" in text
