@@ -291,6 +291,8 @@ def _shareable(role1, owner1, role2, owner2, params):
         return True
     if "modulus" in roles and roles <= _MODULUS_SHARES:
         return True
+    if roles == {"name", "modulus"}:  # an element's own name in its law or modulus
+        return owner1 == owner2
     if roles == {"name", "parameter"}:
         return (owner1 if role1 == "name" else owner2) in params
     return False
@@ -964,6 +966,11 @@ class System:
             self._claim(n2, dom, name)
         self._register(name, "nonlinear", [(n1, n2, name, dom.name if dom else None)],
                        {"law": which, "law_expr": text})
+        self._law_values(name, values)
+
+    def _law_values(self, name, values):
+        """Set the values of element ``name``'s law parameters (``values``,
+        name to value), each checked, or remove the element again."""
         try:
             checked = {k: self._checked_value(k, v, name, False)
                        for k, v in (values or {}).items() if v is not None}
@@ -1064,13 +1071,7 @@ class System:
         self._claim(n2, dom, name)
         self._register(name, f"nonlinear_{type}", [(n1, n2, name, dom.name)],
                        {"law": "storage", "law_expr": text, "state": state})
-        try:
-            checked = {k: self._checked_value(k, v, name, False)
-                       for k, v in (values or {}).items() if v is not None}
-        except Exception:
-            self.remove(name)
-            raise
-        self._values.update(checked)
+        self._law_values(name, values)
 
     # -------------------------------------------------------------- sources
     def _source(self, kind, name, n1, n2, value, domain, into, data=None):
