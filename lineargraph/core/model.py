@@ -61,8 +61,9 @@ class StateModel:
         ``g(x, u)``, one per output.
     observed : mapping
         Every branch across and through variable (and the derivative of
-        each dependent-storage variable) as an expression of states and
-        inputs.
+        each dependent-storage variable, and the energy variable of each
+        dependent nonlinear storage element) as an expression of states
+        and inputs.
     values : mapping
         Numeric parameter values known to the system (name to float).
     input_values : mapping

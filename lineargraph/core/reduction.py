@@ -387,6 +387,7 @@ def _derive(system, eqs, outputs, constant_inputs=frozenset()):
         udots = {u: sp.Integer(0) if u.name in constant_inputs else derivative_symbol(u)
                  for u in us}
         cons = []
+        energies = {}
         for D, c, name in dsym.values():
             # the energy variable in states and inputs; its derivative by the chain
             # rule over every state it depends on (a modulated two-port's modulus
@@ -400,6 +401,8 @@ def _derive(system, eqs, outputs, constant_inputs=frozenset()):
                     g = g.xreplace({Dk: sp.Integer(0)})
             if g.free_symbols & set(Ds):
                 raise higher_index_error(name)
+            if c.energy is not None:  # a nonlinear element's energy variable, observed too
+                energies[eqs.symbol(c.terms[0][1].derivative_of)] = g
             dg = sp.Add(*[sp.diff(g, x) * h[x] for x in xs]) + sp.Add(
                 *[sp.diff(g, u) * udots[u] for u in us])
             cons.append(D - dg)
@@ -421,6 +424,8 @@ def _derive(system, eqs, outputs, constant_inputs=frozenset()):
         observed[f[b]] = sub(F_expr[b]) if not dsym else sub(F_expr[b]).xreplace(sol)
     for D, _, _ in dsym.values():
         observed[D] = sol[D]
+    if dsym:
+        observed.update(energies)
     observed = TidyOnRead(observed)
 
     params = set()

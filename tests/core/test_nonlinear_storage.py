@@ -246,6 +246,8 @@ def test_dependent_nonlinear_storage_with_an_invertible_law_is_exact():
     # by hand: x = x0 log(1 + F/c1), so x' = x0 F'/(c1 + F); with x' = U_k =
     # Us - U_k2 and F' = k2 U_k2: F' = k2 Us / (1 + k2 x0 / (c1 + F))
     (rhs,) = m.rhs
+    # the dependent spring's displacement is observed: the inverse of its law
+    assert sp.simplify(m.observed[sp.Symbol("x_k")] - x0 * sp.log(1 + F / c1)) == 0
     num = {F: 0.7, Us: 1.3, c1: 2.0, k2: 3.0, x0: 0.4}
     hand = 3.0 * 1.3 / (1 + 3.0 * 0.4 / (2.0 + 0.7))
     assert float(rhs.xreplace(num)) == pytest.approx(hand, rel=1e-12)
