@@ -268,6 +268,17 @@ def operating_values(system, model, states, inputs, values):
              if not str(k).endswith("/dt")}
     point.update(states)
     point.update(inputs)
+    # the energy variable of dependent nonlinear storage (no state): its law
+    # solved here for the element's operating across or through value
+    domains, _ = branch_domains(system)
+    for u, v, k, d in system.graph.edges(keys=True, data=True):
+        if d.get("state") and d["state"] not in point:
+            a_name, f_name = branch_names(d["domain"] or domains[k], k)
+            own = point[a_name if d["kind"] == "nonlinear_A" else f_name]
+            e = sp.Symbol(d["state"])
+            law = parse_expr(d["law_expr"], "crosscheck").xreplace(
+                {q: sp.Float(x) for q, x in values.items() for q in [sp.Symbol(q)]})
+            point[d["state"]] = float(sp.nsolve(law - own, e, 0.0))
     return point
 
 

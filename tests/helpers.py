@@ -105,11 +105,12 @@ def energy_terms(system, model):
     return stored, p_diss, p_sup, total
 
 
-def energy_balance_error(system, model, values, inputs, x0, t_end, n=41):
+def energy_balance_error(system, model, values, inputs, x0, t_end, n=41, rtol=1e-11,
+                         atol=1e-13):
     """The largest ``|stored(t) - stored(0) + dissipated(t) - supplied(t)|``
     (relative to the energies' scale) on a trajectory of ``model``: its
     state equations integrated with the dissipated and supplied powers
-    (scipy ``solve_ivp``, DOP853, rtol 1e-11), ``values`` the parameters
+    (scipy ``solve_ivp``, DOP853, ``rtol``, ``atol``), ``values`` the parameters
     (symbol to number), ``inputs`` the inputs (symbol to an expression of
     ``t``).  Also returns the smallest dissipated energy seen (never
     negative for a passive system)."""
@@ -130,8 +131,8 @@ def energy_balance_error(system, model, values, inputs, x0, t_end, n=41):
         x = y[:-2]
         return [*f_rhs(t, x), f_diss(t, x), f_sup(t, x)]
 
-    sol = solve_ivp(rhs, (0.0, t_end), [*x0, 0.0, 0.0], method="DOP853", rtol=1e-11,
-                    atol=1e-13, dense_output=True)
+    sol = solve_ivp(rhs, (0.0, t_end), [*x0, 0.0, 0.0], method="DOP853", rtol=rtol,
+                    atol=atol, dense_output=True)
     assert sol.success, sol.message
     e0 = float(f_stored(0.0, x0))
     worst, least = 0.0, 0.0

@@ -21,9 +21,8 @@ storage branch (dependent storage included) from ``model.observed``.
 import numpy as np
 import pytest
 import sympy as sp
-from scipy.integrate import solve_ivp
 
-from helpers import energy_terms
+from helpers import energy_balance_error, energy_terms
 
 import lineargraph as lg
 from lineargraph.core.classification import t as T
@@ -99,31 +98,9 @@ def test_energy_balance_along_a_trajectory(build):
     rng = np.random.default_rng(7)
     vals = _values(s, rng)
     u_of_t = {u: (1.0 + k) * sp.sin((1.3 + 0.7 * k) * T) + 0.5 for k, u in enumerate(m.inputs)}
-    stored, p_diss, p_sup, _ = energy_terms(s, m)
-    sub = {**vals, **u_of_t}
-    xs = list(m.states)
-    f_rhs = sp.lambdify((T, xs), [e.xreplace(sub) for e in m.rhs], "numpy")
-    f_diss = sp.lambdify((T, xs), p_diss.xreplace(sub), "numpy")
-    f_sup = sp.lambdify((T, xs), p_sup.xreplace(sub), "numpy")
-    f_stored = sp.lambdify((T, xs), stored.xreplace(sub), "numpy")
-
-    def rhs(t, y):
-        x = y[:-2]
-        return [*f_rhs(t, x), f_diss(t, x), f_sup(t, x)]
-
-    x0 = rng.normal(size=len(xs))
-    sol = solve_ivp(rhs, (0.0, 8.0), [*x0, 0.0, 0.0], method="DOP853", rtol=1e-10,
-                    atol=1e-12, dense_output=True)
-    assert sol.success
-    e0 = float(f_stored(0.0, x0))
-    worst = 0.0
-    for t in np.linspace(0, 8.0, 41):
-        y = sol.sol(t)
-        e = float(f_stored(t, y[:-2]))
-        diss, sup = y[-2], y[-1]
-        scale = max(1.0, abs(e0), abs(diss), abs(sup))
-        worst = max(worst, abs(e - e0 + diss - sup) / scale)
-        assert diss >= -1e-12  # passive: dissipation never negative
+    x0 = rng.normal(size=len(m.states))
+    worst, least = energy_balance_error(s, m, vals, u_of_t, x0, 8.0, rtol=1e-10, atol=1e-12)
+    assert least >= -1e-12  # passive: dissipation never negative
     assert worst < 1e-7, worst
 
 

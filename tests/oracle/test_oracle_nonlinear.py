@@ -139,3 +139,4 @@ def test_a_point_that_is_no_equilibrium_is_caught():
     point = operating_values(s, m, states, {"F": inputs["F"] + 0.5}, vals)
     with pytest.raises(Mismatch, match="no equilibrium"):
         check_equilibrium(s, point, vals)
+
