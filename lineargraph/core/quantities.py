@@ -302,6 +302,7 @@ def energy_unit(domain, etype):
     return f"{d.through_unit if etype == 'A' else d.across_unit}*s"
 
 
+@checked_arguments
 def variable_unit(domain, which):
     """SI unit of the ``"across"`` or ``"through"`` variable of ``domain``.
 
