@@ -184,7 +184,8 @@ def model_json(model, equations=None):
 
     # each derivative symbol dx/dt of a branch variable x, to x
     v = model.variables
-    variable_of = {derivative_symbol(x): x for x in (*v.across.values(), *v.through.values())}
+    variable_of = {derivative_symbol(x): x for x in (*v.across.values(), *v.through.values(),
+                                                     *v.energy.values())}
 
     def mat(m):
         return [[expr_text(x) for x in row] for row in m.tolist()]
@@ -494,7 +495,7 @@ _BUDGET_FLAGS = {"max_steps": "--max-steps", "max_wall_time": "--max-wall-time"}
 
 def _simulate(args):
     # the driver imports scipy: loaded when a simulation runs, not to build the parser
-    from .sim.driver import budget_error, simulate, unit_of
+    from .sim.driver import budget_error, simulate
 
     # the grid flags and output files are checked before the model is loaded and simulated
     if args.dt is not None and not (math.isfinite(args.dt) and args.dt > 0):
@@ -524,7 +525,7 @@ def _simulate(args):
     print(r.message)
     print(f"method: {r.method} ({r.method_info})")
     for n in r.states:
-        print(f"  {n}(t_end) = {r[n][-1]:.6g} {unit_of(n)}")
+        print(f"  {n}(t_end) = {r[n][-1]:.6g} {r.unit(n)}")
     for n in r.outputs:
         print(f"  {n}(t_end) = {r[n][-1]:.6g}")
     for tt, lab in r.events[:20]:

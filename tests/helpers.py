@@ -53,26 +53,50 @@ def same(a, b):
     return sp.simplify(sp.sympify(a) - sp.sympify(b)) == 0
 
 
+def stored_energy(system, element, model):
+    """The energy stored in storage ``element`` of ``system`` as an
+    expression of the states and inputs of ``model`` (from its
+    ``observed``): ``p a^2/2`` (A-type), ``p f^2/2`` (inductor,
+    inertance), ``f^2/(2 k)`` (spring), and for nonlinear storage the
+    integral of its law, ``W(e) = int_0^e phi``, at its energy variable
+    (its state, or for dependent storage the inverse of its law at its
+    across or through variable)."""
+    el = system.elements[element]
+    (b,) = el.branches
+    dom = lg.DOMAINS[system.branch(b)[2]["domain"]]
+    a = model.observed[sp.Symbol(dom.across_name(b))]
+    f = model.observed[sp.Symbol(dom.through_name(b))]
+    if el.state is not None:
+        e, z = sp.Symbol(el.state), sp.Dummy("z")
+        W = sp.integrate(el.law[1].xreplace({e: z}), (z, 0, e))
+        if b in model.tree.dependent:
+            x = a if el.kind.name == "nonlinear_A" else f
+            W = W.xreplace({e: el.kind.law.inverse(el, z).xreplace({z: x})})
+        return W
+    p = el.param
+    if el.etype.value == "A":
+        return p * a ** 2 / 2
+    if KINDS[el.kind.name].inverse:  # spring: df/dt = k a
+        return f ** 2 / (2 * p)
+    return p * f ** 2 / 2
+
+
 def energy_terms(system, model):
     """(stored, dissipated power, supplied power, total branch power) as
-    sympy expressions of states and inputs."""
+    sympy expressions of states and inputs, from ``model.observed``: the
+    stored energy of every storage element (:func:`stored_energy`,
+    dependent storage included), the power ``a*f`` of the D-type branches,
+    ``-a*f`` of the sources, and the sum of ``a*f`` over every branch."""
+
     obs = model.observed
-    stored, p_diss, p_sup, total = 0, 0, 0, 0
+    stored, p_diss, p_sup, total = (sp.Integer(0),) * 4
     for u, v, k, d in system.graph.edges(keys=True, data=True):
         dom = lg.DOMAINS[d["domain"]]
-        a = obs[sp.Symbol(dom.across_name(k))]
-        f = obs[sp.Symbol(dom.through_name(k))]
-        power = a * f
+        power = obs[sp.Symbol(dom.across_name(k))] * obs[sp.Symbol(dom.through_name(k))]
         total += power
         et = d["etype"]
         if et in ("A", "T"):
-            p = sp.Symbol(d["param"])
-            if et == "A":
-                stored += p * a ** 2 / 2
-            elif KINDS[d["kind"]].inverse:  # spring: df/dt = k a
-                stored += f ** 2 / (2 * p)
-            else:
-                stored += p * f ** 2 / 2
+            stored += stored_energy(system, d["element"], model)
         elif et == "D":
             p_diss += power
         elif et in ("SA", "ST"):
@@ -80,38 +104,46 @@ def energy_terms(system, model):
     return stored, p_diss, p_sup, total
 
 
-def energy_balance(system, model, subs, x0, t_end, samples=41):
-    """Integrate ``model``'s state equations from ``x0`` with the
-    dissipated and supplied powers (:func:`energy_terms`) as two extra
-    states (scipy DOP853, rtol 1e-10), ``subs`` giving the parameter values
-    and the inputs as expressions of ``t``.  Returns ``(worst, diss, sup)``:
-    the largest ``|stored(t) - stored(0) + dissipated(t) - supplied(t)|``
-    over ``samples`` times (relative to the largest of the terms, or 1),
-    and the dissipated and supplied energies at those times (arrays)."""
+def energy_balance_error(system, model, values, inputs, x0, t_end, n=41, rtol=1e-11,
+                         atol=1e-13):
+    """The largest ``|stored(t) - stored(0) + dissipated(t) - supplied(t)|``
+    (relative to the energies' scale) on a trajectory of ``model``: its
+    state equations integrated with the dissipated and supplied powers
+    (scipy ``solve_ivp``, DOP853, ``rtol``, ``atol``), ``values`` the parameters
+    (symbol to number), ``inputs`` the inputs (symbol to an expression of
+    ``t``).  Also returns the smallest dissipated energy seen (never
+    negative for a passive system) and the dissipated and supplied energies
+    at the end: ``(worst, least, dissipated, supplied)``."""
     import numpy as np
     from scipy.integrate import solve_ivp
 
     from lineargraph.core.classification import t as T
 
     stored, p_diss, p_sup, _ = energy_terms(system, model)
+    sub = {**values, **inputs}
     xs = list(model.states)
-    f_rhs = sp.lambdify((T, xs), [e.xreplace(subs) for e in model.rhs], "numpy")
-    f_pow = sp.lambdify((T, xs), [p_diss.xreplace(subs), p_sup.xreplace(subs)], "numpy")
-    f_stored = sp.lambdify((T, xs), stored.xreplace(subs), "numpy")
-    sol = solve_ivp(lambda t, y: [*f_rhs(t, y[:-2]), *f_pow(t, y[:-2])], (0.0, t_end),
-                    [*x0, 0.0, 0.0], method="DOP853", rtol=1e-10, atol=1e-12,
-                    dense_output=True)
+    f_rhs = sp.lambdify((T, xs), [e.xreplace(sub) for e in model.rhs], "numpy")
+    f_diss = sp.lambdify((T, xs), p_diss.xreplace(sub), "numpy")
+    f_sup = sp.lambdify((T, xs), p_sup.xreplace(sub), "numpy")
+    f_stored = sp.lambdify((T, xs), stored.xreplace(sub), "numpy")
+
+    def rhs(t, y):
+        x = y[:-2]
+        return [*f_rhs(t, x), f_diss(t, x), f_sup(t, x)]
+
+    sol = solve_ivp(rhs, (0.0, t_end), [*x0, 0.0, 0.0], method="DOP853", rtol=rtol,
+                    atol=atol, dense_output=True)
     assert sol.success, sol.message
     e0 = float(f_stored(0.0, x0))
-    worst, diss, sup = 0.0, [], []
-    for t in np.linspace(0.0, t_end, samples):
+    worst, least = 0.0, 0.0
+    for t in np.linspace(0, t_end, n):
         y = sol.sol(t)
         e = float(f_stored(t, y[:-2]))
-        diss.append(y[-2])
-        sup.append(y[-1])
-        worst = max(worst, abs(e - e0 + y[-2] - y[-1]) / max(1.0, abs(e0), abs(y[-2]),
-                                                               abs(y[-1])))
-    return worst, np.array(diss), np.array(sup)
+        diss, sup = y[-2], y[-1]
+        scale = max(1.0, abs(e0), abs(diss), abs(sup))
+        worst = max(worst, abs(e - e0 + diss - sup) / scale)
+        least = min(least, diss)
+    return worst, least, diss, sup
 
 
 # ------------------------------------------------- Octave (the MATLAB export's tests)

@@ -379,7 +379,8 @@ def equations_text(eqset):
     """
     c = eqset.variables.counts
     out = [TAG_LEGEND]
-    for title, group, n in (("Elemental", eqset.elemental, c.n_elemental),
+    # a nonlinear storage element has two elemental equations (its state's and its law)
+    for title, group, n in (("Elemental", eqset.elemental, len(eqset.elemental)),
                             ("Continuity", eqset.continuity, c.n_continuity),
                             ("Compatibility", eqset.compatibility, c.n_compatibility)):
         out.append(f"{title} equations ({n}):")

@@ -101,7 +101,9 @@ class BGElement:
 
     ``name`` is the linear-graph element (or node/branch for junctions),
     ``source`` the linear-graph element it represents (None for junctions),
-    ``param`` its parameter.
+    ``param`` its parameter (a nonlinear C or I: its law, in its energy
+    variable), ``modulated`` True for a modulated TF or GY, drawn and
+    labelled ``MTF`` / ``MGY`` (:attr:`letter`).
     """
 
     id: str
@@ -110,6 +112,12 @@ class BGElement:
     source: str = None
     param: object = None
     domain: str = None
+    modulated: bool = False
+
+    @property
+    def letter(self):
+        """The element's letter as drawn: its kind, ``MTF`` / ``MGY`` when modulated."""
+        return "M" + self.kind if self.modulated else self.kind
 
 
 @dataclass(frozen=True)
@@ -245,7 +253,8 @@ def bond_graph(system, **kwargs):
                 kind = "TF" if same else "GY"
             else:
                 kind = "GY" if same else "TF"
-            eid = add(BGElement(f"{kind}:{name}", kind, name, name, el.param, f"{d1}/{d2}"))
+            eid = add(BGElement(f"{kind}:{name}", kind, name, name, el.param, f"{d1}/{d2}",
+                                el.modulated))
             bond(port_junction(b1), eid, d1)
             bond(eid, port_junction(b2, delivers=True), d2)
             continue
@@ -263,7 +272,8 @@ def bond_graph(system, **kwargs):
         else:
             kind = "Sf" if role == "effort" else "Se"
         kinds[name] = kind
-        eid = add(BGElement(f"{kind}:{name}", kind, name, name, el.param, dom))
+        param = el.law[1] if el.state is not None else el.param  # nonlinear C, I: the law
+        eid = add(BGElement(f"{kind}:{name}", kind, name, name, param, dom))
         j = port_junction(b, delivers=et.is_source)
         if et.is_source:
             bond(eid, j, dom)
@@ -760,7 +770,7 @@ def _bg_lines(bg, n):
     e = bg.elements[n]
     if e.kind in ("0", "1"):
         return [(e.kind, "label")]
-    lines = [(f"{e.kind}:{e.name}", "label")]
+    lines = [(f"{e.letter}:{e.name}", "label")]
     if e.kind in ("TF", "GY"):
         lines.insert(0, (f"{'m' if e.kind == 'TF' else 'r'} = {modulus(bg, n)}", "modulus"))
     return lines

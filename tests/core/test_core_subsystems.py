@@ -18,7 +18,7 @@ import sympy as sp
 import lineargraph as lg
 from lineargraph.core.classification import t as T
 
-from helpers import energy_balance, one_error_line, transfer_function
+from helpers import energy_balance_error, one_error_line, transfer_function
 
 MOTOR = {"R": 1.2, "L": 0.05, "Kt": 0.08, "J": 2e-3, "B": 1e-3}
 
@@ -104,9 +104,10 @@ def test_two_motors_energy_balance_on_a_trajectory():
     s = two_motors(m2_values={"R": 0.7})
     m = s.state_model()
     vals = {sp.Symbol(k): v for k, v in s.values.items() if k != "Vs"}
-    subs = {**vals, sp.Symbol("Vs"): 12.0 * sp.sin(3.0 * T) + 4.0}
-    worst, diss, sup = energy_balance(s, m, subs, [0.5, -2.0, 0.1, 3.0], 4.0)
-    assert sup[-1] > 1.0 and diss[-1] > 1.0 and diss.min() >= -1e-12  # supplied and spent
+    worst, least, diss, sup = energy_balance_error(
+        s, m, vals, {sp.Symbol("Vs"): 12.0 * sp.sin(3.0 * T) + 4.0}, [0.5, -2.0, 0.1, 3.0], 4.0,
+        rtol=1e-10, atol=1e-12)
+    assert sup > 1.0 and diss > 1.0 and least >= -1e-12  # supplied and spent
     assert worst < 1e-7, worst
 
 

@@ -25,7 +25,7 @@ import sympy as sp
 import lineargraph as lg
 from lineargraph.core.classification import t as T
 
-from helpers import energy_balance, energy_terms
+from helpers import energy_balance_error, energy_terms
 
 
 def rlc_ladder(n=3):
@@ -98,8 +98,9 @@ def test_energy_balance_along_a_trajectory(build):
     rng = np.random.default_rng(7)
     vals = _values(s, rng)
     u_of_t = {u: (1.0 + k) * sp.sin((1.3 + 0.7 * k) * T) + 0.5 for k, u in enumerate(m.inputs)}
-    worst, diss, _ = energy_balance(s, m, {**vals, **u_of_t}, rng.normal(size=m.order), 8.0)
-    assert diss.min() >= -1e-12  # passive: dissipation never negative
+    x0 = rng.normal(size=len(m.states))
+    worst, least, *_ = energy_balance_error(s, m, vals, u_of_t, x0, 8.0, rtol=1e-10, atol=1e-12)
+    assert least >= -1e-12  # passive: dissipation never negative
     assert worst < 1e-7, worst
 
 

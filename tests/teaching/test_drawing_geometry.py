@@ -134,7 +134,7 @@ def check_bond_graph(s, name):
     labels = by_gid(ax.texts, "bg:")
     # readable labels: kind:name, the junction's kind, each inside its box
     for n, e in bg.elements.items():
-        want = e.kind if e.kind in ("0", "1") else f"{e.kind}:{e.name}"
+        want = e.kind if e.kind in ("0", "1") else f"{e.letter}:{e.name}"
         assert labels[n].get_text() == want
         tb = labels[n].get_window_extent(r)
         assert boxes[n].x0 - TOL <= tb.x0 and tb.x1 <= boxes[n].x1 + TOL
