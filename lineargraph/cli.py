@@ -937,6 +937,7 @@ def build_parser():
     x.set_defaults(func=_exercises)
     x = command("export", "export a model to another tool: an FMU (Model Exchange or "
                 "Co-Simulation) or a MATLAB/Octave folder")
+    common(x)
     x.add_argument("--to", required=True, metavar="FORMAT",
                    help="the format: " + ", ".join(EXPORTERS) + " (fmu: FMI 2.0 Model "
                    "Exchange, fmu-cs: Co-Simulation, matlab: a folder of .m functions)")

@@ -151,6 +151,7 @@ SPARSE_DENSITY = 0.05
 AFFINE_FROM = 20
 
 
+@checked_arguments
 def affine_rhs(A, b, what="function"):
     """``f(t, x) = A @ x + b(t)``: the right-hand side of a linear mode as a
     matrix product, ``A`` a constant array (sparse CSR when large and
