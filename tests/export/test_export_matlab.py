@@ -140,7 +140,7 @@ def test_the_files_say_what_lineargraph_prints(tmp_path):
     rhs = (folder / f"{i}_rhs.m").read_text()
     # di_L/dt exactly as lineargraph prints it (with MATLAB's ^ for **)
     printed = {ln.split(" = ")[0].strip(): ln.split(" = ", 1)[1]
-               for ln in str(obj.state_model()).splitlines()[1:]}
+               for ln in str(obj.state_model()).splitlines()[1:] if "/dt = " in ln}
     line = printed["di_L/dt"].replace("**", "^")
     assert f"dx(1) = {line};  % di_L/dt" in rhs
     # the effective inertia, repeated three times in dU_m/dt, is named once
