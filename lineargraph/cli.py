@@ -841,6 +841,18 @@ def build_parser():
         c.add_argument("model", help=_MODEL_HELP)
         c.add_argument("--parameter-set", default=None, help=_PARAMETER_SET_HELP)
 
+    def run_values(c):
+        """The values of a run: --param, --x0, --input (simulate and export)."""
+        c.add_argument("--param", action="append", metavar="NAME=VALUE",
+                       help="override a parameter or constant input: a number (SI) or a number "
+                       "with a unit, R='100 mohm' (repeatable)")
+        c.add_argument("--x0", action="append", default=[], metavar="NAME=VALUE",
+                       help="initial value of a state, by name; the others start at 0 "
+                       "(repeatable)")
+        c.add_argument("--input", action="append", default=[], metavar="NAME=EXPR",
+                       help="an input as an expression of t, e.g. 'Vs=5*sin(2*pi*t)' "
+                       "(repeatable)")
+
     def outputs(c, *aliases):
         c.add_argument("--outputs", *aliases, dest="outputs", action="append", default=[],
                        metavar="EXPR", help="an output: a branch variable, state or input, or an "
@@ -863,12 +875,7 @@ def build_parser():
     s = command("simulate", "simulate a model and write its plot / CSV")
     common(s)
     s.add_argument("--t-end", type=float, default=5.0, help="end time, s")
-    s.add_argument("--param", action="append", metavar="NAME=VALUE",
-                   help="override a parameter or constant input: a number (SI) or a number with a unit, R='100 mohm' (repeatable)")
-    s.add_argument("--x0", action="append", default=[], metavar="NAME=VALUE",
-                   help="initial value of a state, by name; the others start at 0 (repeatable)")
-    s.add_argument("--input", action="append", default=[], metavar="NAME=EXPR",
-                   help="an input as an expression of t, e.g. 'Vs=5*sin(2*pi*t)' (repeatable)")
+    run_values(s)
     outputs(s)
     s.add_argument("-o", "--out", action="append", default=[], metavar="FILE",
                    help="write FILE by its extension: .csv the CSV, an image (.png, .svg, .pdf "
@@ -943,12 +950,7 @@ def build_parser():
                    "Exchange, fmu-cs: Co-Simulation, matlab: a folder of .m functions)")
     x.add_argument("-o", "--out", required=True, metavar="PATH",
                    help="the file (an FMU) or folder (MATLAB) to write")
-    x.add_argument("--param", action="append", metavar="NAME=VALUE",
-                   help="override a parameter or constant input: a number (SI) or a number with a unit, R='100 mohm' (repeatable)")
-    x.add_argument("--x0", action="append", default=[], metavar="NAME=VALUE",
-                   help="initial value of a state, by name; the others start at 0 (repeatable)")
-    x.add_argument("--input", action="append", default=[], metavar="NAME=EXPR",
-                   help="an input as an expression of t, e.g. 'Vs=5*sin(2*pi*t)' (repeatable)")
+    run_values(x)
     outputs(x)
     x.add_argument("--force", action="store_true", help="overwrite an existing PATH")
     x.set_defaults(func=_export)
