@@ -469,7 +469,7 @@ class BoundModel:
         if not self._cu:
             # no callable input: the generated functions are the methods themselves
             doc = f"{gen.orderings} (values bound)"
-            b = ([e.xreplace(dict.fromkeys(xs, 0)) for e in rhs]
+            b = ([e.xreplace(dict.fromkeys(xs, sp.S.Zero)) for e in rhs]
                  if self.jac_matrix is not None and xs and model.is_linear else None)
             # the matrix form pays where the states' arithmetic dominates: always when
             # b is constant, from AFFINE_FROM states on when it is a function of t

@@ -82,3 +82,18 @@ def test_outputs_function():
     m = s.state_model(outputs=["V_R*i_R"])
     g = lg.codegen.generate(m)
     assert g.outputs(0.0, [2.0, 0.0], [0.0])[0] == pytest.approx(4 * s.values["R"])
+
+
+def test_a_linear_model_whose_rhs_is_a_bare_state_is_simulated():
+    # a tracked position: x' = U_m is a bare symbol, whose value at x = 0 was a
+    # Python int (xreplace of an atom), which crashed the affine fast path
+    s = lg.System("pushed mass")
+    s.force_source("F", "v"); s.mass("m", "v"); s.track("x", of="m")
+    m = s.state_model()
+    assert m.is_linear and sp.Symbol("U_m") in m.rhs
+    r = lg.simulate(m, 2.0, inputs={"F": 1.5}, params={"m": 0.5}, rtol=1e-10, atol=1e-12,
+                    t_eval=[0.5, 1.0, 2.0])
+    t = np.array([0.5, 1.0, 2.0])
+    # from rest: U = F t / m, x = F t^2 / (2 m)
+    np.testing.assert_allclose(r.x, np.column_stack([1.5 * t / 0.5, 1.5 * t ** 2 / 1.0]),
+                               rtol=1e-8)
