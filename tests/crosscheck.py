@@ -34,7 +34,12 @@ energy variables and tracked states; :func:`check_equilibrium` first
 verifies that the point is an equilibrium of the nonlinear descriptor
 equations (every law, Kirchhoff's laws through a least-squares fit of the
 node potentials, every derivative zero), so the engine's operating values
-are checked, not trusted.
+are checked, not trusted.  :func:`check_point` is the same check away from
+equilibrium: at any state and input, the engine's branch values with
+their time derivatives (:func:`engine_rates`, from the engine's rhs or
+from finite differences of a trajectory) must satisfy every nonlinear
+descriptor equation, a storage law with its derivative and a modulated
+two-port's full law (trajectories of both derivations agree).
 
 Nothing here imports :mod:`lineargraph.core.tree`,
 :mod:`lineargraph.core.reduction`, :mod:`lineargraph.core.formulation` or
@@ -285,17 +290,42 @@ def operating_values(system, model, states, inputs, values):
 def check_equilibrium(system, point, values, tol=1e-9):
     """Verify that ``point`` (:func:`operating_values`) is an equilibrium of
     the nonlinear descriptor equations of ``system`` with parameter
-    ``values``: every elemental law holds with every derivative zero, every
-    node's through variables sum to zero, and node potentials exist for
-    the across variables (least squares); raise :class:`Mismatch` naming
-    the first law that fails."""
+    ``values``: :func:`check_point` with every derivative zero."""
+    check_point(system, point, values, None, tol)
+
+
+def check_point(system, point, values, rates=None, tol=1e-9):
+    """Verify that ``point`` (:func:`operating_values`: every branch
+    variable's, named state's and input's value) with the time derivatives
+    ``rates`` (name to number, :func:`engine_rates`) satisfies the nonlinear
+    descriptor equations of ``system`` with parameter ``values``: every
+    elemental law from this module's own table (a linear storage law with
+    its derivative, ``p a' = f``, ``p f' = a``, ``f' = p a``; a nonlinear
+    storage law ``a = phi(e)`` with ``e' = f`` (A-type) or ``f = phi(e)``
+    with ``e' = a`` (T-type); a modulated two-port's full law ``a1 = N(x)
+    a2``, ``f2 = -N(x) f1`` at the point's states), every tracked state's
+    ``x' = a_b``, every node's through variables summing to zero, and node
+    potentials existing for the across variables (least squares).  With
+    ``rates=None`` every derivative is zero (an equilibrium).  Raise
+    :class:`Mismatch` naming the first equation that fails (relative to
+    the largest value or rate)."""
     g = system.graph
     domains, _ = branch_domains(system)
     vals = {sp.Symbol(k): sp.Float(v) for k, v in {**point, **values}.items()}
     edges = list(g.edges(keys=True, data=True))
-    av = {k: point[branch_names(d["domain"] or domains[k], k)[0]] for _, _, k, d in edges}
-    fv = {k: point[branch_names(d["domain"] or domains[k], k)[1]] for _, _, k, d in edges}
-    scale = max([1.0] + [abs(x) for x in list(av.values()) + list(fv.values())])
+    names = {k: branch_names(d["domain"] or domains[k], k) for _, _, k, d in edges}
+    av = {k: point[names[k][0]] for _, _, k, d in edges}
+    fv = {k: point[names[k][1]] for _, _, k, d in edges}
+
+    def rate(name):
+        if rates is None:
+            return 0.0
+        if name not in rates:
+            raise Mismatch(f"no derivative given for {name}")
+        return rates[name]
+
+    scale = max([1.0] + [abs(x) for x in list(av.values()) + list(fv.values())]
+                + [abs(x) for x in (rates or {}).values()])
     res = []
     nodes = sorted({n for e in edges for n in e[:2]}, key=str)
     for n in nodes:
@@ -316,7 +346,8 @@ def check_equilibrium(system, point, values, tol=1e-9):
         elif kind in ("nonlinear_A", "nonlinear_T"):
             law = float(parse_expr(d["law_expr"], "crosscheck").xreplace(vals))
             own, other = (av, fv) if kind == "nonlinear_A" else (fv, av)
-            res += [(f"law of {k}", own[k] - law), (f"{k}: derivative of its state", other[k])]
+            res += [(f"law of {k}", own[k] - law),
+                    (f"{k}: derivative of its state", other[k] - rate(d["state"]))]
         elif kind == "nonlinear":
             law = parse_expr(d["law_expr"], "crosscheck").xreplace(
                 {sp.Symbol("a"): av[k], sp.Symbol("f"): fv[k]}).xreplace(vals)
@@ -332,15 +363,43 @@ def check_equilibrium(system, point, values, tol=1e-9):
                         (f"law of {k2}", av[k2] + float(p) * fv[k])]
         elif kind in LAWS:
             law = LAWS[kind]
-            at_rest = {"C": fv[k], "L": av[k], "K": av[k], "R": av[k] - float(p) * fv[k],
-                       "G": fv[k] - float(p) * av[k]}[law]
-            res.append((f"law of {k}" + (" at rest" if law in "CLK" else ""), at_rest))
+            a_, f_ = names[k]
+            r = {"C": lambda: float(p) * rate(a_) - fv[k], "L": lambda: float(p) * rate(f_) - av[k],
+                 "K": lambda: rate(f_) - float(p) * av[k],
+                 "R": lambda: av[k] - float(p) * fv[k], "G": lambda: fv[k] - float(p) * av[k]}[law]()
+            res.append((f"law of {k}" + (" at rest" if rates is None and law in "CLK" else ""), r))
     for x, b in g.graph.get("tracked", {}).items():
-        res.append((f"tracked state {x}: derivative", av[b]))
+        res.append((f"tracked state {x}: derivative", av[b] - rate(x)))
     for what, r in res:
         if abs(r) > tol * scale:
-            raise Mismatch(f"the operating point is no equilibrium of the descriptor "
-                           f"equations: {what} leaves {r:.3g}")
+            if rates is None:
+                raise Mismatch(f"the operating point is no equilibrium of the descriptor "
+                               f"equations: {what} leaves {r:.3g}")
+            raise Mismatch(f"the point does not satisfy the descriptor equations: {what} "
+                           f"leaves {r:.3g} (scale {scale:.3g})")
+
+
+def engine_rates(model, states, inputs, values, xdot, input_rates=None):
+    """The time derivative of every branch variable of ``model.observed``
+    and of every state, by the chain rule through the observed expressions,
+    at the state and input values ``states``, ``inputs`` and parameter
+    ``values`` (name to number), given the states' derivatives ``xdot``
+    (name to number: from the engine's rhs, or from finite differences of
+    a trajectory) and the inputs' (``input_rates``, default zero)."""
+    input_rates = input_rates or {}
+    sub = {sp.Symbol(k): sp.Float(v) for k, v in {**states, **inputs, **values}.items()}
+    dsub = {sp.Symbol(f"d{u}/dt"): sp.Float(input_rates.get(u, 0.0)) for u in inputs}
+    out = {x.name: float(xdot[x.name]) for x in model.states}
+    for sym, e in model.observed.items():
+        if str(sym).endswith("/dt") or str(sym) in out:
+            continue
+        e = sp.sympify(e)
+        r = sum((sp.diff(e, x).xreplace(sub) * sp.Float(xdot[x.name]) for x in model.states),
+                sp.Float(0))
+        r += sum((sp.diff(e, sp.Symbol(u)).xreplace(sub) * sp.Float(input_rates.get(u, 0.0))
+                  for u in inputs), sp.Float(0))
+        out[str(sym)] = float(sp.sympify(r).xreplace(dsub))
+    return out
 
 
 def _num(M, vals):

@@ -10,6 +10,18 @@ there (:func:`lineargraph.analysis.linearization.linearize`) is compared
 with the cross-check's own linearization of the laws: every transfer
 function from every input to every branch variable and named state, and
 the characteristic polynomial.
+
+Trajectories of both derivations: each system is integrated by
+:func:`lineargraph.simulate` (rtol 1e-10) from a start away from
+equilibrium, and at 20 points of the trajectory the engine's branch values
+(``model.observed``) with their derivatives must satisfy every one of the
+cross-check's own nonlinear descriptor equations
+(:func:`crosscheck.check_point`: storage laws with their derivatives, the
+modulated two-ports' full laws, Kirchhoff's laws), to 1e-9 with the
+derivatives from the engine's rhs and, at 3 points, to 1e-5 with the
+derivatives from central differences of the trajectory itself (the
+engine's rhs is not trusted either).  Planted errors (a wrong cubic
+coefficient, a modulated ratio frozen at its start value) are caught.
 """
 
 import math
@@ -17,7 +29,8 @@ import math
 import numpy as np
 import pytest
 import sympy as sp
-from crosscheck import Mismatch, check_equilibrium, compare, operating_values
+from crosscheck import (Mismatch, check_equilibrium, check_point, compare, engine_rates,
+                        operating_values)
 
 import lineargraph as lg
 from lineargraph.analysis.linearization import linearize
@@ -140,3 +153,92 @@ def test_a_point_that_is_no_equilibrium_is_caught():
     with pytest.raises(Mismatch, match="no equilibrium"):
         check_equilibrium(s, point, vals)
 
+
+
+# ------------------------------------------------------------ trajectories
+T_END = 3.0
+N_CHECK = 20
+#: finite-difference step (s) of the trajectory's own derivative check
+H_FD = 1e-3
+
+
+def _off_equilibrium(build, seed):
+    """A system of SYSTEMS with a start away from its equilibrium: the drawn
+    state values, each moved by up to 0.3 (the tank's volume stays > 0)."""
+    rng = np.random.default_rng(seed)
+    s, states, inputs, vals = build(rng)
+    m = s.state_model()
+    x0 = {k: v + rng.uniform(-0.3, 0.3) for k, v in _complete(m, states, inputs, vals).items()}
+    return s, m, x0, inputs, vals
+
+
+def _trajectory_points(s, m, x0, inputs, vals, fd_at=()):
+    """Integrate ``m`` from ``x0`` (rtol 1e-10); at N_CHECK times yield
+    ``(t, states, point, rhs_rates)`` and at the times ``fd_at`` also the
+    rates from central differences of the trajectory (``fd_rates``)."""
+    grid = list(np.linspace(0.1, T_END - 0.1, N_CHECK))
+    extra = [t + d for t in fd_at for d in (-H_FD, H_FD)]
+    t_eval = sorted(set(grid) | set(fd_at) | set(extra))
+    r = lg.simulate(m, T_END, x0=x0, inputs=inputs, params=vals, rtol=1e-10, atol=1e-12,
+                    t_eval=t_eval)
+    names = [x.name for x in m.states]
+    X = {float(t): dict(zip(names, map(float, row))) for t, row in zip(r.t, r.x)}
+    sub0 = {sp.Symbol(k): sp.Float(v) for k, v in {**inputs, **vals}.items()}
+    f = sp.lambdify(m.states, [e.xreplace(sub0) for e in m.rhs])
+    for t in grid + list(fd_at):
+        states = X[float(t)]
+        xdot = dict(zip(names, map(float, f(*[states[n] for n in names]))))
+        point = operating_values(s, m, states, inputs, vals)
+        fd = None
+        if t in fd_at:
+            fd = {n: (X[float(t + H_FD)][n] - X[float(t - H_FD)][n]) / (2 * H_FD) for n in names}
+            fd = engine_rates(m, states, inputs, vals, fd)
+        yield t, states, point, engine_rates(m, states, inputs, vals, xdot), fd
+
+
+@pytest.mark.parametrize("build", SYSTEMS, ids=[f.__name__ for f in SYSTEMS])
+def test_trajectories_satisfy_the_crosschecks_nonlinear_equations(build):
+    s, m, x0, inputs, vals = _off_equilibrium(build, 29)
+    n_fd = 0
+    for t, states, point, rates, fd in _trajectory_points(s, m, x0, inputs, vals,
+                                                          fd_at=(0.75, 1.5, 2.25)):
+        check_point(s, point, vals, rates, tol=1e-9)
+        if fd is not None:
+            # the derivatives of the trajectory itself, not the engine's rhs
+            check_point(s, point, vals, fd, tol=1e-5)
+            n_fd += 1
+    assert n_fd == 3
+    # the trajectory does move: the start is no equilibrium
+    with pytest.raises(Mismatch, match="no equilibrium"):
+        check_equilibrium(s, operating_values(s, m, x0, inputs, vals), vals)
+
+
+def test_the_trajectory_check_catches_a_wrong_coefficient():
+    # the Duffing oscillator's rhs with the cubic coefficient 10 % too large
+    s, m, x0, inputs, vals = _off_equilibrium(duffing, 29)
+    k3 = sp.Symbol("k3")
+    wrong = m.__class__(**{**m.__dict__, "rhs": tuple(e.xreplace({k3: 1.1 * k3}) for e in m.rhs)})
+    with pytest.raises(Mismatch, match="law of m"):
+        for t, states, point, rates, fd in _trajectory_points(s, wrong, x0, inputs, vals):
+            check_point(s, point, vals, rates)
+
+
+def test_the_trajectory_check_catches_a_frozen_modulated_ratio():
+    # the pendulum's model with its ratio L*sin(theta) frozen at the start's value
+    s, m, x0, inputs, vals = _off_equilibrium(pendulum, 29)
+    th = sp.Symbol("theta")
+    freeze = {sp.sin(th): sp.sin(sp.Float(x0["theta"])), sp.cos(th): sp.cos(sp.Float(x0["theta"]))}
+    wrong = m.__class__(**{**m.__dict__,
+                           "rhs": tuple(e.subs(freeze) for e in m.rhs),
+                           "observed": {k: sp.sympify(e).subs(freeze)
+                                        for k, e in m.observed.items()}})
+    # the frozen model is consistent at the start (theta = theta0) ...
+    point0 = operating_values(s, wrong, x0, inputs, vals)
+    check_point(s, point0, vals, engine_rates(wrong, x0, inputs, vals, dict(zip(
+        [x.name for x in wrong.states], [float(e.xreplace({sp.Symbol(k): v for k, v in
+                                                         {**x0, **inputs, **vals}.items()}))
+                                         for e in wrong.rhs]))))
+    # ... and not along its trajectory: the full law a1 = N(theta) a2 fails
+    with pytest.raises(Mismatch, match="law of arm"):
+        for t, states, point, rates, fd in _trajectory_points(s, wrong, x0, inputs, vals):
+            check_point(s, point, vals, rates)
