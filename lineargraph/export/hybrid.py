@@ -374,11 +374,12 @@ class ModelDescription:
                 for (s, _), v in zip(held, vals):
                     xs[idx[s]] = v
             released = False
+            limits = self.symbol_values()
             for f in sorted(self.friction, key=lambda f: f.name):
                 if f.name not in stuck:
                     continue
                 F, = self._numbers([mode.force[f.name]], t, xs, u)
-                if abs(F) >= self.symbol_values()[f.static]:
+                if abs(F) >= limits[f.static]:
                     stuck.discard(f.name)
                     dirs[f.name] = 1.0 if F > 0 else -1.0
                     released = True
@@ -415,7 +416,7 @@ def _source_of(obj):
                         f"{type(obj).__name__}")
 
 
-def _state_description(system, model, s, branch):
+def _state_description(system, s, branch):
     if branch and system is not None and branch in system.branches:
         d = system.branch(branch)[2]
         el = d.get("element", branch)
@@ -433,24 +434,24 @@ def _state_description(system, model, s, branch):
 
 def _parameter_description(system, name, specs=()):
     if name in specs:
-        return f"Coulomb (sliding) friction level of friction element {name!r}", name
+        return f"Coulomb (sliding) friction level of friction element {name!r}"
     if system is not None:
         el = system.owner_of(name)
         if el is not None:
             e = system.elements[el]
-            return f"parameter of {e.kind.name.replace('_', ' ')} {el!r}", el
+            return f"parameter of {e.kind.name.replace('_', ' ')} {el!r}"
     for suffix, what in (("_static", "static (break-away) friction limit"),
                          ("_viscous", "viscous friction coefficient"),
                          ("_vs", "Stribeck velocity"), ("_eps", "smoothing velocity")):
         if name.endswith(suffix):
-            return f"{what} of friction element {name[:-len(suffix)]!r}", None
+            return f"{what} of friction element {name[:-len(suffix)]!r}"
     for suffix, what in (("_Kp", "proportional gain"), ("_Ki", "integral gain"),
                          ("_Kd", "derivative gain"), ("_Tf", "derivative filter time"),
                          ("_Tt", "anti-windup time"), ("_min", "lower limit"),
                          ("_max", "upper limit")):
         if name.endswith(suffix):
-            return f"{what} of the controller of {name[:-len(suffix)]!r}", None
-    return "parameter", None
+            return f"{what} of the controller of {name[:-len(suffix)]!r}"
+    return "parameter"
 
 
 def _friction_unit(system, name, spec_name, suffix):
@@ -657,12 +658,12 @@ def describe(model, *, params=None, inputs=None, outputs=None, x0=None):
     branches = dict(zip(base.states, base.state_branches)) if base.state_branches else {}
     x0v = _start_values(x0, states, where)
     qs = tuple(Quantity(str(s), s, unit_of(str(s)), _state_description(
-        system, base, s, branches.get(s)), x0v[i]) for i, s in enumerate(states))
+        system, s, branches.get(s)), x0v[i]) for i, s in enumerate(states))
     qu = []
     for u in input_syms:
         c, sig = in_defaults[u]
         unit = unit_of(f"{_input_prefix(system, str(u))}") if system is not None else ""
-        desc = _parameter_description(system, str(u))[0].replace("parameter of", "input of")
+        desc = _parameter_description(system, str(u)).replace("parameter of", "input of")
         if desc == "parameter":
             desc = "input"
         if str(u).endswith("_ref"):
@@ -671,7 +672,7 @@ def describe(model, *, params=None, inputs=None, outputs=None, x0=None):
     qy = tuple(Quantity(str(y), sp.Symbol(str(y)), unit_of(str(y)), "output") for y in
                base.outputs)
     qp = tuple(Quantity(n, sp.Symbol(n), _parameter_unit(system, n, specs),
-                        _parameter_description(system, n, specs)[0], float(values[n]))
+                        _parameter_description(system, n, specs), float(values[n]))
                for n in pnames)
     fr = tuple(FrictionElement(n, sp.Symbol(f"{n}_static"), sp.Symbol(f"{n}_dir"))
                for n in sorted(names))
