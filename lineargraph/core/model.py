@@ -386,8 +386,7 @@ def cancel_coefficient(e):
     if c is None:
         # cancelling is for display; on a large multivariate expression sympy's
         # GCD can take minutes, so a large coefficient is kept as it is
-        small = sp.count_ops(e) <= CANCEL_LIMIT and expandable(e, limit=CANCEL_TERMS)
-        c = sp.cancel(e) if small else e
+        c = sp.cancel(e) if cancellable(e) else e
         if len(_CANCELLED) > 100_000:
             _CANCELLED.clear()
         _CANCELLED[e] = c
@@ -396,6 +395,33 @@ def cancel_coefficient(e):
 
 
 _CANCELLED: dict[Any, Any] = {}
+
+
+def cancellable(e, count_ops=True):
+    """True when the derivation may put ``e`` over one denominator with
+    :func:`sympy.cancel` in bounded time: at most :data:`CANCEL_LIMIT`
+    operations (unless ``count_ops`` is False), :data:`CANCEL_TERMS` expanded
+    terms, and no radical or
+    function value nested in another (such as the real root of a cubic
+    law, ``(sqrt(a*x**2 + b) - c*x)**(1/3)``, whose algebraically dependent
+    generators make sympy's GCD run for minutes).  An expression that is
+    not cancellable is kept as it is: still exact, only not one fraction.
+
+    >>> import sympy as sp
+    >>> x, a = sp.symbols("x a")
+    >>> cancellable((x**2 - a**2) / (x - a)), cancellable(sp.sinh(x / a) / a)
+    (True, True)
+    >>> cancellable(1 / (sp.sqrt(x**2 + a) - x) ** sp.Rational(1, 3))
+    False
+    """
+    if (count_ops and sp.count_ops(e) > CANCEL_LIMIT) or not expandable(e, limit=CANCEL_TERMS):
+        return False
+    outer = [g for g in e.atoms(sp.Pow, sp.Function)
+             if not (g.is_Pow and g.exp.is_Integer)]
+    return not any(h is not g and (h.is_Function or not h.exp.is_Integer)
+                   for g in outer for h in sp.preorder_traversal(g.args[0] if g.is_Pow
+                                                                 else sp.Tuple(*g.args))
+                   if h.is_Pow or h.is_Function)
 
 #: Largest expression (in sympy operations) that the derivation cancels into
 #: one fraction; larger ones are kept unsimplified (still exact).
@@ -468,7 +494,6 @@ _AFFINE: dict[Any, Any] = {}
 def _tidy(e):
     """Light simplification: one fraction per coefficient."""
     try:
-        small = e.count_ops() <= CANCEL_LIMIT and expandable(e, limit=CANCEL_TERMS)
-        return sp.cancel(e) if small else e
+        return sp.cancel(e) if cancellable(e) else e
     except (sp.PolynomialError, TypeError, ValueError):
         return e

@@ -57,7 +57,7 @@ from ..exceptions import ModelError
 from .tree import gc_paused
 from .classification import derivative_symbol, t
 from .model import (StateModel, TidyOnRead, is_monomial, affine_terms, cancel_coefficient,
-                    remember_affine_terms, CANCEL_LIMIT, CANCEL_TERMS)
+                    remember_affine_terms, cancellable, CANCEL_TERMS)
 from .parsing import expandable
 
 __all__ = ["state_model", "dependency_blocks"]
@@ -147,13 +147,26 @@ def higher_index_error(element):
     )
 
 
-def input_derivative_error(state, source, elements):
+def input_derivative_error(state, source, elements, system=None):
     """The error for a state equation that needs the derivative of input
-    ``source``, dependent storage ``elements`` being driven by it."""
+    ``source``, dependent storage ``elements`` being driven by it: directly,
+    or through the modulus of a modulated two-port of ``system`` that
+    depends on ``source`` (then named)."""
+    src = sp.Symbol(str(source))
+    modulated = [] if system is None else sorted(
+        e.name for e in system.elements.values()
+        if e.modulated and src in sp.sympify(e.param).free_symbols)
+    if modulated:
+        how = (f"is coupled to the rest of the network through the modulus of the modulated "
+               f"two-port {', '.join(map(repr, modulated))}, which depends on input {source}, "
+               "so its energy changes with the input's rate; add a series dissipator, make "
+               "the storage independent, or let the modulus depend on a state")
+    else:
+        how = (f"is driven directly by source {source}; add a series resistance or make it an "
+               "independent storage")
     return ModelError(
         f"the state equation of {state} needs the derivative of input {source}: a dependent "
-        f"storage element ({', '.join(elements)}) is driven directly by source {source}; add "
-        "a series resistance or make it an independent storage"
+        f"storage element ({', '.join(elements)}) {how}"
     )
 
 
@@ -181,7 +194,7 @@ def _collect(e, xs):
     fast = _collect_affine(e, xs)
     if fast is not None:
         return fast
-    if sp.count_ops(e) > CANCEL_LIMIT or not expandable(e, limit=CANCEL_TERMS):
+    if not cancellable(e):
         return e
     try:
         num, den = sp.fraction(sp.cancel(e))
@@ -412,7 +425,7 @@ def _derive(system, eqs, outputs, constant_inputs=frozenset()):
             bad = e.free_symbols & set(udots.values())
             if bad:
                 u = next(u for u, d in udots.items() if d in bad)
-                raise input_derivative_error(x, u, owners)
+                raise input_derivative_error(x, u, owners, system)
         sol = {k: e.xreplace(Dsol) for k, e in sol.items()}
         sol.update(Dsol)
     xus = _Ordered(xs + us)
@@ -579,10 +592,11 @@ def _solve_block(exprs, unknowns, what, system):
             if M[0, 0] == 0:
                 raise singular_error(what, detail=False)
             x = rhs[0] / M[0, 0]
-            return {unknowns[0]: sp.cancel(x) if expandable(x, limit=CANCEL_TERMS) else x}
-        if not expandable(*M, *rhs, limit=CANCEL_TERMS):
-            # too large for exact rational-function arithmetic: the same
-            # solution unexpanded (and the regularity checked numerically)
+            return {unknowns[0]: sp.cancel(x) if cancellable(x, count_ops=False) else x}
+        if not all(cancellable(e, count_ops=False) for e in (*M, *rhs)):
+            # too large for exact rational-function arithmetic, or holding nested
+            # radicals (the inverse of a cubic law): the same solution unexpanded
+            # (and the regularity checked numerically)
             _check_regular(M, what, system)
             return dict(zip(unknowns, M.LUsolve(rhs)))
         try:

@@ -187,8 +187,10 @@ def subnetwork(draw, b, idx, domain):
 
 
 @st.composite
-def valid_network(draw):
-    b = Builder()
+def valid_network(draw, builder=None):
+    """A random valid network; ``builder(draw)`` makes the :class:`Builder`
+    that records (and may rewrite) its DSL calls (default :class:`Builder`)."""
+    b = Builder() if builder is None else builder(draw)
     n_sub = draw(st.integers(1, 3))
     domains = [draw(st.sampled_from(sorted(DOMAIN_KINDS))) for _ in range(n_sub)]
     subs = [draw(subnetwork(b, i, d)) for i, d in enumerate(domains)]
