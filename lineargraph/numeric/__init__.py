@@ -6,13 +6,32 @@ the batched LTI metrics and code generation.
 (:mod:`.fastpath`) and :meth:`LTI.from_model` from a linear StateModel;
 :mod:`.metrics` computes eigenvalues, gains and responses of stacks of
 them; :mod:`.codegen` lambdifies a symbolic model into ``(t, x, u, p)``
-functions.
+functions.  Every name is loaded on first use (the cache of generated
+code, :mod:`.cache` and :mod:`.compiled`, is read without sympy).
 """
 
-from . import codegen, metrics
-from .fastpath import DENSE_LIMIT, numeric_state_space
-from .fastpath import __getattr__  # noqa: F401  (the deprecated NumericStateSpace alias)
-from .lti import LTI
+import importlib
+
+_LAZY = {"LTI": ("lti", "LTI"), "numeric_state_space": ("fastpath", "numeric_state_space"),
+         "DENSE_LIMIT": ("fastpath", "DENSE_LIMIT"), "codegen": ("codegen", None),
+         "metrics": ("metrics", None),
+         # the deprecated alias, with its warning (fastpath.__getattr__)
+         "NumericStateSpace": ("fastpath", "NumericStateSpace")}
 
 __all__ = ["LTI", "numeric_state_space", "DENSE_LIMIT", "codegen", "metrics"]
 
+
+def __getattr__(name):
+    try:
+        modname, attr = _LAZY[name]
+    except KeyError:
+        raise AttributeError(f"module 'lineargraph.numeric' has no attribute {name!r}") from None
+    mod = importlib.import_module(f"{__name__}.{modname}")
+    value = mod if attr is None else getattr(mod, attr)
+    if name != "NumericStateSpace":  # warns on every use
+        globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted((set(globals()) | set(_LAZY)) - {"NumericStateSpace"})

@@ -42,6 +42,8 @@ from __future__ import annotations
 
 import contextlib
 import hashlib
+import importlib
+import importlib.metadata
 import json
 import os
 import reprlib
@@ -51,14 +53,12 @@ import threading
 from pathlib import Path
 from typing import Any, Iterator
 
-import sympy
-
 from .. import __version__
 from .._api import checked_arguments
 from ..exceptions import ArgumentError
 
-__all__ = ["cache_dir", "enabled", "disabled", "key", "load", "store", "clear", "dump_expr",
-           "load_expr"]
+__all__ = ["cache_dir", "enabled", "disabled", "key", "key_of", "load", "store", "clear", "info",
+           "dump_expr", "load_expr", "versions"]
 
 #: Format of an entry; part of every key, so a new format never reads an old entry.
 FORMAT = 1
@@ -145,18 +145,64 @@ def key(system: Any, request: Any) -> str:
     >>> s.set_values(m=3.0); k == key(s, {"what": "test"})
     False
     """
-    text = json.dumps({
-        "format": FORMAT,
+    return key_of({
         "system": system.to_json(indent=None),
         "keep_in_tree": [str(b) for b in system.keep_in_tree],
         "keep_in_links": [str(b) for b in system.keep_in_links],
+        "request": request,
+    })
+
+
+@checked_arguments
+def key_of(request: Any) -> str:
+    """The key of ``request`` (JSON data: everything the entry depends on
+    beyond the package): a SHA-256 hex digest of it with the entry format,
+    the package version, a hash of the package's source files and the
+    versions of Python, numpy, scipy and sympy (:func:`versions`, read
+    without importing them).  :func:`key` is this for a system.
+
+    Parameters
+    ----------
+    request : JSON data
+        What the entry depends on.
+
+    Examples
+    --------
+    >>> k = key_of({"what": "test", "file": "m.py"})
+    >>> len(k), k == key_of({"what": "test", "file": "m.py"}), k == key_of({"what": "other"})
+    (64, True, False)
+    """
+    text = json.dumps({
+        "format": FORMAT,
         "lineargraph": __version__,
         "code": _code_fingerprint(),
-        "python": sys.version,
-        "sympy": sympy.__version__,
+        "versions": versions(),
         "request": request,
     }, sort_keys=True, default=str)
     return hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+
+_VERSIONS: dict[str, str] = {}
+
+
+@checked_arguments
+def versions() -> dict[str, str]:
+    """The versions an entry depends on: Python's and the installed numpy,
+    scipy and sympy (from their package metadata: sympy is not imported).
+
+    Examples
+    --------
+    >>> sorted(versions())
+    ['numpy', 'python', 'scipy', 'sympy']
+    """
+    if not _VERSIONS:
+        _VERSIONS["python"] = sys.version
+        for name in ("numpy", "scipy", "sympy"):
+            try:
+                _VERSIONS[name] = importlib.metadata.version(name)
+            except importlib.metadata.PackageNotFoundError:  # pragma: no cover
+                _VERSIONS[name] = "?"
+    return dict(_VERSIONS)
 
 
 _FINGERPRINT: list[str] = []
@@ -274,6 +320,31 @@ def clear() -> int:
 
 
 @checked_arguments
+def info() -> dict[str, Any]:
+    """What the cache holds: ``directory`` (str), ``enabled``, ``entries``
+    (their number) and ``bytes`` (their size on disk).
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> saved = dict(os.environ)
+    >>> os.environ.update(LINEARGRAPH_CACHE_DIR=tempfile.mkdtemp(), LINEARGRAPH_CACHE="1")
+    >>> store("1" * 64, [1, 2, 3]) and info()["entries"]
+    1
+    >>> os.environ.clear(); os.environ.update(saved)
+    """
+    d = cache_dir()
+    n = size = 0
+    if d.is_dir():
+        for p in d.iterdir():
+            if p.name.endswith(_SUFFIX) and not p.name.startswith(".tmp-"):
+                with contextlib.suppress(OSError):
+                    size += p.stat().st_size
+                    n += 1
+    return {"directory": str(d), "enabled": enabled(), "entries": n, "bytes": size}
+
+
+@checked_arguments
 def dump_expr(e: Any) -> str:
     """A sympy expression as text for an entry (:func:`sympy.srepr`).
 
@@ -288,7 +359,7 @@ def dump_expr(e: Any) -> str:
     >>> load_expr(dump_expr(2 * x + 1)) == 2 * x + 1
     True
     """
-    return sympy.srepr(e)
+    return importlib.import_module("sympy").srepr(e)
 
 
 _NAMESPACE: dict[str, Any] = {}
@@ -306,6 +377,7 @@ def load_expr(text: str) -> Any:
         Text written by :func:`dump_expr`.
     """
     if not _NAMESPACE:
+        sympy = importlib.import_module("sympy")
         _NAMESPACE.update({k: v for k, v in vars(sympy).items() if not k.startswith("_")})
         _NAMESPACE["__builtins__"] = {}
     if not isinstance(text, str) or "__" in text:

@@ -45,8 +45,12 @@ from ..core.parameters import check_not_singular, resolve_parameters
 from ..exceptions import ParameterError, SimulationError
 from ..core.classification import t as T_SYMBOL
 from ..core.parsing import as_expr
+from .compiled import (SPARSE_DENSITY, SPARSE_FROM, affine_from_parts, affine_function,
+                       float_array_function, function_from_source, function_source,
+                       matrix_operator, np_heaviside)
 
-__all__ = ["GeneratedModel", "BoundModel", "generate", "lambdify", "lambdify_array", "affine_rhs"]
+__all__ = ["GeneratedModel", "BoundModel", "generate", "lambdify", "lambdify_array", "affine_rhs",
+           "function_source", "function_from_source", "affine_from_parts"]
 
 
 @checked_arguments
@@ -76,22 +80,13 @@ def lambdify(args, exprs, what="function"):
         def empty(*a):
             return np.zeros(0)
         empty.__doc__ = f"{what} (no expressions)"
+        empty.zeros = (0,)  # what function_source records of it
         return empty
-    raw = sp.lambdify(args, exprs, modules=[{"_heaviside": _np_heaviside}, "numpy"], cse=True)
-
-    def fn(*a):
-        return np.array(raw(*a), dtype=float)
-
-    fn.raw = raw
-    fn.__doc__ = what
-    return fn
+    raw = sp.lambdify(args, exprs, modules=[{"_heaviside": np_heaviside}, "numpy"], cse=True)
+    return float_array_function(raw, what)
 
 
 _H = sp.Function("_heaviside")
-
-
-def _np_heaviside(z):
-    return np.heaviside(z, 0.5)
 
 
 def _no_heaviside(e):
@@ -134,17 +129,16 @@ def lambdify_array(args, exprs, what="function", shape=None):
 
         def empty(*a):
             return z.copy()
+        empty.zeros = z.shape  # what function_source records of it
         return empty
     arr = sp.Matrix(shape[0], shape[1], exprs) if shape is not None else sp.Array(exprs)
-    fn = sp.lambdify(args, arr, modules=[{"_heaviside": _np_heaviside}, "numpy"], cse=True)
+    fn = sp.lambdify(args, arr, modules=[{"_heaviside": np_heaviside}, "numpy"], cse=True)
     fn.__doc__ = what
     return fn
 
 
-#: from this many states on, a constant matrix with at most :data:`SPARSE_DENSITY`
-#: of its entries nonzero is multiplied as a sparse (CSR) matrix
-SPARSE_FROM = 200
-SPARSE_DENSITY = 0.05
+#: SPARSE_FROM, SPARSE_DENSITY: when a constant matrix is multiplied as a sparse (CSR) one
+#: (:mod:`lineargraph.numeric.compiled`, which makes it)
 #: from this many states on, a linear mode whose inputs vary in time is
 #: ``A @ x + b(t)`` too (below it, the generated arithmetic is as fast;
 #: benchmarks/bench_linear_modes.py)
@@ -174,31 +168,16 @@ def affine_rhs(A, b, what="function"):
     >>> f(0.0, np.array([1.0, 0.0]))
     array([ 0., -4.])
     """
-    A = np.asarray(A, dtype=float)
-    n = A.shape[0]
-    if n >= SPARSE_FROM and np.count_nonzero(A) <= SPARSE_DENSITY * A.size:
-        from scipy import sparse  # the numeric layer's own dependency, loaded when needed
-        A = sparse.csr_matrix(A)
+    A = matrix_operator(A)
     b = [as_expr(e, what) for e in b]
     if all(e.is_number for e in b):
-        bv = np.array([float(e) for e in b], dtype=float)
-        if not bv.any():
-            def f(t, x):
-                return A @ np.asarray(x, dtype=float)
-        else:
-            def f(t, x):
-                return A @ np.asarray(x, dtype=float) + bv
+        f = affine_function(A, np.array([float(e) for e in b], dtype=float), None, None)
     else:
         # the constant part once, only the entries that vary computed at each call
         vary = [i for i, e in enumerate(b) if not e.is_number]
         b0 = np.array([0.0 if i in vary else float(e) for i, e in enumerate(b)])
         bf = lambdify_array((T_SYMBOL,), [b[i] for i in vary], what)
-        idx = np.array(vary)
-
-        def f(t, x):
-            out = A @ np.asarray(x, dtype=float) + b0
-            out[idx] += bf(t)
-            return out
+        f = affine_function(A, b0, np.array(vary), bf)
     f.__doc__ = what
     return f
 
@@ -232,7 +211,7 @@ def numba_array(xs, exprs, what="function", shape=None):
     code.append(f"    out = np.empty({len(red)})")
     code += [f"    out[{i}] = {sp.pycode(e, fully_qualified_modules=True)}" for i, e in enumerate(red)]
     code.append(f"    return out.reshape(({shape[0]}, {shape[1]}))" if shape else "    return out")
-    ns = {"np": np, "numpy": np, "math": math, "_heaviside": _np_heaviside}
+    ns = {"np": np, "numpy": np, "math": math, "_heaviside": np_heaviside}
     exec(compile("\n".join(code), f"<lineargraph numba {what}>", "exec"), ns)  # our own code
     fn = numba.njit(cache=False)(ns["f"])
     try:
@@ -571,6 +550,7 @@ class BoundModel:
         def g(t, x):
             return f(t, x, self._cvals(t) if self._cu else ())
 
+        g.generated = f  # the generated function (its source: function_source)
         return g
 
 

@@ -41,212 +41,39 @@ Examples
 
 import math
 import numbers
-import reprlib
 import time
 
 import numpy as np
+import scipy
 import sympy as sp
-from scipy import integrate, optimize
+from scipy import optimize
 
-from ..numeric.codegen import generate
+from ..numeric import cache
+from ..numeric.codegen import function_source, generate
 from ..numeric.lti import LTI
 from .._api import check_kwargs, checked_arguments
 from ..core.parameters import resolve_parameters
-from ..exceptions import (ArgumentError, LineargraphError, ModelError, ParameterError,
-                          SimulationError)
+from ..exceptions import ArgumentError, ModelError, ParameterError, SimulationError
 from ..core.parsing import to_expr
 from ..core.model import StateModel
 from ..core.system import System
 from ..core.classification import t as T_SYMBOL
 from . import friction
 from .result import SimulationResult, unit_of
+# the integration loop, sympy-free (a cache hit runs it alone); its names are the driver's too
+from .stepping import (MAX_POINTS, STABILITY_HELD,  # noqa: F401
+                       STEPS_LEFT_TO_SWITCH, STIFFNESS_CHECK_STEPS, Binding, CodeEngine, Modes,
+                       budget_error, choose_method, event_function, integrate_ode, mode_key_text,
+                       output_grid, run)
 
 __all__ = ["simulate", "SimulationResult", "choose_method", "unit_of", "budget_error",
            "output_grid"]
 
-_METHODS = {"RK45": integrate.RK45, "RK23": integrate.RK23, "DOP853": integrate.DOP853,
-            "Radau": integrate.Radau, "BDF": integrate.BDF, "LSODA": integrate.LSODA}
-_IMPLICIT = {"Radau", "BDF", "LSODA"}
 
-def _duration(s):
-    """A time span in plain units: ``0.3 s``, ``2 ms``, ``80 us``, ``2.5 h``."""
-    s = float(s)
-    if not math.isfinite(s):
-        return "infinite"
-    for unit, f in (("h", 3600.0), ("min", 60.0), ("s", 1.0), ("ms", 1e-3), ("us", 1e-6),
-                    ("ns", 1e-9)):
-        if abs(s) >= f or unit == "ns":
-            return f"{s / f:.3g} {unit}"
-    return f"{s:.3g} s"  # pragma: no cover
-
-
-def _stiffness(jac, horizon):
-    """The stiffness estimate from a Jacobian over a horizon: a dict of
-    ``fastest_rate`` (largest decay rate ``|Re l|``, 1/s), ``slowest_rate``
-    (smallest non-zero ``|l|``), ``spread`` (their ratio),
-    ``fastest_modulus`` (largest ``|l|`` of a decaying mode, 1/s, which
-    bounds an explicit method's stable step), ``horizon`` (s)
-    and ``stiff`` (spread above 1e2 and the fastest rate times the horizon
-    above 1e3); None without a finite Jacobian."""
-    jac = np.asarray(jac, dtype=float)
-    if jac.size == 0 or not np.all(np.isfinite(jac)):
-        return None
-    lam = np.linalg.eigvals(jac)
-    # fastest decay against the slowest mode (by magnitude, so that a slow
-    # oscillation with a tiny real part still counts as slow)
-    fast = float(np.abs(lam.real).max()) if lam.size else 0.0
-    mag = np.abs(lam)
-    nz = mag[mag > 0]
-    slow = float(nz.min()) if nz.size else 0.0
-    spread = fast / slow if slow > 0 else (math.inf if fast > 0 else 1.0)
-    decaying = mag[lam.real < 0]
-    return dict(fastest_rate=fast, slowest_rate=slow, spread=spread,
-                fastest_modulus=float(decaying.max()) if decaying.size else 0.0,
-                horizon=float(horizon),
-                stiff=bool(spread > 1e2 and fast * horizon > 1e3))
-
-
-def _scales(est):
-    """The time scales of a stiffness estimate, in words."""
-    fast, slow = est["fastest_rate"], est["slowest_rate"]
-    if fast <= 0 and slow <= 0:
-        return f"no dynamics that decay or oscillate over a {_duration(est['horizon'])} run"
-    lo = _duration(1.0 / fast) if fast > 0 else _duration(1.0 / slow)
-    hi = _duration(1.0 / slow) if slow > 0 else "infinite"
-    return f"time scales from {lo} to {hi} over a {_duration(est['horizon'])} run"
-
-
-@checked_arguments
-def choose_method(jac, t_end):
-    """``(method, info)`` from the eigenvalues of the Jacobian ``jac``
-    (an array) at the initial state: ``Radau`` when the model is stiff
-    there (the eigenvalues span more than two decades, largest decay rate
-    over smallest modulus, and the fastest is more than a thousand times
-    faster than the horizon), else ``RK45``; ``info`` says why in words.
-
-    :func:`simulate` judges again along the run (at each mode switch and
-    when the explicit method's steps are held by stability), see its
-    ``method`` parameter.
-
-    Parameters
-    ----------
-    jac : array
-        The Jacobian at ``x0``.
-    t_end : float
-        The simulated time span.
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> choose_method(np.array([[-1e4, 0], [0, -1.0]]), 10.0)
-    ('Radau', 'Radau: stiff (time scales from 100 us to 1 s over a 10 s run)')
-    >>> choose_method(np.array([[-2.0, 0], [0, -1.0]]), 10.0)
-    ('RK45', 'RK45: not stiff (time scales from 500 ms to 1 s over a 10 s run)')
-    """
-    est = _stiffness(jac, t_end)
-    if est is None:
-        return "RK45", "RK45: no finite Jacobian at the initial state to judge stiffness by"
-    method = "Radau" if est["stiff"] else "RK45"
-    return method, f"{method}: {'stiff' if est['stiff'] else 'not stiff'} ({_scales(est)})"
-
-
-#: the explicit method's steps are checked for stiffness every this many steps
-STIFFNESS_CHECK_STEPS = 32
-#: a step is held by stability when it times the largest modulus of a decaying mode exceeds this
-#: (the stability boundary of RK45 on the negative real axis is about 3.3; steps
-#: limited by accuracy on an active mode stay well below 1 at the usual tolerances)
-STABILITY_HELD = 1.5
-#: switching pays when at least this many steps of that size remain
-STEPS_LEFT_TO_SWITCH = 100
-
-
-# ----------------------------------------------------------------- engine
-@checked_arguments
-def budget_error(budget, limit, t, steps, name=None):
-    """The :class:`SimulationError` of a reached budget of :func:`simulate`.
-
-    Its message names the budget as the caller set it: ``name`` (a
-    command-line flag such as ``"--max-wall-time"``), by default the
-    keyword ``budget``; the exception carries ``budget`` (the keyword),
-    ``limit``, ``t`` and ``steps``, so that a caller that exposes the
-    budgets under other names can reword it with this function.
-
-    Parameters
-    ----------
-    budget : str
-        ``"max_steps"`` or ``"max_wall_time"``.
-    limit : float
-        The bound that was reached.
-    t : float
-        The simulated time reached, s.
-    steps : int
-        The solver steps taken.
-    name : str, optional
-        How the caller named the budget (default ``budget + "="``).
-
-    Returns
-    -------
-    SimulationError
-
-    Examples
-    --------
-    >>> e = budget_error("max_wall_time", 1.0, 0.25, 310, name="--max-wall-time")
-    >>> str(e)
-    'wall-time bound reached: --max-wall-time 1.0 s of integration elapsed by t=0.25 s after 310 steps (raise --max-wall-time)'
-    >>> e.budget, e.limit, e.steps
-    ('max_wall_time', 1.0, 310)
-    """
-    if budget not in ("max_steps", "max_wall_time"):
-        raise ArgumentError(f"budget_error(): budget must be 'max_steps' or 'max_wall_time', "
-                            f"got {budget!r}")
-    shown, raise_ = (f"{name} ", name) if name else (f"{budget}=", f"{budget}=")
-    if budget == "max_steps":
-        exc = SimulationError(
-            f"step bound reached: {shown}{limit} steps taken by t={t:.6g} s (raise {raise_}, or "
-            "look for chattering or a stiff model on an explicit method)")
-    else:
-        exc = SimulationError(
-            f"wall-time bound reached: {shown}{limit} s of integration elapsed by t={t:.6g} s "
-            f"after {steps} steps (raise {raise_})")
-    exc.budget, exc.limit, exc.t, exc.steps = budget, limit, float(t), int(steps)
-    return exc
-
-
-class _Budget:
-    """The step and wall-time bounds of a run.  The wall time counts the
-    integration only: the time spent deriving a mode and generating its
-    code (``excluded()``, the engine's count) is left out."""
-
-    def __init__(self, max_steps, max_wall_time, excluded=None):
-        self.max_steps = max_steps
-        self.max_wall_time = max_wall_time
-        self.steps = 0
-        self.start = time.perf_counter()
-        self.excluded = excluded or (lambda: 0.0)  # seconds not counted, so far
-
-    def elapsed(self):
-        """Seconds of integration so far."""
-        return time.perf_counter() - self.start - self.excluded()
-
-    def check(self, t):
-        if self.steps >= self.max_steps:
-            raise budget_error("max_steps", self.max_steps, t, self.steps)
-        if self.elapsed() > self.max_wall_time:
-            raise budget_error("max_wall_time", self.max_wall_time, t, self.steps)
-
-
-class _Binding:
-    """A mode with its bound functions."""
-
-    def __init__(self, mode, key, bound, events):
-        self.mode = mode
-        self.key = key  # (stuck, dirs)
-        self.bound = bound
-        self.events = events  # list of (fn(t,x)->float, direction, label, element, kind)
-
-
-class _Engine:
-    """Modes of a model or a system, bound to parameter values and inputs."""
+class _Engine(Modes):
+    """Modes of a model or a system, bound to parameter values and inputs
+    (derived and generated with sympy; what it made is recorded for
+    :func:`code_entry`)."""
 
     def __init__(self, obj, outputs, params, inputs, backend="numpy"):
         self.backend = backend
@@ -293,6 +120,18 @@ class _Engine:
         self._bindings = {}
         self._maps = {}
         self.setup_time = 0.0  # seconds spent deriving modes and generating code
+        # what the integration loop reads (stepping.run), the same for a CodeEngine
+        self.state_names = tuple(str(x) for x in base.states)
+        self.output_names = tuple(str(y) for y in base.outputs)
+        self.name = base.name
+        self.switching = list(self.hybrid.hybrid) if self.hybrid is not None else []
+        self.has_modes = self.hybrid is not None
+        self.model = base
+        self.model_loader = None
+        self.units = None
+        # the functions made, by (mode key, role), and the event samplings: code_entry()
+        self.roles = {}
+        self.samplings = {}
 
     def _split(self, params, inputs):
         if params is not None and not hasattr(params, "items"):
@@ -382,28 +221,70 @@ class _Engine:
             pv[f"{name}_dir"] = float(d)
         inputs = {k: v for k, v in self.inputs.items() if k in gen.input_names}
         bound = gen.bind(pv, inputs, backend=self.backend)
-        events = []
+        b = Binding(mode, key, bound, [])
+        self._bindings[key] = b
+        specs = []  # (role, direction, label, element, kind, level): code_entry()
         if mode is not None:
             dmap = dict(key[1])
-            for name, U in mode.velocity.items():
-                if name not in self.hybrid.hybrid:
-                    continue
-                f = bound.function([U], f"velocity of {name}")
-                events.append((lambda t, x, f=f: float(f(t, x)[0]), -dmap[name],
-                               f"{name} stops", name, "stop"))
-            for name, F in mode.force.items():
-                fs = self._value(f"{name}_static", self.hybrid.specs[name].static)
-                f = bound.function([F], f"friction force of {name}")
-                events.append((lambda t, x, f=f, fs=fs: float(f(t, x)[0]) - fs, +1,
-                               f"{name} breaks away (+)", name, "break+"))
-                events.append((lambda t, x, f=f, fs=fs: float(f(t, x)[0]) + fs, -1,
-                               f"{name} breaks away (-)", name, "break-"))
-        b = _Binding(mode, key, bound, events)
-        self._bindings[key] = b
+            for name in mode.velocity:
+                if name in self.hybrid.hybrid:
+                    specs.append((f"velocity:{name}", -dmap[name], f"{name} stops", name, "stop",
+                                  0.0))
+            for name in mode.force:
+                fs = self.static(name)
+                specs.append((f"force:{name}", +1, f"{name} breaks away (+)", name, "break+", fs))
+                specs.append((f"force:{name}", -1, f"{name} breaks away (-)", name, "break-", fs))
+        b.event_specs = specs
+        b.events = [(event_function(self._role(b, role), kind, level), direction, label, name,
+                     kind) for role, direction, label, name, kind, level in specs]
         return b
 
-    def _value(self, name, default):
-        return self.params.get(name, default)
+    def _role(self, b, role):
+        """The bound function of ``role`` in mode ``b`` (``velocity:NAME``,
+        ``force:NAME``, ``branch:NAME``), recorded for :func:`code_entry`."""
+        k = (b.key, role)
+        if k not in self.roles:
+            kind, _, name = role.partition(":")
+            if kind == "velocity":
+                e, what = b.mode.velocity[name], f"velocity of {name}"
+            elif kind == "force":
+                e, what = self._force_expr(b, name), f"friction force of {name}"
+            else:
+                e, what = self._branch_expr(b, name), name
+            self.roles[k] = b.bound.function([e], what)
+        return self.roles[k]
+
+    def _force_expr(self, b, name):
+        mode = b.mode
+        if name in mode.force:
+            return mode.force[name]
+        return mode.model.observed[sp.Symbol(f"{'F' if self._trans(name) else 'T'}_{name}")]
+
+    def _branch_expr(self, b, name):
+        model = self.model_of(b)
+        sym = sp.Symbol(name)
+        if sym in model.observed:
+            return model.observed[sym]  # as derived (express() would re-simplify it)
+        if sym in model.states or sym in model.inputs:
+            return sym
+        return model.express(name)
+
+    def velocity(self, b, name):
+        """The sliding velocity of friction element ``name`` in mode ``b``, ``f(t, x)``."""
+        return self._role(b, f"velocity:{name}")
+
+    def branch_function(self, b, name):
+        """Branch variable (or expression) ``name`` in mode ``b``, ``f(t, x)``."""
+        return self._role(b, f"branch:{name}")
+
+    def input_function(self, b):
+        """The input vector ``u(t)`` of mode ``b``."""
+        self.roles[(b.key, "u")] = b.bound
+        return b.bound.u
+
+    def static(self, name):
+        """The static (breakaway) limit of friction element ``name``."""
+        return self.params.get(f"{name}_static", self.hybrid.specs[name].static)
 
     def event_resolution(self, t_end, max_step=math.inf):
         """The spacing at which the event functions are sampled (see
@@ -416,7 +297,9 @@ class _Engine:
             if isinstance(v, sp.Basic):
                 v = v.xreplace({s: sp.Float(subs[s]) for s in v.free_symbols if s in subs})
             us.append(v)
-        return event_resolution(us, t_end, max_step)
+        out = event_resolution(us, t_end, max_step)
+        self.samplings[f"{float(t_end)!r} {float(max_step)!r}"] = out
+        return out
 
     def input_fault(self, t):
         """The message naming the first input that has no finite value at
@@ -450,6 +333,7 @@ class _Engine:
             sm, dm = self.model_of(src), self.model_of(dst)
             if sm is dm:
                 self._maps[k] = lambda t, x: np.array(x, dtype=float)
+                self.roles[k] = None  # the identity (code_entry)
             else:
                 exprs = []
                 for s in dm.states:
@@ -461,7 +345,7 @@ class _Engine:
                         raise ModelError(f"state {s} of a stick-slip mode has no value in another "
                                          "mode")
                 start = time.perf_counter()
-                self._maps[k] = src.bound.function(exprs, "mode map")
+                self._maps[k] = self.roles[k] = src.bound.function(exprs, "mode map")
                 self.setup_time += time.perf_counter() - start
         return self._maps[k]
 
@@ -470,43 +354,117 @@ class _Engine:
         return self.base if b.mode is None else b.mode.model
 
     def friction_force(self, b, name, t, x):
-        mode = b.mode
-        if name in mode.force:
-            F = mode.force[name]
-        else:
-            F = mode.model.observed[sp.Symbol(f"{'F' if self._trans(name) else 'T'}_{name}")]
-        return float(b.bound.function([F])(t, x)[0])
+        return float(self._role(b, f"force:{name}")(t, x)[0])
 
     def _trans(self, name):
         return self.hybrid.system.branch(name)[2]["domain"] == "translational"
 
-    # -------------------------------------------------------- mode logic
-    def settle(self, t, x_base, stuck, dirs):
-        """The consistent mode at a switching instant: iterate until every
-        stuck element's constraint force is within its static limit."""
-        stuck = set(stuck)
-        dirs = dict(dirs)
-        base_b = self.binding(frozenset(), tuple((n, dirs.get(n, 1.0)) for n in self.hybrid.hybrid))
-        for _ in range(2 * len(self.hybrid.hybrid) + 2):
-            b = self.binding(frozenset(stuck), tuple((n, dirs[n]) for n in self.hybrid.hybrid
-                                                     if n not in stuck))
-            x = self.mapper(base_b, b)(t, x_base)
-            released = False
-            for n in sorted(stuck):
-                F = self.friction_force(b, n, t, x)
-                fs = self._value(f"{n}_static", self.hybrid.specs[n].static)
-                if abs(F) >= fs:
-                    stuck.discard(n)
-                    dirs[n] = 1.0 if F > 0 else -1.0
-                    released = True
-                    break
-            if not released:
-                return b, x
-        raise SimulationError(f"friction: no consistent stick/slip mode at t={t:.6g} s")
-
 
 def _is_controlled(obj):
     return hasattr(obj, "transform") and hasattr(obj, "system") and not isinstance(obj, StateModel)
+
+
+# ------------------------------------------- the cache of generated code
+def run_key(model, outputs=None, params=None, inputs=None, backend="numpy"):
+    """The persistent cache key (:mod:`lineargraph.numeric.cache`) of the
+    generated code of a :func:`simulate` run, or None when it is not cached:
+    the cache off, a model that is not a System (a StateModel, a closed
+    loop: no saved form to key it by), the numba backend, or a parameter or
+    input that is not plain data (a Python function).  The key holds the
+    system as saved (values, friction data, tree requests), the parameter
+    and input values, the outputs, the backend, the package's source hash
+    and the Python, numpy, scipy and sympy versions."""
+    if not cache.enabled() or not isinstance(model, System) or backend != "numpy":
+        return None
+
+    def value(v):
+        if isinstance(v, numbers.Real) and not isinstance(v, bool):
+            return ["number", repr(float(v))]
+        if isinstance(v, str):
+            return ["text", v]
+        if isinstance(v, sp.Basic):
+            return ["expr", sp.srepr(v)]
+        raise TypeError
+
+    try:
+        request = {
+            "what": "generated code of a simulation", "backend": backend,
+            "params": sorted([str(k), value(v)] for k, v in dict(params or {}).items()),
+            "inputs": sorted([str(k), value(v)] for k, v in dict(inputs or {}).items()),
+            "outputs": [sp.srepr(o) if isinstance(o, sp.Basic) else value(o)
+                        for o in (outputs or ())],
+        }
+    except (TypeError, ValueError):  # a callable, a value that is no plain data: not cached
+        return None
+    return cache.key(model, request)
+
+
+class _NotCached(Exception):
+    """Something of a run that the cache cannot hold."""
+
+
+def code_entry(eng):
+    """The cache entry of the generated code of engine ``eng`` after a run
+    (JSON data, or None when it cannot be cached): for each mode the run
+    bound, the source of its right-hand side and Jacobian (or the constant
+    matrices of a linear mode) and of every function the run read (the
+    event functions, the maps between modes, the friction forces, the
+    outputs, the inputs), the event definitions and static limits, the
+    event samplings, and the names and units of the result.
+    :class:`~lineargraph.sim.stepping.CodeEngine` runs it."""
+    if eng.backend != "numpy" or eng.transform is not None or any(
+            callable(v) and not isinstance(v, sp.Basic) for v in eng.inputs.values()):
+        return None
+    functions, ids, keep = [], {}, []
+
+    def fid(fn):
+        fn = getattr(fn, "generated", fn)
+        if id(fn) not in ids:
+            d = function_source(fn)
+            if d is None:
+                raise _NotCached
+            ids[id(fn)] = len(functions)
+            functions.append(d)
+            keep.append(fn)  # ids stay unique while the entry is made
+        return ids[id(fn)]
+
+    try:
+        modes = []
+        for key, b in eng._bindings.items():
+            bound = b.bound
+            if bound.affine:
+                A, b0, idx, bf = bound.rhs.parts
+                A = A.toarray() if hasattr(A, "toarray") else np.asarray(A)
+                rhs = {"affine": [A.ravel().tolist(), b0.tolist(),
+                                  None if idx is None else idx.tolist(),
+                                  None if bf is None else fid(bf)]}
+            else:
+                rhs = {"function": fid(bound.rhs)}
+            if bound.jac_matrix is not None:
+                jac = {"matrix": bound.jac_matrix.ravel().tolist(),
+                       "shape": list(bound.jac_matrix.shape)}
+            else:
+                jac = {"function": fid(bound.jac)}
+            roles = {}
+            for (k, role), g in eng.roles.items():
+                if k == key and isinstance(role, str):
+                    roles[role] = fid(g._ufun if role == "u" else g)
+            modes.append({"key": mode_key_text(key), "rhs": rhs, "jac": jac, "roles": roles,
+                          "events": [list(e) for e in getattr(b, "event_specs", ())]})
+        maps = [[mode_key_text(k[0]), mode_key_text(k[1]), None if g is None else fid(g)]
+                for k, g in eng.roles.items() if not isinstance(k[1], str)]
+    except _NotCached:
+        return None
+    names = eng.state_names + tuple(eng.input_names) + eng.output_names
+    probe = SimulationResult([0.0], np.zeros((1, len(eng.state_names))), states=eng.state_names,
+                             outputs=eng.output_names, inputs=eng.input_names, model=eng.base)
+    return {"name": eng.name, "states": list(eng.state_names), "inputs": list(eng.input_names),
+            "outputs": list(eng.output_names), "switching": list(eng.switching),
+            "has_modes": eng.has_modes, "units": {n: probe.unit(n) for n in names},
+            "static": {n: float(eng.static(n)) for n in eng.switching},
+            "sampling": {k: [float(dt), [float(v) for v in br]]
+                         for k, (dt, br) in eng.samplings.items()},
+            "functions": functions, "bindings": modes, "maps": maps}
 
 
 # ------------------------------------------------- event sampling resolution
@@ -651,447 +609,6 @@ def event_resolution(inputs, t_end, max_step=math.inf):
     return dt, breaks
 
 
-# ------------------------------------------------------------ output grid
-#: the most output times :func:`simulate` reports on a ``dt`` or ``n_points`` grid
-MAX_POINTS = 10_000_000
-
-
-@checked_arguments
-def output_grid(t_end, *, dt=None, n_points=None, t_eval=None):
-    """The output times of :func:`simulate` for ``dt=`` or ``n_points=``:
-    from 0 to ``t_end``, ``t_end`` always included; None when neither is
-    given (``t_eval``, if any, is the caller's).
-
-    Parameters
-    ----------
-    t_end : float
-        The horizon, s (checked by the caller).
-    dt : float, optional
-        Spacing: ``0, dt, 2 dt, ...`` and ``t_end`` (a last point closer
-        than ``1e-9 dt`` to ``t_end`` is ``t_end`` itself).
-    n_points : int, optional
-        Number of equally spaced times, ``>= 2``.
-    t_eval : sequence, optional
-        Only checked to be absent when ``dt`` or ``n_points`` is given.
-
-    Returns
-    -------
-    ndarray or None
-
-    Raises
-    ------
-    ArgumentError
-        Naming the keyword: not finite, not positive, ``n_points`` below 2
-        or not an integer, more than :data:`MAX_POINTS` points, or two of
-        ``t_eval``, ``dt``, ``n_points`` given together.
-
-    Examples
-    --------
-    >>> output_grid(1.0, dt=0.25).tolist()
-    [0.0, 0.25, 0.5, 0.75, 1.0]
-    >>> output_grid(1.0, dt=0.4).tolist()
-    [0.0, 0.4, 0.8, 1.0]
-    >>> output_grid(1.0, n_points=3).tolist()
-    [0.0, 0.5, 1.0]
-    >>> output_grid(1.0, dt=0.0)
-    Traceback (most recent call last):
-    ...
-    lineargraph.exceptions.ArgumentError: simulate(): dt must be a positive finite number of seconds, got 0.0
-    """
-    given = [k for k, v in (("t_eval", t_eval), ("dt", dt), ("n_points", n_points))
-             if v is not None]
-    if len(given) > 1:
-        raise ArgumentError(f"simulate(): give one of t_eval, dt and n_points, not "
-                            f"{' and '.join(given)}")
-    if dt is not None:
-        if (isinstance(dt, bool) or not isinstance(dt, numbers.Real) or not math.isfinite(dt)
-                or dt <= 0):
-            raise ArgumentError(f"simulate(): dt must be a positive finite number of seconds, "
-                                f"got {reprlib.repr(dt)}")
-        n = t_end / float(dt)
-        if n + 1 > MAX_POINTS:
-            raise ArgumentError(f"simulate(): dt={dt!r} gives {n:.3g} points over t_end={t_end:g}"
-                                f" s, more than MAX_POINTS={MAX_POINTS}; give a larger dt")
-        k = np.arange(math.floor(n * (1 + 1e-12)) + 1)
-        grid = k * float(dt)
-        grid = grid[grid < t_end * (1 - 1e-12) - 1e-9 * float(dt)] if grid.size else grid
-        return np.append(grid, t_end)
-    if n_points is not None:
-        if (isinstance(n_points, bool) or not isinstance(n_points, numbers.Integral)
-                or n_points < 2 or n_points > MAX_POINTS):
-            raise ArgumentError(f"simulate(): n_points must be an integer from 2 to "
-                                f"MAX_POINTS={MAX_POINTS}, got {reprlib.repr(n_points)}")
-        grid = np.linspace(0.0, t_end, int(n_points))
-        grid[-1] = t_end
-        return grid
-    return None
-
-
-# ------------------------------------------------------------- stepping
-def _crossed(g_old, g_new, direction):
-    if direction > 0:
-        return g_old < 0 <= g_new
-    if direction < 0:
-        return g_old > 0 >= g_new
-    return (g_old < 0 <= g_new) or (g_old > 0 >= g_new)
-
-
-def _segment(fun, jac, evs, t0, x0, t_end, method, opts, budget, record, t_eval,
-             diagnose=None, sampling=(math.inf, ()), stiff_check=None):
-    """Integrate ``x' = fun(t, x)`` (Jacobian ``jac``, a function or an
-    array, for the implicit methods) from ``t0`` until ``t_end`` or the
-    first of the events ``evs``, within ``budget``; ``record(sol, t_old,
-    t_new, t_eval, x_new)`` takes each step.  Returns ``(t, x, event_index
-    or None, nfev, njev)``.  ``sampling = (dt, breaks)`` (from
-    :func:`event_resolution`): the event functions are sampled at least
-    every ``dt`` and at each breakpoint inside a step; a model without
-    states steps by ``dt`` (and ``max_step``).  ``stiff_check(t, x, h)``
-    (an explicit method only): called every :data:`STIFFNESS_CHECK_STEPS`
-    steps with the latest step ``h``; when it returns true the segment ends
-    there with the event index :data:`_STIFF`.
-
-    An arithmetic error or a ``ValueError`` while evaluating (``1/t`` at
-    ``t = 0``) is a :class:`SimulationError` giving the time, and the
-    message of ``diagnose(t)`` when that names a culprit (an input)."""
-    kw = dict(rtol=opts["rtol"], atol=opts["atol"], max_step=opts["max_step"])
-    if opts.get("first_step"):
-        kw["first_step"] = min(opts["first_step"], t_end - t0)
-    if t_end - t0 <= 0:
-        return t0, x0, None, 0, 0
-    last = [t0]  # the time of the latest evaluation, for the message of a failing one
-
-    def rhs(t, x):
-        last[0] = t
-        return fun(t, x)
-
-    if method in _IMPLICIT and jac is not None:
-        if callable(jac):
-            def jacobian(t, x):
-                last[0] = t
-                return jac(t, x)
-        elif method == "LSODA":  # scipy's LSODA takes a Jacobian function only
-            def jacobian(t, x, J=np.asarray(jac, dtype=float)):
-                return J
-        else:
-            jacobian = jac
-        kw["jac"] = jacobian
-    try:
-        return _steps(rhs, evs, t0, x0, t_end, method, kw, budget, record, t_eval, sampling,
-                      stiff_check if method not in _IMPLICIT else None)
-    except LineargraphError:
-        raise
-    except _EVALUATION_ERRORS as exc:
-        raise _evaluation_error(exc, last[0], diagnose) from exc
-
-
-#: what a generated function raises on a value it cannot compute (1/0, log(-1) of math)
-_EVALUATION_ERRORS = (ArithmeticError, ValueError)
-
-
-def _evaluation_error(exc, t, diagnose=None):
-    """The :class:`SimulationError` for ``exc``, raised evaluating the model
-    at time ``t``: ``diagnose(t)`` names the culprit when it finds one."""
-    t = float(t)
-    detail = diagnose(t) if diagnose is not None else None
-    return SimulationError(detail or f"the right-hand side cannot be evaluated at t={t:.6g} s "
-                                     f"({type(exc).__name__}: {exc})")
-
-
-class _Static:
-    """The stepping of a model without states (scipy's solvers jump to the
-    end in one step there, whatever ``max_step``): steps of ``max_step``
-    (the smaller of the caller's and the event sampling's), exact."""
-
-    def __init__(self, t0, t_end, max_step):
-        self.t = self.t_old = float(t0)
-        self.t_end = float(t_end)
-        self.h = float(max_step)
-        self.y = np.zeros(0)
-        self.status = "running"
-        self.nfev = self.njev = 0
-
-    def step(self):
-        self.t_old = self.t
-        remaining = self.t_end - self.t
-        n = math.ceil(remaining / self.h) if math.isfinite(self.h) else 1
-        # equal steps, none longer than h (and no sliver of a last step)
-        self.t = self.t_end if n <= 1 else self.t + remaining / n
-        if self.t >= self.t_end:
-            self.status = "finished"
-
-    def dense_output(self):
-        return lambda tt: np.zeros(0)
-
-
-def _excursion(f, a, b, ga, gb, direction):
-    """``(a, c)`` bracketing a crossing of ``f`` through 0 in ``direction``
-    inside ``[a, b]`` although ``f(a)`` and ``f(b)`` are on the same side:
-    when ``f`` heads towards 0 at ``a`` and away at ``b``, its extremum in
-    between is searched for; None when it stays on its side."""
-    for sign in ((1.0,) if direction > 0 else (-1.0,) if direction < 0 else (1.0, -1.0)):
-        # sign +1: looking for a maximum reaching 0 from below; -1: a minimum from above
-        if not (sign * ga < 0 and sign * gb < 0):
-            continue
-        d = (b - a) * 1e-6
-        if not (sign * f(a + d) > sign * ga and sign * f(b - d) > sign * gb):
-            continue  # not rising then falling towards the level: no extremum inside
-        res = optimize.minimize_scalar(lambda tt: -sign * f(tt), bounds=(a, b), method="bounded",
-                                       options=dict(xatol=1e-12 * max(b - a, abs(b))))
-        if -res.fun >= 0:
-            return a, float(res.x)
-    return None
-
-
-def _first_reached(f, lo, hi, direction):
-    """The first time in ``[lo, hi]`` where ``f`` reaches 0 from below
-    (``direction > 0``) or from above: bisection to rounding, for a
-    bracket whose end is exactly on the level (where brentq would return
-    that end)."""
-    while True:
-        mid = 0.5 * (lo + hi)
-        if not lo < mid < hi:
-            return hi
-        if (f(mid) >= 0) if direction > 0 else (f(mid) <= 0):
-            hi = mid
-        else:
-            lo = mid
-
-
-def _first_event(evs, sol, t_old, t_new, g_old, g_new, sampling):
-    """The earliest event of ``evs`` in the step ``[t_old, t_new]`` (dense
-    output ``sol``): ``(time, index)`` or None.  The event functions are
-    sampled every ``sampling[0]`` at least and at the breakpoints
-    ``sampling[1]`` inside the step; a sign change between two samples, or
-    an excursion across the level and back (:func:`_excursion`), is
-    located with brentq."""
-    dt, breaks = sampling
-    n = max(1, math.ceil((t_new - t_old) / dt)) if math.isfinite(dt) else 1
-    ts = set(np.linspace(t_old, t_new, n + 1)[1:-1].tolist())
-    ts |= {b for b in breaks if t_old < b < t_new}
-    ts = [t_old] + sorted(ts) + [t_new]
-    G = [g_old] + [[e[0](tt, sol(tt)) for e in evs] for tt in ts[1:-1]] + [g_new]
-    for k in range(len(ts) - 1):
-        a, b = ts[k], ts[k + 1]
-        best = None
-        for i, e in enumerate(evs):
-            def f(tt, fn=e[0]):
-                return fn(tt, sol(tt))
-            ga, gb = G[k][i], G[k + 1][i]
-            if _crossed(ga, gb, e[1]):
-                bracket = (a, b)
-            else:
-                bracket = _excursion(f, a, b, ga, gb, e[1])
-                if bracket is None:
-                    continue
-            lo, hi = bracket
-            if f(hi) == 0:  # the level reached at hi, maybe earlier (a plateau on it)
-                tr = _first_reached(f, lo, hi, e[1] if e[1] else (1.0 if ga < 0 else -1.0))
-            else:
-                tr = optimize.brentq(f, lo, hi,
-                                     xtol=4 * np.finfo(float).eps * max(abs(hi), 1e-300),
-                                     rtol=4 * np.finfo(float).eps)
-            if best is None or tr < best[0]:
-                best = (tr, i)
-        if best is not None:
-            return best
-    return None
-
-
-#: the "event" index of a segment ended because the explicit method's steps are held by stiffness
-_STIFF = -1
-
-
-def _steps(fun, evs, t0, x0, t_end, method, kw, budget, record, t_eval,
-           sampling=(math.inf, ()), stiff_check=None):
-    """The stepping of :func:`_segment`, with the solver options ``kw``."""
-    x0 = np.array(x0, dtype=float)
-    if x0.size == 0:
-        solver = _Static(t0, t_end, min(kw["max_step"], sampling[0]))
-    else:
-        solver = _METHODS[method](fun, t0, x0, t_end, **kw)
-    g_old = [e[0](t0, x0) for e in evs]
-    n_taken = 0
-    while True:
-        budget.check(solver.t)
-        msg = solver.step()
-        budget.steps += 1
-        if solver.status == "failed":
-            raise SimulationError(f"the solver ({method}) failed at t={solver.t:.6g} s: {msg}")
-        t_old, t_new = solver.t_old, solver.t
-        y_new = solver.y
-        if not np.all(np.isfinite(y_new)):
-            raise SimulationError(f"the state became non-finite at t={t_new:.6g} s")
-        g_new = [e[0](t_new, y_new) for e in evs]
-        sol = solver.dense_output() if evs else None
-        best = _first_event(evs, sol, t_old, t_new, g_old, g_new, sampling) if evs else None
-        if best is not None:
-            tr, i = best
-            xr = sol(tr)
-            record(sol, t_old, tr, t_eval, xr)
-            return tr, xr, i, solver.nfev, solver.njev
-        if t_eval is not None and sol is None:
-            sol = solver.dense_output()
-        record(sol, t_old, t_new, t_eval, y_new)
-        g_old = g_new
-        if solver.status == "finished":
-            return t_new, y_new, None, solver.nfev, solver.njev
-        n_taken += 1
-        if (stiff_check is not None and n_taken % STIFFNESS_CHECK_STEPS == 0
-                and stiff_check(t_new, y_new, t_new - t_old)):
-            return t_new, y_new, _STIFF, solver.nfev, solver.njev
-
-
-def _branch_values(eng, t, x, modes, name):
-    """Branch variable ``name`` at every sample, from the observed
-    expressions of each sample's mode (the states ``x`` are the base
-    model's)."""
-    out = np.empty(len(t))
-    for key in set(modes):
-        idx = [i for i, k in enumerate(modes) if k == key]
-        b = eng.binding(*key)
-        model = eng.model_of(b)
-        sym = sp.Symbol(name)
-        if sym in model.observed:
-            e = model.observed[sym]  # as derived (express() would re-simplify it)
-        elif sym in model.states or sym in model.inputs:
-            e = sym
-        else:
-            e = model.express(name)
-        f = b.bound.function([e], name)
-        m = None
-        if eng.hybrid is not None:
-            dirs = dict(key[1])
-            base = eng.binding(frozenset(), tuple((n, dirs.get(n, 1.0)) for n in eng.hybrid.hybrid))
-            m = eng.mapper(base, b)
-        for i in idx:
-            xi = x[i] if m is None else m(t[i], x[i])
-            out[i] = f(t[i], xi)[0]
-    return out
-
-
-def _result(eng, T, X, modes, method, info, nfev, njev, nsteps, events, wall, choices=()):
-    """The :class:`SimulationResult` of a run of ``eng``."""
-    t = np.asarray(T, dtype=float)
-    x = np.asarray(X, dtype=float).reshape(len(t), eng.base.order)
-    model = eng.base
-
-    def branch(name):
-        return _branch_values(eng, t, x, modes, name)
-
-    def inputs():
-        if not model.inputs:
-            return np.zeros((len(t), 0))
-        b = eng.binding(frozenset(), tuple((n, 1.0) for n in eng.hybrid.hybrid)) \
-            if eng.hybrid is not None else eng.binding()
-        return np.array([b.bound.u(tt) for tt in t], dtype=float)
-
-    outputs = tuple(str(s) for s in model.outputs)
-    y = np.column_stack([branch(n) for n in outputs]) if outputs else None
-    return SimulationResult(
-        t, x, states=model.states, y=y, outputs=outputs, u=inputs, inputs=model.inputs,
-        name=model.name, kind="simulation", model=model, branch=branch, method=method,
-        method_info=info, method_choices=choices, status="finished", nfev=nfev, njev=njev, n_steps=nsteps, events=events,
-        wall_time=wall, message=(f"reached t_end={t[-1]:.6g} s in {nsteps} steps, {len(events)} "
-                                 f"events, {nfev} rhs evaluations ({method})"))
-
-
-def _as_x0(x0, names):
-    n = len(names)
-    if x0 is None:
-        return np.zeros(n)
-    if isinstance(x0, dict):
-        unknown = [k for k in x0 if k not in names]
-        if unknown:
-            raise SimulationError(f"x0: unknown state(s) {', '.join(unknown)}; the states are "
-                                  + ", ".join(names))
-        x = np.zeros(n)
-        for k, v in x0.items():
-            x[names.index(k)] = _real_values(f"x0[{k!r}]", v, scalar=True).reshape(-1)[0]
-    else:
-        x = _real_values("x0", x0).reshape(-1)
-        if x.size != n:
-            raise SimulationError(f"x0 has {x.size} values but the model has {n} states "
-                                  f"({', '.join(names)})")
-    if not np.all(np.isfinite(x)):
-        bad = [names[i] for i in range(n) if not np.isfinite(x[i])]
-        raise SimulationError(f"x0: non-finite initial value of {', '.join(bad)}")
-    return x
-
-
-def _real_values(name, v, scalar=False):
-    """``v`` as a float array, or a :class:`SimulationError` naming the
-    argument ``name`` when ``v`` is not real numbers: a complex value
-    (never cut to its real part), a string, a bool, anything else numpy
-    would convert or refuse with its own error.  ``scalar``: ``v`` must be
-    a single number."""
-    try:
-        a = np.asarray(v)
-    except Exception:  # a ragged sequence, an object numpy cannot read
-        a = None
-    if a is not None and a.dtype == object:
-        ok = all(isinstance(e, numbers.Real) and not isinstance(e, (bool, np.bool_))
-                 for e in a.reshape(-1))
-        a = a.astype(float) if ok else None
-    if a is None or a.dtype.kind not in "iuf" or (scalar and a.size != 1):
-        what = "a real number" if scalar else "real numbers"
-        raise SimulationError(f"{name} must be {what}, got {reprlib.repr(v)}")
-    return a.astype(float)
-
-
-def _positive(name, v, allow_none=False):
-    if v is None and allow_none:
-        return None
-    if isinstance(v, bool) or not isinstance(v, numbers.Real) or not math.isfinite(v) or v <= 0:
-        raise SimulationError(f"{name} must be a positive finite number, got {v!r}")
-    return float(v)
-
-
-def _options(method, rtol, atol, max_step, first_step, max_steps, max_wall_time):
-    """The checked solver options (``max_steps`` and ``max_wall_time`` for
-    a :class:`_Budget` among them)."""
-    rtol = _positive("rtol", rtol)
-    atol = _positive("atol", atol)
-    max_step = math.inf if max_step is None else _positive("max_step", max_step)
-    first_step = _positive("first_step", first_step, allow_none=True)
-    if isinstance(max_steps, bool) or not isinstance(max_steps, numbers.Integral) or max_steps < 1:
-        raise SimulationError(f"max_steps must be a positive integer, got {max_steps!r}")
-    max_wall_time = _positive("max_wall_time", max_wall_time)
-    if method is not None and method not in _METHODS:
-        raise SimulationError(f"unknown method {method!r}; use one of {', '.join(_METHODS)}")
-    return dict(rtol=rtol, atol=atol, max_step=max_step, first_step=first_step,
-                max_steps=int(max_steps), max_wall_time=max_wall_time)
-
-
-def integrate_ode(fun, x0, t, *, t0=0.0, jac=None, method="RK45", rtol=1e-6, atol=1e-9,
-               max_step=None, first_step=None, max_steps=200_000, max_wall_time=120.0):
-    """Integrate ``x' = fun(t, x)`` from ``x0`` at ``t0``, reporting at the
-    increasing times ``t`` (``>= t0``), with the stepping and the budgets
-    of :func:`simulate` (no events).  Returns ``(X, info)``: the states,
-    shape ``(len(t), len(x0))``, and a dict of ``nfev``, ``njev``,
-    ``n_steps``, ``wall_time``.
-
-    Raises :class:`SimulationError` as :func:`simulate` does (a budget
-    reached, a solver failure, a non-finite state).  For the package: the
-    sensitivities (:mod:`lineargraph.sim.sensitivity`) integrate with it.
-    """
-    opts = _options(method, rtol, atol, max_step, first_step, max_steps, max_wall_time)
-    budget = _Budget(opts["max_steps"], opts["max_wall_time"])
-    t = np.asarray(t, dtype=float).reshape(-1)
-    x0 = np.array(x0, dtype=float)
-    X = [x0.copy()] if t.size and t[0] == t0 else []
-
-    def record(sol, t_old, t_new, te, y_new):
-        X.extend(sol(tt) for tt in te[(te > t_old) & (te <= t_new)])
-
-    nfev = njev = 0
-    if t.size and t[-1] > t0:
-        _, _, _, nfev, njev = _segment(fun, jac, (), float(t0), x0, float(t[-1]), method, opts,
-                                       budget, record, t)
-    X = np.array(X, dtype=float).reshape(len(X), x0.size)
-    return X, dict(nfev=nfev, njev=njev, n_steps=budget.steps,
-                   wall_time=time.perf_counter() - budget.start)
-
-
 def simulate(model, t_end, x0=None, inputs=None, params=None, *, outputs=None, method=None,
              rtol=1e-6, atol=1e-9, max_step=None, first_step=None, t_eval=None, dt=None,
              n_points=None, max_steps=200_000, max_wall_time=120.0, backend="numpy", **kwargs):
@@ -1191,177 +708,28 @@ def simulate(model, t_end, x0=None, inputs=None, params=None, *, outputs=None, m
     lineargraph.exceptions.SimulationError: t_end must be a positive finite number, got 0.0
     """
     check_kwargs(simulate, kwargs)
-    t_end = _positive("t_end", t_end)
-    opts = _options(method, rtol, atol, max_step, first_step, max_steps, max_wall_time)
-    if t_eval is not None:
-        t_eval = _real_values("t_eval", t_eval).reshape(-1)
-        if not np.all(np.isfinite(t_eval)):
-            raise SimulationError(f"t_eval: non-finite time(s) "
-                                  f"{', '.join(map(str, t_eval[~np.isfinite(t_eval)]))}")
-        if t_eval.size == 0 or np.any(np.diff(t_eval) <= 0) or t_eval[0] < 0 or t_eval[-1] > t_end:
-            raise SimulationError("t_eval must be increasing times within [0, t_end]")
-    grid = output_grid(t_end, dt=dt, n_points=n_points, t_eval=t_eval)
-    sides = grid is not None  # a requested grid also gets both sides of each event
-    if sides:
-        t_eval = grid
-
+    opts = dict(method=method, rtol=rtol, atol=atol, max_step=max_step, first_step=first_step,
+                t_eval=t_eval, dt=dt, n_points=n_points, max_steps=max_steps,
+                max_wall_time=max_wall_time)
     if isinstance(model, LTI):  # a numeric LTI: simulated as the linear model of its numbers
         model = model.to_state_model()
-    eng = _Engine(model, outputs, params, inputs, backend)
-    names = [str(s) for s in eng.base.states]
-    x = _as_x0(x0, names)
-    budget = _Budget(opts["max_steps"], opts["max_wall_time"], lambda: eng.setup_time)
 
-    # initial mode (at t = 0: an input without a value there is named)
-    try:
-        if eng.hybrid is not None and eng.hybrid.hybrid:
-            b0 = eng.binding(frozenset(), tuple((n, 1.0) for n in eng.hybrid.hybrid))
-            stuck, dirs = set(), {}
-            for n in eng.hybrid.hybrid:
-                U = float(b0.bound.function([b0.mode.velocity[n]])(0.0, x)[0])
-                if U == 0.0:
-                    stuck.add(n)
-                    dirs[n] = 1.0
-                else:
-                    dirs[n] = 1.0 if U > 0 else -1.0
-            b, xm = eng.settle(0.0, x, stuck, dirs)
-        else:
-            b = eng.binding()
-            xm = x
+    def fresh():
+        return _Engine(model, outputs, params, inputs, backend)
 
-        auto = method is None
-        if auto:
-            est = _stiffness(_jacobian_at(b, 0.0, xm), t_end)
-            method, info = choose_method(_jacobian_at(b, 0.0, xm), t_end)
-            choices = [dict(t=0.0, method=method, reason="initial state", **(est or {}))]
-        else:
-            info = f"{method}: given by the caller"
-            choices = [dict(t=0.0, method=method, reason="given by the caller")]
-    except LineargraphError:
-        raise
-    except _EVALUATION_ERRORS as exc:
-        raise _evaluation_error(exc, 0.0, eng.input_fault) from exc
-
-    T, X, M = [0.0], [x.copy()], [b.key]
-
-    def to_base(bb, tt, xx):
-        if eng.hybrid is None or not eng.hybrid.hybrid:
-            return np.array(xx, dtype=float)
-        base_b = eng.binding(frozenset(), tuple(
-            (n, dict(bb.key[1]).get(n, 1.0)) for n in eng.hybrid.hybrid))
-        return eng.mapper(bb, base_b)(tt, xx)
-
-    def record(bb, sol, t_old, t_new, te, y_new):
-        if te is not None:
-            sel = te[(te > t_old) & (te <= t_new)]
-            for tt in sel:
-                T.append(float(tt))
-                X.append(to_base(bb, tt, sol(tt)))
-                M.append(bb.key)
-        else:
-            T.append(float(t_new))
-            X.append(to_base(bb, t_new, y_new))
-            M.append(bb.key)
-
-    if t_eval is not None:
-        if t_eval[0] > 0:
-            T, X, M = [], [], []
-
-    nfev = njev = 0
-    events = []
-    t = 0.0
-    stall = 0
-    sampling, seg_opts = (math.inf, ()), opts
-    if eng.hybrid is not None and eng.hybrid.hybrid:
-        # events depend on the inputs: sample them at the inputs' time scale in every
-        # mode, and keep the solver's steps within a few samples (no step over a period)
-        sampling = eng.event_resolution(t_end, opts["max_step"])
-        seg_opts = dict(opts, max_step=min(opts["max_step"], 4 * sampling[0]))
-
-    def held(bb, tt, xx, h):
-        """The explicit steps (last one ``h``) are held by stability: the
-        stiffness estimate of mode ``bb`` at ``(tt, xx)``, or None."""
-        if not h < 0.5 * seg_opts["max_step"] or (t_end - tt) / h < STEPS_LEFT_TO_SWITCH:
-            return None
-        est = _stiffness(_jacobian_at(bb, tt, xx), t_end - tt)
-        if est is None or est["fastest_modulus"] * h < STABILITY_HELD:
-            return None
-        return dict(est, step=float(h))
-
-    def switch(tt, why, est):
-        nonlocal method, info
-        method = "Radau"
-        choices.append(dict(t=float(tt), method=method, reason=why, **est))
-        info += f"; switched to Radau at t = {tt:.3g} s: {why}"
-
-    while True:
-        found = []
-        t_new, x_new, ev, nf, nj = _segment(
-            b.bound.rhs, b.bound.jac if b.bound.jac_matrix is None else b.bound.jac_matrix,
-            b.events, t, xm, t_end, method, seg_opts, budget,
-            lambda *a, b=b: record(b, *a), t_eval, eng.input_fault, sampling,
-            (lambda tt, xx, h, b=b: bool(found.append(held(b, tt, xx, h)) or found[-1]))
-            if auto else None)
-        nfev += nf
-        njev += nj
-        if ev is None:
-            break
-        if ev == _STIFF:
-            est = found[-1]
-            switch(t_new, f"stiff (the explicit steps were held at {_duration(est['step'])} by "
-                          f"a mode of time scale {_duration(1 / est['fastest_modulus'])}, with "
-                          f"{_duration(t_end - t_new)} to go)", est)
-            t, xm = t_new, x_new
-            if t >= t_end:
-                break
-            continue
-        _, _, label, name, kind = b.events[ev]
-        events.append((float(t_new), label))
-        stall = stall + 1 if t_new - t <= 1e-12 * max(1.0, abs(t_end)) else 0
-        if stall > 4 * len(eng.hybrid.hybrid) + 4:
-            raise SimulationError(f"friction {name!r}: stick/slip switching without progress at "
-                                  f"t={t_new:.6g} s (Zeno behaviour)")
-        budget.steps += 1
-        budget.check(t_new)
-        x_base = to_base(b, t_new, x_new)
-        stuck = set(b.key[0])
-        dirs = dict(b.key[1])
-        if kind == "stop":
-            stuck.add(name)
-            dirs[name] = 1.0
-        else:
-            stuck.discard(name)
-            dirs[name] = 1.0 if kind == "break+" else -1.0
-        # a slipping element reaching zero velocity sticks if its constraint force is
-        # within the static limit (else it slides on in the direction of that force)
-        b_before = b
-        b, xm = eng.settle(t_new, x_base, stuck, dirs)
-        if sides:  # the grid with the state just before and just after the switch
-            if not (T and T[-1] == t_new and M[-1] == b_before.key):
-                T.append(float(t_new))
-                X.append(x_base)
-                M.append(b_before.key)
-            T.append(float(t_new))
-            X.append(to_base(b, t_new, xm))
-            M.append(b.key)
-        if auto and method not in _IMPLICIT:  # the new mode judged at the switch state
-            est = _stiffness(_jacobian_at(b, t_new, xm), t_end - t_new)
-            if est is not None and est["stiff"]:
-                switch(t_new, f"stiff after {label!r} ({_scales(est)})", est)
-        if t_eval is None:
-            T.append(float(t_new))
-            X.append(to_base(b, t_new, xm))
-            M.append(b.key)
-        t = t_new
-        if t >= t_end:
-            break
-    wall = budget.elapsed()
-    return _result(eng, T, X, M, method, info, nfev, njev, budget.steps, events, wall, choices)
-
-
-def _jacobian_at(b, t, x):
-    """The Jacobian of binding ``b`` at ``(t, x)`` (an array)."""
-    if b.bound.jac_matrix is not None:
-        return b.bound.jac_matrix
-    return b.bound.jac(t, x)
+    k = run_key(model, outputs, params, inputs, backend)
+    if k is not None:
+        entry = cache.load(k)
+        if entry is not None:
+            try:
+                return run(lambda: CodeEngine(entry, fresh), t_end, x0, **opts)
+            except Exception:  # anything the entry lacks, or an error: the run without it
+                pass
+    made = []
+    r = run(lambda: made.append(fresh()) or made[-1], t_end, x0, **opts)
+    if k is not None:
+        entry = code_entry(made[0])
+        if entry is not None:
+            cache.store(k, entry)
+    return r
 

@@ -25,6 +25,7 @@ Examples
 
 from __future__ import annotations
 
+import importlib
 import os
 import warnings
 from collections.abc import Mapping, Sequence
@@ -35,16 +36,27 @@ import numpy as np
 from .._api import Names, checked_arguments, require_extra
 from ..exceptions import AnalysisError, SimulationError
 from ..numeric import metrics as _metrics
-from ..numeric.lti import name_index
-from ..core.domains import DOMAINS
-from ..core.quantities import energy_unit
 
 __all__ = ["SimulationResult", "unit_of", "step_info"]
 
+
+def _lower(module):
+    """A module of a lower layer (the core's domains and quantities, the
+    numeric LTI's name lookup), loaded on first use: a result made from a
+    cache entry of generated code (no sympy loaded) is printed and written
+    without them, from the units it was given."""
+    return importlib.import_module(module)
+
+
 _UNIT = {}
-for _d in DOMAINS.values():
-    _UNIT[_d.across_letter] = _d.across_unit
-    _UNIT[_d.through_letter] = _d.through_unit
+
+
+def _unit_table():
+    if not _UNIT:
+        for d in _lower("lineargraph.core.domains").DOMAINS.values():
+            _UNIT[d.across_letter] = d.across_unit
+            _UNIT[d.through_letter] = d.through_unit
+    return _UNIT
 
 
 @checked_arguments
@@ -71,7 +83,7 @@ def unit_of(name: str) -> str:
     name = str(name)
     if "_" in name and name.isidentifier():
         pre = name.split("_", 1)[0]
-        return _UNIT.get(pre, "")
+        return _unit_table().get(pre, "")
     return ""
 
 
@@ -195,10 +207,15 @@ class SimulationResult:
                  nfev: int | None = None, njev: int | None = None, n_steps: int | None = None,
                  events: Sequence[tuple[float, str]] = (), wall_time: float | None = None,
                  S: Any = None, parameters: Sequence[str] = (),
-                 values: Mapping[str, float] | None = None) -> None:
+                 values: Mapping[str, float] | None = None,
+                 units: Mapping[str, str] | None = None, model_loader: Any = None) -> None:
         """Made by the producers listed in the module docstring.  ``y`` and
         ``u`` may be zero-argument callables (computed on first use);
-        ``branch`` is ``f(name) -> (nt,) array`` or None."""
+        ``branch`` is ``f(name) -> (nt,) array`` or None; ``units`` the
+        units of signals by name (what :meth:`unit` gives them first);
+        ``model_loader`` a zero-argument callable giving ``model`` on first
+        use (a simulation from a cache entry of generated code: sympy is
+        loaded only then)."""
         d = self.__dict__
         d["t"] = _frozen(t).reshape(-1)
         nt = d["t"].size
@@ -212,7 +229,11 @@ class SimulationResult:
                 d["_lazy"][key] = (val, n)
             else:
                 d[key] = _frozen(np.zeros((nt, n)) if val is None else val, (nt, n))
-        d.update(name=str(name), kind=kind, model=model, _branch=branch, method=method,
+        if model_loader is not None and model is None:
+            d["_lazy_model"] = model_loader  # ``model`` on first use (__getattr__)
+        else:
+            d["model"] = model
+        d.update(name=str(name), kind=kind, _branch=branch, method=method, _units=dict(units or {}),
                  method_info=method_info,
                  method_choices=tuple(dict(c) for c in method_choices), status=status, message=message, nfev=nfev, njev=njev,
                  n_steps=n_steps, events=tuple(events), wall_time=wall_time,
@@ -220,6 +241,9 @@ class SimulationResult:
                  parameters=tuple(str(p) for p in parameters), values=dict(values or {}))
 
     def __getattr__(self, attr):
+        if attr == "model" and "_lazy_model" in self.__dict__:
+            self.__dict__["model"] = self.__dict__.pop("_lazy_model")()
+            return self.__dict__["model"]
         lazy = self.__dict__.get("_lazy", {})
         if attr in lazy:
             f, n = lazy.pop(attr)
@@ -287,7 +311,8 @@ class SimulationResult:
         return self.branch(name)
 
     def _index(self, names, which, what):
-        return name_index(names, which, what, f"the result of {self.name!r}", SimulationError)
+        return _lower("lineargraph.numeric.lti").name_index(
+            names, which, what, f"the result of {self.name!r}", SimulationError)
 
     @checked_arguments
     def sensitivity(self, output: str, parameter: str) -> np.ndarray:
@@ -506,6 +531,9 @@ class SimulationResult:
             if not uo and not up:
                 return ""
             return f"({uo or '1'})/({up})" if up else f"{uo} per unit of {p}"
+        units = self.__dict__.get("_units") or {}
+        if name in units:
+            return units[name]
         u = self._named_state_unit(name)
         if u is not None:
             return u
@@ -531,8 +559,9 @@ class SimulationResult:
             return None
         b, etype = named[name]
         letter = v.across[b].name[: -len(b) - 1]
-        domain = next(d.name for d in DOMAINS.values() if d.across_letter == letter)
-        return energy_unit(domain, etype)
+        domain = next(d.name for d in _lower("lineargraph.core.domains").DOMAINS.values()
+                      if d.across_letter == letter)
+        return _lower("lineargraph.core.quantities").energy_unit(domain, etype)
 
     @checked_arguments
     def label(self, name: str) -> str:
