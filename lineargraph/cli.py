@@ -55,6 +55,13 @@ Subcommands
 ``lineargraph models``
     List the models that ship with the package, one line each
     (:func:`lineargraph.builtin_models`).
+``lineargraph cache info|clear``
+    Where the cache of derived models and generated code is
+    (:mod:`lineargraph.numeric.cache`), whether it is on and how many
+    entries it holds; or remove them all.  ``simulate MODEL.py`` run again
+    with the same arguments on the same files (the model file and what it
+    imports and reads: :mod:`lineargraph.sim.runcache`) runs from its
+    entry, without running the model file or loading sympy.
 ``lineargraph --version``
     Print the version.
 
@@ -85,6 +92,7 @@ import sys
 
 from . import __version__
 from .export import EXPORTERS, exporter
+from .numeric import cache
 from .exceptions import (AnalysisError, ArgumentError, LineargraphError, ModelError, ParameterError,
                          SimulationError, UnitError)
 
@@ -493,9 +501,43 @@ def _run_model(args):
 _BUDGET_FLAGS = {"max_steps": "--max-steps", "max_wall_time": "--max-wall-time"}
 
 
+def _cache_request(args):
+    """The arguments of ``simulate`` that change the run (the key of its
+    cache entry, :mod:`lineargraph.sim.runcache`)."""
+    return {k: getattr(args, k) for k in ("parameter_set", "t_end", "param", "x0", "input",
+                                          "outputs", "dt", "n_points", "max_steps",
+                                          "max_wall_time")}
+
+
+def _cached_run(args, key):
+    """The result of ``simulate`` from its cache entry (no model file run,
+    no sympy), or None (no entry, a file changed, or anything the entry
+    does not hold: then the run is made as without a cache)."""
+    from .sim import runcache
+    from .sim.stepping import CodeEngine, run
+
+    data = runcache.load(key)
+    if data is None:
+        return None
+
+    def symbolic():  # only for what the entry lacks (a branch variable asked for later)
+        from .sim.driver import symbolic_engine
+
+        system, sim_params, inputs, _ = _run_model(args)
+        return symbolic_engine(system, list(args.outputs) or None, sim_params, inputs or None)
+
+    try:
+        return run(lambda: CodeEngine(data["run"], symbolic), args.t_end, data["x0"] or None,
+                   max_steps=args.max_steps, max_wall_time=args.max_wall_time, dt=args.dt,
+                   n_points=args.n_points)
+    except Exception:  # an error or a gap on the cached path: the run without it says what
+        return None
+
+
 def _simulate(args):
-    # the driver imports scipy: loaded when a simulation runs, not to build the parser
-    from .sim.driver import budget_error, simulate
+    # the driver imports scipy and sympy: loaded when a simulation runs, not to build the parser
+    from .sim import runcache
+    from .sim.stepping import budget_error
 
     # the grid flags and output files are checked before the model is loaded and simulated
     if args.dt is not None and not (math.isfinite(args.dt) and args.dt > 0):
@@ -511,17 +553,12 @@ def _simulate(args):
         formats = {f: "the plot" for f in _image_formats()}
         formats["csv"] = "the CSV"
         outs = _check_outputs(args.out, "--out", formats)
-    system, sim_params, inputs, x0 = _run_model(args)
-    try:
-        r = simulate(system, args.t_end, x0=x0 or None, inputs=inputs or None, params=sim_params,
-                     outputs=list(args.outputs) or None, max_steps=args.max_steps,
-                     max_wall_time=args.max_wall_time, dt=args.dt, n_points=args.n_points)
-    except SimulationError as exc:
-        budget = getattr(exc, "budget", None)
-        if budget in _BUDGET_FLAGS:  # the message names the flag, not the Python keyword
-            raise budget_error(budget, exc.limit, exc.t, exc.steps,
-                               name=_BUDGET_FLAGS[budget]) from exc
-        raise
+    # a model file run before with the same arguments and files: its cached run
+    key = (runcache.file_key(args.model, _cache_request(args))
+           if cache.enabled() and os.path.isfile(args.model) else None)
+    r = _cached_run(args, key) if key is not None else None
+    if r is None:
+        r = _simulate_model(args, key)
     print(r.message)
     print(f"method: {r.method} ({r.method_info})")
     for n in r.states:
@@ -541,6 +578,43 @@ def _simulate(args):
             _write(path, "--out", what, r.to_csv, path)
         else:
             _write(path, "--out", what, r.plot, path=path)
+    return 0
+
+
+def _simulate_model(args, key):
+    """``simulate`` without a cache entry: the model file run, the model
+    derived and simulated; the entry stored under ``key`` (when not None)."""
+    from .sim import runcache
+    from .sim.driver import budget_error, run_key, simulate
+
+    with runcache.watch() as files:
+        system, sim_params, inputs, x0 = _run_model(args)
+    outputs = list(args.outputs) or None
+    try:
+        r = simulate(system, args.t_end, x0=x0 or None, inputs=inputs or None, params=sim_params,
+                     outputs=outputs, max_steps=args.max_steps,
+                     max_wall_time=args.max_wall_time, dt=args.dt, n_points=args.n_points)
+    except SimulationError as exc:
+        budget = getattr(exc, "budget", None)
+        if budget in _BUDGET_FLAGS:  # the message names the flag, not the Python keyword
+            raise budget_error(budget, exc.limit, exc.t, exc.steps,
+                               name=_BUDGET_FLAGS[budget]) from exc
+        raise
+    k = run_key(system, outputs, sim_params, inputs or None) if key is not None else None
+    entry = cache.load(k) if k is not None else None  # what simulate() stored
+    if entry is not None:
+        runcache.store(key, files | {os.path.abspath(args.model)}, {"run": entry, "x0": x0})
+    return r
+
+
+def _cache(args):
+    if args.action == "clear":
+        print(f"removed {cache.clear()} entries from {cache.cache_dir()}")
+        return 0
+    i = cache.info()
+    print(f"directory: {i['directory']}")
+    print(f"enabled: {'yes' if i['enabled'] else 'no (LINEARGRAPH_CACHE=0)'}")
+    print(f"entries: {i['entries']} ({i['bytes'] / 1024:.1f} KiB)")
     return 0
 
 
@@ -957,6 +1031,11 @@ def build_parser():
 
     m = command("models", "list the models that ship with the package")
     m.set_defaults(func=_models)
+
+    k = command("cache", "show or clear the cache of derived models and generated code")
+    k.add_argument("action", choices=("info", "clear"),
+                   help="info: where it is and what it holds; clear: remove every entry")
+    k.set_defaults(func=_cache)
     return p
 
 

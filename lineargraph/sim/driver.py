@@ -399,6 +399,13 @@ def run_key(model, outputs=None, params=None, inputs=None, backend="numpy"):
     return cache.key(model, request)
 
 
+def symbolic_engine(model, outputs=None, params=None, inputs=None, backend="numpy"):
+    """The engine :func:`simulate` derives and generates (what a
+    :class:`~lineargraph.sim.stepping.CodeEngine` falls back on for what its
+    cache entry does not hold)."""
+    return _Engine(model, outputs, params, inputs, backend)
+
+
 class _NotCached(Exception):
     """Something of a run that the cache cannot hold."""
 
