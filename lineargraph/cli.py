@@ -513,10 +513,10 @@ def _cached_run(args, key):
     """The result of ``simulate`` from its cache entry (no model file run,
     no sympy), or None (no entry, a file changed, or anything the entry
     does not hold: then the run is made as without a cache)."""
-    from .sim import runcache
+    from .sim.runcache import load
     from .sim.stepping import CodeEngine, run
 
-    data = runcache.load(key)
+    data = load(key)
     if data is None:
         return None
 
@@ -536,8 +536,7 @@ def _cached_run(args, key):
 
 def _simulate(args):
     # the driver imports scipy and sympy: loaded when a simulation runs, not to build the parser
-    from .sim import runcache
-    from .sim.stepping import budget_error
+    from .sim.runcache import file_key
 
     # the grid flags and output files are checked before the model is loaded and simulated
     if args.dt is not None and not (math.isfinite(args.dt) and args.dt > 0):
@@ -554,7 +553,7 @@ def _simulate(args):
         formats["csv"] = "the CSV"
         outs = _check_outputs(args.out, "--out", formats)
     # a model file run before with the same arguments and files: its cached run
-    key = (runcache.file_key(args.model, _cache_request(args))
+    key = (file_key(args.model, _cache_request(args))
            if cache.enabled() and os.path.isfile(args.model) else None)
     r = _cached_run(args, key) if key is not None else None
     if r is None:
@@ -584,10 +583,10 @@ def _simulate(args):
 def _simulate_model(args, key):
     """``simulate`` without a cache entry: the model file run, the model
     derived and simulated; the entry stored under ``key`` (when not None)."""
-    from .sim import runcache
     from .sim.driver import budget_error, run_key, simulate
+    from .sim.runcache import store, watch
 
-    with runcache.watch() as files:
+    with watch() as files:
         system, sim_params, inputs, x0 = _run_model(args)
     outputs = list(args.outputs) or None
     try:
@@ -603,7 +602,7 @@ def _simulate_model(args, key):
     k = run_key(system, outputs, sim_params, inputs or None) if key is not None else None
     entry = cache.load(k) if k is not None else None  # what simulate() stored
     if entry is not None:
-        runcache.store(key, files | {os.path.abspath(args.model)}, {"run": entry, "x0": x0})
+        store(key, files | {os.path.abspath(args.model)}, {"run": entry, "x0": x0})
     return r
 
 
