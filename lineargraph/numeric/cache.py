@@ -1,13 +1,19 @@
 """A persistent cache of derived models, in the user's cache directory.
 
 A second process that simulates the same system reads what the first one
-derived (the friction modes of :mod:`lineargraph.sim.friction`) instead of
-deriving it again.  An entry is keyed by a SHA-256 hash of everything the
-derivation reads: the system as saved (:meth:`System.to_json`), its tree
-requests, the package version, the Python and sympy versions, and the
-request itself (what is derived: outputs, friction mode), and a hash of the
-package's own source (an edited derivation never reads an old entry).  A changed value,
-element or tree request is another key, so it misses.
+derived (the friction modes of :mod:`lineargraph.sim.friction`) and
+generated (the source of every function a simulation calls, with its
+values folded in: :func:`lineargraph.sim.driver.code_entry`, run without
+sympy by :class:`lineargraph.sim.stepping.CodeEngine`; and a command-line
+run keyed by the files its model read, :mod:`lineargraph.sim.runcache`)
+instead of doing it again.  An entry is keyed by a SHA-256 hash of
+everything it depends on: the system as saved (:meth:`System.to_json`), its
+tree requests, the request itself (what is derived: outputs, friction mode,
+parameter and input values, backend), the package version, the Python,
+numpy, scipy and sympy versions (:func:`versions`) and a hash of the
+package's own source (an edited derivation never reads an old entry).  A
+changed value, element or tree request is another key, so it misses.
+:func:`key_of` makes a key of anything else (a model file's run).
 
 Where: ``$LINEARGRAPH_CACHE_DIR``, else ``$XDG_CACHE_HOME/lineargraph``,
 else ``~/.cache/lineargraph``.  Off: ``LINEARGRAPH_CACHE=0`` in the
@@ -22,6 +28,12 @@ entry, the new one or none, never half of one.  A damaged, unreadable or
 mismatching entry of any kind is a miss: it is removed and rebuilt, never
 trusted.  A cache that cannot be written (a read-only directory) is
 skipped silently: the result is derived as without a cache.
+
+The cache executes the generated code it stored (only code whose checksum
+matches what this package wrote), as Python executes its own bytecode
+cache: the cache directory must be the user's own, not writable by
+anyone else.  :func:`info` says where it is and what it holds
+(``lineargraph cache info``; ``lineargraph cache clear`` empties it).
 
 Examples
 --------
@@ -44,8 +56,10 @@ import contextlib
 import hashlib
 import importlib
 import importlib.metadata
+import importlib.util
 import json
 import os
+import re
 import reprlib
 import sys
 import tempfile
@@ -57,8 +71,8 @@ from .. import __version__
 from .._api import checked_arguments
 from ..exceptions import ArgumentError
 
-__all__ = ["cache_dir", "enabled", "disabled", "key", "key_of", "load", "store", "clear", "info",
-           "dump_expr", "load_expr", "versions"]
+__all__ = ["cache_dir", "enabled", "disabled", "key", "key_of", "load", "store", "stamp", "clear",
+           "info", "dump_expr", "load_expr", "versions"]
 
 #: Format of an entry; part of every key, so a new format never reads an old entry.
 FORMAT = 1
@@ -198,11 +212,35 @@ def versions() -> dict[str, str]:
     if not _VERSIONS:
         _VERSIONS["python"] = sys.version
         for name in ("numpy", "scipy", "sympy"):
-            try:
-                _VERSIONS[name] = importlib.metadata.version(name)
-            except importlib.metadata.PackageNotFoundError:  # pragma: no cover
-                _VERSIONS[name] = "?"
+            _VERSIONS[name] = _version(name)
     return dict(_VERSIONS)
+
+
+def _version(name):
+    """The version of package ``name``: its ``__version__`` when imported,
+    else read from the file that defines it (``numpy/version.py``,
+    ``scipy/version.py``, ``sympy/release.py``) without importing it, else
+    from the package metadata (slower)."""
+    mod = sys.modules.get(name)
+    if mod is not None and isinstance(getattr(mod, "__version__", None), str):
+        return mod.__version__
+    try:
+        spec = importlib.util.find_spec(name)
+        if spec is not None and spec.origin:
+            text = (Path(spec.origin).parent / _VERSION_FILES[name]).read_text()
+            m = re.search(r"""^(?:__version__|version)\s*(?::\s*str\s*)?=\s*["']([^"']+)["']""",
+                          text, re.M)
+            if m:
+                return m.group(1)
+    except (OSError, ImportError, ValueError):
+        pass
+    try:
+        return importlib.metadata.version(name)
+    except importlib.metadata.PackageNotFoundError:  # pragma: no cover
+        return "?"
+
+
+_VERSION_FILES = {"numpy": "version.py", "scipy": "version.py", "sympy": "release.py"}
 
 
 _FINGERPRINT: list[str] = []
@@ -261,6 +299,37 @@ def load(k: str) -> Any:
         with contextlib.suppress(OSError):
             path.unlink()
         return None
+
+
+@checked_arguments
+def stamp(k: str) -> tuple | None:
+    """The file identity of the entry under key ``k`` (path, inode, size,
+    modification time), or None (no entry, the cache off): a caller that
+    keeps what it read of an entry in memory reads it again when the stamp
+    changes (the entry rewritten, damaged or removed).
+
+    Parameters
+    ----------
+    k : str
+        A key from :func:`key`.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> saved = dict(os.environ)
+    >>> os.environ.update(LINEARGRAPH_CACHE_DIR=tempfile.mkdtemp(), LINEARGRAPH_CACHE="1")
+    >>> stamp("2" * 64) is None, store("2" * 64, 1), stamp("2" * 64) is None
+    (True, True, False)
+    >>> os.environ.clear(); os.environ.update(saved)
+    """
+    path = _path(k, "stamp")
+    if not enabled():
+        return None
+    try:
+        st = path.stat()
+    except OSError:
+        return None
+    return (str(path), st.st_ino, st.st_size, st.st_mtime_ns)
 
 
 @checked_arguments

@@ -406,6 +406,11 @@ def symbolic_engine(model, outputs=None, params=None, inputs=None, backend="nump
     return _Engine(model, outputs, params, inputs, backend)
 
 
+#: cache entries of generated code read in this process: key -> (the entry file's stamp,
+#: the entry, its functions executed); read again when the file changes
+_READ = {}
+
+
 class _NotCached(Exception):
     """Something of a run that the cache cannot hold."""
 
@@ -688,6 +693,17 @@ def simulate(model, t_end, x0=None, inputs=None, params=None, *, outputs=None, m
     -------
     SimulationResult
 
+    Notes
+    -----
+    With the persistent cache on (:mod:`lineargraph.numeric.cache`; off
+    with ``LINEARGRAPH_CACHE=0``), a System simulated with the same values,
+    inputs (numbers or expressions), outputs and backend as in an earlier
+    run, in any process, runs the code generated then (:func:`code_entry`):
+    nothing is derived or generated, and the numbers are those of a run
+    without the cache to the last bit.  Its ``model`` and branch variables
+    that the entry does not hold are derived on first use.  Not cached:
+    callable inputs, a StateModel or closed loop, the numba backend.
+
     Raises
     ------
     SimulationError
@@ -726,12 +742,19 @@ def simulate(model, t_end, x0=None, inputs=None, params=None, *, outputs=None, m
 
     k = run_key(model, outputs, params, inputs, backend)
     if k is not None:
-        entry = cache.load(k)
+        stamp = cache.stamp(k)
+        read = _READ.get(k)
+        entry, functions = read[1:] if read and read[0] == stamp else (cache.load(k), {})
         if entry is not None:
             try:
-                return run(lambda: CodeEngine(entry, fresh), t_end, x0, **opts)
+                r = run(lambda: CodeEngine(entry, fresh, functions), t_end, x0, **opts)
             except Exception:  # anything the entry lacks, or an error: the run without it
-                pass
+                _READ.pop(k, None)
+            else:
+                while len(_READ) >= 32:  # the entries read in this process, their code executed
+                    _READ.pop(next(iter(_READ)))
+                _READ[k] = (stamp, entry, functions)
+                return r
     made = []
     r = run(lambda: made.append(fresh()) or made[-1], t_end, x0, **opts)
     if k is not None:

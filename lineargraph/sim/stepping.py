@@ -891,7 +891,7 @@ class CodeEngine(Modes):
     for later (``r.branch(...)``) and its ``model``, which come from
     ``symbolic()``: the symbolic engine, made on first use."""
 
-    def __init__(self, entry, symbolic):
+    def __init__(self, entry, symbolic, functions=None):
         self.entry = entry
         self._make_symbolic = symbolic
         self._symbolic = None
@@ -905,7 +905,8 @@ class CodeEngine(Modes):
         self.setup_time = 0.0
         self._modes = {b["key"]: b for b in entry["bindings"]}
         self._maps_data = {(a, b): f for a, b, f in entry["maps"]}
-        self._functions = {}
+        # the functions executed from the entry, by index (shared by the engines of one entry)
+        self._functions = {} if functions is None else functions
         self._bindings = {}
         self._maps = {}
 
