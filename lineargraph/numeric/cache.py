@@ -55,7 +55,6 @@ from __future__ import annotations
 import contextlib
 import hashlib
 import importlib
-import importlib.metadata
 import importlib.util
 import json
 import os
@@ -202,7 +201,7 @@ _VERSIONS: dict[str, str] = {}
 @checked_arguments
 def versions() -> dict[str, str]:
     """The versions an entry depends on: Python's and the installed numpy,
-    scipy and sympy (from their package metadata: sympy is not imported).
+    scipy and sympy (read without importing them).
 
     Examples
     --------
@@ -234,9 +233,10 @@ def _version(name):
                 return m.group(1)
     except (OSError, ImportError, ValueError):
         pass
+    metadata = importlib.import_module("importlib.metadata")  # slow to import: the last resort
     try:
-        return importlib.metadata.version(name)
-    except importlib.metadata.PackageNotFoundError:  # pragma: no cover
+        return metadata.version(name)
+    except metadata.PackageNotFoundError:  # pragma: no cover
         return "?"
 
 
