@@ -369,12 +369,15 @@ def run_key(model, outputs=None, params=None, inputs=None, backend="numpy"):
     """The persistent cache key (:mod:`lineargraph.numeric.cache`) of the
     generated code of a :func:`simulate` run, or None when it is not cached:
     the cache off, a model that is not a System (a StateModel, a closed
-    loop: no saved form to key it by), the numba backend, or a parameter or
-    input that is not plain data (a Python function).  The key holds the
+    loop: no saved form to key it by), the numba backend, a parameter or
+    input that is not plain data (a Python function), or a system of more
+    than :data:`CACHED_ELEMENTS` elements.  The key holds the
     system as saved (values, friction data, tree requests), the parameter
     and input values, the outputs, the backend, the package's source hash
     and the Python, numpy, scipy and sympy versions."""
     if not cache.enabled() or not isinstance(model, System) or backend != "numpy":
+        return None
+    if len(model.elements) > CACHED_ELEMENTS:  # a large network: not cached (CACHED_MATRIX_SIZE)
         return None
 
     def value(v):
@@ -411,6 +414,13 @@ def symbolic_engine(model, outputs=None, params=None, inputs=None, backend="nump
 _READ = {}
 
 
+#: the largest matrix (entries) the cache of generated code holds: a model
+#: with more states than its square root is not cached (its code is matrices)
+CACHED_MATRIX_SIZE = 250_000
+#: nor a system of more elements than this (saving it to key it would cost more than it saves)
+CACHED_ELEMENTS = 1500
+
+
 class _NotCached(Exception):
     """Something of a run that the cache cannot hold."""
 
@@ -444,6 +454,9 @@ def code_entry(eng):
         modes = []
         for key, b in eng._bindings.items():
             bound = b.bound
+            n = len(eng.state_names)
+            if n * n > CACHED_MATRIX_SIZE:  # a large model: its matrices stay out of the cache
+                return None
             if bound.affine:
                 A, b0, idx, bf = bound.rhs.parts
                 A = A.toarray() if hasattr(A, "toarray") else np.asarray(A)

@@ -123,14 +123,18 @@ def test_a_hit_loads_no_sympy(tmp_path):
     """The whole process of a hit: no model file run, no sympy, no networkx."""
     env = dict(os.environ, LINEARGRAPH_CACHE="1", LINEARGRAPH_CACHE_DIR=str(tmp_path / "c"),
                PYTHONPATH=ROOT)
-    argv = [sys.executable, "-c", _PROBE, "simulate", CH4, "--t-end", "5"]
-    first = subprocess.run(argv, env=env, capture_output=True, text=True, cwd=ROOT)
-    second = subprocess.run(argv, env=env, capture_output=True, text=True, cwd=ROOT)
+    argv = [sys.executable, "-c", _PROBE, "simulate", CH4, "--t-end", "5", "--csv"]
+    first = subprocess.run(argv + [str(tmp_path / "a.csv")], env=env, capture_output=True,
+                           text=True, cwd=ROOT)
+    second = subprocess.run(argv + [str(tmp_path / "b.csv")], env=env, capture_output=True,
+                            text=True, cwd=ROOT)
     assert first.returncode == second.returncode == 0, first.stderr + second.stderr
     assert first.stdout.splitlines()[-1] == "sympy loaded: True True"
     assert second.stdout.splitlines()[-1] == "sympy loaded: False False"
-    assert second.stdout.splitlines()[:-1] == first.stdout.splitlines()[:-1]
+    assert (second.stdout.replace("b.csv", "a.csv").splitlines()[:-1]
+            == first.stdout.splitlines()[:-1])
     assert "13 events" in first.stdout
+    assert (tmp_path / "a.csv").read_bytes() == (tmp_path / "b.csv").read_bytes()
 
 
 def test_cache_info_and_clear(on, model, capsys):

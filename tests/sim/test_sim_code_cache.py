@@ -199,3 +199,14 @@ def test_concurrent_writers_never_leave_half_an_entry(on):
     d = cache.load("a" * 64)
     assert d["who"] in ("one", "two") and d["payload"] == [d["who"]] * 20000
     assert not [p for p in on.iterdir() if p.name.startswith(".tmp-")]  # no half entry left
+
+
+def test_a_large_network_is_not_cached(on, monkeypatch):
+    """Its code is matrices: a model past CACHED_MATRIX_SIZE (or a system past
+    CACHED_ELEMENTS) runs as without the cache and stores no code."""
+    monkeypatch.setattr(driver, "CACHED_MATRIX_SIZE", 1)
+    lg.simulate(rlc(), 0.5)
+    assert driver.run_key(rlc()) is not None
+    assert not _entries(on)  # no friction: the code was the only entry
+    monkeypatch.setattr(driver, "CACHED_ELEMENTS", 3)
+    assert driver.run_key(rlc()) is None
