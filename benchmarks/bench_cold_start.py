@@ -111,7 +111,7 @@ def main(argv=None):
     lg_code = _LG_FIRST.format(models=os.path.join(ROOT, "models"))
     hand_code = _HAND_FIRST.format(here=HERE, source=source, values=values, fs=fs)
 
-    rows = []
+    rows, notes = [], []
     _run(lg_code, off)  # discarded: compiles the tree's bytecode, warms the file cache
     _run(hand_code, off)
     hand, hres = _median_json(hand_code, off, a.runs)
@@ -133,9 +133,15 @@ def main(argv=None):
                "sys.exit(main(sys.argv[1:]))", "simulate",
                os.path.join(ROOT, "models", "eversion_robot.py"), "--t-end", "5"]
         hp = statistics.median(_run([sys.executable, script], off)[0] for _ in range(a.runs))
-        _run(cli, on)  # primes the cache (same entries as above)
+        miss_out = _run(cli, on)[1]  # primes the cache (same entries as above)
         cp_off = statistics.median(_run(cli, off)[0] for _ in range(a.runs))
         cp_on = statistics.median(_run(cli, on)[0] for _ in range(a.runs))
+        # not timed: a hit prints what the miss printed, and what it loaded
+        probe = [sys.executable, "-c", "import sys; from lineargraph.cli import main; "
+                 "main(sys.argv[1:]); print('sympy' in sys.modules)"] + cli[3:]
+        hit_out = _run(probe, on)[1].splitlines()
+        assert hit_out[:-1] == miss_out.splitlines(), "a cache hit printed another result"
+        notes.append(f"CLI run with a cache entry: sympy imported: {hit_out[-1]}")
     rows.append(("whole process: `python hand.py` (numpy/scipy)", hp, 1.0))
     rows.append(("... `lineargraph simulate models/eversion_robot.py`, no cache entry", cp_off,
                  cp_off / hp))
@@ -160,6 +166,8 @@ def main(argv=None):
     print("| --- | ---: | ---: |")
     for what, sec, ratio in rows:
         print(f"| {what} | {sec:.3f} | {ratio:.2f}x |")
+    for n in notes:
+        print(n)
     return 0
 
 

@@ -397,9 +397,9 @@ def run_key(model, outputs=None, params=None, inputs=None, backend="numpy"):
             "outputs": [sp.srepr(o) if isinstance(o, sp.Basic) else value(o)
                         for o in (outputs or ())],
         }
-    except (TypeError, ValueError):  # a callable, a value that is no plain data: not cached
+        return cache.key(model, request)
+    except Exception:  # a callable, a value or element with no saved form: not cached
         return None
-    return cache.key(model, request)
 
 
 def symbolic_engine(model, outputs=None, params=None, inputs=None, backend="numpy"):

@@ -48,7 +48,7 @@ def _lower(module):
     return importlib.import_module(module)
 
 
-_UNIT = {}
+_UNIT: dict[str, str] = {}
 
 
 def _unit_table():
