@@ -114,16 +114,23 @@ def main(argv=None):
     rows, notes = [], []
     _run(lg_code, off)  # discarded: compiles the tree's bytecode, warms the file cache
     _run(hand_code, off)
-    hand, hres = _median_json(hand_code, off, a.runs)
-    cold, cres = _median_json(lg_code, off, a.runs)
     _run(lg_code, on)  # primes the cache
-    warm, wres = _median_json(lg_code, on, a.runs)
+    # interleaved round by round (the machine is shared): each ratio is the
+    # median of the ratios of one round, each time the median of its seconds
+    rounds = []
+    for _ in range(a.runs):
+        rounds.append([json.loads(_run(code, env)[1].strip().splitlines()[-1])
+                       for code, env in ((hand_code, off), (lg_code, off), (lg_code, on))])
+    hres, cres, wres = rounds[-1]
     assert cres["events"] == hres["events"] == wres["events"], (cres, hres, wres)
-    assert cres["x"] == wres["x"], "a cache hit changed the result"
+    assert all(r[1]["x"] == r[2]["x"] for r in rounds), "a cache hit changed the result"
+    sec = [statistics.median(r[i]["seconds"] for r in rounds) for i in range(3)]
+    ratio = [statistics.median(r[i]["seconds"] / r[0]["seconds"] for r in rounds)
+             for i in range(3)]
     rows.append(("first `simulate()` of chapter 4, new System, whole call: hand-written scipy",
-                 hand, 1.0))
-    rows.append(("... lg.simulate, no cache entry", cold, cold / hand))
-    rows.append(("... lg.simulate, with a cache entry", warm, warm / hand))
+                 sec[0], 1.0))
+    rows.append(("... lg.simulate, no cache entry", sec[1], ratio[1]))
+    rows.append(("... lg.simulate, with a cache entry", sec[2], ratio[2]))
 
     with tempfile.TemporaryDirectory() as d:
         script = os.path.join(d, "hand.py")
@@ -132,10 +139,13 @@ def main(argv=None):
         cli = [sys.executable, "-c", "import sys; from lineargraph.cli import main; "
                "sys.exit(main(sys.argv[1:]))", "simulate",
                os.path.join(ROOT, "models", "eversion_robot.py"), "--t-end", "5"]
-        hp = statistics.median(_run([sys.executable, script], off)[0] for _ in range(a.runs))
         miss_out = _run(cli, on)[1]  # primes the cache (same entries as above)
-        cp_off = statistics.median(_run(cli, off)[0] for _ in range(a.runs))
-        cp_on = statistics.median(_run(cli, on)[0] for _ in range(a.runs))
+        _run([sys.executable, script], off)
+        rounds = [[_run(argv, env)[0] for argv, env in (([sys.executable, script], off),
+                                                         (cli, off), (cli, on))]
+                  for _ in range(a.runs)]
+        hp, cp_off, cp_on = (statistics.median(r[i] for r in rounds) for i in range(3))
+        r_off, r_on = (statistics.median(r[i] / r[0] for r in rounds) for i in (1, 2))
         # not timed: a hit prints what the miss printed, and what it loaded
         probe = [sys.executable, "-c", "import sys; from lineargraph.cli import main; "
                  "main(sys.argv[1:]); print('sympy' in sys.modules)"] + cli[3:]
@@ -144,9 +154,9 @@ def main(argv=None):
         notes.append(f"CLI run with a cache entry: sympy imported: {hit_out[-1]}")
     rows.append(("whole process: `python hand.py` (numpy/scipy)", hp, 1.0))
     rows.append(("... `lineargraph simulate models/eversion_robot.py`, no cache entry", cp_off,
-                 cp_off / hp))
+                 r_off))
     rows.append(("... `lineargraph simulate models/eversion_robot.py`, with a cache entry", cp_on,
-                 cp_on / hp))
+                 r_on))
 
     if not a.no_symbolic:
         worker = os.path.join(root, "benchmarks", "_lg_worker.py")
@@ -160,7 +170,8 @@ def main(argv=None):
         rows.append(("symbolic path, rlc_ladder(200): state_model + A, B", sym[200], 1.0))
         rows.append(("symbolic path, rlc_ladder(1000)", sym[1000], sym[1000] / sym[200]))
 
-    print(f"root: {root}; medians of {a.runs} fresh processes (symbolic: 3); "
+    print(f"root: {root}; medians of {a.runs} rounds of fresh processes, interleaved, ratios "
+          f"per round (symbolic: 3); "
           f"load average {os.getloadavg()[0]:.1f}")
     print("| what | seconds | ratio |")
     print("| --- | ---: | ---: |")
