@@ -66,6 +66,7 @@ Examples
 ['da(C) = f(C)/C']
 """
 
+import random
 from dataclasses import dataclass
 from typing import NamedTuple
 
@@ -130,6 +131,12 @@ class CausalEquation:
         plain variable its derivative term names (nonlinear storage): the
         energy variable in the branch symbols of ``symbols`` (the inverse
         of its law, ``e = phi^-1(a)``).
+    energy_rate : sympy.Expr or None
+        With ``energy``: its derivative with respect to the branch symbol
+        of ``symbols`` by the inverse function theorem,
+        ``d phi^-1/da = 1/phi'(phi^-1(a))``, so that the derivation never
+        differentiates the inverse itself (the real root of a cubic law is
+        a nested radical whose derivative is several times its size).
 
     Examples
     --------
@@ -146,6 +153,7 @@ class CausalEquation:
     implicit: bool = False
     role: str = "algebraic"
     energy: object = None
+    energy_rate: object = None
 
     @property
     def linear(self):
@@ -159,6 +167,13 @@ class CausalEquation:
             ((_, d),) = self.terms
             return value(d.derivative_of)
         return self.energy.xreplace({s: value(v) for s, v in self.symbols})
+
+    def energy_rate_value(self, value):
+        """:attr:`energy_rate` with every variable replaced by ``value(var)``
+        (None when the equation has none)."""
+        if self.energy_rate is None:
+            return None
+        return self.energy_rate.xreplace({s: value(v) for s, v in self.symbols})
 
     def rhs(self, value):
         """The right-hand side with every variable replaced by ``value(var)``
@@ -341,8 +356,9 @@ class NonlinearStorage(Law):
                     CausalEquation(Var(own, b), expr=element.law[1], symbols=syms))
         x = (across if own == "a" else through)[b]
         inverse = self.inverse(element, x)
+        rate = 1 / sp.diff(element.law[1], e).xreplace({e: inverse})
         return (CausalEquation(Var(other, b), ((1, Var("de", b)),), role="dependent",
-                               energy=inverse, symbols=((x, Var(own, b)),)),)
+                               energy=inverse, energy_rate=rate, symbols=((x, Var(own, b)),)),)
 
     def inverse(self, element, x):
         """The energy variable of ``element`` as a function of ``x`` (its
@@ -357,6 +373,8 @@ class NonlinearStorage(Law):
             sols = None
         if sols:  # the variables are real: a branch through the complex plane is none
             sols = [d for d in sols if not d.get(e, sp.I).has(sp.I)]
+        if sols and len(sols) > 1:
+            sols = [d for d in sols if _real_inverse(d.get(e), law, e, x)]
         if not sols or len(sols) != 1 or e not in sols[0]:
             found = "no" if not sols else f"{len(sols)}"
             raise ModelError(
@@ -370,6 +388,32 @@ class NonlinearStorage(Law):
     def elemental(self, branches, p, element, value):
         tb = self.etype == "A"  # the state placement
         return tuple(_eq(c, value) for c in self.causal(branches, (tb,), p, element))
+
+
+def _real_inverse(candidate, law, e, x, n=6):
+    """True when ``candidate`` (an expression of ``x``) is a real inverse of
+    ``law`` (an expression of ``e``) at ``n`` sample points: ``x`` of both
+    signs, every other symbol (parameters, as everywhere in the derivation's
+    numeric checks, and any state or input the law reads) drawn from
+    ``(0.5, 2)``.  Picks the real branch among the solutions sympy returns
+    without assumptions (``a*sinh(e/b) = x`` has ``b*log((x -+ sqrt(x**2 +
+    a**2))/a)``, of which only ``+`` is real)."""
+    if candidate is None:
+        return False
+    rng = random.Random(20261215)
+    others = sorted((candidate.free_symbols | law.free_symbols) - {e, x}, key=str)
+    for i in range(n):
+        vals = {s: sp.Float(rng.uniform(0.5, 2.0)) for s in others}
+        vals[x] = sp.Float(rng.uniform(0.1, 2.0) * (-1) ** i)
+        try:
+            v = complex(candidate.evalf(subs=vals))
+            back = complex(law.evalf(subs={**vals, e: sp.Float(v.real)}))
+        except (TypeError, ValueError, ZeroDivisionError):
+            return False
+        scale = 1.0 + abs(v)
+        if abs(v.imag) > 1e-9 * scale or abs(back - complex(vals[x])) > 1e-8 * (1 + abs(back)):
+            return False
+    return True
 
 
 #: Nonlinear A-type storage (kind ``nonlinear_A``): ``de/dt = f``, ``a = phi(e)``.

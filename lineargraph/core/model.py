@@ -414,14 +414,35 @@ def cancellable(e, count_ops=True):
     >>> cancellable(1 / (sp.sqrt(x**2 + a) - x) ** sp.Rational(1, 3))
     False
     """
-    if (count_ops and sp.count_ops(e) > CANCEL_LIMIT) or not expandable(e, limit=CANCEL_TERMS):
+    if count_ops and (_nodes(e, 10 * CANCEL_LIMIT) >= 10 * CANCEL_LIMIT
+                      or sp.count_ops(e) > CANCEL_LIMIT):
+        # (count_ops costs much more than counting nodes up to a cap; an
+        # expression has at most about five nodes per operation)
         return False
-    outer = [g for g in e.atoms(sp.Pow, sp.Function)
-             if not (g.is_Pow and g.exp.is_Integer)]
-    return not any(h is not g and (h.is_Function or not h.exp.is_Integer)
-                   for g in outer for h in sp.preorder_traversal(g.args[0] if g.is_Pow
-                                                                 else sp.Tuple(*g.args))
-                   if h.is_Pow or h.is_Function)
+    return expandable(e, limit=CANCEL_TERMS) and not _nested_generator(e)
+
+
+def _nodes(e, cap):
+    """The number of nodes of the expression tree ``e``, counted up to ``cap``."""
+    n = 0
+    for _ in sp.preorder_traversal(e):
+        n += 1
+        if n > cap:
+            break
+    return n
+
+
+def _nested_generator(e):
+    """True when a radical or function value of ``e`` holds another one
+    (one walk over the tree)."""
+    stack = [(e, False)]
+    while stack:
+        node, inside = stack.pop()
+        gen = node.is_Function or (node.is_Pow and not node.exp.is_Integer)
+        if gen and inside:
+            return True
+        stack.extend((a, inside or gen) for a in node.args)
+    return False
 
 #: Largest expression (in sympy operations) that the derivation cancels into
 #: one fraction; larger ones are kept unsimplified (still exact).

@@ -263,6 +263,18 @@ def _is_collected(e, xset):
     return True
 
 
+def _visibly_nonlinear(e, xset):
+    """True when a symbol of ``xset`` sits inside a function, a radical or
+    a negative power in ``e``: then ``e`` is not affine in ``xset``, and
+    :func:`_collect_affine` need not differentiate it (which costs several
+    times the size of a nested radical for each symbol)."""
+    for node in sp.preorder_traversal(e):
+        if (node.is_Function or (node.is_Pow and not (node.exp.is_Integer and node.exp > 0))) \
+                and node.free_symbols & xset:
+            return True
+    return False
+
+
 def _collect_affine(e, xs):
     """:func:`_collect` without cancelling or expanding all of ``e``: when
     ``e`` is affine in ``xs`` with no constant term, the coefficient of
@@ -278,7 +290,7 @@ def _collect_affine(e, xs):
         return e
     coeffs = _affine_coeffs(e, present)
     if coeffs is None:
-        if e.xreplace({x: 0 for x in present}) != 0:
+        if _visibly_nonlinear(e, set(present)) or e.xreplace({x: 0 for x in present}) != 0:
             return None
         xset = set(xs)
         coeffs = {}
@@ -406,18 +418,22 @@ def _derive(system, eqs, outputs, constant_inputs=frozenset()):
             # rule over every state it depends on (a modulated two-port's modulus
             # brings the tracked states in: the state-dependent term of the
             # reflected storage)
-            g = sub(c.energy_value(value))
-            for Dk in sorted(g.free_symbols & set(Ds), key=lambda d: d.name):
+            # (nonlinear storage: its own variable y, and g = phi^-1(y) with
+            # dg/dt = rate * dy/dt, rate = 1/phi'(g), the inverse function theorem)
+            rate = c.energy_rate_value(value)
+            y = sub(c.energy_value(value) if rate is None else value(c.symbols[0][1]))
+            for Dk in sorted(y.free_symbols & set(Ds), key=lambda d: d.name):
                 # a derivative may appear only in terms that cancel (two parallel
                 # ports of a transformer and a gyrator): then g does not depend on it
-                if cancel_coefficient(sp.diff(g, Dk)) == 0:
-                    g = g.xreplace({Dk: sp.Integer(0)})
-            if g.free_symbols & set(Ds):
+                if cancel_coefficient(sp.diff(y, Dk)) == 0:
+                    y = y.xreplace({Dk: sp.Integer(0)})
+            if y.free_symbols & set(Ds):
                 raise higher_index_error(name)
-            if c.energy is not None:  # a nonlinear element's energy variable, observed too
-                energies[eqs.symbol(c.terms[0][1].derivative_of)] = g
-            dg = sp.Add(*[sp.diff(g, x) * h[x] for x in xs]) + sp.Add(
-                *[sp.diff(g, u) * udots[u] for u in us])
+            dg = sp.Add(*[sp.diff(y, x) * h[x] for x in xs]) + sp.Add(
+                *[sp.diff(y, u) * udots[u] for u in us])
+            if rate is not None:  # a nonlinear element's energy variable, observed too
+                energies[eqs.symbol(c.terms[0][1].derivative_of)] = sub(c.energy_value(value))
+                dg = sub(rate) * dg
             cons.append(D - dg)
         Dsol = _solve_block(cons, Ds, storage_label(owners), system)
         h = {x: e.xreplace(Dsol) for x, e in h.items()}

@@ -230,6 +230,15 @@ _BRANCH_LETTERS = tuple(sorted({x for d in DOMAINS.values()
 _LAW_VARIABLES = {"a", "f"}
 
 
+def _law_variables(law):
+    """The symbols a law of kind ``law`` (the ``law`` field: ``"through"``,
+    ``"across"``, ``"storage"`` or None) writes the element's own variables
+    as: ``a`` and ``f`` in a nonlinear dissipator's law; none in a storage
+    law, which is written in its energy variable (there ``a`` and ``f`` are
+    parameters like any other)."""
+    return frozenset() if law == "storage" else _LAW_VARIABLES
+
+
 def _claims(name, kind, branches, data):
     """The names element ``name`` of kind ``kind`` gives its model, as
     ``(name, role, phrase)``: its name (a source's is its input), the
@@ -251,7 +260,8 @@ def _claims(name, kind, branches, data):
     state = data.get("state")
     if state is not None:  # nonlinear storage: its state, and a law that may use others
         out.append((state, "state", "state (energy variable)"))
-    for field, skip in (("param", ()), ("law_expr", _LAW_VARIABLES), ("value", ("t",))):
+    for field, skip in (("param", ()), ("law_expr", _law_variables(data.get("law"))),
+                        ("value", ("t",))):
         text = data.get(field)
         if text is not None:
             # a modulated two-port's modulus and a storage law may use states and inputs
@@ -1680,7 +1690,7 @@ class System:
                 if e.param is not None:
                     names |= {s.name for s in e.param.free_symbols}
                 if e.law is not None:
-                    names |= {s.name for s in e.law[1].free_symbols} - {"a", "f"}
+                    names |= {s.name for s in e.law[1].free_symbols} - _law_variables(e.law[0])
                 if e.value is not None:
                     names |= {s.name for s in e.value.free_symbols} - {"t"}
             return frozenset(names - self.input_names() - self.state_names())
@@ -2288,10 +2298,28 @@ class _Inclusion:
         return dict(m)
 
     def name(self, x):
-        """The outer name of the subsystem's element or symbol name ``x``."""
+        """The outer name of the subsystem's element or symbol name ``x``.
+        A nonlinear storage element's state of the default name (``x_k``,
+        the prefix of its energy variable and the element's name) follows
+        the element's new name as the DSL would name it (``x_m1_k``); any
+        other name is prefixed (``m1_theta``)."""
         if x in self.rename:
             return self.rename[x]
+        el = self._default_states.get(x)
+        if el is not None:
+            return x[:-len(el)] + self.name(el)
         return f"{self.prefix}_{x}" if self.prefix else x
+
+    @functools.cached_property
+    def _default_states(self):
+        """Default-named nonlinear storage states of the subsystem -> element."""
+        out = {}
+        for el, (k, *rest) in self.sub._branch_keys.items():
+            state = self.sub._edge(k).get("state")
+            if state is not None and not rest and state.endswith("_" + el) \
+                    and state not in self.rename:
+                out[state] = el
+        return out
 
     def _nodes(self):
         """Subsystem node -> outer node; checks the ports, their domains
@@ -2384,6 +2412,8 @@ class _Inclusion:
                     {self.name(k): u for k, u in units.items()})
             for attr in ("keep_in_tree", "keep_in_links"):
                 getattr(trial, attr).extend(keys.get(b, self.name(b)) for b in getattr(sub, attr))
+            for x, b in sub.tracked.items():
+                trial.track(self.name(x), of=keys[b])
         except LineargraphError as exc:
             raise type(exc)(f"{self.where}: {exc}") from None
         trial.graph.graph.setdefault("groups", {})[self.label] = {
@@ -2395,14 +2425,19 @@ class _Inclusion:
     def _data(self, d):
         """The renamed element data of the subsystem's edge ``d``."""
         out = {}
-        for f, skip in (("param", ()), ("value", ("t",)), ("law_expr", _LAW_VARIABLES),
-                        ("area", ())):
+        name = self.name
+        if d.get("state") is not None:  # nonlinear storage: its state (renamed as in its law)
+            out["state"] = name(d["state"])
+        for f, skip in (("param", ()), ("value", ("t",)),
+                        ("law_expr", _law_variables(d.get("law"))), ("area", ())):
             if d.get(f) is not None:
-                out[f] = _renamed(d[f], self.name, skip)
+                out[f] = _renamed(d[f], name, skip)
         if d.get("law") is not None:
             out["law"] = d["law"]
         if d.get("friction") is not None:
             out["friction"] = dict(d["friction"])
+        if d.get("modulated"):
+            out["modulated"] = True
         return out
 
 

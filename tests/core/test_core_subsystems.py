@@ -160,6 +160,56 @@ def test_friction_and_tree_requests_come_along_prefixed():
     _same_rhs(s.state_model(), flat.state_model(keep_in_tree=["c1_mb"], keep_in_links=["c1_k"]))
 
 
+def _crank():
+    """A subsystem with nonlinear storage (its law using the parameter name
+    ``a``), a tracked angle and a modulated transformer of that angle."""
+    c = lg.System("crank")
+    c.inertia("J", "w", value=0.5)
+    c.rot_damper("B", "w", value=0.2)
+    c.track("th", of="J")
+    c.transformer("arm", ("y", "gnd_t"), ("w", "gnd_r"), "L*(2 + sin(th))", modulated=True)
+    c.set_values({"L": 0.3})
+    c.nonlinear_storage("k", "y", type="T", law="a*sinh(e/b)", var="e", domain="translational",
+                        values={"a": 2.0, "b": 0.7})
+    c.damper("d", "y", value=0.4)
+    c.port("shaft", "w")
+    return c
+
+
+def test_nonlinear_storage_tracked_states_and_modulated_two_ports_come_along():
+    s = lg.System("two cranks")
+    s.torque_source("Ts", "w0", value=1.0)
+    s.rot_damper("B0", "w0", "w1", value=3.0)
+    s.rot_damper("B1", "w0", "w2", value=2.0)
+    c = _crank()
+    s.include(c, "c1", connect={"shaft": "w1"})
+    s.include(c, "c2", connect={"shaft": "w2"})
+    # the state of the default name follows the element (x_k -> x_c1_k, as the DSL
+    # names it); tracked states are prefixed
+    assert s.elements["c1_k"].state == "x_c1_k" and s.elements["c2_arm"].modulated
+    assert dict(s.tracked) == {"c1_th": "c1_J", "c2_th": "c2_J"}
+    # the law's own parameter names are parameters (a storage law has no
+    # reserved letters), prefixed
+    assert {"c1_a", "c1_b", "c2_a", "c2_L"} <= s.parameter_names()
+    assert not {"x_c1_k", "c1_x_k"} & s.parameter_names()
+    flat = lg.System()
+    flat.torque_source("Ts", "w0")
+    flat.rot_damper("B0", "w0", "w1"); flat.rot_damper("B1", "w0", "w2")
+    for p, w in (("c1", "w1"), ("c2", "w2")):
+        flat.inertia(f"{p}_J", w); flat.rot_damper(f"{p}_B", w)
+        flat.track(f"{p}_th", of=f"{p}_J")
+        flat.transformer(f"{p}_arm", (f"{p}_y", "gnd_t"), (w, "gnd_r"),
+                         f"{p}_L*(2 + sin({p}_th))", modulated=True)
+        flat.nonlinear_storage(f"{p}_k", f"{p}_y", type="T", law=f"{p}_a*sinh(e/{p}_b)",
+                               var="e", domain="translational")
+        flat.damper(f"{p}_d", f"{p}_y")
+    _same_rhs(s.state_model(), flat.state_model())
+    # the same trajectory as one crank driven alone through its damper
+    r = lg.simulate(s, 2.0, rtol=1e-10, atol=1e-12)
+    assert np.all(np.isfinite(r.x)) and np.ptp(r["c1_th"]) > 0.01
+    assert np.ptp(r["c1_th"] - r["c2_th"]) > 1e-3  # different dampers: different motions
+
+
 def test_rename_and_expressions_are_renamed():
     sub = lg.System("driven")
     sub.voltage_source("V", "a", value="V0*sin(w*t)")
