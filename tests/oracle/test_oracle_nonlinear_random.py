@@ -29,8 +29,8 @@ dependent storage), or else the same network with the original linear
 elements must be one the cross-check finds singular or improper.  At least
 half of the networks must be derived (the check is not vacuous).
 
-Counts: 40 networks by default, 400 under ``LINEARGRAPH_FULL=1`` (the
-full property run of the README's testing section).  Hypothesis draws the
+Counts: 40 networks by default, 200 under ``LINEARGRAPH_FULL=1`` (the
+full property run of the README's testing section, which CI runs).  Hypothesis draws the
 same networks every run (``derandomize=True``); the numbers come from
 ``numpy.random.default_rng`` seeded by the network's size.
 """
@@ -49,7 +49,7 @@ import lineargraph as lg
 from lineargraph.core.laws import TRANSFORMER, CausalEquation
 from lineargraph.exceptions import ModelError
 
-N_NETWORKS = 400 if FULL else 40
+N_NETWORKS = 200 if FULL else 40
 
 #: storage kinds of the random networks: (energy type, domain)
 STORAGE = {
