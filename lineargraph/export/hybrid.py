@@ -89,7 +89,7 @@ from ..core.system import System
 from ..numeric.codegen import jacobian
 from ..numeric.lti import LTI
 from ..sim import friction
-from ..sim.result import unit_of
+from ..sim.result import signal_unit, unit_of
 
 __all__ = ["Quantity", "FrictionElement", "Mode", "Event", "ModelDescription", "describe",
            "MAX_FRICTION_ELEMENTS"]
@@ -657,7 +657,7 @@ def describe(model, *, params=None, inputs=None, outputs=None, x0=None):
     # quantities
     branches = dict(zip(base.states, base.state_branches)) if base.state_branches else {}
     x0v = _start_values(x0, states, where)
-    qs = tuple(Quantity(str(s), s, unit_of(str(s)), _state_description(
+    qs = tuple(Quantity(str(s), s, signal_unit(base, str(s)), _state_description(
         system, s, branches.get(s)), x0v[i]) for i, s in enumerate(states))
     qu = []
     for u in input_syms:
@@ -669,7 +669,7 @@ def describe(model, *, params=None, inputs=None, outputs=None, x0=None):
         if str(u).endswith("_ref"):
             desc = f"setpoint of the controller of {str(u)[:-4]!r}"
         qu.append(Quantity(str(u), u, unit, desc, c, sig))
-    qy = tuple(Quantity(str(y), sp.Symbol(str(y)), unit_of(str(y)), "output") for y in
+    qy = tuple(Quantity(str(y), sp.Symbol(str(y)), signal_unit(base, str(y)), "output") for y in
                base.outputs)
     qp = tuple(Quantity(n, sp.Symbol(n), _parameter_unit(system, n, specs),
                         _parameter_description(system, n, specs), float(values[n]))

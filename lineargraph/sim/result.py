@@ -39,7 +39,7 @@ from ..numeric.lti import name_index
 from ..core.domains import DOMAINS
 from ..core.quantities import energy_unit
 
-__all__ = ["SimulationResult", "unit_of", "step_info"]
+__all__ = ["SimulationResult", "signal_unit", "step_info", "unit_of"]
 
 _UNIT = {}
 for _d in DOMAINS.values():
@@ -72,6 +72,42 @@ def unit_of(name: str) -> str:
     if "_" in name and name.isidentifier():
         pre = name.split("_", 1)[0]
         return _UNIT.get(pre, "")
+    return ""
+
+
+def signal_unit(model: Any, name: str) -> str:
+    """The SI unit of the signal ``name`` of ``model`` (a
+    :class:`~lineargraph.StateModel`, or None): a tracked state's or a
+    nonlinear storage element's energy variable from its branch (their
+    names do not tell it: ``V_tank`` is a volume, not a voltage), a branch
+    variable from its name (:func:`unit_of`), an input from the source it
+    is the value of; ``""`` when unknown.  The one rule used by
+    :meth:`SimulationResult.unit` and the exporters' descriptions.
+
+    Examples
+    --------
+    >>> import lineargraph as lg
+    >>> s = lg.System(); s.flow_source("Qs", "p"); s.nonlinear_tank("tank", "p", pressure="c*V**2")
+    >>> m = s.state_model()
+    >>> signal_unit(m, "V_tank"), signal_unit(m, "P_tank"), signal_unit(m, "Qs"), unit_of("V_tank")
+    ('m^3', 'Pa', 'm^3/s', 'V')
+    """
+    name = str(name)
+    v = getattr(model, "variables", None)
+    if v is not None:
+        named = {x.name: (b, "T") for x, b in v.tracked}
+        named.update({x.name: (b, model.tree.etypes[b].value) for b, x in v.energy.items()})
+        if name in named:
+            b, etype = named[name]
+            letter = v.across[b].name[: -len(b) - 1]
+            domain = next(d.name for d in DOMAINS.values() if d.across_letter == letter)
+            return energy_unit(domain, etype)
+    u = unit_of(name)
+    if u or model is None:
+        return u
+    for k, e in model.observed.items():  # V_Vs: Vs -> the source's unit
+        if str(e) == name and unit_of(k):
+            return unit_of(k)
     return ""
 
 
@@ -506,33 +542,7 @@ class SimulationResult:
             if not uo and not up:
                 return ""
             return f"({uo or '1'})/({up})" if up else f"{uo} per unit of {p}"
-        u = self._named_state_unit(name)
-        if u is not None:
-            return u
-        u = unit_of(name)
-        if u or self.model is None:
-            return u
-        for k, e in self.model.observed.items():  # V_Vs: Vs -> the source's unit
-            if str(e) == name and unit_of(k):
-                return unit_of(k)
-        return ""
-
-    def _named_state_unit(self, name):
-        """The unit of a tracked state or a nonlinear storage element's
-        energy variable of the model (None for another name): their names
-        do not tell it (``V_tank`` is a volume, ``q_C`` a charge)."""
-        v = getattr(self.model, "variables", None)
-        if v is None:
-            return None
-        named = {x.name: (b, "T") for x, b in v.tracked}
-        named.update({x.name: (b, self.model.tree.etypes[b].value)
-                      for b, x in v.energy.items()})
-        if name not in named:
-            return None
-        b, etype = named[name]
-        letter = v.across[b].name[: -len(b) - 1]
-        domain = next(d.name for d in DOMAINS.values() if d.across_letter == letter)
-        return energy_unit(domain, etype)
+        return signal_unit(self.model, name)
 
     @checked_arguments
     def label(self, name: str) -> str:

@@ -222,3 +222,20 @@ def test_too_many_friction_elements_are_refused():
         lg.friction.attach(s, f"F{i}", f"v{i}", Fc=0.1, Fs=0.2)
     with pytest.raises(ModelError, match=f"{MAX_FRICTION_ELEMENTS + 1} friction elements"):
         describe(s)
+
+
+def test_units_of_energy_variable_and_tracked_states_come_from_their_branches():
+    # V_tank is a volume (m^3), not a voltage as its name's letter would say;
+    # the tracked integral of the tank's pressure is a pressure momentum (Pa*s)
+    s = lg.System("tank with inflow")
+    s.flow_source("Qs", "p", value=0.3)
+    s.nonlinear_tank("tank", "p", pressure="c0*V**2 + c1*V", values={"c0": 2.0, "c1": 0.5})
+    s.nonlinear("orifice", "p", domain="fluid", through="Cd*sqrt(a)", values={"Cd": 0.3})
+    s.track("Gamma_p", of="tank")
+    d = describe(s, outputs=["P_tank"], x0={"V_tank": 1.0})
+    assert {q.name: q.unit for q in d.states} == {"V_tank": "m^3", "Gamma_p": "Pa*s"}
+    assert {q.name: q.unit for q in d.outputs} == {"P_tank": "Pa"}
+    assert {q.name: q.unit for q in d.inputs} == {"Qs": "m^3/s"}
+    # the simulation result says the same (one rule: sim.result.signal_unit)
+    r = lg.simulate(s, 0.5, x0={"V_tank": 1.0})
+    assert [r.unit(q.name) for q in d.states] == ["m^3", "Pa*s"]
