@@ -64,7 +64,10 @@ class Counts:
     gear keeps the rotational subsystem one graph), ``domains`` distinct
     physical domains, ``order``, and the numbers of elemental (``B - S``),
     continuity (``N - N_d - S_A``) and compatibility (``B - N + N_d - S_T``)
-    equations.
+    equations.  ``order`` counts the independent energy storage elements
+    (the system's order); ``tracked`` the states added by
+    :meth:`~lineargraph.System.track`, so that the state model has
+    ``order + tracked`` states.
     """
 
     B: int
@@ -80,6 +83,7 @@ class Counts:
     n_compatibility: int
     n_tree: int
     n_links: int
+    tracked: int = 0
 
     def as_dict(self):
         return dict(self.__dict__)
@@ -167,7 +171,8 @@ def variables(system, tree=None):
     counts = Counts(B=B, N=N, S=n_sa + n_st, S_A=n_sa, S_T=n_st, N_d=Nd, domains=len(doms),
                     order=len(states), n_elemental=B - n_sa - n_st,
                     n_continuity=len(tree.tree) - n_sa, n_compatibility=len(tree.links) - n_st,
-                    n_tree=len(tree.tree), n_links=len(tree.links))
+                    n_tree=len(tree.tree), n_links=len(tree.links),
+                    tracked=len(system.tracked))
     tracked = tuple((sp.Symbol(x), b) for x, b in system.tracked.items())
     return Variables(MappingProxyType(across), MappingProxyType(through), primary, secondary,
                      states, tuple(tree.states), inputs, tuple(src), counts,

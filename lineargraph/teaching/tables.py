@@ -185,7 +185,9 @@ def variables_table(system, keep_in_tree=None, keep_in_links=None, **kwargs):
     Table
         Columns branch, element, type, tree/link, primary, secondary, state;
         the state column holds the state symbol, ``dependent`` for dependent
-        storage, or is empty.
+        storage, or is empty, followed by the states that integrate the
+        branch's across variable (:meth:`lineargraph.System.track`), marked
+        ``(tracked)``.
 
     Examples
     --------
@@ -202,16 +204,24 @@ def variables_table(system, keep_in_tree=None, keep_in_links=None, **kwargs):
     decl = _declaration_order(system, tree)
     rows, lrows = [], []
     state_of = dict(zip(v.state_branches, v.states))
+    tracked_on = {}
+    for x, b in v.tracked:
+        tracked_on.setdefault(b, []).append(x)
     for b in sorted(order, key=decl.get):
         tb = b in in_tree
         prim = v.across[b] if tb else v.through[b]
         sec = v.through[b] if tb else v.across[b]
         st = state_of.get(b)
         stcell = str(st) if st is not None else ("dependent" if b in tree.dependent else "")
+        extra = [f"{x} (tracked)" for x in tracked_on.get(b, ())]
+        stcell = ", ".join(([stcell] if stcell else []) + extra)
         elem = _element_of(system, tree, b)
         et = ENERGY_TYPE_NAMES[tree.etypes[b]]
         rows.append((b, elem, et, "tree" if tb else "link", str(prim), str(sec), stcell))
-        lst = ("$" + latex(st) + "$") if st is not None else stcell
+        own = ("$" + latex(st) + "$") if st is not None else (
+            "dependent" if b in tree.dependent else "")
+        lst = ", ".join(([own] if own else [])
+                        + [f"${latex(x)}$ (tracked)" for x in tracked_on.get(b, ())])
         lrows.append((_latex_escape(b), _latex_escape(elem), et, "tree" if tb else "link",
                       "$" + latex(prim) + "$", "$" + latex(sec) + "$", lst))
     name = getattr(system, "name", "system")
@@ -279,6 +289,11 @@ def counts_table(system, keep_in_tree=None, keep_in_links=None, **kwargs):
     tree, v = _tree_and_vars(system, keep_in_tree, keep_in_links)
     c = v.counts.as_dict()
     rows = tuple((q, sym, c[key], note) for q, sym, key, note in _COUNT_ROWS)
+    if c["tracked"]:  # after the order: the states System.track adds, and the sum
+        i = next(i for i, r in enumerate(rows) if r[0] == "order") + 1
+        rows = rows[:i] + (
+            ("tracked states", "n_x", c["tracked"], "integrals of across variables (System.track)"),
+            ("states of the model", "n + n_x", c["order"] + c["tracked"], "")) + rows[i:]
     lrows = tuple((q, "$" + sym + "$" if sym != "domains" else "", str(val), _latex_escape(note))
                   for q, sym, val, note in rows)
     name = getattr(system, "name", "system")

@@ -101,3 +101,17 @@ def test_errors():
     with pytest.raises(lg.LineargraphError, match="no row 'x'"):
         counts_table(s).value("x")
     assert isinstance(element_table(s), Table)
+
+
+def test_tracked_states_are_in_the_counts_and_variables_tables():
+    # a mass on a spring with its displacement tracked: order 2 (two storage
+    # elements), and the model has 3 states
+    s = lg.System()
+    s.force_source("F", "v"); s.mass("m", "v"); s.spring("k", "v"); s.track("x_m", of="m")
+    c = counts_table(s)
+    assert (c.value("order"), c.value("tracked states"), c.value("states of the model")) == (2, 1, 3)
+    assert c.value("states of the model") == s.state_model().order
+    assert variables_table(s).column("state") == ("", "U_m, x_m (tracked)", "F_k")
+    # without tracked states the table is as before
+    s2 = lg.System(); s2.force_source("F", "v"); s2.mass("m", "v"); s2.spring("k", "v")
+    assert "tracked states" not in counts_table(s2).column("quantity")
