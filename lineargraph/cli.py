@@ -140,8 +140,11 @@ def model_json(model, equations=None):
             ``n_branches``, ``n_nodes``, ``n_sources``,
             ``n_across_sources``, ``n_through_sources``, ``n_graphs``
             (separate graphs), ``n_domains``, ``order``, ``n_elemental``,
-            ``n_continuity``, ``n_compatibility``, ``n_tree``, ``n_links``:
-            the fields of :class:`~lineargraph.core.classification.Counts`.
+            ``n_continuity``, ``n_compatibility``, ``n_tree``, ``n_links``,
+            ``n_tracked``: the fields of
+            :class:`~lineargraph.core.classification.Counts` (``order``
+            counts the independent storage elements, ``n_tracked`` the
+            tracked states: the model's ``order`` above is their sum).
         ``equations`` : dict or null
             ``{"elemental": [...], "continuity": [...], "compatibility": [...]}``,
             each equation ``{"lhs": str, "derivative": bool, "rhs": str,
@@ -228,7 +231,7 @@ def model_json(model, equations=None):
                    "n_across_sources": c.S_A, "n_through_sources": c.S_T, "n_graphs": c.N_d,
                    "n_domains": c.domains, "order": c.order, "n_elemental": c.n_elemental,
                    "n_continuity": c.n_continuity, "n_compatibility": c.n_compatibility,
-                   "n_tree": c.n_tree, "n_links": c.n_links},
+                   "n_tree": c.n_tree, "n_links": c.n_links, "n_tracked": c.tracked},
         "equations": None if equations is None else {
             "elemental": eqs(equations.elemental), "continuity": eqs(equations.continuity),
             "compatibility": eqs(equations.compatibility)},
