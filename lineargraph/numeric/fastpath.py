@@ -96,7 +96,7 @@ def _combine(out, row, c):
 
 @checked_arguments
 def numeric_state_space(system, outputs=None, params=None, *, keep_in_tree=None,
-                        keep_in_links=None, sparse=None, values=None):
+                        keep_in_links=None, sparse=None, values=None, constant_inputs=()):
     """The numeric state-space matrices of a linear ``system``.
 
     Parameters
@@ -115,6 +115,11 @@ def numeric_state_space(system, outputs=None, params=None, *, keep_in_tree=None,
         by size (None: sparse above :data:`DENSE_LIMIT` states).
     values : dict, optional
         Deprecated alias of ``params``.
+    constant_inputs : iterable of str, optional
+        Inputs that hold one value whatever is simulated: their
+        derivatives are zero, so dependent storage driven by them is no
+        error (as for :func:`lineargraph.core.reduction.state_model`: a
+        stuck friction element, an across source of value 0).
 
     Returns
     -------
@@ -150,10 +155,12 @@ def numeric_state_space(system, outputs=None, params=None, *, keep_in_tree=None,
             "; for a StateModel or a closed loop use LTI.from_model(model.state_model() "
             "or model)")
     with gc_paused():
-        return _numeric_state_space(system, outputs, params, keep_in_tree, keep_in_links, sparse)
+        return _numeric_state_space(system, outputs, params, keep_in_tree, keep_in_links, sparse,
+                                    constant_inputs)
 
 
-def _numeric_state_space(system, outputs, params, keep_in_tree, keep_in_links, sparse):
+def _numeric_state_space(system, outputs, params, keep_in_tree, keep_in_links, sparse,
+                         constant_inputs=()):
     if system.tracked:  # states the normal tree does not give: the symbolic path has them
         raise ModelError(
             f"system {system.name!r}: tracked state {next(iter(system.tracked))} "
@@ -307,6 +314,10 @@ def _numeric_state_space(system, outputs, params, keep_in_tree, keep_in_links, s
         # forming Hx + HD (I - Gx HD)^-1 Gx Hx) avoids the cancellation of
         # large terms when the reflected storage dwarfs the state's own.
         A, B, Bud = _solve_push_through(HD, Gx, Hx, Hu, (HD @ Gu).tocsr(), dep, owner)
+        held = [j for j, b in enumerate(src)
+                if system.graph.edges[(*ends[b], b)]["element"] in set(constant_inputs)]
+        if held:  # their derivatives are zero
+            Bud[:, held] = 0.0
         big = np.abs(Bud) > _TOL * max(1.0, abs(B).max() if B.nnz else 1.0)
         if np.any(big):
             i, j = np.argwhere(big)[0]
@@ -315,6 +326,7 @@ def _numeric_state_space(system, outputs, params, keep_in_tree, keep_in_links, s
         Dx = (Gx @ A).tocsr()
         Du = (Gx @ B).tocsr()
         Dud = Gx @ Bud + Gu.toarray()
+        Dud[:, held] = 0.0
 
     # outputs
     out_names = tuple(str(o) for o in outputs) if outputs is not None else ()

@@ -48,7 +48,7 @@ import numpy as np
 import sympy as sp
 from scipy import integrate, optimize
 
-from ..numeric.codegen import generate
+from ..numeric.codegen import affine_rhs, generate
 from ..numeric.lti import LTI
 from .._api import check_kwargs, checked_arguments
 from ..core.parameters import resolve_parameters
@@ -56,9 +56,11 @@ from ..exceptions import (ArgumentError, LineargraphError, ModelError, Parameter
                           SimulationError)
 from ..core.parsing import to_expr
 from ..core.model import StateModel
+from ..core.reduction import source_values
 from ..core.system import System
 from ..core.classification import t as T_SYMBOL
 from . import friction
+from .linear_modes import linear_modes
 from .result import SimulationResult, unit_of
 
 __all__ = ["simulate", "SimulationResult", "choose_method", "unit_of", "budget_error",
@@ -480,6 +482,18 @@ class _Engine:
     def _trans(self, name):
         return self.hybrid.system.branch(name)[2]["domain"] == "translational"
 
+    def velocity(self, b, name, t, x):
+        """The sliding velocity of friction element ``name`` in binding ``b``."""
+        return float(b.bound.function([b.mode.velocity[name]])(t, x)[0])
+
+    def branch_values(self, t, x, modes, name):
+        """Branch variable ``name`` at every sample (see :func:`_branch_values`)."""
+        return _branch_values(self, t, x, modes, name)
+
+    def result_model(self):
+        """The model a result reports (its states' model)."""
+        return self.base
+
     # -------------------------------------------------------- mode logic
     def settle(self, t, x_base, stuck, dirs):
         """The consistent mode at a switching instant: iterate until every
@@ -503,6 +517,219 @@ class _Engine:
             if not released:
                 return b, x
         raise SimulationError(f"friction: no consistent stick/slip mode at t={t:.6g} s")
+
+
+class _NumericBase:
+    """What the driver reads of the base model on the numeric route: names
+    and values, no expressions (the symbolic model is derived only when a
+    result asks for it)."""
+
+    def __init__(self, name, states, inputs, parameters, values, input_values, rules):
+        self.name = name
+        self.states = tuple(sp.Symbol(s) for s in states)
+        self.inputs = tuple(sp.Symbol(u) for u in inputs)
+        self.parameters = tuple(sp.Symbol(p) for p in sorted(parameters))
+        self.values = values
+        self.input_values = input_values
+        self.rules = rules
+        self.outputs = ()
+
+    @property
+    def order(self):
+        return len(self.states)
+
+
+class _AffineBound:
+    """A linear mode's bound functions: ``rhs = A @ x + b`` (the generated
+    code's :func:`~lineargraph.numeric.codegen.affine_rhs`), its constant
+    Jacobian, the constant inputs."""
+
+    affine = True
+
+    def __init__(self, A, b, u):
+        self.jac_matrix = A
+        self.rhs = affine_rhs(A, b, "dx/dt(t, x) = A @ x + b (values bound)")
+        self._u = u
+
+    def jac(self, t, x):
+        return self.jac_matrix.copy()
+
+    def u(self, t):
+        return self._u.copy()
+
+
+class _LinearEngine(_Engine):
+    """The engine of a system with friction whose modes are all linear,
+    with every parameter and input a number (:mod:`lineargraph.sim.linear_modes`):
+    each mode's matrices from the numeric fast path, no sympy elimination
+    and no generated code.  Built by :func:`_linear_engine`, which says
+    when it applies; the results are those of :class:`_Engine` to rounding,
+    and a result's model and branch variables come from the symbolic path
+    when they are read."""
+
+    def __init__(self, system, hybrid, params, inputs, backend):
+        self.backend = backend
+        self.transform = None
+        self.hybrid = hybrid
+        self.given = (params, inputs)
+        s = system
+        friction_params = set(hybrid.parameter_values()) - {f"{n}_dir" for n in hybrid.specs}
+        names = set(s.parameter_names())
+        base_inputs = [u for u in s.input_names() if u not in hybrid.specs]
+        self.base = _NumericBase(
+            s.name, (), base_inputs, names,
+            {k: v for k, v in s.values.items() if k not in set(s.input_names())},
+            source_values(s, base_inputs, s.values), s.parameter_rules())
+        self.gen = {}
+        self.param_names = names | friction_params
+        self.input_names = list(base_inputs)
+        self.signal_params = set()
+        self.params, self.inputs = self._split(params, inputs)
+        self._bindings = {}
+        self._maps = {}
+        self._symbolic = None
+        self.setup_time = 0.0
+        self.modes = None
+        if not all(isinstance(v, numbers.Real) and not isinstance(v, bool)
+                   for v in self.inputs.values()):
+            return  # an input varies (or is a function): not covered
+        if not all(isinstance(v, numbers.Real) and not isinstance(v, bool)
+                   for v in self.params.values()):
+            return
+        values = {**s.values, **{k: v for k, v in self.params.items() if k in names}}
+        values = {k: v for k, v in values.items() if k in names}
+        coulomb = {n: float(self.params.get(n, sp_.coulomb)) for n, sp_ in hybrid.specs.items()}
+        viscous = {n: float(self.params.get(f"{n}_viscous", sp_.viscous))
+                   for n, sp_ in hybrid.specs.items()}
+        self.modes = linear_modes(hybrid, values, self.inputs, coulomb, viscous)
+        if self.modes is not None:
+            base = self.modes.sets[frozenset()]
+            self.base.states = tuple(sp.Symbol(x) for x in base.states)
+            self.base.inputs = tuple(sp.Symbol(u) for u in self.modes.input_names)
+
+    def _new_binding(self, key):
+        stuck, dirs = key
+        m = self.modes.sets[stuck]
+        dfc = self.modes.dfc(stuck, dirs)
+        bound = _AffineBound(m.A, m.b(dfc), self.modes.input_vector)
+        mode = _LinearMode(m, dfc)
+        events = []
+        dmap = dict(dirs)
+        for name in self.hybrid.hybrid:
+            if name in stuck:
+                continue
+            c, d = m.row(self._names(name)[0], dfc)
+            f = _row_function(c, d)
+            mode.velocity[name] = f
+            events.append((f, -dmap[name], f"{name} stops", name, "stop"))
+        for name in sorted(stuck):
+            fs = self._value(f"{name}_static", self.hybrid.specs[name].static)
+            c, d = m.row(self._names(name)[1], dfc)
+            f = _row_function(c, d)
+            mode.force[name] = f
+            events.append((lambda t, x, f=f, fs=fs: f(t, x) - fs, +1,
+                           f"{name} breaks away (+)", name, "break+"))
+            events.append((lambda t, x, f=f, fs=fs: f(t, x) + fs, -1,
+                           f"{name} breaks away (-)", name, "break-"))
+        b = _Binding(mode, key, bound, events)
+        self._bindings[key] = b
+        return b
+
+    def _names(self, name):
+        """The across and through variables of friction element ``name``."""
+        return (f"{self.hybrid._across_prefix(name)}_{name}",
+                f"{self.hybrid._through_prefix(name)}_{name}")
+
+    def mapper(self, src, dst):
+        k = (src.key, dst.key)
+        if k not in self._maps:
+            sm, dm = src.mode.matrices, dst.mode.matrices
+            if sm is dm:
+                self._maps[k] = lambda t, x: np.array(x, dtype=float)
+            else:
+                P = np.zeros((len(dm.states), len(sm.states)))
+                q = np.zeros(len(dm.states))
+                for i, s in enumerate(dm.states):
+                    if s in sm.states:
+                        P[i, sm.states.index(s)] = 1.0
+                    else:
+                        P[i], q[i] = sm.row(s, src.mode.dfc)
+                self._maps[k] = lambda t, x, P=P, q=q: P @ np.asarray(x, dtype=float) + q
+        return self._maps[k]
+
+    def friction_force(self, b, name, t, x):
+        if name in b.mode.force:
+            return b.mode.force[name](t, x)
+        spec = self.hybrid.specs[name]
+        d = dict(b.key[1])[name]
+        U = b.mode.velocity[name](t, x)
+        return d * self.modes.coulomb[name] + float(self._value(f"{name}_viscous",
+                                                                spec.viscous)) * U
+
+    def velocity(self, b, name, t, x):
+        return b.mode.velocity[name](t, x)
+
+    def symbolic(self):
+        """The symbolic engine of the same run (derived when first asked)."""
+        if self._symbolic is None:
+            self._symbolic = _Engine(self.hybrid.system, None, *self.given, self.backend)
+        return self._symbolic
+
+    def branch_values(self, t, x, modes, name):
+        return _branch_values(self.symbolic(), t, x, modes, name)
+
+    def result_model(self):
+        return lambda: self.symbolic().base
+
+
+class _LinearMode:
+    """A linear mode: its matrices, the sliding directions' ``d*Fc``, the
+    velocity and force rows as functions of ``(t, x)``."""
+
+    def __init__(self, matrices, dfc):
+        self.matrices = matrices
+        self.dfc = dfc
+        self.velocity = {}
+        self.force = {}
+
+
+def _row_function(c, d):
+    c = np.array(c, dtype=float)
+    nz = np.flatnonzero(c)
+    if nz.size == 1:  # one state (a velocity is often one): no product
+        i, ci = int(nz[0]), float(c[nz[0]])
+        return lambda t, x: ci * float(x[i]) + d
+    return lambda t, x: float(c @ x) + d
+
+
+#: ``simulate`` builds the modes of a linear system with friction as
+#: matrices where :func:`_linear_engine` covers it (no symbolic derivation,
+#: no generated code); False: always the symbolic path (whose derived modes
+#: the persistent cache, :mod:`lineargraph.numeric.cache`, holds)
+LINEAR_MODES = True
+
+
+def _linear_engine(model, outputs, params, inputs, backend):
+    """The :class:`_LinearEngine` of a run, or None where it does not apply:
+    anything but a System with friction elements, outputs, another backend,
+    an input or parameter that is not a number, a mode that is not linear
+    (a Stribeck or smooth law, a nonlinear element, a modulated two-port),
+    or anything the fast path does not derive."""
+    if (not LINEAR_MODES or type(model) is not System or outputs or backend != "numpy"
+            or not any(el.friction is not None for el in model.elements.values())):
+        return None
+    if params is not None and not hasattr(params, "items"):
+        return None
+    try:
+        specs = friction.elements(model)
+        hybrid = model.cached(("hybrid", None, ()), lambda: friction.HybridModel(
+            model, transform=None, outputs=None))
+        if hybrid.smooth or not hybrid.hybrid:
+            return None
+        eng = _LinearEngine(model, hybrid, params, inputs, backend)
+    except LineargraphError:  # the symbolic engine says what is wrong
+        return None
+    return eng if eng.modes is not None and specs else None
 
 
 def _is_controlled(obj):
@@ -976,7 +1203,7 @@ def _result(eng, T, X, modes, method, info, nfev, njev, nsteps, events, wall, ch
     model = eng.base
 
     def branch(name):
-        return _branch_values(eng, t, x, modes, name)
+        return eng.branch_values(t, x, modes, name)
 
     def inputs():
         if not model.inputs:
@@ -989,7 +1216,7 @@ def _result(eng, T, X, modes, method, info, nfev, njev, nsteps, events, wall, ch
     y = np.column_stack([branch(n) for n in outputs]) if outputs else None
     return SimulationResult(
         t, x, states=model.states, y=y, outputs=outputs, u=inputs, inputs=model.inputs,
-        name=model.name, kind="simulation", model=model, branch=branch, method=method,
+        name=model.name, kind="simulation", model=eng.result_model(), branch=branch, method=method,
         method_info=info, method_choices=choices, status="finished", nfev=nfev, njev=njev, n_steps=nsteps, events=events,
         wall_time=wall, message=(f"reached t_end={t[-1]:.6g} s in {nsteps} steps, {len(events)} "
                                  f"events, {nfev} rhs evaluations ({method})"))
@@ -1207,7 +1434,8 @@ def simulate(model, t_end, x0=None, inputs=None, params=None, *, outputs=None, m
 
     if isinstance(model, LTI):  # a numeric LTI: simulated as the linear model of its numbers
         model = model.to_state_model()
-    eng = _Engine(model, outputs, params, inputs, backend)
+    eng = _linear_engine(model, outputs, params, inputs, backend) or _Engine(
+        model, outputs, params, inputs, backend)
     names = [str(s) for s in eng.base.states]
     x = _as_x0(x0, names)
     budget = _Budget(opts["max_steps"], opts["max_wall_time"], lambda: eng.setup_time)
@@ -1218,7 +1446,7 @@ def simulate(model, t_end, x0=None, inputs=None, params=None, *, outputs=None, m
             b0 = eng.binding(frozenset(), tuple((n, 1.0) for n in eng.hybrid.hybrid))
             stuck, dirs = set(), {}
             for n in eng.hybrid.hybrid:
-                U = float(b0.bound.function([b0.mode.velocity[n]])(0.0, x)[0])
+                U = eng.velocity(b0, n, 0.0, x)
                 if U == 0.0:
                     stuck.add(n)
                     dirs[n] = 1.0

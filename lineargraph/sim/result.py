@@ -28,6 +28,7 @@ from __future__ import annotations
 import os
 import warnings
 from collections.abc import Mapping, Sequence
+from types import FunctionType
 from typing import Any
 
 import numpy as np
@@ -151,7 +152,8 @@ class SimulationResult:
         ``"impulse"`` or ``"sensitivity"``.
     model : StateModel or None
         The model whose states are reported (for a system with friction:
-        the all-sliding mode), when the producer had one.
+        the all-sliding mode), when the producer had one (a producer may
+        give a function that returns it, called when it is first read).
     method : str or None
         The integration method (``"RK45"`` ...) or how the result was
         computed exactly (``"zoh-dense"``, ``"zoh-sparse"``, ``"expm"``).
@@ -197,7 +199,7 @@ class SimulationResult:
                  S: Any = None, parameters: Sequence[str] = (),
                  values: Mapping[str, float] | None = None) -> None:
         """Made by the producers listed in the module docstring.  ``y`` and
-        ``u`` may be zero-argument callables (computed on first use);
+        ``u`` (and ``model``) may be zero-argument functions (computed on first use);
         ``branch`` is ``f(name) -> (nt,) array`` or None."""
         d = self.__dict__
         d["t"] = _frozen(t).reshape(-1)
@@ -212,7 +214,11 @@ class SimulationResult:
                 d["_lazy"][key] = (val, n)
             else:
                 d[key] = _frozen(np.zeros((nt, n)) if val is None else val, (nt, n))
-        d.update(name=str(name), kind=kind, model=model, _branch=branch, method=method,
+        if isinstance(model, FunctionType):
+            d["_lazy"]["model"] = (model, None)  # derived when first read
+        else:
+            d["model"] = model
+        d.update(name=str(name), kind=kind, _branch=branch, method=method,
                  method_info=method_info,
                  method_choices=tuple(dict(c) for c in method_choices), status=status, message=message, nfev=nfev, njev=njev,
                  n_steps=n_steps, events=tuple(events), wall_time=wall_time,
@@ -223,7 +229,7 @@ class SimulationResult:
         lazy = self.__dict__.get("_lazy", {})
         if attr in lazy:
             f, n = lazy.pop(attr)
-            self.__dict__[attr] = _frozen(f(), (self.t.size, n))
+            self.__dict__[attr] = f() if n is None else _frozen(f(), (self.t.size, n))
             return self.__dict__[attr]
         if attr in _DEPRECATED:
             new = _DEPRECATED[attr]

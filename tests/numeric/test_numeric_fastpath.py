@@ -151,6 +151,26 @@ def test_input_derivative_only_where_needed():
         numeric_state_space(s, outputs=["i_C1"])
 
 
+def test_constant_inputs_have_no_derivative():
+    # two bodies held together by an across source of value 0 (a stuck friction
+    # element): m2 is dependent storage driven by it; with the source constant the
+    # numbers are those of the symbolic model with constant_inputs
+    s = lg.System("held")
+    s.force_source("F", "v", value=2.0); s.mass("m", "v", value=1.0); s.spring("k", "v", value=8.0)
+    s.mass("m2", "w", value=0.5); s.damper("b", "w", value=0.3)
+    s.across_source("H", "v", "w", 0.0, domain="translational")
+    with pytest.raises(lg.ModelError, match="derivative"):
+        numeric_state_space(s, outputs=["F_H"])
+    ss = numeric_state_space(s, outputs=["F_H", "U_m2"], sparse=False, constant_inputs=["H"])
+    m = lg.core.reduction.state_model(s, outputs=["F_H", "U_m2"], constant_inputs=["H"])
+    ref = LTI.from_model(m)
+    assert ss.states == ref.states == ("U_m", "F_k") and ss.inputs == ref.inputs
+    for X, Y in ((ss.A, ref.A), (ss.B, ref.B), (ss.C, ref.C), (ss.D, ref.D)):
+        np.testing.assert_allclose(X, Y, rtol=1e-12, atol=1e-14)
+    # m + m2 accelerate together: U_m' = (F - F_k - b U_m) / (m + m2), F_k' = k U_m
+    np.testing.assert_allclose(ss.A, [[-0.3 / 1.5, -1 / 1.5], [8.0, 0.0]], rtol=1e-12)
+
+
 # ---------------------------------------------------------------- linear_sim
 from lineargraph.sim.linear import discretize, simulate_linear, sparse_rhs  # noqa: E402
 

@@ -14,7 +14,7 @@ import pytest
 
 import lineargraph as lg
 from lineargraph.numeric import cache
-from lineargraph.sim import friction as fmod
+from lineargraph.sim import driver, friction as fmod
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
@@ -28,6 +28,9 @@ def on(monkeypatch, tmp_path):
 
 @pytest.fixture
 def derivations(monkeypatch):
+    # the symbolic path's derivations (a linear system's modes are otherwise built as
+    # matrices, lineargraph.sim.linear_modes, which the cache does not hold)
+    monkeypatch.setattr(driver, "LINEAR_MODES", False)
     calls = []
     real = fmod.HybridModel._derive
 
