@@ -13,7 +13,8 @@ markdown table.
    ``benchmarks/bench_hybrid_hand.py`` (same method Radau, tolerances
    rtol 1e-6 / atol 1e-9, the same events) timed in its own fresh process:
    without a cache entry (``LINEARGRAPH_CACHE=0``) and with one (the
-   cache directory primed by a previous process).
+   cache directory primed by a previous process); the three interleaved
+   round by round.
 2. Whole process: ``lineargraph simulate models/eversion_robot.py`` (the
    CLI's ``main``) against ``python hand.py``, a script that imports numpy
    and scipy and runs the same hand-written integration (the source of
@@ -91,11 +92,6 @@ def _run(code_or_argv, env, timeout=600):
     return wall, p.stdout
 
 
-def _median_json(code, env, runs):
-    out = [json.loads(_run(code, env)[1].strip().splitlines()[-1]) for _ in range(runs)]
-    return statistics.median(o["seconds"] for o in out), out[-1]
-
-
 def main(argv=None):
     ap = argparse.ArgumentParser()
     ap.add_argument("--root", default=ROOT)
@@ -114,10 +110,16 @@ def main(argv=None):
     rows = []
     _run(lg_code, off)  # discarded: compiles the tree's bytecode, warms the file cache
     _run(hand_code, off)
-    hand, hres = _median_json(hand_code, off, a.runs)
-    cold, cres = _median_json(lg_code, off, a.runs)
     _run(lg_code, on)  # primes the cache
-    warm, wres = _median_json(lg_code, on, a.runs)
+    # the three interleaved round by round (the machine's load drifts between blocks)
+    runs = {"hand": [], "cold": [], "warm": []}
+    for _ in range(a.runs):
+        for what, code, env in (("hand", hand_code, off), ("cold", lg_code, off),
+                                ("warm", lg_code, on)):
+            runs[what].append(json.loads(_run(code, env)[1].strip().splitlines()[-1]))
+    (hand, hres), (cold, cres), (warm, wres) = (
+        (statistics.median(o["seconds"] for o in runs[w]), runs[w][-1])
+        for w in ("hand", "cold", "warm"))
     assert cres["events"] == hres["events"] == wres["events"], (cres, hres, wres)
     assert cres["x"] == wres["x"], "a cache hit changed the result"
     rows.append(("first `simulate()` of chapter 4, new System, whole call: hand-written scipy",
