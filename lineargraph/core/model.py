@@ -31,7 +31,6 @@ from .parameters import resolve_parameters
 from .parsing import as_expr, expandable
 from .printing import model_latex, model_text
 from .classification import derivative_symbol, t
-from .tree import gc_paused
 
 if TYPE_CHECKING:
     from .classification import Variables
@@ -141,10 +140,6 @@ class StateModel:
         return out
 
     def _linear(self, exprs, wrt):
-        with gc_paused():  # many small acyclic objects, as in the derivation
-            return self._linear_matrix(exprs, wrt)
-
-    def _linear_matrix(self, exprs, wrt):
         if not self.is_linear:
             raise ModelError(
                 f"model {self.name!r} is nonlinear; linearize it about an operating point first"
