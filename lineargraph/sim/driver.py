@@ -58,7 +58,7 @@ from ..core.parsing import to_expr
 from ..core.model import StateModel
 from ..core.reduction import source_values
 from ..core.system import System
-from ..core.classification import t as T_SYMBOL
+from ..core.classification import t as T_SYMBOL, variables
 from . import friction
 from .linear_modes import linear_modes
 from .result import SimulationResult, unit_of
@@ -679,7 +679,12 @@ class _LinearEngine(_Engine):
         return _branch_values(self.symbolic(), t, x, modes, name)
 
     def result_model(self):
-        return lambda: self.symbolic().base
+        def model():
+            return self.symbolic().base
+        # what a result reads of the model without its expressions (the states' units)
+        model.tree = self.hybrid.system.normal_tree()
+        model.variables = variables(self.hybrid.system, model.tree)
+        return model
 
 
 class _LinearMode:

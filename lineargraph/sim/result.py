@@ -523,15 +523,24 @@ class SimulationResult:
                 return unit_of(k)
         return ""
 
+    def _model_attr(self, attr):
+        """An attribute of the model (None if it has none); one that the
+        producer of a model still to be derived gave (its tree and
+        variables) is read without deriving it."""
+        pending = self.__dict__["_lazy"].get("model")
+        if pending is not None and hasattr(pending[0], attr):
+            return getattr(pending[0], attr)
+        return getattr(self.model, attr, None)
+
     def _named_state_unit(self, name):
         """The unit of a tracked state or a nonlinear storage element's
         energy variable of the model (None for another name): their names
         do not tell it (``V_tank`` is a volume, ``q_C`` a charge)."""
-        v = getattr(self.model, "variables", None)
+        v = self._model_attr("variables")
         if v is None:
             return None
         named = {x.name: (b, "T") for x, b in v.tracked}
-        named.update({x.name: (b, self.model.tree.etypes[b].value)
+        named.update({x.name: (b, self._model_attr("tree").etypes[b].value)
                       for b, x in v.energy.items()})
         if name not in named:
             return None

@@ -128,7 +128,10 @@ def test_the_result_reads_the_symbolic_model_when_asked(derivations, monkeypatch
     build, t_end, kw = SYSTEMS["chapter 4, thesis"]
     r = lg.simulate(build(), t_end, dt=0.01)
     assert derivations == []
+    units = [r.unit(n) for n in r.states]  # from the names and the tree: nothing derived
+    assert derivations == [] and units == ["A", "m/s", "N", "m/s"]
     ref = _symbolic(monkeypatch, build, t_end, {}, dt=0.01)
+    assert units == [ref.unit(n) for n in ref.states]
     force = r.branch("F_Fc")  # the friction force: each sample's mode's observed expression
     assert derivations
     assert r.model.states == ref.model.states and r.model.rhs == ref.model.rhs
