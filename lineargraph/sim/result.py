@@ -28,6 +28,7 @@ from __future__ import annotations
 import os
 import warnings
 from collections.abc import Mapping, Sequence
+from types import FunctionType
 from typing import Any
 
 import numpy as np
@@ -94,7 +95,7 @@ def signal_unit(model: Any, name: str) -> str:
     """
     name = str(name)
     v = getattr(model, "variables", None)
-    if v is not None:
+    if v is not None and getattr(model, "tree", None) is not None:
         named = {x.name: (b, "T") for x, b in v.tracked}
         named.update({x.name: (b, model.tree.etypes[b].value) for b, x in v.energy.items()})
         if name in named:
@@ -103,7 +104,7 @@ def signal_unit(model: Any, name: str) -> str:
             domain = next(d.name for d in DOMAINS.values() if d.across_letter == letter)
             return energy_unit(domain, etype)
     u = unit_of(name)
-    if u or model is None:
+    if u or getattr(model, "observed", None) is None:
         return u
     for k, e in model.observed.items():  # V_Vs: Vs -> the source's unit
         if str(e) == name and unit_of(k):
@@ -187,7 +188,8 @@ class SimulationResult:
         ``"impulse"`` or ``"sensitivity"``.
     model : StateModel or None
         The model whose states are reported (for a system with friction:
-        the all-sliding mode), when the producer had one.
+        the all-sliding mode), when the producer had one (a producer may
+        give a function that returns it, called when it is first read).
     method : str or None
         The integration method (``"RK45"`` ...) or how the result was
         computed exactly (``"zoh-dense"``, ``"zoh-sparse"``, ``"expm"``).
@@ -233,7 +235,7 @@ class SimulationResult:
                  S: Any = None, parameters: Sequence[str] = (),
                  values: Mapping[str, float] | None = None) -> None:
         """Made by the producers listed in the module docstring.  ``y`` and
-        ``u`` may be zero-argument callables (computed on first use);
+        ``u`` (and ``model``) may be zero-argument functions (computed on first use);
         ``branch`` is ``f(name) -> (nt,) array`` or None."""
         d = self.__dict__
         d["t"] = _frozen(t).reshape(-1)
@@ -248,7 +250,11 @@ class SimulationResult:
                 d["_lazy"][key] = (val, n)
             else:
                 d[key] = _frozen(np.zeros((nt, n)) if val is None else val, (nt, n))
-        d.update(name=str(name), kind=kind, model=model, _branch=branch, method=method,
+        if isinstance(model, FunctionType):
+            d["_lazy"]["model"] = (model, None)  # derived when first read
+        else:
+            d["model"] = model
+        d.update(name=str(name), kind=kind, _branch=branch, method=method,
                  method_info=method_info,
                  method_choices=tuple(dict(c) for c in method_choices), status=status, message=message, nfev=nfev, njev=njev,
                  n_steps=n_steps, events=tuple(events), wall_time=wall_time,
@@ -259,7 +265,7 @@ class SimulationResult:
         lazy = self.__dict__.get("_lazy", {})
         if attr in lazy:
             f, n = lazy.pop(attr)
-            self.__dict__[attr] = _frozen(f(), (self.t.size, n))
+            self.__dict__[attr] = f() if n is None else _frozen(f(), (self.t.size, n))
             return self.__dict__[attr]
         if attr in _DEPRECATED:
             new = _DEPRECATED[attr]
@@ -542,6 +548,13 @@ class SimulationResult:
             if not uo and not up:
                 return ""
             return f"({uo or '1'})/({up})" if up else f"{uo} per unit of {p}"
+        pending = self.__dict__["_lazy"].get("model")
+        if pending is not None:
+            # a model still to be derived: what its producer gave (its tree and
+            # variables) tells the states' and branch variables' units
+            u = signal_unit(pending[0], name)
+            if u:
+                return u
         return signal_unit(self.model, name)
 
     @checked_arguments
