@@ -60,7 +60,7 @@ from ..core.reduction import source_values
 from ..core.system import System
 from ..core.classification import t as T_SYMBOL, variables
 from . import friction
-from .linear_modes import linear_modes
+from .linear_modes import affine_law, linear_modes
 from .result import SimulationResult, unit_of
 
 __all__ = ["simulate", "SimulationResult", "choose_method", "unit_of", "budget_error",
@@ -598,9 +598,11 @@ class _LinearEngine(_Engine):
             return
         values = {**s.values, **{k: v for k, v in self.params.items() if k in names}}
         values = {k: v for k, v in values.items() if k in names}
-        coulomb = {n: float(self.params.get(n, sp_.coulomb)) for n, sp_ in hybrid.specs.items()}
-        viscous = {n: float(self.params.get(f"{n}_viscous", sp_.viscous))
-                   for n, sp_ in hybrid.specs.items()}
+        laws = {n: affine_law(spec, self.params) for n, spec in hybrid.specs.items()}
+        if any(law is None for law in laws.values()):
+            return  # a slip law that is not d*Fc + Bv*U
+        coulomb = {n: fc for n, (fc, _) in laws.items()}
+        self.viscous = viscous = {n: bv for n, (_, bv) in laws.items()}
         self.modes = linear_modes(hybrid, values, self.inputs, coulomb, viscous)
         if self.modes is not None:
             base = self.modes.sets[frozenset()]
@@ -660,11 +662,9 @@ class _LinearEngine(_Engine):
     def friction_force(self, b, name, t, x):
         if name in b.mode.force:
             return b.mode.force[name](t, x)
-        spec = self.hybrid.specs[name]
         d = dict(b.key[1])[name]
         U = b.mode.velocity[name](t, x)
-        return d * self.modes.coulomb[name] + float(self._value(f"{name}_viscous",
-                                                                spec.viscous)) * U
+        return d * self.modes.coulomb[name] + self.viscous[name] * U  # (affine_law)
 
     def velocity(self, b, name, t, x):
         return b.mode.velocity[name](t, x)

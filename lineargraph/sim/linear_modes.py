@@ -25,11 +25,13 @@ path's to rounding.
 from itertools import combinations
 
 import numpy as np
+import sympy as sp
 
 from ..core.domains import DOMAINS
 from .._api import checked_arguments
 from ..exceptions import LineargraphError
 from ..numeric.fastpath import numeric_state_space
+from .friction import friction_law
 
 __all__ = ["MAX_ELEMENTS", "LinearModes", "linear_modes"]
 
@@ -80,6 +82,31 @@ class LinearModes:
 def _names(system, name):
     dom = DOMAINS[system.branch(name)[2]["domain"]]
     return dom.across_name(name), dom.through_name(name)
+
+
+def affine_law(spec, values):
+    """The Coulomb level and viscous coefficient ``(Fc, Bv)`` of the slip law
+    of ``spec`` (:func:`lineargraph.sim.friction.friction_law`, the one
+    place the law is written) with the numbers ``values`` (name to value:
+    the friction parameters ``<name>``, ``<name>_viscous``), when the law is
+    ``d*Fc + Bv*U`` in the direction ``d`` and the slip velocity ``U``;
+    None for a law that is not (Stribeck, smooth).
+
+    >>> from lineargraph.sim.friction import FrictionSpec
+    >>> affine_law(FrictionSpec("Ffr", 2.0, 3.0, 0.1), {"Ffr": 2.5})
+    (2.5, 0.1)
+    >>> affine_law(FrictionSpec("Ffr", 2.0, 3.0, 0.1, stribeck_velocity=0.01), {}) is None
+    True
+    """
+    U, d = sp.Dummy("U"), sp.Dummy("d")
+    n = spec.name
+    law = friction_law(spec, U, d).xreplace(
+        {sp.Symbol(n): sp.Float(values.get(n, spec.coulomb)),
+         sp.Symbol(f"{n}_viscous"): sp.Float(values.get(f"{n}_viscous", spec.viscous))})
+    fc, bv = law.diff(d), law.diff(U)
+    if fc.free_symbols or bv.free_symbols or sp.expand(law - fc * d - bv * U) != 0:
+        return None
+    return float(fc), float(bv)
 
 
 @checked_arguments
