@@ -181,6 +181,7 @@ def test_random_nonlinear_networks_satisfy_the_crosschecks_equations():
             _check(b, counts)
 
     run()
+    print(f"random nonlinear networks: {counts}")  # shown with -s
     n = counts["derived"] + counts["refused"]
     assert n >= N_NETWORKS
     # not vacuous: most networks are derived, and most derived ones are nonlinear
