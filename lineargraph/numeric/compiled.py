@@ -29,7 +29,8 @@ import numpy as np
 
 from .._api import checked_arguments
 
-__all__ = ["function_source", "function_from_source", "affine_from_parts"]
+__all__ = ["function_source", "function_from_source", "affine_from_parts", "linear_function",
+           "constant_function"]
 
 #: From this many states on, a constant matrix with at most :data:`SPARSE_DENSITY`
 #: of its entries nonzero is multiplied as a sparse (CSR) matrix
@@ -95,6 +96,11 @@ def function_source(fn):
     """
     if getattr(fn, "zeros", None) is not None:  # a function of no expressions: zeros
         return {"zeros": [int(n) for n in fn.zeros]}
+    if getattr(fn, "linear", None) is not None:  # linear_function: its matrix and offset
+        C, d = fn.linear
+        return {"linear": [C.tolist(), d.tolist()]}
+    if getattr(fn, "constant", None) is not None:  # constant_function
+        return {"constant": fn.constant.tolist()}
     wrap = "float_array" if hasattr(fn, "raw") else "none"
     raw = getattr(fn, "raw", fn)
     code = getattr(raw, "__code__", None)
@@ -145,6 +151,10 @@ def function_from_source(data):
     >>> function_from_source(d)(3.0)
     array([3., 9.])
     """
+    if "linear" in data:
+        return linear_function(*data["linear"])
+    if "constant" in data:
+        return constant_function(data["constant"])
     if "zeros" in data:
         shape = tuple(data["zeros"])
 
@@ -165,6 +175,35 @@ def function_from_source(data):
         return float_array_function(raw, data.get("doc", ""))
     raw.__doc__ = data.get("doc", "")
     return raw
+
+
+def linear_function(C, d):
+    """``f(t, x, p=()) = C @ x + d`` (rows of branch variables of a linear
+    mode, a map between two modes' states); ``f.linear`` keeps ``(C, d)``,
+    what the cache of generated code stores of it.
+
+    >>> f = linear_function([[2.0, 0.0]], [1.0])
+    >>> f(0.0, np.array([3.0, 5.0])), function_from_source(function_source(f))(0.0, [3.0, 5.0])
+    (array([7.]), array([7.]))
+    """
+    C = np.atleast_2d(np.asarray(C, dtype=float))
+    d = np.asarray(d, dtype=float).reshape(C.shape[0])
+
+    def f(t, x, p=()):
+        return C @ np.asarray(x, dtype=float) + d
+    f.linear = (C, d)
+    return f
+
+
+def constant_function(u):
+    """``u(t)``: the constant vector ``u`` (a copy at each call); ``f.constant``
+    keeps it, what the cache of generated code stores of it."""
+    u = np.asarray(u, dtype=float)
+
+    def f(t):
+        return u.copy()
+    f.constant = u
+    return f
 
 
 def affine_function(A, b0, idx, bf):

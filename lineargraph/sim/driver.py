@@ -44,22 +44,25 @@ import numbers
 import time
 
 import numpy as np
-import scipy
 import sympy as sp
 from scipy import optimize
 
 from ..numeric import cache
-from ..numeric.codegen import function_source, generate
+from ..numeric.codegen import affine_rhs, function_source, generate
+from ..numeric.compiled import constant_function, linear_function
 from ..numeric.lti import LTI
 from .._api import check_kwargs, checked_arguments
 from ..core.parameters import resolve_parameters
-from ..exceptions import ArgumentError, ModelError, ParameterError, SimulationError
+from ..exceptions import (ArgumentError, LineargraphError, ModelError, ParameterError,
+                          SimulationError)
 from ..core.parsing import to_expr
 from ..core.model import StateModel
+from ..core.reduction import source_values
 from ..core.system import System
-from ..core.classification import t as T_SYMBOL
+from ..core.classification import t as T_SYMBOL, variables
 from . import friction
-from .result import SimulationResult, unit_of
+from .linear_modes import affine_law, linear_modes
+from .result import SimulationResult, signal_unit, unit_of
 # the integration loop, sympy-free (a cache hit runs it alone); its names are the driver's too
 from .stepping import (MAX_POINTS, STABILITY_HELD,  # noqa: F401
                        STEPS_LEFT_TO_SWITCH, STIFFNESS_CHECK_STEPS, Binding, CodeEngine, Modes,
@@ -358,6 +361,233 @@ class _Engine(Modes):
 
     def _trans(self, name):
         return self.hybrid.system.branch(name)[2]["domain"] == "translational"
+
+
+class _NumericBase:
+    """What the driver reads of the base model on the numeric route: names
+    and values, no expressions (the symbolic model is derived only when a
+    result asks for it)."""
+
+    def __init__(self, name, states, inputs, parameters, values, input_values, rules):
+        self.name = name
+        self.states = tuple(sp.Symbol(s) for s in states)
+        self.inputs = tuple(sp.Symbol(u) for u in inputs)
+        self.parameters = tuple(sp.Symbol(p) for p in sorted(parameters))
+        self.values = values
+        self.input_values = input_values
+        self.rules = rules
+        self.outputs = ()
+
+    @property
+    def order(self):
+        return len(self.states)
+
+
+class _AffineBound:
+    """A linear mode's bound functions: ``rhs = A @ x + b`` (the generated
+    code's :func:`~lineargraph.numeric.codegen.affine_rhs`), its constant
+    Jacobian, the constant inputs (``u``; ``_ufun`` for :func:`code_entry`)."""
+
+    affine = True
+
+    def __init__(self, A, b, u):
+        self.jac_matrix = A
+        self.rhs = affine_rhs(A, b, "dx/dt(t, x) = A @ x + b (values bound)")
+        self.u = self._ufun = constant_function(u)
+
+    def jac(self, t, x):
+        return self.jac_matrix.copy()
+
+
+class _LinearEngine(_Engine):
+    """The engine of a system with friction whose modes are all linear,
+    with every parameter and input a number (:mod:`lineargraph.sim.linear_modes`):
+    each mode's matrices from the numeric fast path, no sympy elimination
+    and no generated code; its rows (sliding velocities, constraint forces,
+    maps between modes) are :func:`~lineargraph.numeric.compiled.linear_function`,
+    so that :func:`code_entry` caches a run as it caches a symbolic one.
+    Built by :func:`_linear_engine`, which says when it applies; the
+    results are those of :class:`_Engine` to rounding, and a result's model
+    and branch variables come from the symbolic path when they are read."""
+
+    def __init__(self, system, hybrid, params, inputs, backend):
+        self.backend = backend
+        self.transform = None
+        self.hybrid = hybrid
+        self.given = (params, inputs)
+        s = system
+        friction_params = set(hybrid.parameter_values()) - {f"{n}_dir" for n in hybrid.specs}
+        names = set(s.parameter_names())
+        base_inputs = [u for u in s.input_names() if u not in hybrid.specs]
+        self.base = _NumericBase(
+            s.name, (), base_inputs, names,
+            {k: v for k, v in s.values.items() if k not in set(s.input_names())},
+            source_values(s, base_inputs, s.values), s.parameter_rules())
+        self.gen = {}
+        self.param_names = names | friction_params
+        self.input_names = list(base_inputs)
+        self.signal_params = set()
+        self.params, self.inputs = self._split(params, inputs)
+        self._bindings = {}
+        self._maps = {}
+        self._symbolic = None
+        self.setup_time = 0.0
+        self.modes = None
+        self.roles = {}
+        self.samplings = {}
+        if not all(isinstance(v, numbers.Real) and not isinstance(v, bool)
+                   for v in self.inputs.values()):
+            return  # an input varies (or is a function): not covered
+        if not all(isinstance(v, numbers.Real) and not isinstance(v, bool)
+                   for v in self.params.values()):
+            return
+        values = {**s.values, **{k: v for k, v in self.params.items() if k in names}}
+        values = {k: v for k, v in values.items() if k in names}
+        laws = {n: affine_law(spec, self.params) for n, spec in hybrid.specs.items()}
+        if any(law is None for law in laws.values()):
+            return  # a slip law that is not d*Fc + Bv*U
+        coulomb = {n: fc for n, (fc, _) in laws.items()}
+        self.viscous = viscous = {n: bv for n, (_, bv) in laws.items()}
+        self.modes = linear_modes(hybrid, values, self.inputs, coulomb, viscous)
+        if self.modes is None:
+            return
+        base = self.modes.sets[frozenset()]
+        self.base.states = tuple(sp.Symbol(x) for x in base.states)
+        self.base.inputs = tuple(sp.Symbol(u) for u in self.modes.input_names)
+        # what the integration loop reads (stepping.run), as _Engine sets it
+        self.state_names = tuple(base.states)
+        self.output_names = ()
+        self.name = s.name
+        self.switching = list(hybrid.hybrid)
+        self.has_modes = True
+        self.model = None
+        self.model_loader = lambda: self.symbolic().model
+        tree = s.normal_tree()
+        probe = _UnitsOf(tree, variables(s, tree))
+        self.units = {n: signal_unit(probe, n) for n in self.state_names + tuple(base_inputs)}
+
+    def _new_binding(self, key):
+        stuck, dirs = key
+        m = self.modes.sets[stuck]
+        dfc = self.modes.dfc(stuck, dirs)
+        bound = _AffineBound(m.A, m.b(dfc), self.modes.input_vector)
+        b = Binding(_LinearMode(m, dfc), key, bound, [])
+        self._bindings[key] = b
+        self.roles[(key, "u")] = bound
+        dmap = dict(dirs)
+        specs = []  # as _Engine._new_binding: (role, direction, label, element, kind, level)
+        for name in self.hybrid.hybrid:
+            if name in stuck:
+                continue
+            self.roles[(key, f"velocity:{name}")] = linear_function(
+                *m.row(self._names(name)[0], dfc))
+            specs.append((f"velocity:{name}", -dmap[name], f"{name} stops", name, "stop", 0.0))
+        for name in sorted(stuck):
+            fs = self.static(name)
+            self.roles[(key, f"force:{name}")] = linear_function(*m.row(self._names(name)[1], dfc))
+            specs.append((f"force:{name}", +1, f"{name} breaks away (+)", name, "break+", fs))
+            specs.append((f"force:{name}", -1, f"{name} breaks away (-)", name, "break-", fs))
+        b.event_specs = specs
+        b.events = [(event_function(self._role(b, role), kind, level), direction, label, name,
+                     kind) for role, direction, label, name, kind, level in specs]
+        return b
+
+    def _role(self, b, role):
+        return self.roles[(b.key, role)]
+
+    def _names(self, name):
+        """The across and through variables of friction element ``name``."""
+        return (f"{self.hybrid._across_prefix(name)}_{name}",
+                f"{self.hybrid._through_prefix(name)}_{name}")
+
+    def mapper(self, src, dst):
+        k = (src.key, dst.key)
+        if k not in self._maps:
+            sm, dm = src.mode.matrices, dst.mode.matrices
+            if sm is dm:
+                self._maps[k] = lambda t, x: np.array(x, dtype=float)
+                self.roles[k] = None  # the identity (code_entry)
+            else:
+                P = np.zeros((len(dm.states), len(sm.states)))
+                q = np.zeros(len(dm.states))
+                for i, s in enumerate(dm.states):
+                    if s in sm.states:
+                        P[i, sm.states.index(s)] = 1.0
+                    else:
+                        P[i], q[i] = sm.row(s, src.mode.dfc)
+                self._maps[k] = self.roles[k] = linear_function(P, q)
+        return self._maps[k]
+
+    def friction_force(self, b, name, t, x):
+        if name in b.mode.force_names:
+            return float(self._role(b, f"force:{name}")(t, x)[0])
+        d = dict(b.key[1])[name]
+        U = float(self._role(b, f"velocity:{name}")(t, x)[0])
+        return d * self.modes.coulomb[name] + self.viscous[name] * U  # (affine_law)
+
+    def velocity(self, b, name):
+        return self._role(b, f"velocity:{name}")
+
+    def input_function(self, b):
+        return b.bound.u
+
+    def symbolic(self):
+        """The symbolic engine of the same run (derived when first asked)."""
+        if self._symbolic is None:
+            self._symbolic = _Engine(self.hybrid.system, None, *self.given, self.backend)
+        return self._symbolic
+
+    def branch_function(self, b, name):
+        sym = self.symbolic()  # (the same states in each mode as the matrices')
+        return sym.branch_function(sym.binding(*b.key), name)
+
+
+class _UnitsOf:
+    """What :func:`~lineargraph.sim.result.signal_unit` reads of a model:
+    its tree and variables (no expressions)."""
+
+    def __init__(self, tree, variables):
+        self.tree, self.variables = tree, variables
+
+
+class _LinearMode:
+    """A linear mode: its matrices, the sliding directions' ``d*Fc``, the
+    names of the stuck elements (whose force rows it has)."""
+
+    def __init__(self, matrices, dfc):
+        self.matrices = matrices
+        self.dfc = dfc
+        self.force_names = frozenset(matrices.stuck)
+
+
+#: ``simulate`` builds the modes of a linear system with friction as
+#: matrices where :func:`_linear_engine` covers it (no symbolic derivation,
+#: no generated code); False: always the symbolic path (whose derived modes
+#: the persistent cache, :mod:`lineargraph.numeric.cache`, holds)
+LINEAR_MODES = True
+
+
+def _linear_engine(model, outputs, params, inputs, backend):
+    """The :class:`_LinearEngine` of a run, or None where it does not apply:
+    anything but a System with friction elements, outputs, another backend,
+    an input or parameter that is not a number, a mode that is not linear
+    (a Stribeck or smooth law, a nonlinear element, a modulated two-port),
+    or anything the fast path does not derive."""
+    if (not LINEAR_MODES or type(model) is not System or outputs or backend != "numpy"
+            or not any(el.friction is not None for el in model.elements.values())):
+        return None
+    if params is not None and not hasattr(params, "items"):
+        return None
+    try:
+        specs = friction.elements(model)
+        hybrid = model.cached(("hybrid", None, ()), lambda: friction.HybridModel(
+            model, transform=None, outputs=None))
+        if hybrid.smooth or not hybrid.hybrid:
+            return None
+        eng = _LinearEngine(model, hybrid, params, inputs, backend)
+    except LineargraphError:  # the symbolic engine says what is wrong
+        return None
+    return eng if eng.modes is not None and specs else None
 
 
 def _is_controlled(obj):
@@ -751,7 +981,9 @@ def simulate(model, t_end, x0=None, inputs=None, params=None, *, outputs=None, m
         model = model.to_state_model()
 
     def fresh():
-        return _Engine(model, outputs, params, inputs, backend)
+        # a linear system with friction and numbers: its modes as matrices
+        return _linear_engine(model, outputs, params, inputs, backend) or _Engine(
+            model, outputs, params, inputs, backend)
 
     k = run_key(model, outputs, params, inputs, backend)
     if k is not None:

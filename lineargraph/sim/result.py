@@ -37,7 +37,7 @@ from .._api import Names, checked_arguments, require_extra
 from ..exceptions import AnalysisError, SimulationError
 from ..numeric import metrics as _metrics
 
-__all__ = ["SimulationResult", "unit_of", "step_info"]
+__all__ = ["SimulationResult", "signal_unit", "step_info", "unit_of"]
 
 
 def _lower(module):
@@ -84,6 +84,43 @@ def unit_of(name: str) -> str:
     if "_" in name and name.isidentifier():
         pre = name.split("_", 1)[0]
         return _unit_table().get(pre, "")
+    return ""
+
+
+def signal_unit(model: Any, name: str) -> str:
+    """The SI unit of the signal ``name`` of ``model`` (a
+    :class:`~lineargraph.StateModel`, or None): a tracked state's or a
+    nonlinear storage element's energy variable from its branch (their
+    names do not tell it: ``V_tank`` is a volume, not a voltage), a branch
+    variable from its name (:func:`unit_of`), an input from the source it
+    is the value of; ``""`` when unknown.  The one rule used by
+    :meth:`SimulationResult.unit` and the exporters' descriptions.
+
+    Examples
+    --------
+    >>> import lineargraph as lg
+    >>> s = lg.System(); s.flow_source("Qs", "p"); s.nonlinear_tank("tank", "p", pressure="c*V**2")
+    >>> m = s.state_model()
+    >>> signal_unit(m, "V_tank"), signal_unit(m, "P_tank"), signal_unit(m, "Qs"), unit_of("V_tank")
+    ('m^3', 'Pa', 'm^3/s', 'V')
+    """
+    name = str(name)
+    v = getattr(model, "variables", None)
+    if v is not None and getattr(model, "tree", None) is not None:
+        named = {x.name: (b, "T") for x, b in v.tracked}
+        named.update({x.name: (b, model.tree.etypes[b].value) for b, x in v.energy.items()})
+        if name in named:
+            b, etype = named[name]
+            letter = v.across[b].name[: -len(b) - 1]
+            domain = next(d.name for d in _lower("lineargraph.core.domains").DOMAINS.values()
+                          if d.across_letter == letter)
+            return _lower("lineargraph.core.quantities").energy_unit(domain, etype)
+    u = unit_of(name)
+    if u or getattr(model, "observed", None) is None:
+        return u
+    for k, e in model.observed.items():  # V_Vs: Vs -> the source's unit
+        if str(e) == name and unit_of(k):
+            return unit_of(k)
     return ""
 
 
@@ -163,7 +200,8 @@ class SimulationResult:
         ``"impulse"`` or ``"sensitivity"``.
     model : StateModel or None
         The model whose states are reported (for a system with friction:
-        the all-sliding mode), when the producer had one.
+        the all-sliding mode), when the producer had one (a producer may
+        give a function that returns it, called when it is first read).
     method : str or None
         The integration method (``"RK45"`` ...) or how the result was
         computed exactly (``"zoh-dense"``, ``"zoh-sparse"``, ``"expm"``).
@@ -534,34 +572,7 @@ class SimulationResult:
         units = self.__dict__.get("_units") or {}
         if name in units:
             return units[name]
-        u = self._named_state_unit(name)
-        if u is not None:
-            return u
-        u = unit_of(name)
-        if u or self.model is None:
-            return u
-        for k, e in self.model.observed.items():  # V_Vs: Vs -> the source's unit
-            if str(e) == name and unit_of(k):
-                return unit_of(k)
-        return ""
-
-    def _named_state_unit(self, name):
-        """The unit of a tracked state or a nonlinear storage element's
-        energy variable of the model (None for another name): their names
-        do not tell it (``V_tank`` is a volume, ``q_C`` a charge)."""
-        v = getattr(self.model, "variables", None)
-        if v is None:
-            return None
-        named = {x.name: (b, "T") for x, b in v.tracked}
-        named.update({x.name: (b, self.model.tree.etypes[b].value)
-                      for b, x in v.energy.items()})
-        if name not in named:
-            return None
-        b, etype = named[name]
-        letter = v.across[b].name[: -len(b) - 1]
-        domain = next(d.name for d in _lower("lineargraph.core.domains").DOMAINS.values()
-                      if d.across_letter == letter)
-        return _lower("lineargraph.core.quantities").energy_unit(domain, etype)
+        return signal_unit(self.model, name)
 
     @checked_arguments
     def label(self, name: str) -> str:

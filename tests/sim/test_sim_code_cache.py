@@ -29,14 +29,14 @@ def on(monkeypatch, tmp_path):
 
 @pytest.fixture
 def engines(monkeypatch):
-    """The symbolic engines made (a hit makes none)."""
+    """The engines made that derive or build modes (a hit makes none): the
+    symbolic engine, or the matrix route's (a linear system with friction)."""
     made = []
-    real = driver._Engine.__init__
-
-    def counted(self, *a, **k):
-        made.append(1)
-        real(self, *a, **k)
-    monkeypatch.setattr(driver._Engine, "__init__", counted)
+    for cls in (driver._Engine, driver._LinearEngine):
+        def counted(self, *a, real=cls.__init__, **k):
+            made.append(1)
+            real(self, *a, **k)
+        monkeypatch.setattr(cls, "__init__", counted)
     return made
 
 
