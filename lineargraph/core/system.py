@@ -265,6 +265,46 @@ def _claims(name, kind, branches, data):
     return out
 
 
+def _holders(entry):
+    """The owners of a name-index entry (``System._names``, ``_params``), in
+    the order they came: none, one (the entry is its name) or several."""
+    return () if entry is None else (entry,) if isinstance(entry, str) else tuple(entry)
+
+
+def _claimed(stored):
+    """The claims ``(name, role, phrase)`` of an entry of ``System._claims``
+    (``(kind, name1, role1, phrase1, ...)``)."""
+    return zip(stored[1::3], stored[2::3], stored[3::3])
+
+
+def _hold(index, name, owner):
+    """Record ``owner`` as a holder of ``name`` in ``index``."""
+    held = index.get(name)
+    if held is None:
+        index[name] = owner
+    elif isinstance(held, str):
+        if held != owner:
+            index[name] = {held: None, owner: None}
+    else:
+        held[owner] = None
+
+
+def _release(index, name, owner):
+    """Drop ``owner`` from the holders of ``name`` in ``index``."""
+    held = index.get(name)
+    if held is None:
+        return
+    if isinstance(held, str):
+        if held == owner:
+            del index[name]
+        return
+    held.pop(owner, None)
+    if len(held) == 1:
+        index[name] = next(iter(held))
+    elif not held:
+        del index[name]
+
+
 #: The roles a modulus or storage-law symbol may share a name with: it is a
 #: parameter, a state (tracked, or a nonlinear storage element's) or an input.
 _MODULUS_SHARES = {"modulus", "parameter", "state", "input"}
@@ -505,12 +545,16 @@ class System:
         self._branch_keys: dict[str, tuple[str, ...]] = {}
         self._ends: dict[str, tuple[Node, Node]] = {}
         # the name index (kept by _register, remove, set_values, set_friction): every
-        # name the model uses -> {owner element: ((role, phrase), ...)}, parameter
-        # symbols apart (name -> {owner: phrase}: they may be shared), and element ->
-        # (kind, its claims ((name, role, phrase), ...)); see _check_claims
-        self._names: dict[str, dict[str, list[tuple[str, str]]]] = {}
-        self._params: dict[str, dict[str, str]] = {}
-        self._claims: dict[str, tuple[str, list[tuple[str, str, str]]]] = {}
+        # name the model uses -> its holders, parameter symbols apart (they may be
+        # shared), and element -> (kind, its claims ((name, role, phrase), ...)); see
+        # _check_claims.  A holder entry is the owner's name when one element holds the
+        # name (nearly always: no per-name container), else a dict of the owners in
+        # the order they came (values unused); an owner's roles and phrases for a name
+        # are read from its claims (_hold, _release, _holders, _roles)
+        self._names: dict[str, str | dict[str, None]] = {}
+        self._params: dict[str, str | dict[str, None]] = {}
+        # (claims stored flat: (kind, name1, role1, phrase1, name2, ...), see _claimed)
+        self._claims: dict[str, tuple[str, ...]] = {}
         self._values: dict[str, float] = {}
         self.grounds: set[Node] = set()
         self.keep_in_tree: list[str] = []
@@ -620,8 +664,8 @@ class System:
             new.graph.graph["groups"] = _groups_copy(new.graph.graph["groups"])
         new._branch_keys = dict(self._branch_keys)
         new._ends = dict(self._ends)
-        new._names = {k: dict(v) for k, v in self._names.items()}
-        new._params = {k: dict(v) for k, v in self._params.items()}
+        new._names = {k: v if isinstance(v, str) else dict(v) for k, v in self._names.items()}
+        new._params = {k: v if isinstance(v, str) else dict(v) for k, v in self._params.items()}
         new._claims = dict(self._claims)
         new._values = dict(self._values)
         new.grounds = set(self.grounds)
@@ -738,13 +782,13 @@ class System:
             if len(new) == 1 and name not in self._names and name not in self._params:
                 continue  # one claim and no other holder: nothing to clash with
             new.sort(key=lambda c: c[0] == "name")  # report the symbol before the name
-            sharing = self._params.get(name, {})
-            others = [(o, r) for o, rs in self._names.get(name, {}).items() if o != owner
-                      for r in rs]
+            sharing = _holders(self._params.get(name))
+            others = [(o, r) for o in _holders(self._names.get(name)) if o != owner
+                      for r in self._roles(o, name, False)]
             # the index holds compatible claims: one representative parameter holder will do
             rep = next((o for o in sharing if o != owner), None)
             if rep is not None:
-                others.append((rep, ("parameter", sharing[rep])))
+                others.append((rep, self._roles(rep, name, True)[0]))
             others.sort(key=lambda c: c[1][0] == "name")
             entries = [(owner, r) for r in new] + others
             params = {o for o, (role, _) in entries if role == "parameter"} | {
@@ -764,21 +808,18 @@ class System:
     def _set_claims(self, owner, kind, claims):
         """Replace the claims of element ``owner`` of kind ``kind`` in the
         name index (no claims: drop the element from it)."""
-        for name, role, _ in self._claims.pop(owner, (None, ()))[1]:
-            index = self._params if role == "parameter" else self._names
-            held = index.get(name)
-            if held is not None:
-                held.pop(owner, None)
-                if not held:
-                    del index[name]
+        for name, role, _ in _claimed(self._claims.pop(owner, ())):
+            _release(self._params if role == "parameter" else self._names, name, owner)
         if claims:
-            self._claims[owner] = (kind, tuple(claims))
-            for name, role, phrase in claims:
-                if role == "parameter":
-                    self._params.setdefault(name, {})[owner] = phrase
-                else:
-                    held = self._names.setdefault(name, {})
-                    held[owner] = held.get(owner, ()) + ((role, phrase),)
+            self._claims[owner] = (kind, *(x for c in claims for x in c))
+            for name, role, _ in claims:
+                _hold(self._params if role == "parameter" else self._names, name, owner)
+
+    def _roles(self, owner, name, parameter):
+        """The ``(role, phrase)`` claims of ``owner`` on ``name`` in the name
+        index: its parameter claims (``parameter``), or the others."""
+        return tuple((role, phrase) for n, role, phrase in _claimed(self._claims[owner])
+                     if n == name and (role == "parameter") == parameter)
 
     def _reclaim(self, owner, **data):
         """Check and record the claims of element ``owner`` after a change
@@ -2343,7 +2384,7 @@ class _Inclusion:
         for k in sorted(sub.parameter_names() - self.rename.keys()):
             new = self.name(k)
             if new in outer._params:
-                owner = next(iter(outer._params[new]))
+                owner = _holders(outer._params[new])[0]
                 raise ElementError(f"{self.where}: the subsystem's parameter {k!r} would be "
                                    f"{new!r}, already a parameter of element {owner!r} (choose "
                                    f"another prefix, or share it with rename={{{k!r}: {new!r}}})")
