@@ -57,6 +57,7 @@ from ..core.parameters import check_not_singular, resolve_parameters
 from ..core.system import System
 from ..exceptions import ArgumentError, ModelError, ParameterError
 from ..core.tree import gc_paused
+from .graph_arrays import _CODE, BranchArrays, state_rows, tree_and_laws
 from .lti import LTI
 
 __all__ = ["numeric_state_space", "DENSE_LIMIT", "DENSE_BLOCK"]
@@ -159,19 +160,83 @@ def _numeric_state_space(system, outputs, params, keep_in_tree, keep_in_links, s
             f"system {system.name!r}: tracked state {next(iter(system.tracked))} "
             "(System.track): the numeric fast path derives the normal tree's states only; use "
             "System.state_model (and LTI.from_model when it is linear)")
-    for el in system.elements.values():
-        if el.modulated:
-            raise ModelError(
-                f"element {el.name!r} is a modulated two-port (its modulus depends on states "
-                "or inputs); the numeric fast path handles linear systems only (use "
-                "System.state_model and linearize it)")
+    if any(d.get("modulated") for _, _, d in system.graph.edges(data=True)):
+        for el in system.elements.values():
+            if el.modulated:
+                raise ModelError(
+                    f"element {el.name!r} is a modulated two-port (its modulus depends on "
+                    "states or inputs); the numeric fast path handles linear systems only (use "
+                    "System.state_model and linearize it)")
     vals = resolve_parameters(sorted(system.parameter_names()), system.values, params,
                               where=f"system {system.name!r}", also=system.input_names(),
                               allow_missing=True, rules=system.parameter_rules())
     if sparse not in (None, True, False):
         raise ParameterError(f"sparse must be None, True or False, got {sparse!r}")
+    out_names = tuple(str(o) for o in outputs) if outputs is not None else ()
+    rows = None
+    requests = (system.keep_in_tree if keep_in_tree is None else keep_in_tree,
+                system.keep_in_links if keep_in_links is None else keep_in_links)
+    if not any(len(r) for r in requests):  # the arrays (graph_arrays): the same tree and laws, no objects
+        rows = _array_rows(system, vals, out_names)
+    if rows is None:
+        rows = _dict_rows(system, vals, keep_in_tree, keep_in_links, out_names)
+    return _assemble(system, *rows, out_names, vals, params, sparse)
+
+
+def _array_rows(system, vals, out_names):
+    """The rows of :func:`_dict_rows` from the arrays of
+    :mod:`lineargraph.numeric.graph_arrays` (no tree requests), or None where
+    they leave the system to the reference path."""
+    system.validate()
+    ba = BranchArrays(system)
+    laws = tree_and_laws(system, ba, vals)
+    if laws is None:
+        return None
+    index = {b: i for i, b in enumerate(ba.keys)}
+    src = [ba.keys[i] for i in np.flatnonzero(
+        (ba.etype == _CODE[EnergyType.ACROSS_SOURCE])
+        | (ba.etype == _CODE[EnergyType.THROUGH_SOURCE]))]
+    wanted = [(w, index[b]) for w, b in _output_targets(system, ba.keys, src, out_names)]
+    arrays = state_rows(ba, *laws, wanted)
+    if arrays is None:
+        return None
+    st, sr, dp, H, G, C = arrays
+    keys = ba.keys
+    return ([keys[i] for i in st], [keys[i] for i in sr], [keys[i] for i in dp],
+            {keys[i]: keys[i] for i in dp}, H, G, C)
+
+
+def _output_targets(system, order, src, out_names):
+    """``(which, branch)`` of every output name: ``"a"``/``"f"`` for a branch
+    variable, ``"u"`` for an input (``src``: the source branches)."""
+    if not out_names:
+        return []
+    lookup = {}
+    for b in order:
+        dom = DOMAINS[system.branch(b)[2]["domain"]]
+        lookup[dom.across_name(b)] = ("a", b)
+        lookup[dom.through_name(b)] = ("f", b)
+    for b in src:
+        lookup.setdefault(system.branch(b)[2]["element"], ("u", b))
+    out = []
+    for o in out_names:
+        if o not in lookup:
+            raise ModelError(
+                f"output {o!r}: the numeric fast path takes names of branch variables, states "
+                "or inputs (e.g. " + ", ".join(list(lookup)[:4]) + " ...)"
+            )
+        out.append(lookup[o])
+    return out
+
+
+def _dict_rows(system, vals, keep_in_tree, keep_in_links, out_names):
+    """The reference path: the normal tree (:func:`lineargraph.core.tree.normal_tree`)
+    and the causal equations (:func:`lineargraph.core.formulation.causal_equations`)
+    substituted in dependency order, each unknown a dict of columns.  Returns
+    ``(states, sources, dependent, owner, H, G, C)`` as :func:`_assemble` takes
+    them (``owner``: dependent storage branch -> its element)."""
     tree = system.normal_tree(keep_in_tree, keep_in_links)
-    et, ends = tree.etypes, tree.ends
+    et = tree.etypes
     in_tree = tree.tree_set
     order = sorted(et, key={b: i for i, b in enumerate(system.branches)}.get)
 
@@ -277,76 +342,71 @@ def _numeric_state_space(system, outputs, params, keep_in_tree, keep_in_links, s
         for b, row in zip(block, _solve_loop(M, Rhs, what)):
             R[b] = {used[j]: v for j, v in row.items()}
 
-    # assemble: h = Hx x + Hu u + HD D
-    def to_matrix(row_dicts, ncols, offset=0):
-        r, c, v = [], [], []
-        for i, row in enumerate(row_dicts):
-            for k, val in row.items():
-                if offset <= k < offset + ncols and val != 0.0:
-                    r.append(i)
-                    c.append(k - offset)
-                    v.append(val)
-        return sps.csr_matrix((v, (r, c)), shape=(len(row_dicts), ncols))
+    K = nx + nu + nD
+    H = _to_matrix([resolve(state_eq[b]) for b in states], K)
+    G = _to_matrix([resolve(expand(energy[b])) for b in dep], K)
+    crows = []
+    for which, b in _output_targets(system, order, src, out_names):
+        crows.append({ucol[b]: 1.0} if which == "u" else
+                     resolve(across(b) if which == "a" else through(b)))
+    return list(states), src, dep, owner, H, G, _to_matrix(crows, K)
 
-    H = [resolve(state_eq[b]) for b in states]
-    Hx, Hu, HD = to_matrix(H, nx), to_matrix(H, nu, nx), to_matrix(H, nD, nx + nu)
+
+def _to_matrix(row_dicts, ncols):
+    """Rows ``{column: value}`` as a CSR matrix (exact zeros left out)."""
+    r, c, v = [], [], []
+    for i, row in enumerate(row_dicts):
+        for k, val in row.items():
+            if val != 0.0:
+                r.append(i)
+                c.append(k)
+                v.append(val)
+    return sps.csr_matrix((v, (r, c)), shape=(len(row_dicts), ncols))
+
+
+def _assemble(system, states, src, dep, owner, H, G, C, out_names, vals, params, sparse):
+    """The LTI from the state rows ``H``, the dependent storage's energy rows
+    ``G`` and the output rows ``C``, all over ``[states, inputs, D]``."""
+    nx, nu, nD = len(states), len(src), len(dep)
+    Hx, Hu, HD = H[:, :nx], H[:, nx:nx + nu], H[:, nx + nu:]
     A, B = Hx, Hu
     Dx = Du = None
     if nD:
         # energy variables of the dependent storage as functions of x and u
-        Grows = []
-        for b in dep:
-            g = resolve(expand(energy[b]))
-            scale = max((abs(v) for v in g.values()), default=0.0)
-            if any(k >= nx + nu and abs(v) > _TOL * max(scale, 1.0) for k, v in g.items()):
+        G = G.tocsr()
+        for i, b in enumerate(dep):
+            g = G.data[G.indptr[i]:G.indptr[i + 1]]
+            k = G.indices[G.indptr[i]:G.indptr[i + 1]]
+            scale = np.abs(g).max() if g.size else 0.0
+            if np.any((k >= nx + nu) & (np.abs(g) > _TOL * max(scale, 1.0))):
                 raise higher_index_error(owner[b])
-            Grows.append(g)
-        Gx, Gu = to_matrix(Grows, nx), to_matrix(Grows, nu, nx)
+        Gx, Gu = G[:, :nx].tocsr(), G[:, nx:nx + nu].tocsr()
         # D = Gx x' + Gu u' and x' = Hx x + Hu u + HD D, so
         # (I - HD Gx) x' = Hx x + Hu u + HD Gu u'.  Solving this (rather than
         # forming Hx + HD (I - Gx HD)^-1 Gx Hx) avoids the cancellation of
         # large terms when the reflected storage dwarfs the state's own.
-        A, B, Bud = _solve_push_through(HD, Gx, Hx, Hu, (HD @ Gu).tocsr(), dep, owner)
+        A, B, Bud = _solve_push_through(HD.tocsr(), Gx, Hx.tocsr(), Hu.tocsr(),
+                                        (HD @ Gu).tocsr(), dep, owner)
         big = np.abs(Bud) > _TOL * max(1.0, abs(B).max() if B.nnz else 1.0)
         if np.any(big):
             i, j = np.argwhere(big)[0]
-            u = system.graph.edges[(*ends[src[j]], src[j])]["element"]
-            raise input_derivative_error(_name(system, states[i], et), u, [owner[b] for b in dep])
+            u = system.branch(src[j])[2]["element"]
+            raise input_derivative_error(_name(system, states[i]), u, [owner[b] for b in dep])
         Dx = (Gx @ A).tocsr()
         Du = (Gx @ B).tocsr()
         Dud = Gx @ Bud + Gu.toarray()
 
     # outputs
-    out_names = tuple(str(o) for o in outputs) if outputs is not None else ()
-    Crows = []
     if out_names:
-        lookup = {}
-        for b in order:
-            dom = DOMAINS[system.branch(b)[2]["domain"]]
-            lookup[dom.across_name(b)] = ("a", b)
-            lookup[dom.through_name(b)] = ("f", b)
-        for b in src:
-            lookup.setdefault(system.graph.edges[(*ends[b], b)]["element"], ("u", b))
-        for o in out_names:
-            if o not in lookup:
-                raise ModelError(
-                    f"output {o!r}: the numeric fast path takes names of branch variables, states "
-                    "or inputs (e.g. " + ", ".join(list(lookup)[:4]) + " ...)"
-                )
-            which, b = lookup[o]
-            if which == "u":
-                Crows.append({ucol[b]: 1.0})
-            else:
-                Crows.append(resolve(across(b) if which == "a" else through(b)))
         if nD:
-            Crows_D = to_matrix(Crows, nD, nx + nu)
-            Cx = (to_matrix(Crows, nx) + Crows_D @ Dx).tocsr()
-            Cu = (to_matrix(Crows, nu, nx) + Crows_D @ Du).tocsr()
+            Crows_D = C[:, nx + nu:]
+            Cx = (C[:, :nx] + Crows_D @ Dx).tocsr()
+            Cu = (C[:, nx:nx + nu] + Crows_D @ Du).tocsr()
             if np.any(np.abs(Crows_D @ Dud) > _TOL):
                 raise ModelError("an output needs the derivative of an input (dependent storage "
                                  "driven directly by a source)")
         else:
-            Cx, Cu = to_matrix(Crows, nx), to_matrix(Crows, nu, nx)
+            Cx, Cu = C[:, :nx], C[:, nx:nx + nu]
     else:
         Cx, Cu = sps.csr_matrix((0, nx)), sps.csr_matrix((0, nu))
 
@@ -356,10 +416,10 @@ def _numeric_state_space(system, outputs, params, keep_in_tree, keep_in_links, s
         M.eliminate_zeros()
     if not use_sparse:
         mats = [M.toarray() for M in mats]
-    inputs = tuple(system.graph.edges[(*ends[b], b)]["element"] for b in src)
+    inputs = tuple(system.branch(b)[2]["element"] for b in src)
     used = {k: v for k, v in vals.items() if k not in set(inputs)}
-    return LTI(*mats, tuple(_name(system, b, et) for b in states), inputs, out_names,
-               state_branches=states, values=used,
+    return LTI(*mats, tuple(_name(system, b) for b in states), inputs, out_names,
+               state_branches=tuple(states), values=used,
                input_values=source_values(system, inputs, {**system.values, **dict(params or {})}),
                name=system.name)
 
@@ -440,9 +500,11 @@ def _solve_push_through(HD, Gx, Hx, Hu, HDGu, dep, owner):
     return X[:, :n1], X[:, n1:n1 + n2], X[:, n1 + n2:].toarray()
 
 
-def _name(system, b, et):
-    dom = DOMAINS[system.branch(b)[2]["domain"]]
-    return dom.across_name(b) if et[b] is EnergyType.A else dom.through_name(b)
+def _name(system, b):
+    """The name of the energy variable of storage branch ``b``."""
+    d = system.branch(b)[2]
+    dom = DOMAINS[d["domain"]]
+    return dom.across_name(b) if d["etype"] == EnergyType.A.value else dom.through_name(b)
 
 
 def __getattr__(name):
