@@ -172,13 +172,18 @@ def _float_finite(number):
         return False
 
 
-def _rule(symbol, el):
+def _rule(symbol, owner):
     """``(element name or None, rule)`` of parameter ``symbol`` owned by
-    element ``el``: positive for a linear one-port's value and a piston's
-    area, nonzero otherwise (:meth:`System.parameter_rules`)."""
-    positive = el is not None and ((el.area is not None and el.area == sp.Symbol(symbol)) or (
-        el.etype in (EnergyType.A, EnergyType.T, EnergyType.D) and el.law is None))
-    return (el.name if el is not None else None, "positive" if positive else "nonzero")
+    ``owner`` (``(element name, its stored data)`` or None, as
+    :meth:`System._owners` gives): positive for a linear one-port's value and
+    a piston's area, nonzero otherwise (:meth:`System.parameter_rules`)."""
+    if owner is None:
+        return (None, "nonzero")
+    name, d = owner
+    positive = d.get("area") == symbol or (  # (a stored symbol is its name)
+        KINDS[d["kind"]].etype in (EnergyType.A, EnergyType.T, EnergyType.D)
+        and d.get("law") is None)
+    return (name, "positive" if positive else "nonzero")
 
 
 def _stored(expr, element, what):
@@ -1616,7 +1621,8 @@ class System:
                     raise ParameterError(f"parameter name {k!r} is reserved: no element, symbol "
                                          f"or expression can use it{suggest(k, known)}")
                 raise ParameterError(f"unknown parameter {k!r}{suggest(k, known)}")
-            el = owners.get(k)
+            owner = owners.get(k)
+            el = None if owner is None else self.elements[owner[0]]
             if el is not None and el.etype.is_source and el.name == k:
                 if isinstance(v, str):
                     v = to_expr(v, f"input {k!r}")
@@ -1628,7 +1634,7 @@ class System:
                     el.friction.static_limit(k, friction_number(k, "Fc", v))
                 numbers_[k] = v  # an input may be zero or negative
             elif v is not None:
-                element, rule = _rule(k, el)
+                element, rule = _rule(k, owner)
                 numbers_[k] = self._checked_value(k, v, element, rule == "positive")
         claims = {k: self._reclaim(k, value=text) for k, text in signals.items()}
         for k, text in signals.items():
@@ -1640,16 +1646,19 @@ class System:
 
     def _owners(self):
         """Symbol name -> the first element (in declaration order) it
-        belongs to: a source by its input name, any element by the symbols
-        of its parameter or law."""
+        belongs to, as ``(element name, its stored data)``: a source by its
+        input name, any element by the symbols of its parameter or law (read
+        from the stored strings: no element objects are made)."""
         def build():
             owners = {}
-            for e in self.elements.values():
-                if e.etype.is_source:
-                    owners.setdefault(e.name, e)
-                for expr in (e.param, e.law[1] if e.law is not None else None):
-                    for sym in (expr.free_symbols if expr is not None else ()):
-                        owners.setdefault(sym.name, e)
+            for name, keys in self._branch_keys.items():
+                d = self._edge(keys[0])
+                if KINDS[d["kind"]].etype.is_source:
+                    owners.setdefault(name, (name, d))
+                for text in (d.get("param"), d.get("law_expr") if d.get("law") is not None
+                             else None):
+                    for sym in (_symbol_names(text) if text is not None else ()):
+                        owners.setdefault(sym, (name, d))
             return owners
 
         return self.cached("owners", build)
@@ -1702,8 +1711,8 @@ class System:
         >>> s.owner_of("R"), s.owner_of("L")
         ('R', None)
         """
-        el = self._owners().get(symbol)
-        return None if el is None else el.name
+        owner = self._owners().get(symbol)
+        return None if owner is None else owner[0]
 
     @checked_arguments
     def parameter_names(self) -> set[str]:
@@ -1716,14 +1725,15 @@ class System:
         ['A', 'V0', 'w']
         """
         def build():
-            names = set()
-            for e in self.elements.values():
-                if e.param is not None:
-                    names |= {s.name for s in e.param.free_symbols}
-                if e.law is not None:
-                    names |= {s.name for s in e.law[1].free_symbols} - {"a", "f"}
-                if e.value is not None:
-                    names |= {s.name for s in e.value.free_symbols} - {"t"}
+            names = set()  # from the stored strings (no element objects)
+            for keys in self._branch_keys.values():
+                d = self._edge(keys[0])
+                if d.get("param") is not None:
+                    names.update(_symbol_names(d["param"]))
+                if d.get("law") is not None:
+                    names.update(set(_symbol_names(d["law_expr"])) - {"a", "f"})
+                if d.get("value") is not None:
+                    names.update(set(_symbol_names(d["value"])) - {"t"})
             return frozenset(names - self.input_names() - self.state_names())
 
         return set(self.cached("parameter_names", build))
