@@ -69,10 +69,11 @@ def source_values(system, names, values):
     with neither are left out."""
     out = {}
     for name in names:
-        el = system.elements[name]
-        if name in values:
+        if name in values:  # (before the element view: it is built only when needed)
             out[name] = values[name]
-        elif el.value is not None:
+            continue
+        el = system.elements[name]
+        if el.value is not None:
             out[name] = float(el.value) if el.value.is_number else el.value
     return out
 

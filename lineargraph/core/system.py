@@ -344,6 +344,41 @@ def _shareable(role1, owner1, role2, owner2, params):
     return False
 
 
+class _ElementView(Mapping):
+    """The read-only mapping :attr:`System.elements`: each
+    :class:`~lineargraph.core.elements.Element` is made from the graph when
+    it is first read (a large system's derivations that read a few elements,
+    or none, make no object for the others), then kept until the system
+    changes (the view is cached on the system like every derived object)."""
+
+    __slots__ = ("_system", "_made")
+
+    def __init__(self, system):
+        self._system = system
+        self._made = {}
+
+    def __getitem__(self, name):
+        el = self._made.get(name)
+        if el is None:
+            keys = self._system._branch_keys.get(name) if isinstance(name, str) else None
+            if keys is None:
+                raise KeyError(name)
+            el = self._made[name] = self._system._element(name, keys)
+        return el
+
+    def __iter__(self):
+        return iter(self._system._branch_keys)
+
+    def __len__(self):
+        return len(self._system._branch_keys)
+
+    def __contains__(self, name):
+        return isinstance(name, str) and name in self._system._branch_keys
+
+    def __repr__(self):
+        return repr(dict(self))
+
+
 class ParameterValues(Mapping):
     """The read-only view of a system's numeric values (symbol name to
     float): :attr:`System.values`.  Change values with
@@ -594,8 +629,7 @@ class System:
         >>> el = s.elements["pst"]; el.kind.name, el.param, el.area
         ('piston', 1/A, A)
         """
-        return self.cached("elements", lambda: MappingProxyType(
-            {name: self._element(name, keys) for name, keys in self._branch_keys.items()}))
+        return self.cached("elements", lambda: _ElementView(self))
 
     def _element(self, name, keys):
         d = self._edge(keys[0])
@@ -642,6 +676,11 @@ class System:
         """The attributes of the branch ``key`` (a known branch)."""
         u, v = self._ends[key]
         return self.graph.edges[u, v, key]
+
+    def _first_data(self):
+        """The stored data of every element (its first branch), in
+        declaration order."""
+        return [self._edge(keys[0]) for keys in self._branch_keys.values()]
 
     def _changed(self):
         self._cache.clear()
@@ -1751,8 +1790,8 @@ class System:
         >>> sorted(s.state_names())
         ['x_k', 'x_m']
         """
-        return set(self.tracked) | {e.state for e in self.elements.values()
-                                    if e.state is not None}
+        return set(self.tracked) | {d["state"] for d in self._first_data()
+                                    if d.get("state") is not None}
 
     @property
     def tracked(self) -> Mapping[str, str]:
@@ -1845,7 +1884,8 @@ class System:
         >>> s.input_names()
         {'Vs'}
         """
-        return {name for name, e in self.elements.items() if e.etype.is_source}
+        return {name for name, d in zip(self._branch_keys, self._first_data())
+                if KINDS[d["kind"]].etype.is_source}
 
     # ----------------------------------------------------------- subsystems
     @checked_arguments
