@@ -675,12 +675,13 @@ class System:
     def _edge(self, key: str) -> dict[str, Any]:
         """The attributes of the branch ``key`` (a known branch)."""
         u, v = self._ends[key]
-        return self.graph.edges[u, v, key]
+        return self.graph._succ[u][v][key]  # (graph.edges[u, v, key] without its view objects)
 
     def _first_data(self):
         """The stored data of every element (its first branch), in
-        declaration order."""
-        return [self._edge(keys[0]) for keys in self._branch_keys.values()]
+        declaration order (the graph's own dicts, listed once per change)."""
+        return self.cached("first_data", lambda: [self._edge(keys[0])
+                                                  for keys in self._branch_keys.values()])
 
     def _changed(self):
         self._cache.clear()
@@ -1690,8 +1691,7 @@ class System:
         from the stored strings: no element objects are made)."""
         def build():
             owners = {}
-            for name, keys in self._branch_keys.items():
-                d = self._edge(keys[0])
+            for name, d in zip(self._branch_keys, self._first_data()):
                 if KINDS[d["kind"]].etype.is_source:
                     owners.setdefault(name, (name, d))
                 for text in (d.get("param"), d.get("law_expr") if d.get("law") is not None
@@ -1765,8 +1765,7 @@ class System:
         """
         def build():
             names = set()  # from the stored strings (no element objects)
-            for keys in self._branch_keys.values():
-                d = self._edge(keys[0])
+            for d in self._first_data():
                 if d.get("param") is not None:
                     names.update(_symbol_names(d["param"]))
                 if d.get("law") is not None:

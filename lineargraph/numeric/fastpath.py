@@ -202,8 +202,10 @@ def _array_rows(system, vals, out_names):
         return None
     st, sr, dp, H, G, C = arrays
     keys = ba.keys
+    names = [DOMAINS[ba.domains[i]].across_name(keys[i]) if ba.etype[i] == _CODE[EnergyType.A]
+             else DOMAINS[ba.domains[i]].through_name(keys[i]) for i in st.tolist()]
     return ([keys[i] for i in st], [keys[i] for i in sr], [keys[i] for i in dp],
-            {keys[i]: keys[i] for i in dp}, H, G, C)
+            {keys[i]: keys[i] for i in dp}, H, G, C, names)
 
 
 def _output_targets(system, order, src, out_names):
@@ -233,8 +235,9 @@ def _dict_rows(system, vals, keep_in_tree, keep_in_links, out_names):
     """The reference path: the normal tree (:func:`lineargraph.core.tree.normal_tree`)
     and the causal equations (:func:`lineargraph.core.formulation.causal_equations`)
     substituted in dependency order, each unknown a dict of columns.  Returns
-    ``(states, sources, dependent, owner, H, G, C)`` as :func:`_assemble` takes
-    them (``owner``: dependent storage branch -> its element)."""
+    ``(states, sources, dependent, owner, H, G, C, state names)`` as
+    :func:`_assemble` takes them (``owner``: dependent storage branch -> its
+    element)."""
     tree = system.normal_tree(keep_in_tree, keep_in_links)
     et = tree.etypes
     in_tree = tree.tree_set
@@ -349,7 +352,8 @@ def _dict_rows(system, vals, keep_in_tree, keep_in_links, out_names):
     for which, b in _output_targets(system, order, src, out_names):
         crows.append({ucol[b]: 1.0} if which == "u" else
                      resolve(across(b) if which == "a" else through(b)))
-    return list(states), src, dep, owner, H, G, _to_matrix(crows, K)
+    return (list(states), src, dep, owner, H, G, _to_matrix(crows, K),
+            [_name(system, b) for b in states])
 
 
 def _to_matrix(row_dicts, ncols):
@@ -364,9 +368,11 @@ def _to_matrix(row_dicts, ncols):
     return sps.csr_matrix((v, (r, c)), shape=(len(row_dicts), ncols))
 
 
-def _assemble(system, states, src, dep, owner, H, G, C, out_names, vals, params, sparse):
+def _assemble(system, states, src, dep, owner, H, G, C, state_names, out_names, vals, params,
+              sparse):
     """The LTI from the state rows ``H``, the dependent storage's energy rows
-    ``G`` and the output rows ``C``, all over ``[states, inputs, D]``."""
+    ``G`` and the output rows ``C``, all over ``[states, inputs, D]``
+    (``state_names``: the states' variable names)."""
     nx, nu, nD = len(states), len(src), len(dep)
     Hx, Hu, HD = H[:, :nx], H[:, nx:nx + nu], H[:, nx + nu:]
     A, B = Hx, Hu
@@ -418,7 +424,7 @@ def _assemble(system, states, src, dep, owner, H, G, C, out_names, vals, params,
         mats = [M.toarray() for M in mats]
     inputs = tuple(system.branch(b)[2]["element"] for b in src)
     used = {k: v for k, v in vals.items() if k not in set(inputs)}
-    return LTI(*mats, tuple(_name(system, b) for b in states), inputs, out_names,
+    return LTI(*mats, tuple(state_names), inputs, out_names,
                state_branches=tuple(states), values=used,
                input_values=source_values(system, inputs, {**system.values, **dict(params or {})}),
                name=system.name)

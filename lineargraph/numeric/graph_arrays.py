@@ -76,6 +76,8 @@ class BranchArrays:
         Energy type codes (``list(EnergyType)`` indices).
     order, port : numpy.ndarray of int
         Element declaration index and port (0 for a one-port).
+    domains : list of str
+        The domain of every branch (as validated).
     elements : list of str
         The element names in declaration order; ``first[k]`` is the index of
         its first branch, ``kinds[k]`` its kind and ``params[k]`` its stored
@@ -91,28 +93,39 @@ class BranchArrays:
     """
 
     def __init__(self, system):
-        rows = []
-        for u, v, k, d in system.graph.edges(keys=True, data=True):
-            rows.append((d["order"], d["port"], k, u, v, d["etype"], d["element"], d["kind"],
-                         d.get("param"), d.get("law"), d.get("modulated")))
-        rows.sort(key=lambda r: (r[0], r[1]))
+        succ = system.graph._succ  # (the edge data dicts, without networkx's view objects)
+        ends = system._ends
         index = {}
-        self.keys = [r[2] for r in rows]
-        nu = [index.setdefault(r[3], len(index)) for r in rows]
-        nv = [index.setdefault(r[4], len(index)) for r in rows]
+        keys, nu, nv, code, order, port, first = [], [], [], [], [], [], []
+        self.elements, self.kinds, self.params, self.domains = [], [], [], []
+        special = False
+        etcode = {e.value: _CODE[e] for e in _ETYPES}
+        for k, (name, bkeys) in enumerate(system._branch_keys.items()):
+            first.append(len(keys))
+            for j, key in enumerate(bkeys):
+                u, v = ends[key]
+                d = succ[u][v][key]
+                keys.append(key)
+                nu.append(index.setdefault(u, len(index)))
+                nv.append(index.setdefault(v, len(index)))
+                code.append(etcode[d["etype"]])
+                order.append(k)
+                port.append(d["port"])
+                self.domains.append(d["domain"])
+                if j == 0:
+                    self.elements.append(name)
+                    self.kinds.append(d["kind"])
+                    self.params.append(d.get("param"))
+                    # a nonlinear one-port's own law, or a modulus of states
+                    special = special or d.get("law") is not None or bool(d.get("modulated"))
+        self.keys = keys
         self.nodes = list(index)
         self.u, self.v = np.array(nu, dtype=np.int64), np.array(nv, dtype=np.int64)
-        code = {e.value: _CODE[e] for e in _ETYPES}
-        self.etype = np.array([code[r[5]] for r in rows], dtype=np.int64)
-        self.order = np.array([r[0] for r in rows], dtype=np.int64)
-        self.port = np.array([r[1] for r in rows], dtype=np.int64)
-        firsts = [i for i, r in enumerate(rows) if r[1] <= 1]
-        self.first = np.array(firsts, dtype=np.int64)
-        self.elements = [rows[i][6] for i in firsts]
-        self.kinds = [rows[i][7] for i in firsts]
-        self.params = [rows[i][8] for i in firsts]
-        # an element with its own law text (nonlinear one-port) or a modulus of states
-        self.special = any(rows[i][9] is not None or rows[i][10] for i in firsts)
+        self.etype = np.array(code, dtype=np.int64)
+        self.order = np.array(order, dtype=np.int64)
+        self.port = np.array(port, dtype=np.int64)
+        self.first = np.array(first, dtype=np.int64)
+        self.special = special
 
     @property
     def n(self):
@@ -330,22 +343,35 @@ def tree_and_laws(system, ba, vals):
     tree = normal_tree_mask(ba)
     if tree is None:
         return None
-    groups = {}
-    for k, (kind, text) in enumerate(zip(ba.kinds, ba.params)):
+    laws = []
+    law_of = {}
+    for kind in ba.kinds:
         law = KINDS[kind].law
-        if law is None:
-            continue
-        if not isinstance(law, _ARRAY_LAWS) or text is None:
+        if law is not None and not isinstance(law, _ARRAY_LAWS):
             return None
-        i = int(ba.first[k])
-        ports = 2 if ba.etype[i] in (_TF, _GY) else 1
-        groups.setdefault((id(law), tuple(bool(tree[i + j]) for j in range(ports))),
-                          (law, ports, []))[2].append(k)
+        laws.append(law_of.setdefault(id(law), (len(law_of), law))[0] if law is not None else -1)
+    lid = np.array(laws, dtype=np.int64)
+    first = ba.first
+    two = (ba.etype[first] == _TF) | (ba.etype[first] == _GY)
+    t1 = tree[first]
+    t2 = np.where(two, tree[np.minimum(first + 1, ba.n - 1)], False)
+    group = (lid * 4 + t1 * 2 + t2)[lid >= 0]
+    members_all = np.flatnonzero(lid >= 0)
+    by_law = {i: law for i, law in law_of.values()}
+    groups = {}
+    for g in np.unique(group).tolist():
+        members = members_all[group == g]
+        law = by_law[g // 4]
+        ports = 2 if two[members[0]] else 1
+        placement = (bool(g & 2),) + ((bool(g & 1),) if ports == 2 else ())
+        groups[(g, placement)] = (law, ports, members.tolist())
     eqs = []
     for (_, placement), (law, ports, members) in groups.items():
         values = []
         for k in members:
             text = ba.params[k]
+            if text is None:
+                return None
             if IDENTIFIER.match(text) and text in vals:
                 values.append(vals[text])
                 continue

@@ -60,7 +60,8 @@ def compare(s, seed=0):
     assert list(arr[1]) == list(ref[1])  # inputs
     assert list(arr[2]) == list(ref[2])  # dependent storage
     assert {b: arr[3][b] for b in arr[2]} == {b: ref[3][b] for b in ref[2]}
-    for a, r in zip(arr[4:], ref[4:]):
+    assert arr[7] == ref[7]  # the states' names
+    for a, r in zip(arr[4:7], ref[4:7]):
         assert a.shape == r.shape
         np.testing.assert_allclose(a.toarray(), r.toarray(), rtol=1e-12, atol=1e-12)
     # and the whole fast path, as users call it, on the reference's tree requests path
