@@ -160,7 +160,7 @@ def _numeric_state_space(system, outputs, params, keep_in_tree, keep_in_links, s
             f"system {system.name!r}: tracked state {next(iter(system.tracked))} "
             "(System.track): the numeric fast path derives the normal tree's states only; use "
             "System.state_model (and LTI.from_model when it is linear)")
-    if any(d.get("modulated") for _, _, d in system.graph.edges(data=True)):
+    if any(d.get("modulated") for d in system._first_data()):  # (the elements' stored data)
         for el in system.elements.values():
             if el.modulated:
                 raise ModelError(
