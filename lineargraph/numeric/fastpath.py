@@ -57,7 +57,7 @@ from ..core.parameters import check_not_singular, resolve_parameters
 from ..core.system import System
 from ..exceptions import ArgumentError, ModelError, ParameterError
 from ..core.tree import gc_paused
-from .graph_arrays import _CODE, BranchArrays, state_rows, tree_and_laws
+from .graph_arrays import BranchArrays, state_rows, tree_and_laws
 from .lti import LTI
 
 __all__ = ["numeric_state_space", "DENSE_LIMIT", "DENSE_BLOCK"]
@@ -193,19 +193,15 @@ def _array_rows(system, vals, out_names):
     if laws is None:
         return None
     index = {b: i for i, b in enumerate(ba.keys)}
-    src = [ba.keys[i] for i in np.flatnonzero(
-        (ba.etype == _CODE[EnergyType.ACROSS_SOURCE])
-        | (ba.etype == _CODE[EnergyType.THROUGH_SOURCE]))]
+    src = [ba.keys[i] for i in ba.sources()]
     wanted = [(w, index[b]) for w, b in _output_targets(system, ba.keys, src, out_names)]
     arrays = state_rows(ba, *laws, wanted)
     if arrays is None:
         return None
     st, sr, dp, H, G, C = arrays
     keys = ba.keys
-    names = [DOMAINS[ba.domains[i]].across_name(keys[i]) if ba.etype[i] == _CODE[EnergyType.A]
-             else DOMAINS[ba.domains[i]].through_name(keys[i]) for i in st.tolist()]
     return ([keys[i] for i in st], [keys[i] for i in sr], [keys[i] for i in dp],
-            {keys[i]: keys[i] for i in dp}, H, G, C, names)
+            {keys[i]: keys[i] for i in dp}, H, G, C, ba.energy_names(st))
 
 
 def _output_targets(system, order, src, out_names):

@@ -41,11 +41,12 @@ import sympy as sp
 
 from ..core.elements import KINDS, PRIORITY, EnergyType
 from ..core.laws import Gyrator, LinearOnePort, Transformer
-from ..core.parsing import IDENTIFIER
-from ..core.system import _parsed
+from ..core.domains import DOMAINS
+from ..core.parsing import IDENTIFIER, parse_expr
 from ..core.tree import MAX_EXHAUSTIVE
 
-__all__ = ["BranchArrays", "normal_tree_mask", "loop_matrix"]
+__all__ = ["BranchArrays", "normal_tree_mask", "loop_matrix", "tree_and_laws", "state_rows",
+           "MAX_LEVELS"]
 
 _ETYPES = list(EnergyType)
 _CODE = {e: i for i, e in enumerate(_ETYPES)}
@@ -131,6 +132,20 @@ class BranchArrays:
     def n(self):
         """Number of branches."""
         return len(self.keys)
+
+    def sources(self):
+        """The indices of the source branches (across and through), in order."""
+        return np.flatnonzero((self.etype == _SA) | (self.etype == _ST))
+
+    def energy_names(self, idx):
+        """The names of the energy variables of the storage branches ``idx``:
+        the across variable of an A-type branch, else the through variable."""
+        out = []
+        for i in idx.tolist():
+            dom = DOMAINS[self.domains[i]]
+            out.append(dom.across_name(self.keys[i]) if self.etype[i] == _A
+                       else dom.through_name(self.keys[i]))
+        return out
 
 
 def _find(p, x):
@@ -331,13 +346,36 @@ def _templates(law, ports, placement):
 
 
 def tree_and_laws(system, ba, vals):
-    """The normal tree mask and the causal equations of ``system`` as arrays,
-    or None where the reference path must be taken (see the module notes).
+    """The normal tree and the causal equations of ``system`` as arrays, or
+    None where the reference path must be taken (see the module notes).
 
-    ``vals`` are the resolved parameter values.  The equations are
-    ``(role, target which, target branch indices, [(coefficients, which,
-    branch indices)])``, one entry per law, placement and equation of the
-    law, each over all the elements of that group in declaration order."""
+    Parameters
+    ----------
+    system : lineargraph.System
+        Validated (:meth:`lineargraph.System.validate`).
+    ba : BranchArrays
+        Its branches.
+    vals : mapping
+        The resolved parameter values by name.
+
+    Returns
+    -------
+    (numpy.ndarray of bool, list) or None
+        The tree mask (:func:`normal_tree_mask`) and the equations, each
+        ``(role, target which, target branch indices, [(coefficients, which,
+        branch indices)])``: one entry per law, placement and equation of the
+        law (:meth:`lineargraph.core.laws.Law.causal`), over all the elements
+        of that group in declaration order.
+
+    Examples
+    --------
+    >>> import lineargraph as lg
+    >>> s = lg.System(); s.current_source("Is", "a"); s.resistor("R", "a", value=2.0)
+    >>> tree, eqs = tree_and_laws(s.validate(), BranchArrays(s), {"R": 2.0})
+    >>> tree.tolist(), [(r, w, t.tolist(), [(c.tolist(), v, q.tolist()) for c, v, q in terms])
+    ...                 for r, w, t, terms in eqs]
+    ([False, True], [('algebraic', 'a', [1], [([2.0], 'f', [1])])])
+    """
     if system.tracked or ba.special:
         return None
     tree = normal_tree_mask(ba)
@@ -375,7 +413,7 @@ def tree_and_laws(system, ba, vals):
             if IDENTIFIER.match(text) and text in vals:
                 values.append(vals[text])
                 continue
-            expr = _parsed(text)  # an expression of parameters (a piston's 1/A)
+            expr = parse_expr(text, "stored expression")  # of parameters (a piston's 1/A)
             if any(x.name not in vals for x in expr.free_symbols):
                 return None  # no value: the reference path names the element
             values.append(float(expr.xreplace({x: sp.Float(vals[x.name])
@@ -405,12 +443,38 @@ def state_rows(ba, tree, eqs, outputs):
     the dependent storage's energy variables]``: what
     :func:`lineargraph.numeric.fastpath.numeric_state_space` assembles.
 
-    ``tree`` and ``eqs`` are those of :func:`tree_and_laws`; ``outputs`` a
-    list of ``(which, branch index)`` with ``which`` one of ``"a"``, ``"f"``,
-    ``"u"`` (an input).  Returns ``(states, sources, dependent, H, G, C)``
-    (branch indices, in declaration order, and the three CSR matrices), or
-    None when the unknowns are coupled (an algebraic loop) or their
-    substitution is deeper than :data:`MAX_LEVELS`.
+    Every branch variable is a signed sum of primaries (:func:`loop_matrix`
+    and its transpose); the unknown primaries (D-type elements, two-port
+    ports, dependent storage) follow from ``Z = Tk + Tz Z``, substituted
+    round by round (exact once every unknown's dependencies are settled).
+
+    Parameters
+    ----------
+    ba : BranchArrays
+    tree, eqs
+        As :func:`tree_and_laws` returns them.
+    outputs : list of (str, int)
+        ``(which, branch index)``, ``which`` one of ``"a"``, ``"f"`` or
+        ``"u"`` (the input of a source branch).
+
+    Returns
+    -------
+    tuple or None
+        ``(states, sources, dependent, H, G, C)``: branch indices in
+        declaration order and three CSR matrices; None when unknowns are
+        coupled (an algebraic loop) or their substitution is deeper than
+        :data:`MAX_LEVELS` (the reference path solves those).
+
+    Examples
+    --------
+    >>> import lineargraph as lg
+    >>> s = lg.System(); s.voltage_source("Vs", "a"); s.resistor("R", "a", "b", 2.0)
+    >>> s.capacitor("C", "b", value=0.5)
+    >>> ba = BranchArrays(s.validate())
+    >>> st, src, dep, H, G, C = state_rows(ba, *tree_and_laws(s, ba, {"R": 2.0, "C": 0.5}),
+    ...                                    [("f", 1)])
+    >>> st.tolist(), H.toarray(), C.toarray()  # dV_C/dt = (Vs - V_C)/(R C); i_R
+    ([2], array([[-1.,  1.]]), array([[-0.5,  0.5]]))
     """
     n, et = ba.n, ba.etype
     state = (tree & (et == _A)) | (~tree & (et == _T))
