@@ -6,6 +6,7 @@ Usage::
 
     python benchmarks/bench_scale.py [--sizes 10000,100000,1000000] [--runs 1]
         [--baseline /path/to/other/checkout] [--write]
+    python benchmarks/bench_scale.py --breakdown 10000   # bytes per section, by structure
 
 Stages (one fresh process per stage, size and run; the median of ``--runs``):
 
@@ -89,6 +90,47 @@ def worker(stage, n):
                           peak_mb=_rss())))
 
 
+def breakdown(n):
+    """Bytes per ladder section of each structure a ``System`` holds
+    (``sys.getsizeof`` summed over the containers, their keys and values,
+    each object counted once), and the total that tracemalloc traces while
+    ``rlc_ladder(n)`` is built."""
+    import tracemalloc
+    from lineargraph.core.generators import rlc_ladder
+
+    tracemalloc.start()
+    s = rlc_ladder(n)
+    traced = tracemalloc.get_traced_memory()[0]
+    tracemalloc.stop()
+    seen = set()
+
+    def deep(o):
+        if id(o) in seen:
+            return 0
+        seen.add(id(o))
+        size = sys.getsizeof(o)
+        if isinstance(o, dict):
+            size += sum(deep(k) + deep(v) for k, v in o.items())
+        elif isinstance(o, (list, tuple, set, frozenset)):
+            size += sum(deep(x) for x in o)
+        return size
+
+    g = s.graph
+    parts = [("networkx edges: successor dicts, key dicts, edge attribute dicts", g._succ),
+             ("networkx predecessor dicts", g._pred), ("networkx node attribute dicts", g._node),
+             ("name index: names", s._names), ("name index: parameters", s._params),
+             ("name index: claims per element", s._claims),
+             ("element -> branch keys", s._branch_keys), ("branch -> ends", s._ends),
+             ("parameter values", s._values)]
+    rows = [(what, deep(obj) / n) for what, obj in parts]
+    print(f"| what a System holds (rlc_ladder({n:,})) | bytes per section |")
+    print("|---|---:|")
+    for what, b in rows:
+        print(f"| {what} | {b:,.0f} |")
+    print(f"| total of the above | {sum(b for _, b in rows):,.0f} |")
+    print(f"| traced by tracemalloc while building | {traced / n:,.0f} |")
+
+
 def run(stage, n, path, timeout):
     env = dict(os.environ, PYTHONPATH=path)
     try:
@@ -111,7 +153,11 @@ def main():
     ap.add_argument("--timeout", type=float, default=3600)
     ap.add_argument("--write", action="store_true")
     ap.add_argument("--stages", default=",".join(STAGES))
+    ap.add_argument("--breakdown", type=int, metavar="N",
+                    help="print the bytes per section of each structure of rlc_ladder(N)")
     a = ap.parse_args()
+    if a.breakdown:
+        return breakdown(a.breakdown)
     if a.worker:
         return worker(a.worker[0], int(a.worker[1]))
     sizes = [int(x) for x in a.sizes.split(",")]
