@@ -172,13 +172,18 @@ def _float_finite(number):
         return False
 
 
-def _rule(symbol, el):
+def _rule(symbol, owner):
     """``(element name or None, rule)`` of parameter ``symbol`` owned by
-    element ``el``: positive for a linear one-port's value and a piston's
-    area, nonzero otherwise (:meth:`System.parameter_rules`)."""
-    positive = el is not None and ((el.area is not None and el.area == sp.Symbol(symbol)) or (
-        el.etype in (EnergyType.A, EnergyType.T, EnergyType.D) and el.law is None))
-    return (el.name if el is not None else None, "positive" if positive else "nonzero")
+    ``owner`` (``(element name, its stored data)`` or None, as
+    :meth:`System._owners` gives): positive for a linear one-port's value and
+    a piston's area, nonzero otherwise (:meth:`System.parameter_rules`)."""
+    if owner is None:
+        return (None, "nonzero")
+    name, d = owner
+    positive = d.get("area") == symbol or (  # (a stored symbol is its name)
+        KINDS[d["kind"]].etype in (EnergyType.A, EnergyType.T, EnergyType.D)
+        and d.get("law") is None)
+    return (name, "positive" if positive else "nonzero")
 
 
 def _stored(expr, element, what):
@@ -275,6 +280,46 @@ def _claims(name, kind, branches, data):
     return out
 
 
+def _holders(entry):
+    """The owners of a name-index entry (``System._names``, ``_params``), in
+    the order they came: none, one (the entry is its name) or several."""
+    return () if entry is None else (entry,) if isinstance(entry, str) else tuple(entry)
+
+
+def _claimed(stored):
+    """The claims ``(name, role, phrase)`` of an entry of ``System._claims``
+    (``(kind, name1, role1, phrase1, ...)``)."""
+    return zip(stored[1::3], stored[2::3], stored[3::3])
+
+
+def _hold(index, name, owner):
+    """Record ``owner`` as a holder of ``name`` in ``index``."""
+    held = index.get(name)
+    if held is None:
+        index[name] = owner
+    elif isinstance(held, str):
+        if held != owner:
+            index[name] = {held: None, owner: None}
+    else:
+        held[owner] = None
+
+
+def _release(index, name, owner):
+    """Drop ``owner`` from the holders of ``name`` in ``index``."""
+    held = index.get(name)
+    if held is None:
+        return
+    if isinstance(held, str):
+        if held == owner:
+            del index[name]
+        return
+    held.pop(owner, None)
+    if len(held) == 1:
+        index[name] = next(iter(held))
+    elif not held:
+        del index[name]
+
+
 #: The roles a modulus or storage-law symbol may share a name with: it is a
 #: parameter, a state (tracked, or a nonlinear storage element's) or an input.
 _MODULUS_SHARES = {"modulus", "parameter", "state", "input"}
@@ -307,6 +352,41 @@ def _shareable(role1, owner1, role2, owner2, params):
     if roles == {"name", "parameter"}:
         return (owner1 if role1 == "name" else owner2) in params
     return False
+
+
+class _ElementView(Mapping):
+    """The read-only mapping :attr:`System.elements`: each
+    :class:`~lineargraph.core.elements.Element` is made from the graph when
+    it is first read (a large system's derivations that read a few elements,
+    or none, make no object for the others), then kept until the system
+    changes (the view is cached on the system like every derived object)."""
+
+    __slots__ = ("_system", "_made")
+
+    def __init__(self, system):
+        self._system = system
+        self._made = {}
+
+    def __getitem__(self, name):
+        el = self._made.get(name)
+        if el is None:
+            keys = self._system._branch_keys.get(name) if isinstance(name, str) else None
+            if keys is None:
+                raise KeyError(name)
+            el = self._made[name] = self._system._element(name, keys)
+        return el
+
+    def __iter__(self):
+        return iter(self._system._branch_keys)
+
+    def __len__(self):
+        return len(self._system._branch_keys)
+
+    def __contains__(self, name):
+        return isinstance(name, str) and name in self._system._branch_keys
+
+    def __repr__(self):
+        return repr(dict(self))
 
 
 class ParameterValues(Mapping):
@@ -515,12 +595,16 @@ class System:
         self._branch_keys: dict[str, tuple[str, ...]] = {}
         self._ends: dict[str, tuple[Node, Node]] = {}
         # the name index (kept by _register, remove, set_values, set_friction): every
-        # name the model uses -> {owner element: ((role, phrase), ...)}, parameter
-        # symbols apart (name -> {owner: phrase}: they may be shared), and element ->
-        # (kind, its claims ((name, role, phrase), ...)); see _check_claims
-        self._names: dict[str, dict[str, list[tuple[str, str]]]] = {}
-        self._params: dict[str, dict[str, str]] = {}
-        self._claims: dict[str, tuple[str, list[tuple[str, str, str]]]] = {}
+        # name the model uses -> its holders, parameter symbols apart (they may be
+        # shared), and element -> (kind, its claims ((name, role, phrase), ...)); see
+        # _check_claims.  A holder entry is the owner's name when one element holds the
+        # name (nearly always: no per-name container), else a dict of the owners in
+        # the order they came (values unused); an owner's roles and phrases for a name
+        # are read from its claims (_hold, _release, _holders, _roles)
+        self._names: dict[str, str | dict[str, None]] = {}
+        self._params: dict[str, str | dict[str, None]] = {}
+        # (claims stored flat: (kind, name1, role1, phrase1, name2, ...), see _claimed)
+        self._claims: dict[str, tuple[str, ...]] = {}
         self._values: dict[str, float] = {}
         self.grounds: set[Node] = set()
         self.keep_in_tree: list[str] = []
@@ -555,8 +639,7 @@ class System:
         >>> el = s.elements["pst"]; el.kind.name, el.param, el.area
         ('piston', 1/A, A)
         """
-        return self.cached("elements", lambda: MappingProxyType(
-            {name: self._element(name, keys) for name, keys in self._branch_keys.items()}))
+        return self.cached("elements", lambda: _ElementView(self))
 
     def _element(self, name, keys):
         d = self._edge(keys[0])
@@ -602,7 +685,13 @@ class System:
     def _edge(self, key: str) -> dict[str, Any]:
         """The attributes of the branch ``key`` (a known branch)."""
         u, v = self._ends[key]
-        return self.graph.edges[u, v, key]
+        return self.graph._succ[u][v][key]  # (graph.edges[u, v, key] without its view objects)
+
+    def _first_data(self):
+        """The stored data of every element (its first branch), in
+        declaration order (the graph's own dicts, listed once per change)."""
+        return self.cached("first_data", lambda: [self._edge(keys[0])
+                                                  for keys in self._branch_keys.values()])
 
     def _changed(self):
         self._cache.clear()
@@ -630,8 +719,8 @@ class System:
             new.graph.graph["groups"] = _groups_copy(new.graph.graph["groups"])
         new._branch_keys = dict(self._branch_keys)
         new._ends = dict(self._ends)
-        new._names = {k: dict(v) for k, v in self._names.items()}
-        new._params = {k: dict(v) for k, v in self._params.items()}
+        new._names = {k: v if isinstance(v, str) else dict(v) for k, v in self._names.items()}
+        new._params = {k: v if isinstance(v, str) else dict(v) for k, v in self._params.items()}
         new._claims = dict(self._claims)
         new._values = dict(self._values)
         new.grounds = set(self.grounds)
@@ -748,13 +837,13 @@ class System:
             if len(new) == 1 and name not in self._names and name not in self._params:
                 continue  # one claim and no other holder: nothing to clash with
             new.sort(key=lambda c: c[0] == "name")  # report the symbol before the name
-            sharing = self._params.get(name, {})
-            others = [(o, r) for o, rs in self._names.get(name, {}).items() if o != owner
-                      for r in rs]
+            sharing = _holders(self._params.get(name))
+            others = [(o, r) for o in _holders(self._names.get(name)) if o != owner
+                      for r in self._roles(o, name, False)]
             # the index holds compatible claims: one representative parameter holder will do
             rep = next((o for o in sharing if o != owner), None)
             if rep is not None:
-                others.append((rep, ("parameter", sharing[rep])))
+                others.append((rep, self._roles(rep, name, True)[0]))
             others.sort(key=lambda c: c[1][0] == "name")
             entries = [(owner, r) for r in new] + others
             params = {o for o, (role, _) in entries if role == "parameter"} | {
@@ -774,21 +863,18 @@ class System:
     def _set_claims(self, owner, kind, claims):
         """Replace the claims of element ``owner`` of kind ``kind`` in the
         name index (no claims: drop the element from it)."""
-        for name, role, _ in self._claims.pop(owner, (None, ()))[1]:
-            index = self._params if role == "parameter" else self._names
-            held = index.get(name)
-            if held is not None:
-                held.pop(owner, None)
-                if not held:
-                    del index[name]
+        for name, role, _ in _claimed(self._claims.pop(owner, ())):
+            _release(self._params if role == "parameter" else self._names, name, owner)
         if claims:
-            self._claims[owner] = (kind, tuple(claims))
-            for name, role, phrase in claims:
-                if role == "parameter":
-                    self._params.setdefault(name, {})[owner] = phrase
-                else:
-                    held = self._names.setdefault(name, {})
-                    held[owner] = held.get(owner, ()) + ((role, phrase),)
+            self._claims[owner] = (kind, *(x for c in claims for x in c))
+            for name, role, _ in claims:
+                _hold(self._params if role == "parameter" else self._names, name, owner)
+
+    def _roles(self, owner, name, parameter):
+        """The ``(role, phrase)`` claims of ``owner`` on ``name`` in the name
+        index: its parameter claims (``parameter``), or the others."""
+        return tuple((role, phrase) for n, role, phrase in _claimed(self._claims[owner])
+                     if n == name and (role == "parameter") == parameter)
 
     def _reclaim(self, owner, **data):
         """Check and record the claims of element ``owner`` after a change
@@ -1585,7 +1671,8 @@ class System:
                     raise ParameterError(f"parameter name {k!r} is reserved: no element, symbol "
                                          f"or expression can use it{suggest(k, known)}")
                 raise ParameterError(f"unknown parameter {k!r}{suggest(k, known)}")
-            el = owners.get(k)
+            owner = owners.get(k)
+            el = None if owner is None else self.elements[owner[0]]
             if el is not None and el.etype.is_source and el.name == k:
                 if isinstance(v, str):
                     v = to_expr(v, f"input {k!r}")
@@ -1597,7 +1684,7 @@ class System:
                     el.friction.static_limit(k, friction_number(k, "Fc", v))
                 numbers_[k] = v  # an input may be zero or negative
             elif v is not None:
-                element, rule = _rule(k, el)
+                element, rule = _rule(k, owner)
                 numbers_[k] = self._checked_value(k, v, element, rule == "positive")
         claims = {k: self._reclaim(k, value=text) for k, text in signals.items()}
         for k, text in signals.items():
@@ -1609,16 +1696,18 @@ class System:
 
     def _owners(self):
         """Symbol name -> the first element (in declaration order) it
-        belongs to: a source by its input name, any element by the symbols
-        of its parameter or law."""
+        belongs to, as ``(element name, its stored data)``: a source by its
+        input name, any element by the symbols of its parameter or law (read
+        from the stored strings: no element objects are made)."""
         def build():
             owners = {}
-            for e in self.elements.values():
-                if e.etype.is_source:
-                    owners.setdefault(e.name, e)
-                for expr in (e.param, e.law[1] if e.law is not None else None):
-                    for sym in (expr.free_symbols if expr is not None else ()):
-                        owners.setdefault(sym.name, e)
+            for name, d in zip(self._branch_keys, self._first_data()):
+                if KINDS[d["kind"]].etype.is_source:
+                    owners.setdefault(name, (name, d))
+                for text in (d.get("param"), d.get("law_expr") if d.get("law") is not None
+                             else None):
+                    for sym in (_symbol_names(text) if text is not None else ()):
+                        owners.setdefault(sym, (name, d))
             return owners
 
         return self.cached("owners", build)
@@ -1671,8 +1760,8 @@ class System:
         >>> s.owner_of("R"), s.owner_of("L")
         ('R', None)
         """
-        el = self._owners().get(symbol)
-        return None if el is None else el.name
+        owner = self._owners().get(symbol)
+        return None if owner is None else owner[0]
 
     @checked_arguments
     def parameter_names(self) -> set[str]:
@@ -1685,14 +1774,14 @@ class System:
         ['A', 'V0', 'w']
         """
         def build():
-            names = set()
-            for e in self.elements.values():
-                if e.param is not None:
-                    names |= {s.name for s in e.param.free_symbols}
-                if e.law is not None:
-                    names |= {s.name for s in e.law[1].free_symbols} - _law_variables(e.law[0])
-                if e.value is not None:
-                    names |= {s.name for s in e.value.free_symbols} - {"t"}
+            names = set()  # from the stored strings (no element objects)
+            for d in self._first_data():
+                if d.get("param") is not None:
+                    names.update(_symbol_names(d["param"]))
+                if d.get("law") is not None:
+                    names.update(set(_symbol_names(d["law_expr"])) - _law_variables(d["law"]))
+                if d.get("value") is not None:
+                    names.update(set(_symbol_names(d["value"])) - {"t"})
             return frozenset(names - self.input_names() - self.state_names())
 
         return set(self.cached("parameter_names", build))
@@ -1710,8 +1799,8 @@ class System:
         >>> sorted(s.state_names())
         ['x_k', 'x_m']
         """
-        return set(self.tracked) | {e.state for e in self.elements.values()
-                                    if e.state is not None}
+        return set(self.tracked) | {d["state"] for d in self._first_data()
+                                    if d.get("state") is not None}
 
     @property
     def tracked(self) -> Mapping[str, str]:
@@ -1804,7 +1893,8 @@ class System:
         >>> s.input_names()
         {'Vs'}
         """
-        return {name for name, e in self.elements.items() if e.etype.is_source}
+        return {name for name, d in zip(self._branch_keys, self._first_data())
+                if KINDS[d["kind"]].etype.is_source}
 
     # ----------------------------------------------------------- subsystems
     @checked_arguments
@@ -2371,7 +2461,7 @@ class _Inclusion:
         for k in sorted(sub.parameter_names() - self.rename.keys()):
             new = self.name(k)
             if new in outer._params:
-                owner = next(iter(outer._params[new]))
+                owner = _holders(outer._params[new])[0]
                 raise ElementError(f"{self.where}: the subsystem's parameter {k!r} would be "
                                    f"{new!r}, already a parameter of element {owner!r} (choose "
                                    f"another prefix, or share it with rename={{{k!r}: {new!r}}})")
