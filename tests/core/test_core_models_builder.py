@@ -109,6 +109,10 @@ def _same_model(now, before, where):
     for key in before:
         if key in ("rhs", "A", "B"):
             continue
+        if key == "counts":  # the counts recorded then (fields added since: n_tracked)
+            assert {k: now[key][k] for k in before[key]} == before[key], f"{where}: {key}"
+            assert now[key].get("n_tracked", 0) == 0, where
+            continue
         assert now[key] == before[key], f"{where}: {key}"
     assert sorted(now["rhs"]) == sorted(before["rhs"]), f"{where}: states"  # order: "states"
     for x, f in before["rhs"].items():
