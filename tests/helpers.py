@@ -201,3 +201,19 @@ def run_in_octave(octave, folder, t_end, rtol=1e-10, atol=1e-12):
     assert rows[0] == "t [s],element,kind"
     events = [(float(a), b, c) for a, b, c in (r.split(",") for r in rows[1:])]
     return X, events, solver, stiff == "1"
+
+
+def count_derivations(monkeypatch):
+    """The list to which every symbolic derivation of a friction mode
+    (``sim.friction.HybridModel._derive``) appends its stuck set, for the
+    rest of the test (``monkeypatch``'s)."""
+    from lineargraph.sim import friction
+
+    calls = []
+    real = friction.HybridModel._derive
+
+    def counted(self, stuck):
+        calls.append(stuck)
+        return real(self, stuck)
+    monkeypatch.setattr(friction.HybridModel, "_derive", counted)
+    return calls

@@ -88,7 +88,9 @@ def test_two_friction_elements_stick_and_slip_in_octave(octave, tmp_path):
                                  outputs=["U_m1 - U_m2", "F_k*U_m1", "Max(U_m1, U_m2)"],
                                  min_events=8)
     header = (folder / "out_trajectory.csv").read_text().splitlines()[0]
-    assert header == ('t [s],U_m1 [m/s],U_m2 [m/s],F_k [N],U_m1 - U_m2,F_k*U_m1,'
+    # units by sim.result.signal_unit, as SimulationResult.unit gives them (U_m1 - U_m2
+    # is the spring's velocity U_k; the other expressions have none)
+    assert header == ('t [s],U_m1 [m/s],U_m2 [m/s],F_k [N],U_m1 - U_m2 [m/s],F_k*U_m1,'
                       '"Max(U_m1, U_m2)"')
     assert {k for _, _, k in events} == {"stop", "break+", "break-"}
     assert {e for _, e, _ in events} == {"Fg", "Fr"}

@@ -30,7 +30,9 @@ elements must be one the cross-check finds singular or improper.  At least
 half of the networks must be derived (the check is not vacuous).
 
 Counts: 40 networks by default, 200 under ``LINEARGRAPH_FULL=1`` (the
-full property run of the README's testing section, which CI runs).  Hypothesis draws the
+option of the README's testing section; not run by CI: it takes much
+longer than the quick run, the largest networks composing several cubic
+inverses).  Hypothesis draws the
 same networks every run (``derandomize=True``); the numbers come from
 ``numpy.random.default_rng`` seeded by the network's size.
 """

@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 import lineargraph as lg
+from helpers import count_derivations
 from lineargraph.numeric import cache
 from lineargraph.sim import driver, friction as fmod
 
@@ -29,16 +30,9 @@ def on(monkeypatch, tmp_path):
 @pytest.fixture
 def derivations(monkeypatch):
     # the symbolic path's derivations (a linear system's modes are otherwise built as
-    # matrices, lineargraph.sim.linear_modes, which the cache does not hold)
+    # matrices, lineargraph.sim.linear_modes, which this cache of derived modes does not hold)
     monkeypatch.setattr(driver, "LINEAR_MODES", False)
-    calls = []
-    real = fmod.HybridModel._derive
-
-    def counted(self, stuck):
-        calls.append(stuck)
-        return real(self, stuck)
-    monkeypatch.setattr(fmod.HybridModel, "_derive", counted)
-    return calls
+    return count_derivations(monkeypatch)
 
 
 def block(m=1.0, Fc=2.0, Fs=3.0):

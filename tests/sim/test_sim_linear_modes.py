@@ -12,8 +12,9 @@ import pytest
 import sympy as sp
 
 import lineargraph as lg
+from helpers import count_derivations
 from lineargraph.exceptions import ParameterError
-from lineargraph.sim import driver, friction as fmod
+from lineargraph.sim import driver
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 sys.path.insert(0, os.path.join(ROOT, "models"))
@@ -24,14 +25,7 @@ import eversion_velocity_control as ch6  # noqa: E402
 
 @pytest.fixture
 def derivations(monkeypatch):
-    calls = []
-    real = fmod.HybridModel._derive
-
-    def counted(self, stuck):
-        calls.append(stuck)
-        return real(self, stuck)
-    monkeypatch.setattr(fmod.HybridModel, "_derive", counted)
-    return calls
+    return count_derivations(monkeypatch)
 
 
 def _block():
