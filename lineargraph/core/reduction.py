@@ -610,10 +610,14 @@ def _solve_block(exprs, unknowns, what, system):
                 raise singular_error(what, detail=False)
             x = rhs[0] / M[0, 0]
             return {unknowns[0]: sp.cancel(x) if cancellable(x, count_ops=False) else x}
-        if not all(cancellable(e, count_ops=False) for e in (*M, *rhs)):
-            # too large for exact rational-function arithmetic, or holding nested
-            # radicals (the inverse of a cubic law): the same solution unexpanded
-            # (and the regularity checked numerically)
+        params = {sp.Symbol(n) for n in system.parameter_names()}
+        if (any(e.free_symbols - params for e in M)
+                or not all(cancellable(e, count_ops=False) for e in (*M, *rhs))):
+            # coefficients that depend on states or inputs (a modulated two-port's
+            # ratio, a nonlinear law's slope: exact rational-function arithmetic over
+            # them runs sympy's GCD for minutes), too large, or holding nested radicals
+            # (the inverse of a cubic law): the same solution unexpanded (and the
+            # regularity checked numerically)
             _check_regular(M, what, system)
             return dict(zip(unknowns, M.LUsolve(rhs)))
         try:
