@@ -13,9 +13,8 @@ name here (``lg.System`` included) is loaded on first use.
 (Eq(dV_C/dt, -V_C/(C*R) + Vs/(C*R)),)
 """
 
-import importlib
-
 from . import _compat
+from ._api import lazy_attributes
 from .exceptions import (AnalysisError, ArgumentError, ElementError, LineargraphError,
                          MissingExtraError, ModelError, ParameterError, ParseError,
                          SimulationError, TopologyError, TreeError, UnitError)
@@ -58,18 +57,10 @@ __all__ = [
 ]
 
 
+_load, __dir__ = lazy_attributes(__name__, _LAZY, globals())
+
+
 def __getattr__(name):
     if name == "control":
         return _compat.deprecated_module("lineargraph.control")
-    try:
-        modname, attr = _LAZY[name]
-    except KeyError:
-        raise AttributeError(f"module 'lineargraph' has no attribute {name!r}") from None
-    mod = importlib.import_module(modname)
-    value = mod if attr is None else getattr(mod, attr)
-    globals()[name] = value
-    return value
-
-
-def __dir__():
-    return sorted(set(globals()) | set(_LAZY))
+    return _load(name)

@@ -286,3 +286,36 @@ def params_alias(func: str, params: Params | None,
     warnings.warn(f"{func}(values=...) is deprecated; use params=...", DeprecationWarning,
                   stacklevel=3)
     return values
+
+
+def lazy_attributes(package: str, table: Mapping[str, tuple[str, str | None]],
+                    namespace: dict, uncached: Iterable[str] = ()) -> tuple[Callable, Callable]:
+    """The module ``__getattr__`` and ``__dir__`` of ``package`` whose names
+    in ``table`` load on first use: ``name -> (module, attribute)``, the
+    module absolute or relative to ``package`` (``".lti"``), the attribute
+    None for the module itself.  A loaded name is kept in ``namespace`` (the
+    package's ``globals()``) unless it is in ``uncached`` (a deprecated alias
+    that warns on every use); ``__dir__`` lists them all but those.
+
+    >>> ns = {}
+    >>> getattr_, dir_ = lazy_attributes("json", {"dumps": ("json", "dumps")}, ns)
+    >>> getattr_("dumps")([1]), "dumps" in ns, dir_()
+    ('[1]', True, ['dumps'])
+    """
+    uncached = frozenset(uncached)
+
+    def __getattr__(name):
+        try:
+            modname, attr = table[name]
+        except KeyError:
+            raise AttributeError(f"module {package!r} has no attribute {name!r}") from None
+        mod = importlib.import_module(modname, package if modname.startswith(".") else None)
+        value = mod if attr is None else getattr(mod, attr)
+        if name not in uncached:
+            namespace[name] = value
+        return value
+
+    def __dir__():
+        return sorted((set(namespace) | set(table)) - uncached)
+
+    return __getattr__, __dir__

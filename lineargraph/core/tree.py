@@ -50,6 +50,19 @@ __all__ = ["NormalTree", "normal_tree", "MAX_EXHAUSTIVE"]
 MAX_EXHAUSTIVE = 12
 
 
+def find_root(p, x):
+    """The root of ``x`` in the union-find parent table ``p`` (a dict, or a
+    list of node indices), compressing the path: the one find of the
+    normal tree's Kruskal passes (here and in
+    :mod:`lineargraph.numeric.graph_arrays`)."""
+    root = x
+    while p[root] != root:
+        root = p[root]
+    while p[x] != root:
+        p[x], x = root, p[x]
+    return root
+
+
 class _DSU:
     __slots__ = ("p",)
 
@@ -57,14 +70,8 @@ class _DSU:
         self.p = {}
 
     def find(self, x):
-        p = self.p
-        p.setdefault(x, x)
-        root = x
-        while p[root] != root:
-            root = p[root]
-        while p[x] != root:
-            p[x], x = root, p[x]
-        return root
+        self.p.setdefault(x, x)
+        return find_root(self.p, x)
 
     def union(self, a, b):
         ra, rb = self.find(a), self.find(b)

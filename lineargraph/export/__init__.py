@@ -15,13 +15,13 @@ stays light: no sympy).
 from functools import partial, update_wrapper
 import importlib
 
-from .._api import checked_arguments
+from .._api import checked_arguments, lazy_attributes
 from ..exceptions import ArgumentError
 
 __all__ = ["EXPORTERS", "exporter", "to_fmu", "to_matlab"]
 
 #: entry point -> the module that defines it, loaded on first use
-_LAZY = {"to_fmu": "lineargraph.export.fmu", "to_matlab": "lineargraph.export.matlab"}
+_LAZY = {"to_fmu": (".fmu", "to_fmu"), "to_matlab": (".matlab", "to_matlab")}
 
 #: format -> (module, function, keywords it is called with); every function is
 #: ``fn(model, path, *, params=None, inputs=None, outputs=None, x0=None,
@@ -76,13 +76,5 @@ def exporter(fmt):
     return update_wrapper(partial(fn, **fixed), fn) if fixed else fn
 
 
-def __getattr__(name):
-    if name in _LAZY:  # loaded on first use: the package import stays light
-        value = getattr(importlib.import_module(_LAZY[name]), name)
-        globals()[name] = value
-        return value
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-
-
-def __dir__():
-    return sorted(set(globals()) | set(_LAZY))
+#: loaded on first use: the package import stays light
+__getattr__, __dir__ = lazy_attributes(__name__, _LAZY, globals())

@@ -10,28 +10,14 @@ functions.  Every name is loaded on first use (the cache of generated
 code, :mod:`.cache` and :mod:`.compiled`, is read without sympy).
 """
 
-import importlib
+from .._api import lazy_attributes
 
-_LAZY = {"LTI": ("lti", "LTI"), "numeric_state_space": ("fastpath", "numeric_state_space"),
-         "DENSE_LIMIT": ("fastpath", "DENSE_LIMIT"), "codegen": ("codegen", None),
-         "metrics": ("metrics", None),
-         # the deprecated alias, with its warning (fastpath.__getattr__)
-         "NumericStateSpace": ("fastpath", "NumericStateSpace")}
+_LAZY = {"LTI": (".lti", "LTI"), "numeric_state_space": (".fastpath", "numeric_state_space"),
+         "DENSE_LIMIT": (".fastpath", "DENSE_LIMIT"), "codegen": (".codegen", None),
+         "metrics": (".metrics", None),
+         # the deprecated alias, with its warning on every use (fastpath.__getattr__)
+         "NumericStateSpace": (".fastpath", "NumericStateSpace")}
 
 __all__ = ["LTI", "numeric_state_space", "DENSE_LIMIT", "codegen", "metrics"]
 
-
-def __getattr__(name):
-    try:
-        modname, attr = _LAZY[name]
-    except KeyError:
-        raise AttributeError(f"module 'lineargraph.numeric' has no attribute {name!r}") from None
-    mod = importlib.import_module(f"{__name__}.{modname}")
-    value = mod if attr is None else getattr(mod, attr)
-    if name != "NumericStateSpace":  # warns on every use
-        globals()[name] = value
-    return value
-
-
-def __dir__():
-    return sorted((set(globals()) | set(_LAZY)) - {"NumericStateSpace"})
+__getattr__, __dir__ = lazy_attributes(__name__, _LAZY, globals(), uncached=("NumericStateSpace",))

@@ -43,7 +43,7 @@ from ..core.elements import KINDS, PRIORITY, EnergyType
 from ..core.laws import Gyrator, LinearOnePort, Transformer
 from ..core.domains import DOMAINS
 from ..core.parsing import IDENTIFIER, parse_expr
-from ..core.tree import MAX_EXHAUSTIVE
+from ..core.tree import MAX_EXHAUSTIVE, find_root
 
 __all__ = ["BranchArrays", "normal_tree_mask", "loop_matrix", "tree_and_laws", "state_rows",
            "MAX_LEVELS"]
@@ -148,15 +148,6 @@ class BranchArrays:
         return out
 
 
-def _find(p, x):
-    root = x
-    while p[root] != root:
-        root = p[root]
-    while p[x] != root:
-        p[x], x = root, p[x]
-    return root
-
-
 def _kruskal(ba, p0, sa, base, tree_in, tree_out, n_tree):
     """The tree mask of one Kruskal pass (as :func:`lineargraph.core.tree.normal_tree`'s)
     or None when the forced branches close a loop or the forest is not spanning."""
@@ -164,31 +155,28 @@ def _kruskal(ba, p0, sa, base, tree_in, tree_out, n_tree):
     u, v = ba.u.tolist(), ba.v.tolist()
     chosen = np.zeros(ba.n, dtype=bool)
     count = 0
-    for b in sa:
-        ru, rv = _find(p, u[b]), _find(p, v[b])
+
+    def join(b):
+        """Put branch ``b`` in the tree; False when it closes a loop."""
+        nonlocal count
+        ru, rv = find_root(p, u[b]), find_root(p, v[b])
         if ru == rv:
-            return None
+            return False
         p[ru] = rv
         chosen[b] = True
         count += 1
+        return True
+
+    for b in sa:  # forced: across sources, then the requested branches
+        if not join(b):
+            return None
     for b in tree_in:
-        if chosen[b]:
-            continue
-        ru, rv = _find(p, u[b]), _find(p, v[b])
-        if ru == rv:
+        if not chosen[b] and not join(b):
             return None
-        p[ru] = rv
-        chosen[b] = True
-        count += 1
     skip = set(tree_out)
     for b in base:
-        if b in skip or chosen[b]:
-            continue
-        ru, rv = _find(p, u[b]), _find(p, v[b])
-        if ru != rv:
-            p[ru] = rv
-            chosen[b] = True
-            count += 1
+        if b not in skip and not chosen[b]:
+            join(b)
     return chosen if count == n_tree else None
 
 

@@ -226,20 +226,11 @@ class _Engine(Modes):
         bound = gen.bind(pv, inputs, backend=self.backend)
         b = Binding(mode, key, bound, [])
         self._bindings[key] = b
-        specs = []  # (role, direction, label, element, kind, level): code_entry()
-        if mode is not None:
-            dmap = dict(key[1])
-            for name in mode.velocity:
-                if name in self.hybrid.hybrid:
-                    specs.append((f"velocity:{name}", -dmap[name], f"{name} stops", name, "stop",
-                                  0.0))
-            for name in mode.force:
-                fs = self.static(name)
-                specs.append((f"force:{name}", +1, f"{name} breaks away (+)", name, "break+", fs))
-                specs.append((f"force:{name}", -1, f"{name} breaks away (-)", name, "break-", fs))
-        b.event_specs = specs
-        b.events = [(event_function(self._role(b, role), kind, level), direction, label, name,
-                     kind) for role, direction, label, name, kind, level in specs]
+        if mode is None:
+            b.event_specs, b.events = [], []
+        else:
+            _friction_events(self, b, [n for n in mode.velocity if n in self.hybrid.hybrid],
+                             list(mode.force))
         return b
 
     def _role(self, b, role):
@@ -363,6 +354,24 @@ class _Engine(Modes):
         return self.hybrid.system.branch(name)[2]["domain"] == "translational"
 
 
+def _friction_events(eng, b, sliding, stuck):
+    """Set the friction events of binding ``b`` of engine ``eng``: each
+    element in ``sliding`` stops (its velocity crosses zero against its
+    direction), each in ``stuck`` breaks away in either direction (its
+    constraint force reaches its static limit); ``b.event_specs`` keeps
+    them as ``(role, direction, label, element, kind, level)`` for
+    :func:`code_entry`."""
+    dmap = dict(b.key[1])
+    specs = [(f"velocity:{n}", -dmap[n], f"{n} stops", n, "stop", 0.0) for n in sliding]
+    for n in stuck:
+        fs = eng.static(n)
+        specs.append((f"force:{n}", +1, f"{n} breaks away (+)", n, "break+", fs))
+        specs.append((f"force:{n}", -1, f"{n} breaks away (-)", n, "break-", fs))
+    b.event_specs = specs
+    b.events = [(event_function(eng._role(b, role), kind, level), direction, label, name,
+                 kind) for role, direction, label, name, kind, level in specs]
+
+
 class _NumericBase:
     """What the driver reads of the base model on the numeric route: names
     and values, no expressions (the symbolic model is derived only when a
@@ -454,6 +463,7 @@ class _LinearEngine(_Engine):
         base = self.modes.sets[frozenset()]
         self.base.states = tuple(sp.Symbol(x) for x in base.states)
         self.base.inputs = tuple(sp.Symbol(u) for u in self.modes.input_names)
+        self.input_names = list(self.modes.input_names)  # (in the model's order, not a set's)
         # what the integration loop reads (stepping.run), as _Engine sets it
         self.state_names = tuple(base.states)
         self.output_names = ()
@@ -474,22 +484,13 @@ class _LinearEngine(_Engine):
         b = Binding(_LinearMode(m, dfc), key, bound, [])
         self._bindings[key] = b
         self.roles[(key, "u")] = bound
-        dmap = dict(dirs)
-        specs = []  # as _Engine._new_binding: (role, direction, label, element, kind, level)
-        for name in self.hybrid.hybrid:
-            if name in stuck:
-                continue
+        sliding = [n for n in self.hybrid.hybrid if n not in stuck]
+        for name in sliding:
             self.roles[(key, f"velocity:{name}")] = linear_function(
                 *m.row(self._names(name)[0], dfc))
-            specs.append((f"velocity:{name}", -dmap[name], f"{name} stops", name, "stop", 0.0))
         for name in sorted(stuck):
-            fs = self.static(name)
             self.roles[(key, f"force:{name}")] = linear_function(*m.row(self._names(name)[1], dfc))
-            specs.append((f"force:{name}", +1, f"{name} breaks away (+)", name, "break+", fs))
-            specs.append((f"force:{name}", -1, f"{name} breaks away (-)", name, "break-", fs))
-        b.event_specs = specs
-        b.events = [(event_function(self._role(b, role), kind, level), direction, label, name,
-                     kind) for role, direction, label, name, kind, level in specs]
+        _friction_events(self, b, sliding, sorted(stuck))
         return b
 
     def _role(self, b, role):
