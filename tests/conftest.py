@@ -26,6 +26,14 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 # the persistent cache of derived models (lineargraph.numeric.cache) is off in
 # the tests, so that every test derives what it checks and nothing is written
-# to the user's cache directory; tests/sim/test_sim_cache.py turns it on in a
-# temporary directory
+# to the user's cache directory; the cache tests turn it on in a temporary
+# directory (the fixture ``on`` below)
 os.environ["LINEARGRAPH_CACHE"] = "0"
+
+
+@pytest.fixture
+def on(monkeypatch, tmp_path):
+    """The persistent cache on, in a directory of this test's own (returned)."""
+    monkeypatch.setenv("LINEARGRAPH_CACHE", "1")
+    monkeypatch.setenv("LINEARGRAPH_CACHE_DIR", str(tmp_path / "lgcache"))
+    return tmp_path / "lgcache"

@@ -22,6 +22,7 @@ symbolic path then derives the modes); the results agree with the symbolic
 path's to rounding.
 """
 
+import functools
 from itertools import combinations
 
 import numpy as np
@@ -98,15 +99,29 @@ def affine_law(spec, values):
     >>> affine_law(FrictionSpec("Ffr", 2.0, 3.0, 0.1, stribeck_velocity=0.01), {}) is None
     True
     """
-    U, d = sp.Dummy("U"), sp.Dummy("d")
+    coefficients = _law_coefficients(spec)
+    if coefficients is None:
+        return None
     n = spec.name
-    law = friction_law(spec, U, d).xreplace(
-        {sp.Symbol(n): sp.Float(values.get(n, spec.coulomb)),
-         sp.Symbol(f"{n}_viscous"): sp.Float(values.get(f"{n}_viscous", spec.viscous))})
-    fc, bv = law.diff(d), law.diff(U)
-    if fc.free_symbols or bv.free_symbols or sp.expand(law - fc * d - bv * U) != 0:
+    sub = {sp.Symbol(n): sp.Float(values.get(n, spec.coulomb)),
+           sp.Symbol(f"{n}_viscous"): sp.Float(values.get(f"{n}_viscous", spec.viscous))}
+    fc, bv = (c.xreplace(sub) for c in coefficients)
+    if fc.free_symbols or bv.free_symbols:
         return None
     return float(fc), float(bv)
+
+
+@functools.lru_cache(maxsize=256)
+def _law_coefficients(spec):
+    """The symbolic ``(Fc, Bv)`` of the slip law of ``spec`` when it is
+    ``d*Fc + Bv*U`` (None otherwise), derived once per friction data (not
+    on every simulation)."""
+    U, d = sp.Dummy("U"), sp.Dummy("d")
+    law = friction_law(spec, U, d)
+    fc, bv = law.diff(d), law.diff(U)
+    if (fc.free_symbols | bv.free_symbols) & {U, d} or sp.expand(law - fc * d - bv * U) != 0:
+        return None
+    return fc, bv
 
 
 @checked_arguments

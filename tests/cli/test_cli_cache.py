@@ -36,13 +36,6 @@ def build():
 
 
 @pytest.fixture
-def on(monkeypatch, tmp_path):
-    monkeypatch.setenv("LINEARGRAPH_CACHE", "1")
-    monkeypatch.setenv("LINEARGRAPH_CACHE_DIR", str(tmp_path / "lgcache"))
-    return tmp_path / "lgcache"
-
-
-@pytest.fixture
 def model(tmp_path):
     d = tmp_path / "model"
     d.mkdir()

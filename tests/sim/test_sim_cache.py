@@ -21,13 +21,6 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 
 
 @pytest.fixture
-def on(monkeypatch, tmp_path):
-    monkeypatch.setenv("LINEARGRAPH_CACHE", "1")
-    monkeypatch.setenv("LINEARGRAPH_CACHE_DIR", str(tmp_path / "lgcache"))
-    return tmp_path / "lgcache"
-
-
-@pytest.fixture
 def derivations(monkeypatch):
     # the symbolic path's derivations (a linear system's modes are otherwise built as
     # matrices, lineargraph.sim.linear_modes, which this cache of derived modes does not hold)
@@ -187,10 +180,20 @@ def test_concurrent_writers_and_readers_never_see_half_an_entry(on):
     big = {"x": list(range(20000))}
     seen, errors = [], []
 
+    def guarded(fn):  # an exception in a thread would not fail the test: kept here
+        def run():
+            try:
+                fn()
+            except Exception as exc:  # noqa: BLE001
+                errors.append(exc)
+        return run
+
+    @guarded
     def write():
         for _ in range(30):
             cache.store(k, big)
 
+    @guarded
     def read():
         for _ in range(60):
             v = cache.load(k)
@@ -201,7 +204,7 @@ def test_concurrent_writers_and_readers_never_see_half_an_entry(on):
         th.start()
     for th in threads:
         th.join()
-    assert all(seen) and cache.load(k) == big
+    assert not errors and all(seen) and cache.load(k) == big
     assert not [p for p in on.iterdir() if p.name.startswith(".tmp-")]
 
 

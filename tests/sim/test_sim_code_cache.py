@@ -21,13 +21,6 @@ CH4 = os.path.join(ROOT, "models", "eversion_robot.py")
 
 
 @pytest.fixture
-def on(monkeypatch, tmp_path):
-    monkeypatch.setenv("LINEARGRAPH_CACHE", "1")
-    monkeypatch.setenv("LINEARGRAPH_CACHE_DIR", str(tmp_path / "lgcache"))
-    return tmp_path / "lgcache"
-
-
-@pytest.fixture
 def engines(monkeypatch):
     """The engines made that derive or build modes (a hit makes none): the
     symbolic engine, or the matrix route's (a linear system with friction)."""
