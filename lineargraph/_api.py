@@ -2,7 +2,8 @@
 the deprecated ``values=`` keyword.
 
 Every public function that takes ``**kwargs`` passes what is left of them
-to :func:`check_kwargs`; every other public function is decorated with
+to :func:`check_kwargs`; every public function checks the type of the
+object it works on (a system, a model, a result) with :func:`expect`; every other public function is decorated with
 :func:`checked_arguments`, which turns a call that does not fit its
 signature into the same error; every import of an optional dependency goes
 through :func:`require_extra`; every function that took ``values=`` for
@@ -25,7 +26,7 @@ from .exceptions import ArgumentError, LineargraphError, MissingExtraError
 if TYPE_CHECKING:
     import sympy
 
-__all__ = ["check_kwargs", "checked_arguments", "require_extra", "params_alias", "suggest",
+__all__ = ["check_kwargs", "checked_arguments", "expect", "require_extra", "params_alias", "suggest",
            "EXTRAS", "Node", "Port", "Value", "Names", "Params"]
 
 # The type aliases of the public API's annotations (checked by mypy in the test run).
@@ -193,6 +194,66 @@ def checked_arguments(func: F) -> F:
 
     checked.__checked_arguments__ = True  # type: ignore[attr-defined]
     return checked  # type: ignore[return-value]
+
+
+#: What to do instead, for an object of one type given where another is expected.
+_INSTEAD = {
+    ("System", "StateModel"): "derive the model first: system.state_model()",
+    ("StateModel", "System"): "pass the System the model was derived from",
+    ("SimulationResult", "System"): "pass the System that was simulated",
+    ("SimulationResult", "StateModel"): "pass the model that was simulated",
+}
+
+
+def expect(value: Any, types: type | tuple[type, ...], func: Callable[..., Any] | str,
+           arg: str = "system") -> None:
+    """Raise :class:`~lineargraph.exceptions.ArgumentError` unless ``value``
+    is an instance of ``types``.
+
+    Public functions call it on the object they work on before they read
+    it, so that a wrong object (a model where a system is expected, a file
+    name, ``None``) is named in one line rather than failing inside with an
+    ``AttributeError``.
+
+    Parameters
+    ----------
+    value : object
+        The argument.
+    types : type or tuple of type
+        The accepted types (the caller's layer imports them; this module
+        imports none of the package's classes).
+    func : callable or str
+        The function that got ``value`` (its name is used in the message).
+    arg : str, optional
+        The argument's name.
+
+    Raises
+    ------
+    ArgumentError
+        Naming the function, the argument, the accepted types and the type
+        given, and what to do instead where that is known.
+
+    Examples
+    --------
+    >>> def check(system):
+    ...     expect(system, (dict, list), check)
+    >>> check("RC")
+    Traceback (most recent call last):
+    ...
+    lineargraph.exceptions.ArgumentError: check(): system must be a dict or a list, got str 'RC'
+    """
+    if isinstance(value, types):
+        return
+    types = types if isinstance(types, tuple) else (types,)
+    names = [t.__name__ for t in types]
+    name = func if isinstance(func, str) else getattr(func, "__name__", str(func))
+    wanted = names[0] if len(names) == 1 else ", a ".join(names[:-1]) + " or a " + names[-1]
+    got = type(value).__name__
+    shown = f" {value!r}" if isinstance(value, (str, int, float)) and len(repr(value)) <= 40 else ""
+    hints = [_INSTEAD[(c.__name__, n)] for c in type(value).__mro__ for n in names
+             if (c.__name__, n) in _INSTEAD]
+    raise ArgumentError(f"{name}(): {arg} must be a {wanted}, got {got}{shown}"
+                        + (f" ({hints[0]})" if hints else ""))
 
 
 def require_extra(module: str, feature: str) -> Any:

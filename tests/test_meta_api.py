@@ -631,7 +631,8 @@ def test_no_bare_lineargraph_error_for_bad_options():
         lg.teaching.causality(_rc(), prefer=["x"])
     with pytest.raises(ArgumentError, match="no column 'x'"):
         lg.teaching.counts_table(_rc()).column("x")
-    with pytest.raises(ArgumentError, match="element_table needs the System"):
+    with pytest.raises(ArgumentError, match=r"element_table\(\): system must be a System, got "
+                                            r"StateModel \(pass the System"):
         lg.teaching.element_table(_model())
 
 
@@ -688,3 +689,89 @@ def test_an_import_error_inside_an_installed_extra_is_not_masked(monkeypatch):
 def test_simulate_refuses_params_that_are_not_a_mapping():
     with pytest.raises(ArgumentError, match="params must be a dict of name to value, got list"):
         lg.simulate(_rc(), 1.0, params=[("R", 1.0)])
+
+
+# ------------------------------------------------------------ the object a function works on
+_WORKS_ON = ("System", "StateModel", "LTI", "NumericStateSpace", "BondGraph", "FrictionSpec",
+             "controlled system")
+
+
+def _first_parameter_type(fn):
+    """The first parameter's name, its documented type, and the number of
+    required positional parameters, of a module-level public function."""
+    params = [p for p in inspect.signature(fn).parameters.values()
+              if p.kind in (p.POSITIONAL_ONLY, p.POSITIONAL_OR_KEYWORD)]
+    if not params:
+        return None, "", 0
+    doc = numpydoc_docscrape.FunctionDoc(fn)
+    kinds = {p.name: p.type for p in doc["Parameters"]}
+    required = sum(p.default is p.empty for p in params)
+    return params[0].name, kinds.get(params[0].name, ""), required
+
+
+def _required_keywords(fn):
+    return [p.name for p in inspect.signature(fn).parameters.values()
+            if p.kind is p.KEYWORD_ONLY and p.default is p.empty]
+
+
+WORKS_ON = sorted(q for q, fn in PUBLIC.items()
+                  if "." not in fn.__qualname__  # module-level functions
+                  and any(w in _first_parameter_type(fn)[1] for w in _WORKS_ON))
+
+
+def test_the_functions_that_work_on_a_system_or_model_are_found():
+    # not vacuous: the core's, the units', the analysis', the teaching's and the sim's
+    for q in ("lineargraph.core.tree.normal_tree", "lineargraph.units.report.check",
+              "lineargraph.analysis.linearization.linearize", "lineargraph.teaching.drawing.draw",
+              "lineargraph.sim.driver.simulate", "lineargraph.numeric.codegen.generate"):
+        assert q in WORKS_ON
+    assert len(WORKS_ON) >= 40
+
+
+@pytest.mark.parametrize("qualname", WORKS_ON)
+def test_a_wrong_object_is_named_in_the_package_s_error(qualname):
+    """Every public function that works on a system, a model or an LTI
+    refuses an object of another type with the package's own exception,
+    naming the type it got (never an AttributeError from inside), before it
+    looks at its other arguments (here all 1.0)."""
+    fn = PUBLIC[qualname]
+    _, _, required = _first_parameter_type(fn)
+
+    class Stranger:
+        pass
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        with pytest.raises(LineargraphError, match="Stranger"):
+            fn(Stranger(), *[1.0] * (required - 1), **dict.fromkeys(_required_keywords(fn), 1.0))
+
+
+@pytest.mark.parametrize("func, arg, message", [
+    (lambda m: lg.normal_tree(m), "model", r"normal_tree\(\): system must be a System, got "
+                                            r"StateModel \(pass the System the model was "
+                                            r"derived from\)"),
+    (lambda m: lg.units.check(m), "model", r"check\(\): system must be a System, got StateModel"),
+    (lambda s: lg.analysis.linearize(s), "system", r"linearize\(\): model must be a StateModel, "
+                                                   r"got System \(derive the model first"),
+    (lambda s: lg.teaching.draw(None), "system", r"draw\(\): system must be a System, got "
+                                                 r"NoneType"),
+    (lambda s: lg.load(s), "system", r"load\(\): path must be a str or a PathLike, got System"),
+    (lambda s: lg.teaching.counts_table("RC"), "system",
+     r"counts_table\(\): system must be a System or a StateModel, got str 'RC'"),
+])
+def test_the_wrong_object_error_says_what_to_pass(func, arg, message):
+    s = _rc()
+    with pytest.raises(ArgumentError, match=message):
+        func(s.state_model() if arg == "model" else s)
+
+
+def test_a_result_is_indexed_by_name_and_is_not_iterable():
+    r = lg.simulate(_rc(), 0.1)
+    np.testing.assert_array_equal(r[sp.Symbol("V_C")], r["V_C"])
+    assert r["2*V_C"][-1] == pytest.approx(2 * r["V_C"][-1])  # an expression is a signal
+    for key in (0, 1.5, np.int64(2)):
+        # before: r[0] read "0" as an expression and gave a signal of zeros
+        with pytest.raises(ArgumentError, match="indexed by a signal's name"):
+            r[key]
+    with pytest.raises(ArgumentError, match="not iterable"):
+        list(r)  # before: Python iterated r[0], r[1], ... for ever

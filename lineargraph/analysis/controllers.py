@@ -45,7 +45,7 @@ import numbers
 
 import sympy as sp
 
-from .._api import check_kwargs, checked_arguments
+from .._api import expect, check_kwargs, checked_arguments
 from ..exceptions import ModelError, ParameterError
 from ..core.parsing import to_expr
 from ..core.reduction import StateModel
@@ -219,6 +219,7 @@ def close_loop(model, controller):
     controller : Controller
         The controller (output, source, setpoint, gains, limits).
     """
+    expect(model, (System, StateModel), close_loop, "model")
     if isinstance(model, System):
         controller.close(model.state_model())  # checks output and source names
         return ControlledSystem(model, controller)

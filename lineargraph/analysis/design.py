@@ -34,9 +34,10 @@ import numpy as np
 from . import controllers as control
 from . import lti_analysis as an
 from . import studies
-from .._api import check_kwargs, checked_arguments, params_alias
+from .._api import expect, check_kwargs, checked_arguments, params_alias
 from ..exceptions import AnalysisError
 from ..core.parsing import as_expr
+from ..core.model import StateModel
 
 __all__ = ["RootLocus", "root_locus", "PIDesign", "design_pi", "InputAuthority",
            "input_authority", "steady_state_inputs", "with_values"]
@@ -131,6 +132,7 @@ def root_locus(model, *, output, source, gains, params=None, values=None):
     -------
     RootLocus
     """
+    expect(model, StateModel, root_locus, "model")
     params = params_alias("root_locus", params, values)
     cl, vals = _closed(model, output, source, "p", params)
     g = np.asarray(gains, float)
@@ -212,6 +214,7 @@ def design_pi(model, *, output, source, settling_time, overshoot, params=None, k
     >>> d.settling_time <= 0.5 and d.overshoot <= 5
     True
     """
+    expect(model, StateModel, design_pi, "model")
     params = params_alias("design_pi", params, values)
     check_kwargs(design_pi, kwargs)
     if settling_time <= 0 or overshoot < 0:
@@ -277,6 +280,7 @@ def with_values(model, values):
     >>> with_values(s.state_model(), {"R": 3.0}).values["R"]
     3.0
     """
+    expect(model, StateModel, with_values, "model")
     an.parameter_values(model, values)
     d = dict(model.values)
     d.update({str(k): float(v) for k, v in values.items()})
@@ -337,6 +341,7 @@ def input_authority(model, inputs, outputs, *, params=None, tol=1e-9, values=Non
     >>> input_authority(s.state_model(), ["Vs"], ["V_C"]).rank
     1
     """
+    expect(model, StateModel, input_authority, "model")
     params = params_alias("input_authority", params, values)
     m = model.with_outputs(list(outputs))
     G = an.steady_state_gain(m, inputs=list(inputs), params=params)
@@ -387,6 +392,7 @@ def steady_state_inputs(model, targets, inputs, *, params=None, fixed=None, repo
     >>> steady_state_inputs(s.state_model(), {"V_C": 3.0}, ["Vs"])["inputs"]
     {'Vs': 3.0}
     """
+    expect(model, StateModel, steady_state_inputs, "model")
     params = params_alias("steady_state_inputs", params, values)
     outs = list(targets)
     extra = [str(o) for o in report if str(o) not in outs]

@@ -33,10 +33,11 @@ import warnings
 
 import numpy as np
 
-from .._api import check_kwargs, checked_arguments, params_alias
+from .._api import expect, check_kwargs, checked_arguments, params_alias
 from ..exceptions import AnalysisError, SimulationError
 from ..sim.result import unit_of
 from ..sim.sensitivity import SensitivitySystem
+from ..core.model import StateModel
 
 __all__ = ["IdentifiabilityWarning", "Measurements", "read_measurements", "write_measurements",
            "Estimate", "estimate"]
@@ -346,6 +347,7 @@ def estimate(model, data, parameters, *, initial=None, inputs=None, x0=None, par
     IdentifiabilityWarning
         When the parameters are not identifiable from these data.
     """
+    expect(model, StateModel, estimate, "model")
     params = params_alias("estimate", params, values)
     check_kwargs(estimate, kwargs)
     meas = _as_measurements(data, time)

@@ -27,11 +27,12 @@ from types import MappingProxyType
 import numpy as np
 import sympy as sp
 
-from .._api import check_kwargs, checked_arguments, params_alias
+from .._api import expect, check_kwargs, checked_arguments, params_alias
 from ..exceptions import AnalysisError
 from ..core.classification import t as _t
 from ..core.parsing import as_expr
 from ..numeric.lti import (model_name, parameter_values)
+from ..core.model import StateModel
 
 __all__ = ["OperatingPoint", "operating_point", "linearize"]
 
@@ -155,6 +156,7 @@ def operating_point(model, inputs=None, *, params=None, method="auto", guess=Non
     >>> operating_point(m, {"F": 8}, params={"c": 1.0, "m": 1.0}).states
     {U_m: 2*(1/c)**(1/3)}
     """
+    expect(model, StateModel, operating_point, "model")
     params = params_alias("operating_point", params, values)
     check_kwargs(operating_point, kwargs)
     parameter_values(model, params, allow_missing=True)  # names, numbers and ranges checked
@@ -341,6 +343,7 @@ def linearize(model, point=None, *, states=None, inputs=None, params=None, tol=1
     ...
     lineargraph.exceptions.AnalysisError: ...is not an equilibrium: dU_m/dt = 2 there, not 0
     """
+    expect(model, StateModel, linearize, "model")
     params = params_alias("linearize", params, values)
     check_kwargs(linearize, kwargs)
     name = model_name(model)

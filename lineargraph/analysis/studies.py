@@ -46,10 +46,11 @@ import sympy as sp
 
 from .lti_analysis import eigenvalues, name_index, parameter_values, symbolic_matrices
 from ..core.parameters import check_not_singular, resolve_parameters
-from .._api import check_kwargs, checked_arguments, params_alias, require_extra
+from .._api import expect, check_kwargs, checked_arguments, params_alias, require_extra
 from ..numeric import metrics as _metrics
 from ..exceptions import AnalysisError, MissingExtraError, ParameterError
 from ..sim.sensitivity import sensitivities
+from ..core.model import StateModel
 
 __all__ = ["StudyResult", "evaluate", "sweep", "monte_carlo", "sensitivities", "METRICS"]
 
@@ -323,6 +324,7 @@ def evaluate(model, samples, metrics=("eigenvalues",), *, params=None, input=Non
         For unknown metrics, samples of unequal length, or a nonlinear
         model.
     """
+    expect(model, StateModel, evaluate, "model")
     params = params_alias("evaluate", params, values)
     check_kwargs(evaluate, kwargs)
     ev = _BatchEvaluator(model)
@@ -439,6 +441,7 @@ def sweep(model, grid, metrics=("eigenvalues",), *, product=True, **kwargs):
     ...       product=False)["spectral_abscissa"]
     array([-1.  , -0.5 , -0.25])
     """
+    expect(model, StateModel, sweep, "model")
     _evaluate_options(sweep, kwargs)
     grid = {str(k): np.atleast_1d(np.asarray(v, float)) for k, v in grid.items()}
     if product and grid:
@@ -503,6 +506,7 @@ def monte_carlo(model, distributions, n, metrics=("eigenvalues",), *, seed=None,
     >>> bool(((-1 <= r["spectral_abscissa"]) & (r["spectral_abscissa"] <= -0.5)).all())
     True
     """
+    expect(model, StateModel, monte_carlo, "model")
     _evaluate_options(monte_carlo, kwargs)
     rng = np.random.default_rng(seed)
     samples = {str(k): _draw(k, d, int(n), rng) for k, d in distributions.items()}

@@ -29,6 +29,7 @@ import sympy as sp
 from .._api import checked_arguments
 from .domains import DOMAINS
 from .elements import EnergyType
+from .arguments import expect_system
 
 __all__ = ["t", "Variables", "Counts", "variables", "derivative_symbol", "branch_symbols"]
 
@@ -147,6 +148,7 @@ def variables(system, tree=None):
     -------
     Variables
     """
+    expect_system(system, variables)
     tree = tree if tree is not None else system.normal_tree()
     across, through = branch_symbols(system)
     order = list(tree.tree) + list(tree.links)

@@ -33,6 +33,7 @@ import sympy as sp
 from .._api import checked_arguments
 from .elements import EnergyType
 from .classification import derivative_symbol, variables
+from .arguments import expect_system
 
 __all__ = ["Equation", "EquationSet", "equations", "causal_equations"]
 
@@ -173,6 +174,7 @@ def equations(system, tree=None):
         link that is not a through source), ``sources`` (the source
         functions) and ``causal`` (the elemental laws oriented by the tree).
     """
+    expect_system(system, equations)
     tree = tree if tree is not None else system.normal_tree()
     v = variables(system, tree)
     a, f = v.across, v.through

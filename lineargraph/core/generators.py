@@ -24,6 +24,7 @@ from ..exceptions import ParameterError
 from .components import dc_motor, rack_and_pinion
 from .system import System
 from .tree import gc_paused
+from .arguments import expect_system
 
 __all__ = ["rlc_ladder", "msd_chain", "dc_motor_drive"]
 
@@ -182,6 +183,7 @@ def dc_motor_drive(system, rack="v", *, damper_first=False):
     >>> list(s.elements), s.state_model().states
     (['Vs', 'R', 'L', 'motor', 'J1', 'B1', 'gear', 'J2', 'B2', 'rack', 'm'], (i_L, Omega_J2))
     """
+    expect_system(system, dc_motor_drive)
     if not isinstance(damper_first, bool):
         raise ParameterError(f"dc_motor_drive: damper_first must be True or False, got {damper_first!r}")
     system.voltage_source("Vs", "a", "gnd_e")

@@ -44,10 +44,11 @@ import traceback
 from collections.abc import Mapping
 from typing import Any
 
-from .._api import checked_arguments, suggest
+from .._api import expect, checked_arguments, suggest
 from ..exceptions import ArgumentError, LineargraphError, ParseError
 from .model import StateModel
 from .system import System
+from .arguments import expect_system
 
 __all__ = [
     "builtin_models",
@@ -114,6 +115,7 @@ def save(system: System, path: str | os.PathLike[str]) -> None:
     path : str or path-like
         The JSON file to write.
     """
+    expect_system(system, save)
     system.save(path)
 
 
@@ -133,6 +135,7 @@ def load(path: str | os.PathLike[str]) -> System:
     ...
     lineargraph.exceptions.ParseError: cannot read /nonexistent.json: [Errno 2] No such file or directory: '/nonexistent.json'
     """
+    expect(path, (str, os.PathLike), load, "path")
     try:
         with open(path, encoding="utf-8") as fh:
             text = fh.read()
@@ -268,6 +271,7 @@ def load_model(path: str | os.PathLike[str], parameter_set: str | None = None) -
     ...
     lineargraph.exceptions.ParseError: no model file 'eversion_robo' and no built-in model of that name; did you mean 'eversion_robot'? (built-in models: ...)
     """
+    expect(path, (str, os.PathLike), load_model, "path")
     path, mod = _import_model(path, parameter_set)
     if mod is None:
         return load(path)

@@ -28,6 +28,7 @@ from .._api import checked_arguments, require_extra
 from .elements import ENERGY_VARIABLES, KINDS
 from .parsing import to_expr
 from ..exceptions import UnitError
+from .arguments import expect_system
 
 __all__ = ["ureg", "Dimension", "dimension", "variable_unit", "energy_unit", "parameter_unit",
            "parameter_dimension", "to_si", "dimension_of"]
@@ -388,6 +389,7 @@ def parameter_dimension(system, element):
     >>> str(parameter_dimension(s, "pst"))
     '1/m^2'
     """
+    expect_system(system, parameter_dimension)
     el = system.elements.get(element)
     if el is None:
         raise UnitError(f"no element named {element!r}")
@@ -425,6 +427,7 @@ def parameter_unit(system, element):
     >>> s.piston("pst", ("v", "gnd_t"), ("p", "gnd_f"), "A"); parameter_unit(s, "pst")
     'm^2'
     """
+    expect_system(system, parameter_unit)
     el = system.elements.get(element)
     if el is None:
         return None

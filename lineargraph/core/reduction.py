@@ -59,6 +59,7 @@ from .classification import derivative_symbol, t
 from .model import (StateModel, TidyOnRead, is_monomial, affine_terms, cancel_coefficient,
                     remember_affine_terms, cancellable, CANCEL_TERMS)
 from .parsing import expandable
+from .arguments import expect_system
 
 __all__ = ["state_model", "dependency_blocks"]
 
@@ -346,6 +347,7 @@ def state_model(system, tree=None, outputs=None, *, equation_set=None, constant_
     >>> state_model(s, equation_set=s.equations()).rhs
     (Is/C - V_C/(C*R),)
     """
+    expect_system(system, state_model)
     with gc_paused():
         if equation_set is None:
             equation_set = equations(system, tree if tree is not None else system.normal_tree())

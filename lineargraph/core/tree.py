@@ -43,6 +43,7 @@ from .._api import checked_arguments
 from .domains import DOMAINS
 from .elements import PRIORITY, EnergyType
 from ..exceptions import TreeError
+from .arguments import expect_system
 
 __all__ = ["NormalTree", "normal_tree", "MAX_EXHAUSTIVE"]
 
@@ -180,6 +181,7 @@ def normal_tree(system, keep_in_tree=(), keep_in_links=()):
     >>> nt.states, nt.dependent
     (('J2',), ('J1',))
     """
+    expect_system(system, normal_tree)
     with gc_paused():
         return _normal_tree(system, keep_in_tree, keep_in_links)
 

@@ -12,6 +12,7 @@ import difflib
 from .._api import checked_arguments
 from .domains import DOMAINS
 from ..exceptions import TopologyError
+from .arguments import expect_system
 
 __all__ = ["validate", "branch_domains", "check_nodes"]
 
@@ -117,6 +118,7 @@ def validate(system):
     >>> validate(s) is None
     True
     """
+    expect_system(system, validate)
     if system.graph.number_of_edges() == 0:
         raise TopologyError(f"system {system.name!r} has no elements")
     branch_domains(system)

@@ -28,11 +28,11 @@ from xml.sax.saxutils import quoteattr
 import sympy as sp
 
 from .. import __version__
-from .._api import checked_arguments
+from .._api import checked_arguments, expect
 from ..exceptions import ArgumentError, ModelError, UnitError
 from ..core.quantities import dimension
 from .ccode import c_identifier, model_c
-from .hybrid import ModelDescription, describe
+from .hybrid import ModelDescription, source_of, describe
 
 __all__ = ["to_fmu", "fmu_from_description", "FMUWarning", "platform_tag", "find_compiler",
            "output_names", "COMPILER_ENV"]
@@ -461,6 +461,8 @@ def to_fmu(model, path, *, interface="me", params=None, inputs=None, outputs=Non
     >>> to_fmu(s, tempfile.mkdtemp() + "/rc.fmu", compile=False).name
     'rc.fmu'
     """
+    source_of(model, "to_fmu")  # a System, a controlled system or a StateModel
+    expect(path, (str, os.PathLike), to_fmu, "path")
     desc = describe(model, params=params, inputs=inputs, outputs=outputs, x0=x0)
     return fmu_from_description(desc, path, interface=interface, compile=compile,
                                 overwrite=overwrite)

@@ -401,8 +401,9 @@ def _real(name, v, what):
     return v
 
 
-def _source_of(obj):
-    """(system or None, StateModel or None, transform)."""
+def source_of(obj, where="describe"):
+    """(system or None, StateModel or None, transform) of what the
+    exports take; ``where`` names the function in the error."""
     transform = getattr(obj, "transform", None)
     if transform is not None and isinstance(getattr(obj, "system", None), System):
         return obj.system, None, transform
@@ -412,7 +413,7 @@ def _source_of(obj):
         return None, obj.to_state_model(), None
     if isinstance(obj, StateModel):
         return None, obj, None
-    raise ArgumentError(f"describe(): needs a System, a controlled system or a StateModel, got "
+    raise ArgumentError(f"{where}(): needs a System, a controlled system or a StateModel, got "
                         f"{type(obj).__name__}")
 
 
@@ -549,7 +550,7 @@ def describe(model, *, params=None, inputs=None, outputs=None, x0=None):
     >>> [(p.name, p.unit, p.value) for p in d.parameters]
     [('C', 'F', 1e-06), ('R', 'ohm', 1000.0)]
     """
-    system, sm, transform = _source_of(model)
+    system, sm, transform = source_of(model)
     specs = friction.elements(system) if system is not None else {}
     hybrid = None
     if specs:

@@ -54,6 +54,7 @@ end
 """
 
 from pathlib import Path
+import os
 import re
 
 import sympy as sp
@@ -61,10 +62,10 @@ from sympy.printing.codeprinter import PrintMethodNotImplementedError
 from sympy.printing.octave import known_fcns_src1, known_fcns_src2, octave_code
 
 from .. import __version__
-from .._api import checked_arguments
+from .._api import checked_arguments, expect
 from ..exceptions import ArgumentError, ModelError
 from ..core.classification import t as T_SYMBOL
-from .hybrid import describe
+from .hybrid import source_of, describe
 
 __all__ = ["to_matlab", "matlab_names"]
 
@@ -752,6 +753,8 @@ def to_matlab(model, folder, *, params=None, inputs=None, outputs=None, x0=None,
     >>> print((out / "mass_params.m").read_text().splitlines()[-3])
     p.b = 0.5;  % [N*s/m] parameter of damper 'b'
     """
+    source_of(model, "to_matlab")  # a System, a controlled system or a StateModel
+    expect(folder, (str, os.PathLike), to_matlab, "folder")
     folder = Path(folder)
     if folder.exists() and not folder.is_dir():
         raise ArgumentError(f"to_matlab(): {str(folder)!r} exists and is not a folder")

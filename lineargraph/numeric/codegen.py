@@ -40,11 +40,12 @@ import weakref
 import numpy as np
 import sympy as sp
 
-from .._api import checked_arguments, require_extra
+from .._api import expect, checked_arguments, require_extra
 from ..core.parameters import check_not_singular, resolve_parameters
 from ..exceptions import ParameterError, SimulationError
 from ..core.classification import t as T_SYMBOL
 from ..core.parsing import as_expr
+from ..core.model import StateModel
 from .compiled import (SPARSE_DENSITY, SPARSE_FROM, affine_from_parts, affine_function,
                        float_array_function, function_from_source, function_source,
                        matrix_operator, np_heaviside)
@@ -602,6 +603,7 @@ def generate(model, params=None):
     >>> g.rhs(0.0, [0.0], [4.0])
     array([2.])
     """
+    expect(model, StateModel, generate, "model")
     key = _bind_key(params, None)
     if key is None:
         return GeneratedModel(model, params)

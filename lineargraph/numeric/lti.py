@@ -31,7 +31,7 @@ import numpy as np
 import scipy.sparse as sps
 import sympy as sp
 
-from .._api import Names, Params, checked_arguments, params_alias
+from .._api import expect, Names, Params, checked_arguments, params_alias
 from ..core.model import StateModel
 from ..core.parameters import check_not_singular, resolve_parameters
 from ..exceptions import AnalysisError, ModelError
@@ -134,6 +134,7 @@ def parameter_values(model: Any, params: Params | None = None, *, allow_missing:
     >>> parameter_values(s.state_model(), {"R": 5})
     {C: 0.001, R: 5.0}
     """
+    expect(model, StateModel, parameter_values, "model")
     params = params_alias("parameter_values", params, values)
     syms = {p.name: p for p in model.parameters}
     vals = resolve_parameters(syms, model.values, params, where=f"model {model_name(model)!r}",
@@ -172,6 +173,7 @@ def symbolic_matrices(model: Any) -> tuple[sp.Matrix, sp.Matrix, sp.Matrix, sp.M
     >>> symbolic_matrices(s.state_model())
     (Matrix([[-1/(C*R)]]), Matrix([[1/(C*R)]]), Matrix([[1]]), Matrix([[0]]), ('V_C',))
     """
+    expect(model, StateModel, symbolic_matrices, "model")
     try:
         A, B = model.A, model.B
         if model.outputs:

@@ -59,13 +59,14 @@ from types import MappingProxyType
 
 import sympy as sp
 
-from .._api import check_kwargs, checked_arguments
+from .._api import expect, check_kwargs, checked_arguments
 from ..exceptions import ModelError, ParameterError, TreeError
 from ..core.model import ComputedOnRead, TidyOnRead
 from ..core.classification import variables
 from ..numeric import cache
 from ..core.reduction import StateModel, state_model
 from ..core.classification import derivative_symbol
+from ..core.arguments import expect_system
 
 __all__ = ["FrictionSpec", "attach", "mark", "elements", "limits", "HybridModel",
            "friction_law"]
@@ -145,6 +146,7 @@ def attach(system, name, node, n2=None, *, Fc, Fs=None, Bv=0.0, vs=None, smooth=
     >>> lg.friction.elements(s)["Ffr"].static
     1.5
     """
+    expect_system(system, attach)
     check_kwargs(attach, kwargs)
     if not isinstance(Fc, numbers.Real) or isinstance(Fc, bool):
         raise ParameterError(f"friction {name!r}: Fc must be a finite number, got {Fc!r}")
@@ -178,6 +180,7 @@ def mark(system, name, *, Fs=None, Bv=0.0, vs=None, smooth=None, **kwargs):
     >>> lg.friction.elements(s)["Fc"].coulomb
     2.0
     """
+    expect_system(system, mark)
     check_kwargs(mark, kwargs)
     system.set_friction(name, Fs=Fs, Bv=Bv, vs=vs, smooth=smooth)
 
@@ -199,6 +202,7 @@ def elements(system):
     >>> elements(s)["Ffr"]
     FrictionSpec(name='Ffr', coulomb=2.0, static=2.0, viscous=0.5, stribeck_velocity=None, smooth=None)
     """
+    expect_system(system, elements)
     out = {}
     for name, el in system.elements.items():
         if el.friction is None:
@@ -249,6 +253,7 @@ def limits(system, params):
     ...
     lineargraph.exceptions.ParameterError: friction 'Ffr': static limit Ffr_static=3 is below the Coulomb level Ffr=4
     """
+    expect_system(system, limits)
     out = {}
     for n, spec in elements(system).items():
         fc = float(params.get(n, spec.coulomb))
@@ -288,6 +293,7 @@ def friction_law(spec, U, direction):
     >>> friction_law(spec, sp.Symbol("U"), 1)
     Ffr + Ffr_viscous*U
     """
+    expect(spec, FrictionSpec, friction_law, "spec")
     n = spec.name
     Fc = sp.Symbol(n)
     level = Fc

@@ -26,7 +26,7 @@ import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sps
 
-from .._api import checked_arguments
+from .._api import expect, checked_arguments
 from ..core.model import StateModel
 from ..core.system import System
 from ..exceptions import AnalysisError, SimulationError
@@ -77,6 +77,7 @@ def discretize(ss, dt):
     >>> Ad.shape, Bd.shape
     ((2, 2), (2, 1))
     """
+    expect(ss, LTI, discretize, "ss")
     if not (dt > 0 and np.isfinite(dt)):
         raise SimulationError(f"step dt must be positive and finite, got {dt!r}")
     A = ss.A.toarray() if sps.issparse(ss.A) else np.asarray(ss.A, dtype=float)

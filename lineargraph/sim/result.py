@@ -34,7 +34,7 @@ from typing import Any
 import numpy as np
 
 from .._api import Names, checked_arguments, require_extra
-from ..exceptions import AnalysisError, SimulationError
+from ..exceptions import AnalysisError, ArgumentError, SimulationError
 from ..numeric import metrics as _metrics
 
 __all__ = ["SimulationResult", "signal_unit", "step_info", "unit_of"]
@@ -337,7 +337,13 @@ class SimulationResult:
         branch variable (see :meth:`branch`)."""
         if isinstance(name, tuple):
             return self.sensitivity(*name)
-        name = str(name)
+        if type(name).__module__.startswith("sympy."):  # a Symbol (sympy is not imported here)
+            name = str(name)
+        if not isinstance(name, str):
+            # r[0] would read "0" as an expression (a constant signal)
+            raise ArgumentError(f"a result is indexed by a signal's name (a str such as "
+                                f"{(self.states or ('t',))[0]!r}), got {type(name).__name__} "
+                                f"{name!r}; the arrays are r.t, r.x, r.y, r.u")
         if name == "t":
             return self.t
         for names, arr in ((self.states, "x"), (self.outputs, "y"), (self.inputs, "u")):
@@ -347,6 +353,11 @@ class SimulationResult:
             k = self.sensitivity_names.index(name)
             return self.S[:, k // len(self.parameters), k % len(self.parameters)]
         return self.branch(name)
+
+    def __iter__(self):
+        # without it, Python would iterate r[0], r[1], ... for ever
+        raise ArgumentError(f"a result is not iterable: read its arrays r.t, r.x, r.y, r.u or "
+                            f"a signal by name, r[name] (names: {self._signals()})")
 
     def _index(self, names, which, what):
         return _lower("lineargraph.numeric.lti").name_index(

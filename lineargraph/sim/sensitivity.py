@@ -23,7 +23,7 @@ Examples
 import numpy as np
 import sympy as sp
 
-from .._api import check_kwargs, params_alias
+from .._api import expect, check_kwargs, params_alias
 from ..core.parameters import resolve_parameters
 from ..exceptions import AnalysisError, ParameterError
 from ..core.classification import t as _t
@@ -31,6 +31,7 @@ from ..core.parsing import as_expr
 from ..numeric.codegen import jacobian, lambdify
 from .driver import integrate_ode
 from .result import SimulationResult
+from ..core.model import StateModel
 
 __all__ = ["sensitivities"]
 
@@ -263,6 +264,7 @@ def sensitivities(model, parameters, t, *, outputs=None, inputs=None, x0=None, p
     >>> round(float(sens["V_C", "R"][1]), 5)  # d/dR (1 - exp(-t/R)) = -t/R^2 exp(-t/R)
     -0.36788
     """
+    expect(model, StateModel, sensitivities, "model")
     params = params_alias("sensitivities", params, values)
     check_kwargs(sensitivities, kwargs)
     sysm = SensitivitySystem(model, parameters, outputs=outputs, inputs=inputs, values=params)

@@ -75,10 +75,11 @@ import sympy as sp
 
 from ..core.domains import DOMAINS
 from ..core.elements import EnergyType
-from .._api import check_kwargs, checked_arguments
+from .._api import expect, check_kwargs, checked_arguments
 from ..exceptions import ArgumentError, ElementError, ModelError
 from ._geometry import box_exit, points_per_unit, renderer, text_size_pt
 from .tables import ENERGY_TYPE_NAMES, Table
+from ..core.arguments import expect_system
 
 __all__ = ["ROLE", "BGElement", "BondGraph", "Causality", "bond_graph", "assign_causality",
            "causality", "analogy_table", "draw_bond_graph", "modulus",
@@ -190,6 +191,7 @@ def bond_graph(system, **kwargs):
     >>> bond_graph(s).counts()
     {'GY': 1, 'I': 1, 'Se': 1}
     """
+    expect_system(system, bond_graph)
     check_kwargs(bond_graph, kwargs)
     system.validate()
     grounds = set(_grounds(system))
@@ -500,6 +502,7 @@ def assign_causality(bg, prefer="tree", **kwargs):
     >>> c.integral, c.derivative
     (('C1',), ('C2',))
     """
+    expect(bg, BondGraph, assign_causality, "bg")
     check_kwargs(assign_causality, kwargs)
     g, elements = bg.graph, bg.elements
     system = bg.system
@@ -656,6 +659,7 @@ def causality(system, prefer="tree", **kwargs):
     >>> c.integral == s.normal_tree().states, c.derivative
     (True, ())
     """
+    expect_system(system, causality)
     check_kwargs(causality, kwargs)
     return assign_causality(bond_graph(system), prefer=prefer)
 
@@ -682,6 +686,7 @@ def analogy_table(system, **kwargs):
     >>> [r[3:5] for r in analogy_table(s).rows]
     [('across source', 'Se'), ('D', 'R'), ('transformer', 'GY'), ('A', 'I')]
     """
+    expect_system(system, analogy_table)
     check_kwargs(analogy_table, kwargs)
     bg = bond_graph(system)
     c = assign_causality(bg)
@@ -755,6 +760,7 @@ def modulus(bg, element):
     >>> modulus(bond_graph(s), "pst")
     A
     """
+    expect(bg, BondGraph, modulus, "bg")
     found = [e for e in bg.elements.values()
              if e.kind in ("TF", "GY") and element in (e.id, e.source)]
     if not found:
@@ -981,6 +987,7 @@ def draw_bond_graph(bg, causality=None, ax=None, **kwargs):
     >>> sorted(t.get_text() for t in fig.axes[0].texts)
     ['1', 'C:C', 'R:R', 'Se:Vs']
     """
+    expect(bg, BondGraph, draw_bond_graph, "bg")
     check_kwargs(draw_bond_graph, kwargs)
     import numpy as np  # with matplotlib, only to draw
     from matplotlib.figure import Figure

@@ -49,6 +49,7 @@ from ..core.elements import EnergyType
 from .._api import check_kwargs, checked_arguments
 from ..exceptions import ArgumentError
 from ._geometry import points_per_unit, renderer, text_size_pt
+from ..core.arguments import expect_system
 
 __all__ = ["draw", "layout", "branch_artists", "TYPE_COLORS", "TREE_STYLE", "LINK_STYLE",
            "VIEWS"]
@@ -130,6 +131,7 @@ def layout(system, dx=1.0, dy=2.2, gap=1.2, fan=1.2):
     >>> pos["gnd_e"][1] < pos["a"][1], len(boxes)
     (True, 1)
     """
+    expect_system(system, layout)
 
     g = nx.Graph()
     for u, v in system.graph.edges():
@@ -635,6 +637,7 @@ def draw(system, view="all", *, keep_in_tree=None, keep_in_links=None, figsize=N
     >>> sorted(branch_artists(fig.axes[0]))
     ['m']
     """
+    expect_system(system, draw)
     check_kwargs(draw, kwargs)
     if view not in VIEWS:
         raise ArgumentError(f"unknown view {view!r}; choose one of {', '.join(VIEWS)}")

@@ -318,10 +318,10 @@ def exercise(system, what, target):
     >>> exercise(s, "compatibility", "R").solution
     Eq(V_R, V_Vs)
     """
+    s = _as_system(system)
     if what not in WHAT:
         raise ArgumentError(f"exercise(): what={what!r} is not one of "
                             + ", ".join(map(repr, WHAT)))
-    s = _as_system(system)
     if what == "state equation":
         model = s.state_model()
         names = [str(x) for x in model.states] + list(model.state_branches)

@@ -28,11 +28,13 @@ import sympy as sp
 from ..core.classification import variables
 from ..core.domains import DOMAINS
 from ..core.elements import EnergyType
-from .._api import check_kwargs, require_extra
+from .._api import expect, check_kwargs, require_extra
 from ..core.quantities import parameter_unit
 from ..core.model import StateModel
+from ..core.system import System
 from ..core.printing import latex
 from ..exceptions import ArgumentError
+from ..core.arguments import expect_system
 
 __all__ = ["Table", "variables_table", "counts_table", "element_table", "ENERGY_TYPE_NAMES"]
 
@@ -197,6 +199,7 @@ def variables_table(system, keep_in_tree=None, keep_in_links=None, **kwargs):
     >>> variables_table(s).column("state")
     ('', 'i_L', '')
     """
+    expect(system, (System, StateModel), variables_table)
     check_kwargs(variables_table, kwargs)
     tree, v = _tree_and_vars(system, keep_in_tree, keep_in_links)
     in_tree = set(tree.tree)
@@ -285,6 +288,7 @@ def counts_table(system, keep_in_tree=None, keep_in_links=None, **kwargs):
     >>> t.value("branches"), t.value("continuity equations"), t.value("compatibility equations")
     (3, 1, 1)
     """
+    expect(system, (System, StateModel), counts_table)
     check_kwargs(counts_table, kwargs)
     tree, v = _tree_and_vars(system, keep_in_tree, keep_in_links)
     c = v.counts.as_dict()
@@ -329,9 +333,8 @@ def element_table(system, groups=False, **kwargs):
     >>> element_table(s, groups=True).rows[2][::8]
     ('m1_R', 'm1')
     """
+    expect_system(system, element_table)
     check_kwargs(element_table, kwargs)
-    if isinstance(system, StateModel):
-        raise ArgumentError("element_table needs the System (a StateModel has no elements)")
     rows = []
     vals = system.values
     for name, el in system.elements.items():

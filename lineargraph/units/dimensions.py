@@ -64,6 +64,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
+from ..core.arguments import expect_system
 from ..core.domains import DOMAINS
 from ..core.elements import ENERGY_VARIABLES, EnergyType
 from .._api import checked_arguments, suggest
@@ -104,6 +105,7 @@ def declare(system, units=None, **kwargs):
     >>> declare(s, J1="g*m^2"); declared_units(s)
     {'J1': 'g*m^2'}
     """
+    expect_system(system, declare)
     table = dict(units or {}, **kwargs)
     known = system.parameter_names() | system.input_names()
     out = dict(system.graph.graph.get("units") or {})
@@ -130,6 +132,7 @@ def declared_units(system):
     system : System
         The system.
     """
+    expect_system(system, declared_units)
     return dict(system.graph.graph.get("units") or {})
 
 
@@ -200,6 +203,7 @@ def unit_table(system):
     >>> str(table["A"]), origin["A"], findings
     ('m^2', "element 'pst'", [])
     """
+    expect_system(system, unit_table)
     table, origin, findings = {}, {}, []
     for name, unit in declared_units(system).items():
         try:
@@ -402,6 +406,7 @@ def check_dimensions(system, model=None, outputs=None):
     >>> [f.element for f in check_dimensions(s) if f.level == "error"]
     ['pst']
     """
+    expect_system(system, check_dimensions)
     table, origin, findings = unit_table(system)
     try:
         system.validate()

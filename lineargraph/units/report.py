@@ -33,6 +33,7 @@ from dataclasses import dataclass
 from .._api import check_kwargs
 from ..exceptions import LineargraphError
 from .dimensions import Finding, check_dimensions, declare, unit_table
+from ..core.arguments import expect_system
 
 __all__ = ["CheckReport", "check"]
 
@@ -114,6 +115,7 @@ def check(system, *, outputs=None, units=None, **kwargs):
     >>> r.ok, r.elements()
     (False, ['J1'])
     """
+    expect_system(system, check)
     check_kwargs(check, kwargs)
     if units:
         declare(system, units)
