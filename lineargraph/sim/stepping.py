@@ -15,9 +15,11 @@ import math
 import numbers
 import reprlib
 import time
+import warnings
 
 import numpy as np
 from scipy import integrate, optimize
+from scipy.linalg import LinAlgWarning, get_lapack_funcs, lu_factor, lu_solve
 
 from .._api import checked_arguments
 from ..exceptions import ArgumentError, LineargraphError, ModelError, SimulationError
@@ -352,6 +354,73 @@ def evaluation_error(exc, t, diagnose=None):
                                      f"({type(exc).__name__}: {exc})")
 
 
+#: the implicit solvers' dense LU through LAPACK directly (:class:`_DirectLU`);
+#: False: through :mod:`scipy.linalg` (the same numbers)
+DIRECT_LU = True
+
+
+class _DirectLU:
+    """The dense LU factorisation and solve of an implicit solver (scipy's
+    ``Radau`` and ``BDF`` with a dense Jacobian: their ``lu(A)`` is
+    ``lu_factor(A, overwrite_a=True)``, their ``solve_lu(LU, b)``
+    ``lu_solve(LU, b, overwrite_b=True)``), calling the LAPACK routines
+    (``getrf``, ``getrs``) those call, with the same arguments, directly:
+    the same numbers to the last bit, without the per-call argument
+    handling and batching wrapper of :mod:`scipy.linalg` (about a fifth of
+    a small model's step).  Anything those would reject or warn about (a
+    non-finite matrix or right-hand side, an empty one, a singular matrix,
+    mismatching shapes) goes to scipy's own functions, so their errors and
+    warnings are unchanged."""
+
+    def __init__(self, solver, lu, solve_lu):
+        self.solver, self.lu_scipy, self.solve_scipy = solver, lu, solve_lu
+        self.getrf, self.getrs = {}, {}
+
+    @classmethod
+    def install(cls, solver):
+        """Replace ``solver.lu`` and ``solver.solve_lu`` (a Radau or BDF
+        solver with a dense Jacobian; any other is left as it is)."""
+        if (not DIRECT_LU or type(solver) not in (integrate.Radau, integrate.BDF)
+                or not isinstance(getattr(solver, "J", None), np.ndarray)
+                or not (callable(getattr(solver, "lu", None))
+                        and callable(getattr(solver, "solve_lu", None)))):
+            return
+        d = cls(solver, lambda A: lu_factor(A, overwrite_a=True),
+                lambda LU, b: lu_solve(LU, b, overwrite_b=True))
+        solver.lu, solver.solve_lu = d.lu, d.solve_lu
+
+    def lu(self, A):
+        self.solver.nlu += 1
+        a = np.asarray(A)
+        if a.size == 0 or a.ndim != 2 or not np.isfinite(a).all():
+            return self.lu_scipy(a)
+        getrf = self.getrf.get(a.dtype.char)
+        if getrf is None:
+            getrf = self.getrf[a.dtype.char] = get_lapack_funcs(("getrf",), (a,))[0]
+        lu, piv, info = getrf(a, overwrite_a=True)
+        if info > 0:  # what lu_factor says of it, and returns
+            warnings.warn(f"Diagonal number {info} is exactly zero. Singular matrix.",
+                          LinAlgWarning, stacklevel=2)
+        elif info < 0:  # a bad argument (the matrix untouched): lu_factor's error
+            return self.lu_scipy(A)
+        return lu, piv
+
+    def solve_lu(self, LU, b):
+        lu, piv = LU
+        b1 = np.asarray(b)
+        if (b1.size == 0 or b1.ndim > 2 or lu.shape[0] != b1.shape[0]
+                or not np.isfinite(b1).all()):
+            return self.solve_scipy(LU, b)
+        k = (lu.dtype.char, b1.dtype.char)
+        getrs = self.getrs.get(k)
+        if getrs is None:
+            getrs = self.getrs[k] = get_lapack_funcs(("getrs",), (lu, b1))[0]
+        x, info = getrs(lu, piv, b1, trans=0, overwrite_b=True)
+        if info != 0:
+            return self.solve_scipy(LU, b)
+        return x
+
+
 class _Static:
     """The stepping of a model without states (scipy's solvers jump to the
     end in one step there, whatever ``max_step``): steps of ``max_step``
@@ -412,23 +481,35 @@ def _first_reached(f, lo, hi, direction):
             lo = mid
 
 
-def _first_event(evs, sol, t_old, t_new, g_old, g_new, sampling):
+def _first_event(evs, sol, t_old, t_new, g_old, g_new, sampling, bounds=None):
     """The earliest event of ``evs`` in the step ``[t_old, t_new]`` (dense
     output ``sol``): ``(time, index)`` or None.  The event functions are
     sampled every ``sampling[0]`` at least and at the breakpoints
     ``sampling[1]`` inside the step; a sign change between two samples, or
     an excursion across the level and back (:func:`_excursion`), is
-    located with brentq."""
+    located with brentq.  ``bounds`` (:func:`_event_bounds`): the events
+    that provably stay off their level over the whole step
+    (:func:`_quiet_events`) are not sampled; what is found is the same."""
+    active = range(len(evs))
+    if bounds is not None:
+        quiet = _quiet_events(bounds, sol, g_old, g_new)
+        if quiet is not None:
+            active = [i for i in active if not quiet[i]]
+            if not active:
+                return None
     dt, breaks = sampling
     n = max(1, math.ceil((t_new - t_old) / dt)) if math.isfinite(dt) else 1
     ts = set(np.linspace(t_old, t_new, n + 1)[1:-1].tolist())
     ts |= {b for b in breaks if t_old < b < t_new}
     ts = [t_old] + sorted(ts) + [t_new]
-    G = [g_old] + [[e[0](tt, sol(tt)) for e in evs] for tt in ts[1:-1]] + [g_new]
+    G = ([g_old] + [{i: evs[i][0](tt, x) for i in active} for tt, x in
+                    ((tt, sol(tt)) for tt in ts[1:-1])] + [g_new])
     for k in range(len(ts) - 1):
         a, b = ts[k], ts[k + 1]
         best = None
-        for i, e in enumerate(evs):
+        for i in active:
+            e = evs[i]
+
             def f(tt, fn=e[0]):
                 return fn(tt, sol(tt))
             ga, gb = G[k][i], G[k + 1][i]
@@ -452,6 +533,71 @@ def _first_event(evs, sol, t_old, t_new, g_old, g_new, sampling):
     return None
 
 
+#: the scipy dense outputs whose polynomial :func:`_quiet_events` reads:
+#: ``y(s) = y_old + w * Q @ [s, s**2, ...]`` for ``s = (t - t_old) / h`` in
+#: ``[0, 1]``, ``w`` 1 (Radau, "we don't multiply by h") or ``h`` (RK23, RK45)
+_POLYNOMIAL_OUTPUTS = {}
+for _module, _name, _by_h in (("radau", "RadauDenseOutput", False), ("rk", "RkDenseOutput", True)):
+    _cls = getattr(getattr(getattr(integrate, "_ivp", None), _module, None), _name, None)
+    if _cls is not None:
+        _POLYNOMIAL_OUTPUTS[_cls] = _by_h
+del _module, _name, _by_h, _cls
+
+#: events whose function is affine in the state (``g.affine``) are bounded
+#: over a step (:func:`_quiet_events`); False: every event is sampled
+EVENT_BOUNDS = True
+
+
+def _event_bounds(evs):
+    """What :func:`_quiet_events` needs of the events ``evs``: the rows
+    ``c`` and offsets ``d`` of those affine in the state (``g(t, x) = c @ x
+    + d``, ``g.affine`` set by :func:`event_function`), with the scale of
+    each offset (its terms' magnitudes); None when none is."""
+    if not EVENT_BOUNDS:
+        return None
+    idx = [i for i, e in enumerate(evs) if getattr(e[0], "affine", None) is not None]
+    if not idx:
+        return None
+    C = np.array([evs[i][0].affine[0] for i in idx], dtype=float)
+    d = np.array([evs[i][0].affine[1] for i in idx], dtype=float)
+    d_scale = np.array([evs[i][0].affine[2] for i in idx], dtype=float)
+    return np.array(idx), C, d, np.abs(C), d_scale, len(evs)
+
+
+def _quiet_events(bounds, sol, g_old, g_new):
+    """For each event: True when it provably neither crosses nor touches its
+    level anywhere in the step of the dense output ``sol``, so that
+    :func:`_first_event` would find nothing there (None: ``sol`` is not a
+    polynomial output read here).
+
+    Along the step, an affine event is the polynomial ``g(s) = g0 +
+    sum_k a_k s**k`` (``g0 = c @ y_old + d``, ``a_k = w c @ Q_k``), so
+    ``|g(s) - g0| <= sum_k |a_k|`` on ``[0, 1]``.  The event is quiet when
+    ``|g0|`` exceeds that by more than a bound on the rounding of the
+    evaluated ``g`` (``16 (n + 16)`` ulps of the magnitudes of its terms:
+    ``|c| @ (|y_old| + w sum_k |Q_k|) + |d|``, far above what evaluating the
+    dense output and ``c @ x + d`` can err), and the values at both ends of
+    the step (from the solver's state) are on ``g0``'s side: then no
+    evaluated sample, bracket or extremum search can reach the level."""
+    by_h = _POLYNOMIAL_OUTPUTS.get(type(sol))
+    if by_h is None:
+        return None
+    idx, C, d, absC, d_scale, m = bounds
+    w = abs(sol.h) if by_h else 1.0
+    Q, y0 = sol.Q, sol.y_old
+    g0 = C @ y0 + d
+    reach = np.abs(C @ Q).sum(axis=1) * w
+    scale = absC @ (np.abs(y0) + w * np.abs(Q).sum(axis=1)) + d_scale
+    margin = 16.0 * (y0.size + 16) * np.finfo(float).eps * scale
+    side = np.sign(g0)
+    ends = np.array([g_old[i] for i in idx]), np.array([g_new[i] for i in idx])
+    ok = (np.abs(g0) - reach > margin) & (side * ends[0] > 0) & (side * ends[1] > 0)
+    quiet = [False] * m
+    for i, q in zip(idx.tolist(), ok.tolist()):
+        quiet[i] = q
+    return quiet
+
+
 #: the "event" index of a segment ended because the explicit method's steps are held by stiffness
 _STIFF = -1
 
@@ -464,7 +610,9 @@ def _steps(fun, evs, t0, x0, t_end, method, kw, budget, record, t_eval,
         solver = _Static(t0, t_end, min(kw["max_step"], sampling[0]))
     else:
         solver = _METHODS[method](fun, t0, x0, t_end, **kw)
+        _DirectLU.install(solver)
     g_old = [e[0](t0, x0) for e in evs]
+    bounds = _event_bounds(evs) if evs else None
     n_taken = 0
     while True:
         budget.check(solver.t)
@@ -478,7 +626,8 @@ def _steps(fun, evs, t0, x0, t_end, method, kw, budget, record, t_eval,
             raise SimulationError(f"the state became non-finite at t={t_new:.6g} s")
         g_new = [e[0](t_new, y_new) for e in evs]
         sol = solver.dense_output() if evs else None
-        best = _first_event(evs, sol, t_old, t_new, g_old, g_new, sampling) if evs else None
+        best = (_first_event(evs, sol, t_old, t_new, g_old, g_new, sampling, bounds)
+                if evs else None)
         if best is not None:
             tr, i = best
             xr = sol(tr)
@@ -826,12 +975,28 @@ def _jacobian_at(b, t, x):
 def event_function(f, kind, level=0.0):
     """The event function ``g(t, x)`` of a friction event: ``f(t, x)[0]``
     (``kind`` ``"stop"``: the sliding velocity), minus the static limit
-    ``level`` (``"break+"``) or plus it (``"break-"``)."""
+    ``level`` (``"break+"``) or plus it (``"break-"``).  When ``f`` is
+    affine in the state (``f.linear = (C, d)``,
+    :func:`~lineargraph.numeric.compiled.linear_function`), ``g.affine`` is
+    ``(c, offset, scale)``: ``g(t, x) = c @ x + offset`` (to rounding), and
+    the magnitude of the offset's terms, which bound the event over a step
+    (:func:`_quiet_events`)."""
+    shift = 0.0 if kind == "stop" else -float(level) if kind == "break+" else float(level)
     if kind == "stop":
-        return lambda t, x: float(f(t, x)[0])
-    if kind == "break+":
-        return lambda t, x: float(f(t, x)[0]) - level
-    return lambda t, x: float(f(t, x)[0]) + level
+        def g(t, x):
+            return float(f(t, x)[0])
+    elif kind == "break+":
+        def g(t, x):
+            return float(f(t, x)[0]) - level
+    else:
+        def g(t, x):
+            return float(f(t, x)[0]) + level
+    lin = getattr(f, "linear", None)
+    if lin is not None:
+        C, d = lin
+        g.affine = (np.asarray(C[0], dtype=float), float(d[0]) + shift,
+                    abs(float(d[0])) + abs(shift))
+    return g
 
 
 def mode_key_text(key):
@@ -936,6 +1101,8 @@ class CodeEngine(Modes):
         if i is None:
             raise Miss(role)
         f = self._function(i)
+        if getattr(f, "linear", None) is not None:
+            return f  # f(t, x) = C @ x + d (its ``linear`` bounds the events)
         return lambda t, x, f=f: f(t, x, ())
 
     def binding(self, stuck=frozenset(), dirs=()):
