@@ -115,11 +115,17 @@ def affine_law(spec, values):
 def _law_coefficients(spec):
     """The symbolic ``(Fc, Bv)`` of the slip law of ``spec`` when it is
     ``d*Fc + Bv*U`` (None otherwise), derived once per friction data (not
-    on every simulation)."""
+    on every simulation).
+
+    With both partial derivatives free of ``U`` and ``d``, ``law - Fc*d -
+    Bv*U`` has a zero gradient: it is the constant ``law(U=0, d=0)``, so the
+    law is ``d*Fc + Bv*U`` exactly when that is 0 (read by substitution: no
+    sum is built and simplified, whose first one in a process makes sympy
+    import its tensor module, some 50 ms)."""
     U, d = sp.Dummy("U"), sp.Dummy("d")
     law = friction_law(spec, U, d)
     fc, bv = law.diff(d), law.diff(U)
-    if (fc.free_symbols | bv.free_symbols) & {U, d} or sp.expand(law - fc * d - bv * U) != 0:
+    if (fc.free_symbols | bv.free_symbols) & {U, d} or law.xreplace({U: 0, d: 0}) != 0:
         return None
     return fc, bv
 

@@ -205,3 +205,27 @@ def test_bad_values_are_the_symbolic_paths_errors(params, match, monkeypatch):
     with pytest.raises(ParameterError) as slow:
         lg.simulate(_block(), 1.0, params=params)
     assert str(fast.value) == str(slow.value)
+
+
+@pytest.mark.parametrize("extra, expected", [
+    (0, (2.5, 0.1)),  # the law as friction_law writes it
+    (sp.Rational(1, 100), None),  # an offset: not d*Fc + Bv*U
+    (sp.Symbol("Ffr") * sp.Symbol("U_dummy") ** 2, None),  # not affine (a symbol the law keeps)
+])
+def test_the_slip_law_is_read_as_affine_only_when_it_is(extra, expected, monkeypatch):
+    """``affine_law`` reads ``(Fc, Bv)`` from friction_law (the one place the
+    law is written) when it is exactly ``d*Fc + Bv*U``; anything else,
+    however small, is None (the symbolic path)."""
+    from lineargraph.sim import linear_modes as lm
+    from lineargraph.sim.friction import FrictionSpec, friction_law
+
+    def law(spec, U, d):
+        return friction_law(spec, U, d) + extra.xreplace({sp.Symbol("U_dummy"): U}) \
+            if extra != 0 else friction_law(spec, U, d)
+
+    monkeypatch.setattr(lm, "friction_law", law)
+    lm._law_coefficients.cache_clear()
+    try:
+        assert lm.affine_law(FrictionSpec("Ffr", 2.0, 3.0, 0.1), {"Ffr": 2.5}) == expected
+    finally:
+        lm._law_coefficients.cache_clear()
