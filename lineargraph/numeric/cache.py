@@ -11,7 +11,9 @@ everything it depends on: the system as saved (:meth:`System.to_json`), its
 tree requests, the request itself (what is derived: outputs, friction mode,
 parameter and input values, backend), the package version, the Python,
 numpy, scipy and sympy versions (:func:`versions`) and a hash of the
-package's own source (an edited derivation never reads an old entry).  A
+package's own source files (each one's path, size and modification time,
+as Python's bytecode cache judges a source: an edited derivation never
+reads an old entry).  A
 changed value, element or tree request is another key, so it misses.
 :func:`key_of` makes a key of anything else (a model file's run).
 
@@ -170,7 +172,8 @@ def key(system: Any, request: Any) -> str:
 def key_of(request: Any) -> str:
     """The key of ``request`` (JSON data: everything the entry depends on
     beyond the package): a SHA-256 hex digest of it with the entry format,
-    the package version, a hash of the package's source files and the
+    the package version, a hash of the package's source files (their
+    paths, sizes and modification times) and the
     versions of Python, numpy, scipy and sympy (:func:`versions`, read
     without importing them).  :func:`key` is this for a system.
 
@@ -247,20 +250,49 @@ _FINGERPRINT: list[str] = []
 
 
 def _code_fingerprint() -> str:
-    """A SHA-256 of the package's source files (read once per process), so
-    that an edited derivation never reads an entry of the old code even
-    when the version number is the same."""
+    """A SHA-256 of the identity of the package's source files (read once
+    per process): each file's path in the package, size and modification
+    time in nanoseconds, so that an edited derivation (a changed size or
+    modification time, as Python's own bytecode cache judges a source
+    file) never reads an entry of the old code even when the version number
+    is the same.  Their bytes are not read (hashing them cost some 20 ms of
+    a cache hit's process)."""
     if not _FINGERPRINT:
-        h = hashlib.sha256()
-        pkg = Path(__file__).resolve().parent.parent
-        for f in sorted(pkg.rglob("*.py")):
-            h.update(str(f.relative_to(pkg)).encode("utf-8") + b"\0")
-            try:
-                h.update(f.read_bytes())
-            except OSError:
-                h.update(b"?")
-        _FINGERPRINT.append(h.hexdigest())
+        _FINGERPRINT.append(_fingerprint_of(
+            os.path.dirname(os.path.dirname(os.path.realpath(__file__)))))
     return _FINGERPRINT[0]
+
+
+def _fingerprint_of(top):
+    """The SHA-256 of :func:`_code_fingerprint` for the folder ``top``."""
+    h = hashlib.sha256()
+    for rel, st in _source_files(top, ""):
+        h.update(f"{rel}\0{st.st_size}\0{st.st_mtime_ns}\n".encode("utf-8", "surrogateescape"))
+    return h.hexdigest()
+
+
+def _source_files(top, rel):
+    """``(relative path, stat)`` of every ``.py`` file under ``top``, sorted
+    (``__pycache__`` folders skipped; a file that cannot be read is listed
+    with the stat of nothing: size and time -1)."""
+    try:
+        entries = sorted(os.scandir(os.path.join(top, rel) if rel else top), key=lambda e: e.name)
+    except OSError:
+        return
+    for e in entries:
+        path = f"{rel}/{e.name}" if rel else e.name
+        try:
+            is_dir = e.is_dir()
+        except OSError:
+            is_dir = False
+        if is_dir:
+            if e.name != "__pycache__":
+                yield from _source_files(top, path)
+        elif e.name.endswith(".py"):
+            try:
+                yield path, e.stat()
+            except OSError:
+                yield path, os.stat_result((-1,) * 10)
 
 
 def _path(k: str, where: str) -> Path:

@@ -250,3 +250,44 @@ def test_key_changes_with_the_package_source(monkeypatch):
     k = cache.key(s, {})
     monkeypatch.setattr(cache, "_FINGERPRINT", ["edited"])
     assert cache.key(s, {}) != k
+
+
+def test_the_source_fingerprint_sees_every_change_to_a_source_file(tmp_path):
+    """The package's source identity: each .py file's path, size and
+    modification time (not its bytes): an edit, an added, removed or renamed
+    file changes it; a file touched back to its old time and size does not
+    (as Python's own bytecode cache judges); __pycache__ and other files do
+    not count."""
+    pkg = tmp_path / "pkg"
+    (pkg / "sub").mkdir(parents=True)
+    (pkg / "__pycache__").mkdir()
+    a, b = pkg / "a.py", pkg / "sub" / "b.py"
+    a.write_text("x = 1\n")
+    b.write_text("y = 2\n")
+    (pkg / "__pycache__" / "c.py").write_text("")
+    (pkg / "notes.txt").write_text("")
+    seen = {cache._fingerprint_of(str(pkg))}
+    st = b.stat()
+    assert [r for r, _ in cache._source_files(str(pkg), "")] == ["a.py", "sub/b.py"]
+    assert cache._fingerprint_of(str(pkg)) in seen  # the same tree, the same fingerprint
+    b.write_text("y = 3\n")  # the same size: its modification time tells
+    os.utime(b, ns=(st.st_atime_ns, st.st_mtime_ns + 1))
+    seen.add(cache._fingerprint_of(str(pkg)))
+    os.utime(b, ns=(st.st_atime_ns, st.st_mtime_ns))
+    assert cache._fingerprint_of(str(pkg)) in seen and len(seen) == 2
+    b.write_text("y = 30\n")  # another size
+    os.utime(b, ns=(st.st_atime_ns, st.st_mtime_ns))
+    seen.add(cache._fingerprint_of(str(pkg)))
+    (pkg / "sub" / "d.py").write_text("")
+    seen.add(cache._fingerprint_of(str(pkg)))
+    (pkg / "sub" / "d.py").rename(pkg / "sub" / "e.py")
+    seen.add(cache._fingerprint_of(str(pkg)))
+    a.unlink()
+    seen.add(cache._fingerprint_of(str(pkg)))
+    (pkg / "__pycache__" / "c.py").write_text("changed")
+    (pkg / "notes.txt").write_text("changed")
+    assert cache._fingerprint_of(str(pkg)) in seen
+    assert len(seen) == 6
+    # the package's own: its folder's
+    pkg_dir = os.path.dirname(os.path.dirname(os.path.realpath(cache.__file__)))
+    assert cache._code_fingerprint() == cache._fingerprint_of(pkg_dir)
