@@ -41,6 +41,7 @@ Examples
 
 import math
 import numbers
+import sys
 import time
 
 import numpy as np
@@ -48,10 +49,9 @@ import sympy as sp
 from scipy import optimize
 
 from ..numeric import cache
-from ..numeric.codegen import affine_rhs, function_source, generate
-from ..numeric.compiled import constant_function, linear_function
-from ..numeric.lti import LTI
-from .._api import check_kwargs, checked_arguments
+from ..numeric.compiled import (affine_from_parts, constant_function, function_source,
+                                linear_function)
+from .._api import check_kwargs, checked_arguments, lazy_attributes
 from ..core.parameters import resolve_parameters
 from ..exceptions import (ArgumentError, LineargraphError, ModelError, ParameterError,
                           SimulationError)
@@ -61,7 +61,6 @@ from ..core.reduction import source_values
 from ..core.system import System
 from ..core.classification import t as T_SYMBOL, variables
 from . import friction
-from .linear_modes import affine_law, linear_modes
 from .result import SimulationResult, signal_unit, unit_of
 # the integration loop, sympy-free (a cache hit runs it alone); its names are the driver's too
 from .stepping import (MAX_POINTS, STABILITY_HELD,  # noqa: F401
@@ -71,6 +70,20 @@ from .stepping import (MAX_POINTS, STABILITY_HELD,  # noqa: F401
 
 __all__ = ["simulate", "SimulationResult", "choose_method", "unit_of", "budget_error",
            "output_grid"]
+
+# what only a run that derives uses (code generation, the matrix route and the numeric
+# fast path under it, the LTI type) loads with that run: a cache hit never does
+__getattr__, __dir__ = lazy_attributes(__name__, {
+    "generate": ("lineargraph.numeric.codegen", "generate"),
+    "affine_rhs": ("lineargraph.numeric.codegen", "affine_rhs"),
+    "affine_law": ("lineargraph.sim.linear_modes", "affine_law"),
+    "linear_modes": ("lineargraph.sim.linear_modes", "linear_modes"),
+    "LTI": ("lineargraph.numeric.lti", "LTI")}, globals())
+
+
+def _lazy(name):
+    """This module's lazily loaded ``name`` (as set, when a caller replaced it)."""
+    return globals()[name] if name in globals() else __getattr__(name)
 
 
 class _Engine(Modes):
@@ -198,7 +211,7 @@ class _Engine(Modes):
     def generated(self, model):
         key = id(model)
         if key not in self.gen:
-            self.gen[key] = (model, generate(model))
+            self.gen[key] = (model, _lazy("generate")(model))
         return self.gen[key][1]
 
     def binding(self, stuck=frozenset(), dirs=()):
@@ -401,7 +414,8 @@ class _AffineBound:
 
     def __init__(self, A, b, u):
         self.jac_matrix = A
-        self.rhs = affine_rhs(A, b, "dx/dt(t, x) = A @ x + b (values bound)")
+        self.rhs = affine_from_parts(A, np.asarray(b, dtype=float),
+                                     what="dx/dt(t, x) = A @ x + b (values bound)")
         self.u = self._ufun = constant_function(u)
 
     def jac(self, t, x):
@@ -452,12 +466,13 @@ class _LinearEngine(_Engine):
             return
         values = {**s.values, **{k: v for k, v in self.params.items() if k in names}}
         values = {k: v for k, v in values.items() if k in names}
+        affine_law = _lazy("affine_law")
         laws = {n: affine_law(spec, self.params) for n, spec in hybrid.specs.items()}
         if any(law is None for law in laws.values()):
             return  # a slip law that is not d*Fc + Bv*U
         coulomb = {n: fc for n, (fc, _) in laws.items()}
         self.viscous = viscous = {n: bv for n, (_, bv) in laws.items()}
-        self.modes = linear_modes(hybrid, values, self.inputs, coulomb, viscous)
+        self.modes = _lazy("linear_modes")(hybrid, values, self.inputs, coulomb, viscous)
         if self.modes is None:
             return
         base = self.modes.sets[frozenset()]
@@ -978,7 +993,8 @@ def simulate(model, t_end, x0=None, inputs=None, params=None, *, outputs=None, m
     opts = dict(method=method, rtol=rtol, atol=atol, max_step=max_step, first_step=first_step,
                 t_eval=t_eval, dt=dt, n_points=n_points, max_steps=max_steps,
                 max_wall_time=max_wall_time)
-    if isinstance(model, LTI):  # a numeric LTI: simulated as the linear model of its numbers
+    lti = sys.modules.get("lineargraph.numeric.lti")  # (no LTI without its module loaded)
+    if lti is not None and isinstance(model, lti.LTI):  # a numeric LTI: as the model of its numbers
         model = model.to_state_model()
 
     def fresh():
