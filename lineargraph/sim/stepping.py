@@ -549,19 +549,21 @@ EVENT_BOUNDS = True
 
 
 def _event_bounds(evs):
-    """What :func:`_quiet_events` needs of the events ``evs``: the rows
-    ``c`` and offsets ``d`` of those affine in the state (``g(t, x) = c @ x
-    + d``, ``g.affine`` set by :func:`event_function`), with the scale of
-    each offset (its terms' magnitudes); None when none is."""
+    """What :func:`_quiet_events` needs of the events ``evs``: the indices,
+    rows ``c`` (and ``|c|``) of those affine in the state (``g(t, x) = c @ x
+    + offset``, ``g.affine`` set by :func:`event_function`) and the
+    magnitude of each offset's terms; None when none is."""
     if not EVENT_BOUNDS:
         return None
     idx = [i for i, e in enumerate(evs) if getattr(e[0], "affine", None) is not None]
     if not idx:
         return None
     C = np.array([evs[i][0].affine[0] for i in idx], dtype=float)
-    d = np.array([evs[i][0].affine[1] for i in idx], dtype=float)
-    d_scale = np.array([evs[i][0].affine[2] for i in idx], dtype=float)
-    return np.array(idx), C, d, np.abs(C), d_scale, len(evs)
+    d_scale = [evs[i][0].affine[2] for i in idx]
+    if C.shape[0] * C.shape[1] > _SMALL_BOUNDS:
+        d_scale = np.array(d_scale, dtype=float)
+    return ((None if len(idx) == len(evs) else idx), C, np.abs(C), d_scale, len(evs),
+            [(c, [abs(v) for v in c]) for c in C.tolist()])
 
 
 def _quiet_events(bounds, sol, g_old, g_new):
@@ -570,32 +572,59 @@ def _quiet_events(bounds, sol, g_old, g_new):
     :func:`_first_event` would find nothing there (None: ``sol`` is not a
     polynomial output read here).
 
-    Along the step, an affine event is the polynomial ``g(s) = g0 +
-    sum_k a_k s**k`` (``g0 = c @ y_old + d``, ``a_k = w c @ Q_k``), so
-    ``|g(s) - g0| <= sum_k |a_k|`` on ``[0, 1]``.  The event is quiet when
-    ``|g0|`` exceeds that by more than a bound on the rounding of the
-    evaluated ``g`` (``16 (n + 16)`` ulps of the magnitudes of its terms:
-    ``|c| @ (|y_old| + w sum_k |Q_k|) + |d|``, far above what evaluating the
-    dense output and ``c @ x + d`` can err), and the values at both ends of
-    the step (from the solver's state) are on ``g0``'s side: then no
-    evaluated sample, bracket or extremum search can reach the level."""
+    Along the step, an affine event is the polynomial ``g(s) = g(0) +
+    sum_k a_k s**k`` (``a_k = w c @ Q_k``), so ``|g(s) - g(0)| <= sum_k
+    |a_k|`` on ``[0, 1]``; ``g(0)`` is the value at the start of the step
+    (``g_old``: the same state ``y_old``).  The event is quiet when
+    ``|g_old|`` exceeds that sum by more than a bound on the rounding of
+    the evaluated ``g`` (``16 (n + 16)`` ulps of the magnitudes of its
+    terms, ``|c| @ (|y_old| + w sum_k |Q_k|) + |offset|``: far above what
+    evaluating the dense output and ``c @ x + offset`` can err), and the
+    value at the end of the step (from the solver's state) is on the same
+    side: then no evaluated sample, bracket or extremum search can reach
+    the level."""
     by_h = _POLYNOMIAL_OUTPUTS.get(type(sol))
     if by_h is None:
         return None
-    idx, C, d, absC, d_scale, m = bounds
+    idx, C, absC, d_scale, m, C_lists = bounds
+    Q = sol.Q
     w = abs(sol.h) if by_h else 1.0
-    Q, y0 = sol.Q, sol.y_old
-    g0 = C @ y0 + d
-    reach = np.abs(C @ Q).sum(axis=1) * w
-    scale = absC @ (np.abs(y0) + w * np.abs(Q).sum(axis=1)) + d_scale
-    margin = 16.0 * (y0.size + 16) * np.finfo(float).eps * scale
-    side = np.sign(g0)
-    ends = np.array([g_old[i] for i in idx]), np.array([g_new[i] for i in idx])
-    ok = (np.abs(g0) - reach > margin) & (side * ends[0] > 0) & (side * ends[1] > 0)
+    n = Q.shape[0]
+    eps16 = 16.0 * (n + 16) * _EPS
+    rows = range(m) if idx is None else idx
+    if n * len(C) <= _SMALL_BOUNDS:  # a few states: plain floats cost less than numpy's calls
+        q, y = Q.tolist(), sol.y_old.tolist()
+        mag = [abs(y[r]) + w * sum(map(abs, q[r])) for r in range(n)]
+        ok = []
+        for j, i in enumerate(rows):
+            c, ac = C_lists[j]
+            reach = 0.0
+            for col in zip(*q):
+                a = 0.0
+                for cr, v in zip(c, col):
+                    a += cr * v
+                reach += abs(a)
+            scale = d_scale[j]
+            for acr, mr in zip(ac, mag):
+                scale += acr * mr
+            g0 = g_old[i]
+            ok.append(abs(g0) - w * reach > eps16 * scale and g0 * g_new[i] > 0)
+    else:
+        reach = np.abs(C @ Q).sum(axis=1)
+        scale = absC @ (np.abs(sol.y_old) + w * np.abs(Q).sum(axis=1)) + d_scale
+        g0, g1 = np.array([g_old[i] for i in rows]), np.array([g_new[i] for i in rows])
+        ok = ((np.abs(g0) - w * reach > eps16 * scale) & (g0 * g1 > 0)).tolist()
+    if idx is None:
+        return ok
     quiet = [False] * m
-    for i, q in zip(idx.tolist(), ok.tolist()):
+    for i, q in zip(idx, ok):
         quiet[i] = q
     return quiet
+
+
+_EPS = float(np.finfo(float).eps)
+#: up to this many (states x affine events) :func:`_quiet_events` bounds in plain floats
+_SMALL_BOUNDS = 32
 
 
 #: the "event" index of a segment ended because the explicit method's steps are held by stiffness

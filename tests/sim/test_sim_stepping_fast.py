@@ -57,11 +57,13 @@ def _search(evs, sol, t0, t1, bounded):
                                  stepping._event_bounds(evs) if bounded else None)
 
 
+@pytest.mark.parametrize("small", [32, 0])  # the bound in floats, in numpy
 @pytest.mark.parametrize("output", [RadauDenseOutput, RkDenseOutput])
-def test_bounded_search_finds_what_the_sampled_one_finds(output):
+def test_bounded_search_finds_what_the_sampled_one_finds(output, small, monkeypatch):
     """Random steps (a state far from or near the events' levels, small and
     large polynomial parts): the same event and time, bit for bit; some
     steps bounded away, some with events (crossings and excursions)."""
+    monkeypatch.setattr(stepping, "_SMALL_BOUNDS", small)
     rng = np.random.default_rng(7)
     quiet = found = excursions = 0
     for trial in range(600):
@@ -132,9 +134,11 @@ def _flags(monkeypatch, on):
     monkeypatch.setattr(stepping, "DIRECT_LU", on)
 
 
-@pytest.mark.parametrize("name", list(SYSTEMS))
-def test_linear_modes_give_the_same_run_to_the_bit(name, monkeypatch):
+@pytest.mark.parametrize("name, small", [(n, 32) for n in SYSTEMS]
+                         + [("chapter 4, thesis", 0), ("two friction elements", 0)])
+def test_linear_modes_give_the_same_run_to_the_bit(name, small, monkeypatch):
     build, t_end, kw = SYSTEMS[name]
+    monkeypatch.setattr(stepping, "_SMALL_BOUNDS", small)  # 0: the bound in numpy
     for grid in ({}, {"dt": t_end / 300}):
         with monkeypatch.context() as m:
             _flags(m, False)
