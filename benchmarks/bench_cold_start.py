@@ -18,6 +18,12 @@ markdown table.
    CLI's ``main``) against ``python hand.py``, a script that imports numpy
    and scipy and runs the same hand-written integration (the source of
    ``bench_hybrid_hand.hand_hybrid`` with the thesis values written in).
+Every process reads the compiled bytecode of the measured tree and of the
+libraries, as an installed package has it (written by the warm-up processes
+to a folder of the run's own, ``PYTHONPYCACHEPREFIX``; a
+``PYTHONDONTWRITEBYTECODE`` of the caller's environment is dropped, which
+would make each process compile the package again).
+
 3. Symbolic path, ``rlc_ladder(N).state_model()`` and its ``A``, ``B``
    (``benchmarks/_lg_worker.py``) at N = 200 and 1000.
 """
@@ -105,7 +111,12 @@ def main(argv=None):
     root = os.path.abspath(a.root)
     source, values, fs = _hand_source()
     cache_dir = tempfile.mkdtemp(prefix="lg-bench-cache-")
-    base_env = dict(os.environ, PYTHONPATH=root, LINEARGRAPH_CACHE_DIR=cache_dir)
+    # bytecode as an installed package has it: written by the warm-up processes (to a
+    # folder of this run's own, not into the measured tree) and read by the measured ones;
+    # with PYTHONDONTWRITEBYTECODE set, every process would compile the package again
+    pycache = tempfile.mkdtemp(prefix="lg-bench-pyc-")
+    base_env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+    base_env.update(PYTHONPATH=root, LINEARGRAPH_CACHE_DIR=cache_dir, PYTHONPYCACHEPREFIX=pycache)
     off = dict(base_env, LINEARGRAPH_CACHE="0")
     on = dict(base_env, LINEARGRAPH_CACHE="1")
     lg_code = _LG_FIRST.format(models=os.path.join(ROOT, "models"))
@@ -171,7 +182,7 @@ def main(argv=None):
         rows.append(("symbolic path, rlc_ladder(1000)", sym[1000], sym[1000] / sym[200]))
 
     print(f"root: {root}; medians of {a.runs} rounds of fresh processes, interleaved, ratios "
-          f"per round (symbolic: 3); "
+          f"per round (symbolic: 3); bytecode read from {pycache}; "
           f"load average {os.getloadavg()[0]:.1f}")
     print("| what | seconds | ratio |")
     print("| --- | ---: | ---: |")

@@ -876,12 +876,17 @@ def run(make_engine, t_end, x0=None, *, method=None, rtol=1e-6, atol=1e-9, max_s
 
     T, X, M = [0.0], [x.copy()], [b.key]
 
+    to_base_maps = {}  # mode key -> the map of its state to the base mode's
+
     def to_base(bb, tt, xx):
         if not eng.switching:
             return np.array(xx, dtype=float)
-        base_b = eng.binding(frozenset(), tuple(
-            (n, dict(bb.key[1]).get(n, 1.0)) for n in eng.switching))
-        return eng.mapper(bb, base_b)(tt, xx)
+        f = to_base_maps.get(bb.key)
+        if f is None:
+            base_b = eng.binding(frozenset(), tuple(
+                (n, dict(bb.key[1]).get(n, 1.0)) for n in eng.switching))
+            f = to_base_maps[bb.key] = eng.mapper(bb, base_b)
+        return f(tt, xx)
 
     def record(bb, sol, t_old, t_new, te, y_new):
         if te is not None:
