@@ -18,14 +18,14 @@ markdown table.
    CLI's ``main``) against ``python hand.py``, a script that imports numpy
    and scipy and runs the same hand-written integration (the source of
    ``bench_hybrid_hand.hand_hybrid`` with the thesis values written in).
+3. Symbolic path, ``rlc_ladder(N).state_model()`` and its ``A``, ``B``
+   (``benchmarks/_lg_worker.py``) at N = 200 and 1000.
+
 Every process reads the compiled bytecode of the measured tree and of the
 libraries, as an installed package has it (written by the warm-up processes
 to a folder of the run's own, ``PYTHONPYCACHEPREFIX``; a
 ``PYTHONDONTWRITEBYTECODE`` of the caller's environment is dropped, which
 would make each process compile the package again).
-
-3. Symbolic path, ``rlc_ladder(N).state_model()`` and its ``A``, ``B``
-   (``benchmarks/_lg_worker.py``) at N = 200 and 1000.
 """
 
 import argparse
