@@ -1,8 +1,11 @@
 """One peer derivation in its own process (run by bench_peers.py in the peers' venv).
 
-Usage: python _peer_worker.py TOOL N  -> prints one JSON line
-{"tool", "n", "seconds", "eig": [[re, im], ...]} (eigenvalues of A at the
-ladder's values, for the agreement check) or {"error": ...}.
+Usage: python _peer_worker.py TOOL N [--cold] -> prints one JSON line
+{"tool", "n", "cold", "seconds", "eig": [[re, im], ...]} (eigenvalues of A at
+the ladder's values, for the agreement check) or {"error": ...}.
+Before the timer (and before the tool's own imports) the worker warms sympy's
+lazy imports with one ``Add`` of three symbols, as ``_lg_worker.py`` does;
+``--cold`` leaves that out.
 The ladder: voltage source Vs at the input; per section k a series
 resistor Rk and inductor Lk and a shunt capacitor Ck, with the same seeded
 values as lineargraph.core.generators.rlc_ladder (passed in as JSON on stdin).
@@ -96,7 +99,12 @@ def bgt_ladder(n, vals):
 
 def main():
     tool, n = sys.argv[1], int(sys.argv[2])
+    cold = "--cold" in sys.argv
     vals = json.loads(sys.stdin.read())
+    if not cold:  # sympy's own lazy imports (the same in _lg_worker.py)
+        import sympy
+
+        sympy.Add(*sympy.symbols("a b c"))
     fn = {"lcapy": lcapy_ladder, "bondgraph": bondgraph_ladder, "BondGraphTools": bgt_ladder}[tool]
     try:
         seconds, A = fn(n, vals)
@@ -104,9 +112,9 @@ def main():
 
         An = np.array(A.evalf(), dtype=float)
         eig = np.linalg.eigvals(An)
-        out = dict(tool=tool, n=n, seconds=seconds, eig=[[float(e.real), float(e.imag)] for e in eig])
+        out = dict(tool=tool, n=n, cold=cold, seconds=seconds, eig=[[float(e.real), float(e.imag)] for e in eig])
     except Exception as exc:  # report, never hide
-        out = dict(tool=tool, n=n, error=f"{type(exc).__name__}: {exc}"[:300])
+        out = dict(tool=tool, n=n, cold=cold, error=f"{type(exc).__name__}: {exc}"[:300])
     out["maxrss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     print(json.dumps(out))
 

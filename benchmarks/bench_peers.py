@@ -87,7 +87,7 @@ def main(argv=None):
     vers = versions(py)
     rows = {}
     for n in args.sizes:
-        vals = json.dumps(rlc_ladder(n).values)
+        vals = json.dumps(dict(rlc_ladder(n).values))
         lg_runs = [run([sys.executable, os.path.join(HERE, "_lg_worker.py"), "rlc", mode, str(n), "--eig"],
                        args.timeout) for mode in ("symbolic",) * args.lg_repeats]
         num_runs = [run([sys.executable, os.path.join(HERE, "_lg_worker.py"), "rlc", "numeric", str(n),
