@@ -24,6 +24,8 @@ from types import MappingProxyType
 from typing import TYPE_CHECKING, Any
 
 import sympy as sp
+from sympy.polys.domains import EXRAW
+from sympy.polys.matrices import DomainMatrix
 
 from .._api import Params, checked_arguments, params_alias
 from ..exceptions import ModelError
@@ -115,7 +117,7 @@ class StateModel:
         xut = xu | {t}
         structure = self._structure
         for e in self.rhs + self.output_exprs:
-            fs = e.free_symbols
+            fs = free_symbols(e)
             if t in fs:
                 return False
             if structure[e] is not None:
@@ -154,20 +156,23 @@ class StateModel:
         # are those in wrt alone: one structural pass serves A, B, C and D)
         col = {v: j for j, v in enumerate(wrt)}
         structure = self._structure
-        M = sp.zeros(len(exprs), len(wrt))
+        entries = {}
         for i, e in enumerate(exprs):
-            fs = e.free_symbols
+            fs = free_symbols(e)
             present = sorted((v for v in fs if v in col), key=col.__getitem__)
             coeffs = structure.get(e)
             if coeffs is None and present:
                 coeffs = affine_terms(e, set(present))
+            row = {}
             for v in present:
                 if coeffs is not None:
                     d = sp.Add(*coeffs[v]) if v in coeffs else sp.S.Zero
                 else:
                     d = sp.diff(e, v)
-                M[i, col[v]] = cancel_coefficient(d)
-        return M
+                row[col[v]] = cancel_coefficient(d)
+            if row:
+                entries[i] = row
+        return _matrix(entries, (len(exprs), len(wrt)))
 
     @cached_property
     def A(self) -> sp.Matrix:
@@ -295,6 +300,36 @@ class StateModel:
 
     def _repr_latex_(self):
         return "$\\displaystyle " + model_latex(self) + "$"
+
+
+def _matrix(entries, shape):
+    """The ``Matrix`` of ``shape`` with ``entries`` (row to column to value,
+    the rest zero), as ``sympy.zeros`` and item assignment build it (the
+    same domain and entries) without assigning item by item: each
+    assignment costs about 10 us, and a state matrix of 1,000 sections has
+    6,000 nonzero entries.
+
+    >>> x = sp.Symbol("x")
+    >>> _matrix({0: {1: x}, 1: {0: sp.S.Zero}}, (2, 2))
+    Matrix([
+    [0, x],
+    [0, 0]])
+    """
+    values = [v for row in entries.values() for v in row.values()]
+    if all(v.is_Rational for v in values):  # a ZZ or QQ matrix: item by item
+        M = sp.zeros(*shape)
+        for i, row in entries.items():
+            for j, v in row.items():
+                M[i, j] = v
+        return M
+    # the EXRAW matrix item assignment makes: its sparse rows hold the
+    # entries that are true (the zeros are left out)
+    rows = {}
+    for i, row in entries.items():
+        kept = {j: v for j, v in row.items() if v}
+        if kept:
+            rows[i] = kept
+    return DomainMatrix(rows, shape, EXRAW).to_Matrix()
 
 
 class ComputedOnRead(Mapping):
@@ -458,32 +493,62 @@ def affine_terms(e, xset):
     """``{x: [terms of its coefficient]}`` with key ``1`` for the terms free
     of ``xset``, when ``e`` is affine in ``xset`` by its structure (sums and
     products, no expansion); None otherwise.  Shared with
-    :mod:`lineargraph.core.reduction`."""
+    :mod:`lineargraph.core.reduction`.
+
+    >>> x, y, a = sp.symbols("x y a")
+    >>> affine_terms(a * (x - 2 * y) + a, {x, y})
+    {1: [a], x: [a], y: [-2*a]}
+    >>> affine_terms(x * y, {x, y}) is None
+    True
+    """
+    d = _affine(e, xset)
+    return {1: [e]} if d is _FREE_OF else d
+
+
+#: :func:`_affine`'s answer for a subexpression free of the symbols.
+_FREE_OF = object()
+
+
+def _affine(e, xset):
+    """:func:`affine_terms` in one walk over ``e`` (each node once; asking
+    every node for its free symbols would walk each subtree again at every
+    level above it): :data:`_FREE_OF` where ``e`` holds no symbol of
+    ``xset``, None where it is not affine by structure."""
     if e in xset:
         return {e: [sp.S.One]}
-    if not e.free_symbols & xset:
-        return {1: [e]}
+    if e.is_Atom:
+        return _FREE_OF
     if e.is_Add:
         out = {}
+        dependent = False
         for a in e.args:
-            d = affine_terms(a, xset)
+            d = _affine(a, xset)
             if d is None:
                 return None
+            if d is _FREE_OF:
+                out.setdefault(1, []).append(a)
+                continue
+            dependent = True
             for k, v in d.items():
                 out.setdefault(k, []).extend(v)
-        return out
+        return out if dependent else _FREE_OF
     if e.is_Mul:
-        dep = [i for i, a in enumerate(e.args) if a.free_symbols & xset]
-        if len(dep) != 1:
-            return None
-        d = affine_terms(e.args[dep[0]], xset)
-        if d is None:
-            return None
-        others = [a for i, a in enumerate(e.args) if i != dep[0]]
+        dep = d = None
+        for i, a in enumerate(e.args):
+            da = _affine(a, xset)
+            if da is None:
+                return None
+            if da is not _FREE_OF:
+                if dep is not None:  # two factors hold symbols of xset
+                    return None
+                dep, d = i, da
+        if dep is None:
+            return _FREE_OF
+        others = [a for i, a in enumerate(e.args) if i != dep]
         rest = others[0] if len(others) == 1 else sp.Mul(*others)
         one = sp.S.One
         return {k: [rest if c is one else rest * c for c in v] for k, v in d.items()}
-    return None
+    return _FREE_OF if not e.free_symbols & xset else None
 
 
 def known_affine_terms(e, xset):
@@ -491,11 +556,33 @@ def known_affine_terms(e, xset):
     found (:func:`remember_affine_terms`) when it can.  The result depends
     only on the symbols of ``xset`` that are in ``e``, which key the memo.
     Shared with :mod:`lineargraph.core.reduction`."""
-    key = (e, frozenset(e.free_symbols & xset))
+    key = (e, free_symbols(e) & xset)
     d = _AFFINE.get(key)
     if d is None:
         d = affine_terms(e, xset)
     return d
+
+
+def free_symbols(e):
+    """``e.free_symbols`` as a frozenset, memoised: sympy walks the whole
+    tree on every ``free_symbols``, and a state equation is asked for its
+    symbols by the elimination, the parameters, :attr:`StateModel.is_linear`
+    and each of ``A``, ``B``.  Shared with :mod:`lineargraph.core.reduction`.
+
+    >>> x, y = sp.symbols("x y")
+    >>> sorted(free_symbols(x * y + 1), key=str)
+    [x, y]
+    """
+    fs = _FREE.get(e)
+    if fs is None:
+        fs = frozenset(e.free_symbols)
+        if len(_FREE) > 100_000:
+            _FREE.clear()
+        _FREE[e] = fs
+    return fs
+
+
+_FREE: dict[Any, frozenset] = {}
 
 
 def remember_affine_terms(e, coeffs):

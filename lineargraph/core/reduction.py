@@ -57,7 +57,7 @@ from ..exceptions import ModelError
 from .tree import gc_paused
 from .classification import derivative_symbol, t
 from .model import (StateModel, TidyOnRead, is_monomial, affine_terms, cancel_coefficient,
-                    remember_affine_terms, cancellable, CANCEL_TERMS)
+                    remember_affine_terms, cancellable, free_symbols, CANCEL_TERMS)
 from .parsing import expandable
 
 __all__ = ["state_model", "dependency_blocks"]
@@ -303,7 +303,7 @@ def _collect_affine(e, xs):
             if d != 0:
                 coeffs[x] = d
     out = sp.Add(*[c * x for x, c in coeffs.items()])
-    if coeffs and set(coeffs) == out.free_symbols & set(present):
+    if coeffs and set(coeffs) == free_symbols(out) & set(present):
         remember_affine_terms(out, coeffs)
     return out
 
@@ -460,7 +460,7 @@ def _derive(system, eqs, outputs, constant_inputs=frozenset()):
 
     params = set()
     for e in rhs:
-        params |= e.free_symbols
+        params |= free_symbols(e)
     params = observed.add_free_symbols(params, set(xs) | set(us) | {t})
     params -= set(xs) | set(us) | {t}
     params -= {derivative_symbol(u) for u in us}
