@@ -79,6 +79,8 @@ def main(argv=None):
     ap.add_argument("--lg-repeats", type=int, default=3)
     ap.add_argument("--peer-repeats", type=int, default=3,
                     help="runs per peer and N (median); a peer stopped once is not run again")
+    ap.add_argument("--cold-repeats", type=int, default=1,
+                    help="runs per tool and N without warming sympy's lazy imports (median)")
     ap.add_argument("--no-write", action="store_true")
     args = ap.parse_args(argv)
     from lineargraph.core.generators import rlc_ladder
@@ -88,12 +90,16 @@ def main(argv=None):
     rows = {}
     for n in args.sizes:
         vals = json.dumps(dict(rlc_ladder(n).values))
-        lg_runs = [run([sys.executable, os.path.join(HERE, "_lg_worker.py"), "rlc", mode, str(n), "--eig"],
-                       args.timeout) for mode in ("symbolic",) * args.lg_repeats]
-        num_runs = [run([sys.executable, os.path.join(HERE, "_lg_worker.py"), "rlc", "numeric", str(n),
-                         "--eig"], args.timeout) for _ in range(args.lg_repeats)]
+        lg = [sys.executable, os.path.join(HERE, "_lg_worker.py"), "rlc"]
+        lg_runs = [run(lg + ["symbolic", str(n), "--eig"], args.timeout)
+                   for _ in range(args.lg_repeats)]
+        cold_runs = [run(lg + ["symbolic", str(n), "--cold"], args.timeout)
+                     for _ in range(args.cold_repeats)]
+        num_runs = [run(lg + ["numeric", str(n), "--eig"], args.timeout)
+                    for _ in range(args.lg_repeats)]
         ref = lg_runs[0].get("eig")
         row = {"lineargraph (symbolic)": dict(seconds=statistics.median(r["seconds"] for r in lg_runs),
+                                              cold=statistics.median(r["seconds"] for r in cold_runs),
                                               agree=True),
                "lineargraph (numeric)": dict(seconds=statistics.median(r["seconds"] for r in num_runs),
                                              agree=agree(num_runs[0]["eig"], ref))}
@@ -101,15 +107,11 @@ def main(argv=None):
             if not status[tool]:
                 row[tool] = {"error": "could not be installed from PyPI here"}
                 continue
-            runs = []
-            for _ in range(args.peer_repeats):
-                r = run([py, os.path.join(HERE, "_peer_worker.py"), tool, str(n)], args.timeout, vals)
-                runs.append(r)
-                if "seconds" not in r:  # stopped or failed: once is enough
-                    break
-            if all("seconds" in x for x in runs):
-                r = dict(runs[0], seconds=statistics.median(x["seconds"] for x in runs),
-                         runs=len(runs))
+            r = peer(py, tool, n, vals, args.peer_repeats, args.timeout)
+            if "seconds" in r and args.cold_repeats:
+                c = peer(py, tool, n, vals, args.cold_repeats, args.timeout, ["--cold"])
+                if "seconds" in c:
+                    r["cold"] = c["seconds"]
             if "eig" in r:
                 r["agree"] = agree(r["eig"], ref)
             row[tool] = r
@@ -124,12 +126,26 @@ def main(argv=None):
         write_section(os.path.join(HERE, "README.md"), table, START, END)
 
 
+def peer(py, tool, n, vals, repeats, timeout, extra=()):
+    """The median of ``repeats`` fresh runs of a peer (a run stopped or
+    failing once is not repeated: it is the answer)."""
+    runs = []
+    for _ in range(repeats):
+        r = run([py, os.path.join(HERE, "_peer_worker.py"), tool, str(n), *extra], timeout, vals)
+        runs.append(r)
+        if "seconds" not in r:
+            return r
+    return dict(runs[0], seconds=statistics.median(x["seconds"] for x in runs), runs=len(runs))
+
+
 def cell(r, timeout):
     if r.get("timeout"):
         return f"> {timeout:.0f} (stopped)"
     if "error" in r:
         return "error: " + r["error"].replace("|", "/")[:80]
     s = f"{r['seconds']:.3g}"
+    if "cold" in r:
+        s += f" / {r['cold']:.3g}"
     if r.get("agree") is False:
         s += " (A DISAGREES)"
     return s
@@ -156,17 +172,32 @@ def render(rows, vers, args):
              "values, has the same eigenvalues (characteristic polynomial) as lineargraph's unless "
              "marked DISAGREES.  pyBondGraph (Python 3.13 only) is not run.",
              "",
-             "| N | " + " | ".join(tools) + " | fastest peer / lineargraph symbolic |",
-             "|---:|" + "---:|" * (len(tools) + 1)]
+             "*warm / cold*: every worker (`_lg_worker.py`, `_peer_worker.py`) first warms sympy's "
+             "own lazy imports, outside the timer, with one `sympy.Add` of three symbols (a "
+             "process's first `Add.flatten` imports `sympy.tensor.tensor` and with it "
+             "`sympy.combinatorics`, 20-60 ms that every sympy program pays once, inside or "
+             "outside its timed window depending on whether it built an `Add` before); nothing "
+             "of lineargraph's own runs before the timer.  The figure after the slash is the "
+             f"same without the warm-up (`--cold`, median of {args.cold_repeats} runs).  The "
+             "ratio columns compare warm with warm and cold with cold.",
+             "",
+             "| N | " + " | ".join(tools) + " | fastest peer / lineargraph symbolic (warm) | "
+             "(cold) |",
+             "|---:|" + "---:|" * (len(tools) + 2)]
     for n, row in rows.items():
-        peers = [r["seconds"] for k, r in row.items() if not k.startswith("lineargraph") and "seconds" in r]
-        lg_s = row["lineargraph (symbolic)"]["seconds"]
-        ratio = (f"{min(peers) / lg_s:.0f}x" if peers else
-                 f"> {args.timeout / lg_s:.0f}x (no peer finished)")
-        lines.append(f"| {n} | " + " | ".join(cell(row[t], args.timeout) for t in tools) + f" | {ratio} |")
+        lg_r = row["lineargraph (symbolic)"]
+        ratios = []
+        for key in ("seconds", "cold"):
+            peers = [r.get(key) for k, r in row.items()
+                     if not k.startswith("lineargraph") and r.get(key)]
+            lg_s = lg_r.get(key)
+            ratios.append(f"{min(peers) / lg_s:.0f}x" if peers and lg_s else
+                          f"> {args.timeout / lg_s:.0f}x (no peer finished)" if lg_s else "-")
+        lines.append(f"| {n} | " + " | ".join(cell(row[t], args.timeout) for t in tools)
+                     + f" | {ratios[0]} | {ratios[1]} |")
     lines.append("")
-    lines.append("Targets (issue 6): at N = 20 at least 10x the fastest peer, at N = 50 at least 50x "
-                 "(last column).")
+    lines.append("Targets: issue 6, at N = 20 at least 10x the fastest peer, at N = 50 at least "
+                 "50x; issue 14, at N = 20 at least 30x (warm).")
     lines.append(END)
     return "\n".join(lines)
 

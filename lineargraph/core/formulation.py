@@ -32,6 +32,7 @@ import sympy as sp
 
 from .._api import checked_arguments
 from .elements import EnergyType
+from .laws import add_terms
 from .classification import derivative_symbol, variables
 
 __all__ = ["Equation", "EquationSet", "equations", "causal_equations"]
@@ -154,6 +155,13 @@ def causal_equations(system, tree, across=None, through=None, param=None):
     return tuple(out)
 
 
+def _signed(c, x):
+    """``c * x`` for the integer sign ``c`` of a cut-set or loop and a
+    branch symbol ``x``: the same expression, without sympy's product for
+    the common signs (``1 * x`` is ``x``; ``-1 * x`` is ``-x``)."""
+    return x if c == 1 else -x if c == -1 else c * x
+
+
 @checked_arguments
 def equations(system, tree=None):
     """The equations of ``system`` under ``tree`` (default: its normal tree).
@@ -178,9 +186,9 @@ def equations(system, tree=None):
     a, f = v.across, v.through
     secondary = {}
     for b in tree.tree:
-        secondary[f[b]] = sp.Add(*[c * f[l] for l, c in tree.cutsets[b]])
+        secondary[f[b]] = add_terms([_signed(c, f[l]) for l, c in tree.cutsets[b]])
     for l in tree.links:
-        secondary[a[l]] = sp.Add(*[c * a[br] for br, c in tree.loops[l]])
+        secondary[a[l]] = add_terms([_signed(c, a[br]) for br, c in tree.loops[l]])
     def symbol(var):
         return _symbol(v, var)
 

@@ -179,12 +179,60 @@ class CausalEquation:
         """The right-hand side with every variable replaced by ``value(var)``
         (a symbol, or an expression of the primary variables)."""
         if self.terms is not None:
-            return sp.Add(*[c * value(v) for c, v in self.terms])
+            return add_terms([c * value(v) for c, v in self.terms])
         return self.expr.xreplace({s: value(v) for s, v in self.symbols})
 
     def __str__(self):
         lhs = "0" if self.implicit else str(self.target)
         return f"{lhs} = {sp.sstr(self.rhs(lambda v: sp.Symbol(str(v))))}"
+
+
+def add_terms(terms):
+    """``sympy.Add(*terms)``, without sympy's call for a single sympy term
+    (``Add(x)`` is ``x``): most causal equations and coefficients of the
+    derivation are one term.  Shared with :mod:`lineargraph.core.formulation`,
+    :mod:`lineargraph.core.reduction` and :mod:`lineargraph.core.model`.
+
+    >>> x, y = sp.symbols("x y")
+    >>> add_terms([x]) is x, add_terms([x, y, x]), add_terms([2.0])
+    (True, 2*x + y, 2.00000000000000)
+    """
+    if len(terms) == 1 and isinstance(terms[0], sp.Basic):
+        return terms[0]
+    return sp.Add(*terms)
+
+
+def scaled(p, power, sign=1):
+    """A law's coefficient from its parameter ``p``: ``p`` (``power`` 1) or
+    ``1/p`` (``power`` -1), negated when ``sign`` is -1, written as the
+    laws write them (``1 / p``, ``-1 / p``, ``-p``).  For a sympy ``p`` the
+    result is memoised: each element's law is read for its displayed
+    equation and again for its causal form, and each ``1 / p`` is a sympy
+    construction; a number is computed each time.
+
+    >>> R = sp.Symbol("R")
+    >>> scaled(R, -1), scaled(R, -1, -1), scaled(R, 1, -1), scaled(4.0, -1)
+    (1/R, -1/R, -R, 0.25)
+    """
+    if not isinstance(p, sp.Basic):
+        return _scale(p, power, sign)
+    key = (p, power, sign)
+    c = _SCALED.get(key)
+    if c is None:
+        c = _scale(p, power, sign)
+        if len(_SCALED) > 100_000:
+            _SCALED.clear()
+        _SCALED[key] = c
+    return c
+
+
+def _scale(p, power, sign):
+    if power == -1:
+        return 1 / p if sign == 1 else -1 / p
+    return p if sign == 1 else -p
+
+
+_SCALED = {}
 
 
 class Law:
@@ -244,7 +292,7 @@ class LinearOnePort(Law):
         if target == self.lhs:
             coef, other = p, self.rhs
         else:
-            coef, other = 1 / p, self.lhs
+            coef, other = scaled(p, -1), self.lhs
         role = ("state" if target.startswith("d") else
                 "dependent" if other.startswith("d") else "algebraic")
         return (CausalEquation(Var(target, b), ((coef, Var(other, b)),), role=role),)
@@ -439,9 +487,9 @@ class Transformer(Law):
         b1, b2 = branches
         if in_tree[0]:
             return (CausalEquation(Var("a", b1), ((p, Var("a", b2)),)),
-                    CausalEquation(Var("f", b2), ((-p, Var("f", b1)),)))
-        return (CausalEquation(Var("a", b2), ((1 / p, Var("a", b1)),)),
-                CausalEquation(Var("f", b1), ((-1 / p, Var("f", b2)),)))
+                    CausalEquation(Var("f", b2), ((scaled(p, 1, -1), Var("f", b1)),)))
+        return (CausalEquation(Var("a", b2), ((scaled(p, -1), Var("a", b1)),)),
+                CausalEquation(Var("f", b1), ((scaled(p, -1, -1), Var("f", b2)),)))
 
     def elemental(self, branches, p, element, value):
         return tuple(_eq(c, value) for c in self.causal(branches, (True, False), p))
@@ -463,9 +511,9 @@ class Gyrator(Law):
         b1, b2 = branches
         if in_tree[0] and in_tree[1]:
             return (CausalEquation(Var("a", b1), ((p, Var("f", b2)),)),
-                    CausalEquation(Var("a", b2), ((-p, Var("f", b1)),)))
-        return (CausalEquation(Var("f", b2), ((1 / p, Var("a", b1)),)),
-                CausalEquation(Var("f", b1), ((-1 / p, Var("a", b2)),)))
+                    CausalEquation(Var("a", b2), ((scaled(p, 1, -1), Var("f", b1)),)))
+        return (CausalEquation(Var("f", b2), ((scaled(p, -1), Var("a", b1)),)),
+                CausalEquation(Var("f", b1), ((scaled(p, -1, -1), Var("a", b2)),)))
 
     def elemental(self, branches, p, element, value):
         return tuple(_eq(c, value) for c in self.causal(branches, (True, True), p))

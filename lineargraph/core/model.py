@@ -33,6 +33,7 @@ from .parameters import resolve_parameters
 from .parsing import as_expr, expandable
 from .printing import model_latex, model_text
 from .classification import derivative_symbol, t
+from .laws import add_terms
 
 if TYPE_CHECKING:
     from .classification import Variables
@@ -166,7 +167,7 @@ class StateModel:
             row = {}
             for v in present:
                 if coeffs is not None:
-                    d = sp.Add(*coeffs[v]) if v in coeffs else sp.S.Zero
+                    d = add_terms(coeffs[v]) if v in coeffs else sp.S.Zero
                 else:
                     d = sp.diff(e, v)
                 row[col[v]] = cancel_coefficient(d)
@@ -387,9 +388,26 @@ class TidyOnRead(ComputedOnRead):
         only when its raw form has a symbol not yet in ``known | skip``."""
         known = set(known)
         for k, e in self._raw.items():
-            if e.free_symbols - known - skip:
+            if _has_symbol_outside(e, known, skip):
                 known |= self[k].free_symbols
         return known
+
+
+def _has_symbol_outside(e, known, skip):
+    """True when ``e`` has a free symbol in neither ``known`` nor ``skip``:
+    ``e.free_symbols - known - skip``, by one walk that stops at the first
+    such symbol instead of building a set at every node."""
+    stack = [e]
+    while stack:
+        node = stack.pop()
+        if node.is_Symbol:
+            if node not in known and node not in skip:
+                return True
+        elif node.is_Add or node.is_Mul or node.is_Pow or isinstance(node, sp.Function):
+            stack.extend(node.args)
+        elif not node.is_Atom and node.free_symbols - known - skip:
+            return True  # anything else (which may bind variables): its own free symbols
+    return False
 
 
 def is_monomial(e):

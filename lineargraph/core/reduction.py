@@ -59,6 +59,7 @@ from .classification import derivative_symbol, t
 from .model import (StateModel, TidyOnRead, is_monomial, affine_terms, cancel_coefficient,
                     remember_affine_terms, cancellable, free_symbols, CANCEL_TERMS)
 from .parsing import expandable
+from .laws import add_terms
 
 __all__ = ["state_model", "dependency_blocks"]
 
@@ -182,7 +183,7 @@ def _affine_coeffs(e, xs):
     out = {}
     for x in xs:
         if x in d:
-            c = cancel_coefficient(sp.Add(*d[x]))
+            c = cancel_coefficient(add_terms(d[x]))
             if c != 0:
                 out[x] = c
     return out
@@ -302,7 +303,7 @@ def _collect_affine(e, xs):
             d = cancel_coefficient(d)
             if d != 0:
                 coeffs[x] = d
-    out = sp.Add(*[c * x for x, c in coeffs.items()])
+    out = add_terms([c * x for x, c in coeffs.items()])
     if coeffs and set(coeffs) == free_symbols(out) & set(present):
         remember_affine_terms(out, coeffs)
     return out
@@ -383,15 +384,18 @@ def _derive(system, eqs, outputs, constant_inputs=frozenset()):
     # one equation per unknown primary: ("x", rhs) explicit, ("i", expr) implicit (= 0)
     unknown = {}
     dsym = {}  # dependent storage branch -> (D, its energy variable, element)
-    state_rhs = {}
+    state_eqs = {}
+    causal_of = {}
     for name, c in eqs.causal:
         if c.role == "state":
-            state_rhs[eqs.symbol(c.target.derivative_of)] = c.rhs(value)
+            state_eqs[eqs.symbol(c.target.derivative_of)] = c
             continue
         if c.role == "dependent":
             ((_, d),) = c.terms
             dsym[c.target.branch] = (eqs.symbol(d), c, name)
-        unknown[eqs.symbol(c.target)] = ("i" if c.implicit else "x", c.rhs(value), name)
+        z = eqs.symbol(c.target)
+        causal_of[z] = c
+        unknown[z] = ("i" if c.implicit else "x", c.rhs(value), name)
 
     sol = _solve_algebraic(unknown, known, system)
 
@@ -400,10 +404,14 @@ def _derive(system, eqs, outputs, constant_inputs=frozenset()):
 
     xs = list(v.states)
     us = list(v.inputs)
-    h = {x: sub(state_rhs[x]) for x in xs}
-    for x, b in v.tracked:  # a tracked state: the integral of its branch's across variable
-        xs.append(x)
-        h[x] = sub(A_expr[b])
+    rhs = None
+    if not dsym and not v.tracked:
+        rhs = _affine_rhs(state_eqs, causal_of, sol, known, A_expr, F_expr, xs, _Ordered(xs + us))
+    if rhs is None:
+        h = {x: sub(state_eqs[x].rhs(value)) for x in xs}
+        for x, b in v.tracked:  # a tracked state: the integral of its branch's across variable
+            xs.append(x)
+            h[x] = sub(A_expr[b])
     _check_states_used(system, v, xs)
 
     # dependent storage
@@ -445,8 +453,9 @@ def _derive(system, eqs, outputs, constant_inputs=frozenset()):
                 raise input_derivative_error(x, u, owners, system)
         sol = {k: e.xreplace(Dsol) for k, e in sol.items()}
         sol.update(Dsol)
-    xus = _Ordered(xs + us)
-    rhs = tuple(_collect(h[x], xus) for x in xs)
+    if rhs is None:
+        xus = _Ordered(xs + us)
+        rhs = tuple(_collect(h[x], xus) for x in xs)
 
     observed = {}
     for b in et:
@@ -477,6 +486,104 @@ def _derive(system, eqs, outputs, constant_inputs=frozenset()):
     if outputs:
         model = model.with_outputs(outputs)
     return model
+
+
+#: Most monomial terms :func:`_affine_rhs` keeps for one variable before it
+#: leaves a model to :func:`_collect` (a network whose paths multiply).
+AFFINE_TERMS = 64
+
+
+def _affine_rhs(state_eqs, causal_of, sol, known, A_expr, F_expr, xs, xus):
+    """The state equations as :func:`_collect` writes them, computed from
+    the causal equations as linear forms (each variable a dict from state
+    or input to the monomial terms of its coefficient) instead of building,
+    substituting and collecting each expression; None where that does not
+    apply, and the caller takes the general route.
+
+    It applies when every causal equation that the states need is linear
+    with monomial coefficients (:func:`~lineargraph.core.model.is_monomial`:
+    rational numbers times parameter symbols) and no algebraic unknown
+    depends on itself through others (no coupled block); the caller has
+    excluded dependent storage and tracked states.  Then each state
+    equation is affine in the states and inputs with no constant term, the
+    general route's structural pass (:func:`_collect_affine`) expands each
+    coefficient into the same monomials, and the sum of those monomials is
+    one canonical sympy ``Add``, so each coefficient (cancelled by
+    :func:`~lineargraph.core.model.cancel_coefficient`) and the collected
+    sum are the general route's to the last symbol; the tests compare the
+    two routes on random networks.
+
+    ``sol`` gives the algebraic unknowns in solving order (each after the
+    unknowns it needs); ``causal_of`` each one's causal equation.
+    """
+    position = xus.position
+    one = sp.S.One
+    forms = {}
+
+    def product(c, form, out):
+        for x, terms in form.items():
+            got = out.setdefault(x, [])
+            if c is one:
+                got.extend(terms)
+            else:
+                got.extend(c if t is one else c * t for t in terms)
+            if len(got) > AFFINE_TERMS:
+                return False
+        return True
+
+    def form_of(var):
+        """The linear form of a variable of a causal equation; None when
+        it is not one of a primary or a secondary variable's signed sum."""
+        if var.which not in ("a", "f"):
+            return None
+        e = (A_expr if var.which == "a" else F_expr)[var.branch]
+        out = {}
+        for term in (e.args if e.is_Add else (e,)):
+            sign, z = term.as_coeff_Mul()
+            if z in forms:
+                form = forms[z]
+            elif z in known:
+                form = {known[z]: [one]}
+            elif z in position:
+                form = {z: [one]}
+            else:  # an unknown not formed yet (a coupled block), or anything else
+                return None
+            if not sign.is_Integer or not product(sign, form, out):
+                return None
+        return out
+
+    def combine(c):
+        if c.terms is None or c.implicit:
+            return None
+        out = {}
+        for coef, var in c.terms:
+            if not (isinstance(coef, sp.Basic) and is_monomial(coef)):
+                return None
+            form = form_of(var)
+            if form is None or not product(coef, form, out):
+                return None
+        return out
+
+    for z in sol:
+        form = combine(causal_of[z])
+        if form is None:
+            return None
+        forms[z] = form
+    rhs = []
+    for x in xs:
+        form = combine(state_eqs[x])
+        if not form:
+            return None
+        coeffs = {}
+        for y in sorted(form, key=position.__getitem__):
+            c = cancel_coefficient(add_terms(form[y]))
+            if c != 0:
+                coeffs[y] = c
+        out = add_terms([c * y for y, c in coeffs.items()])
+        if coeffs and set(coeffs) == free_symbols(out) & set(form):
+            remember_affine_terms(out, coeffs)
+        rhs.append(out)
+    return tuple(rhs)
 
 
 def _check_states_used(system, v, xs):
