@@ -589,11 +589,17 @@ class System:
     def __init__(self, name: str = "system") -> None:
         if not isinstance(name, str):
             raise ElementError(f"system name must be a string, got {name!r}")
-        self.graph = nx.MultiDiGraph(name=name)
-        # an index of the graph (kept by _register and remove): element name ->
-        # its branch keys in declaration order, and branch key -> its two nodes
+        # the storage (issue 14: no networkx graph kept; `graph` builds one from these
+        # when first read, sharing their attribute dicts): graph attributes (name,
+        # units, ports, groups, tracked), node -> its attribute dict ({"domain": ...})
+        # in the order the nodes came, element name -> its branch keys in declaration
+        # order, branch key -> its two nodes and branch key -> its attribute dict
+        self._meta: dict[str, Any] = {"name": name}
+        self._nodes: dict[Node, dict[str, Any]] = {}
         self._branch_keys: dict[str, tuple[str, ...]] = {}
         self._ends: dict[str, tuple[Node, Node]] = {}
+        self._edata: dict[str, dict[str, Any]] = {}
+        self._graph: nx.MultiDiGraph | None = None
         # the name index (kept by _register, remove, set_values, set_friction): every
         # name the model uses -> its holders, parameter symbols apart (they may be
         # shared), and element -> (kind, its claims ((name, role, phrase), ...)); see
@@ -614,7 +620,67 @@ class System:
     # ------------------------------------------------------------------ basics
     @property
     def name(self) -> str:
-        return self.graph.graph.get("name", "system")
+        return self._meta.get("name", "system")
+
+    @property
+    def graph(self) -> nx.MultiDiGraph:
+        """The system as a networkx ``MultiDiGraph``: one keyed edge per
+        branch (``u -> v``, key the branch name) holding the element's data,
+        nodes with their ``domain``, graph attributes ``name`` and (if
+        declared) ``units``, ``ports``, ``groups``, ``tracked``.  Built from
+        the system's storage when first read and kept until a declaration or
+        removal changes the structure; its attribute dicts are the system's
+        own, so an attribute written through it is written to the system.
+        Change the structure through the DSL, not through this graph.
+
+        >>> import lineargraph as lg
+        >>> s = lg.System(); s.resistor("R", "a", "b")
+        >>> list(s.graph.edges(keys=True)), s.graph.nodes["a"]["domain"]
+        ([('a', 'b', 'R')], 'electrical')
+        """
+        g = self._graph
+        if g is None:
+            g = self._graph = self._built_graph()
+        return g
+
+    def _built_graph(self):
+        """The networkx graph of the storage, as the DSL's calls on a kept
+        graph would have left it: nodes in the order they came, edges in
+        declaration order, the same attribute dicts."""
+        g = nx.MultiDiGraph()
+        g.graph = self._meta
+        succ = {n: {} for n in self._nodes}
+        pred = {n: {} for n in self._nodes}
+        edata = self._edata
+        for k, (u, v) in self._ends.items():
+            keydict = succ[u].get(v)
+            if keydict is None:
+                keydict = succ[u][v] = pred[v][u] = {}
+            keydict[k] = edata[k]
+        g._node = dict(self._nodes)
+        g._succ = g._adj = succ
+        g._pred = pred
+        return g
+
+    def __getstate__(self):
+        state = dict(vars(self))
+        state["_graph"] = None  # a view of the storage: built again when read
+        return state
+
+    def _add_node(self, node, **attrs):
+        """Add ``node`` (attributes ``attrs``) if it is not a node yet."""
+        if node not in self._nodes:
+            self._nodes[node] = attrs
+            self._graph = None
+
+    def _drop_unused_nodes(self, nodes, keep=()):
+        """Remove those of ``nodes`` no branch touches, but reference nodes
+        and ``keep``."""
+        used = {n for ends in self._ends.values() for n in ends}
+        for n in [n for n in nodes if n in self._nodes and n not in used
+                  and n not in self.grounds and n not in keep]:
+            del self._nodes[n]
+            self._graph = None
 
     @property
     def values(self) -> ParameterValues:
@@ -676,16 +742,15 @@ class System:
         if ends is None:
             raise ElementError(f"no branch named {key!r}; branches: {', '.join(self.branches)}")
         u, v = ends
-        return (u, v, self.graph.edges[u, v, key])
+        return (u, v, self._edata[key])
 
     def __repr__(self):
         return (f"<System {self.name!r}: {len(self._branch_keys)} elements, "
-                f"{self.graph.number_of_edges()} branches, {self.graph.number_of_nodes()} nodes>")
+                f"{len(self._ends)} branches, {len(self._nodes)} nodes>")
 
     def _edge(self, key: str) -> dict[str, Any]:
         """The attributes of the branch ``key`` (a known branch)."""
-        u, v = self._ends[key]
-        return self.graph._succ[u][v][key]  # (graph.edges[u, v, key] without its view objects)
+        return self._edata[key]
 
     def _first_data(self):
         """The stored data of every element (its first branch), in
@@ -708,15 +773,18 @@ class System:
         sin(t)
         """
         new = System.__new__(System)
-        new.graph = self.graph.copy()  # copies every node, edge and graph attribute dict
-        for _, _, d in new.graph.edges(data=True):
+        new._meta = dict(self._meta)  # every node, edge and graph attribute dict copied
+        new._nodes = {n: dict(d) for n, d in self._nodes.items()}
+        new._edata = {k: dict(d) for k, d in self._edata.items()}
+        for d in new._edata.values():
             if d.get("friction") is not None:
                 d["friction"] = dict(d["friction"])
+        new._graph = None
         for attr in ("units", "ports", "tracked"):
-            if attr in new.graph.graph:
-                new.graph.graph[attr] = dict(new.graph.graph[attr])
-        if "groups" in new.graph.graph:
-            new.graph.graph["groups"] = _groups_copy(new.graph.graph["groups"])
+            if attr in new._meta:
+                new._meta[attr] = dict(new._meta[attr])
+        if "groups" in new._meta:
+            new._meta["groups"] = _groups_copy(new._meta["groups"])
         new._branch_keys = dict(self._branch_keys)
         new._ends = dict(self._ends)
         new._names = {k: v if isinstance(v, str) else dict(v) for k, v in self._names.items()}
@@ -739,7 +807,7 @@ class System:
         return domain.ground
 
     def _node_domain(self, node):
-        d = self.graph.nodes[node].get("domain") if node in self.graph else None
+        d = self._nodes[node].get("domain") if node in self._nodes else None
         if d is None:
             g = domain_of_ground(node)
             return g.name if g else None
@@ -748,8 +816,7 @@ class System:
     def _claim(self, node, domain, element):
         """Give ``node`` the domain ``domain`` (or check it has it)."""
         if domain is None:
-            if node not in self.graph:
-                self.graph.add_node(node, domain=self._node_domain(node))
+            self._add_node(node, domain=self._node_domain(node))
             return
         have = self._node_domain(node)
         if have is not None and have != domain.name:
@@ -757,9 +824,8 @@ class System:
                 f"element {element!r} ({domain.name}) is joined to node {node!r}, "
                 f"which belongs to the {have} domain"
             )
-        if node not in self.graph:
-            self.graph.add_node(node)
-        self.graph.nodes[node]["domain"] = domain.name
+        self._add_node(node)
+        self._nodes[node]["domain"] = domain.name
 
     def _infer_domain(self, nodes, domain, element):
         if domain is not None:
@@ -800,10 +866,7 @@ class System:
             self._check_claims(name, kind, claims)
         except LineargraphError:
             # the nodes this declaration claimed and no branch touches go again
-            for u, v, _, _ in edges:
-                for n in (u, v):
-                    if n in self.graph and self.graph.degree(n) == 0 and n not in self.grounds:
-                        self.graph.remove_node(n)
+            self._drop_unused_nodes([n for u, v, _, _ in edges for n in (u, v)])
             raise
         self._set_claims(name, kind, claims)
         order = len(self._branch_keys)
@@ -814,9 +877,12 @@ class System:
                          port=i + 1 if two_port else 0, order=order)
             if i == 0:
                 attrs.update({f: x for f, x in data.items() if x is not None})
-            self.graph.add_edge(u, v, key=key, **attrs)
+            self._add_node(u)
+            self._add_node(v)
+            self._edata[key] = attrs
             self._ends[key] = (u, v)
         self._branch_keys[name] = tuple(e[2] for e in edges)
+        self._graph = None
         self._changed()
 
 
@@ -1614,7 +1680,7 @@ class System:
         if name not in self._branch_keys:
             raise ElementError(f"no element named {name!r}")
         self._set_claims(name, None, ())
-        groups = self.graph.graph.get("groups", {})
+        groups = self._meta.get("groups", {})
         for label, g in list(groups.items()):
             if name in g["elements"]:
                 g["elements"] = [e for e in g["elements"] if e != name]
@@ -1622,12 +1688,11 @@ class System:
                     del groups[label]
         self._untrack_branches(self._branch_keys[name])
         for k in self._branch_keys.pop(name):
-            u, v = self._ends.pop(k)
-            self.graph.remove_edge(u, v, k)
-        ports = set(self.graph.graph.get("ports", {}).values())  # a port keeps its node
-        for n in [n for n in self.graph.nodes if self.graph.degree(n) == 0 and n not in self.grounds
-                  and n not in ports]:
-            self.graph.remove_node(n)
+            self._ends.pop(k)
+            del self._edata[k]
+        self._graph = None
+        # a port keeps its node
+        self._drop_unused_nodes(list(self._nodes), keep=set(self._meta.get("ports", {}).values()))
         # re-number declaration order
         for i, keys in enumerate(self._branch_keys.values()):
             for k in keys:
@@ -1812,7 +1877,7 @@ class System:
         >>> s.track("theta_J", of="J"); dict(s.tracked)
         {'theta_J': 'J'}
         """
-        return MappingProxyType(self.graph.graph.get("tracked", {}))
+        return MappingProxyType(self._meta.get("tracked", {}))
 
     @checked_arguments
     def track(self, name: str, of: str) -> None:
@@ -1870,7 +1935,7 @@ class System:
         claims = [(name, "state", "tracked state")]
         self._check_claims(owner, "tracked_state", claims)
         self._set_claims(owner, "tracked_state", claims)
-        self.graph.graph["tracked"] = dict(self.tracked, **{name: branch})
+        self._meta["tracked"] = dict(self.tracked, **{name: branch})
         self._changed()
 
     def _untrack_branches(self, keys):
@@ -1880,9 +1945,9 @@ class System:
             self._set_claims("@" + x, None, ())
             del tracked[x]
         if tracked:
-            self.graph.graph["tracked"] = tracked
+            self._meta["tracked"] = tracked
         else:
-            self.graph.graph.pop("tracked", None)
+            self._meta.pop("tracked", None)
 
     @checked_arguments
     def input_names(self) -> set[str]:
@@ -1931,16 +1996,16 @@ class System:
         """
         _check_name(name, "port")
         node = _node(node, f"port {name}")
-        ports = self.graph.graph.setdefault("ports", {})
+        ports = self._meta.setdefault("ports", {})
         if name in ports:
             raise ElementError(f"port {name!r} is already declared (on node {ports[name]!r})")
         if domain is not None:
             self._claim(node, _domain(domain, f"port {name}"), f"port {name}")
-        elif node not in self.graph and domain_of_ground(node) is None:
+        elif node not in self._nodes and domain_of_ground(node) is None:
             raise TopologyError(f"port {name!r}: node {node!r} is not a node of system "
                                 f"{self.name!r}; declare its elements first or give domain=")
-        elif node not in self.graph:
-            self.graph.add_node(node, domain=domain_of_ground(node).name)
+        elif node not in self._nodes:
+            self._add_node(node, domain=domain_of_ground(node).name)
         ports[name] = node
         self._changed()
 
@@ -1949,7 +2014,7 @@ class System:
         """The declared ports (:meth:`port`): a read-only mapping port name
         -> ``(node, domain name)``, in declaration order."""
         return MappingProxyType({p: (n, self._node_domain(n))
-                                 for p, n in self.graph.graph.get("ports", {}).items()})
+                                 for p, n in self._meta.get("ports", {}).items()})
 
     @property
     def groups(self) -> Mapping[str, tuple[str, ...]]:
@@ -1964,7 +2029,7 @@ class System:
         ('m1_R', 'm1_L', 'm1_motor', 'm1_J', 'm1_B')
         """
         return MappingProxyType({label: tuple(g["elements"])
-                                 for label, g in self.graph.graph.get("groups", {}).items()})
+                                 for label, g in self._meta.get("groups", {}).items()})
 
     @checked_arguments
     def group_of(self, element: str) -> str | None:
@@ -1986,7 +2051,7 @@ class System:
         """
         if element not in self._branch_keys:
             raise ElementError(f"no element named {element!r}{suggest(element, self._branch_keys)}")
-        for label, g in self.graph.graph.get("groups", {}).items():
+        for label, g in self._meta.get("groups", {}).items():
             if element in g["elements"]:
                 return label
         return None
@@ -2078,10 +2143,10 @@ class System:
         if self._ends:  # (not graph.number_of_edges(), which sums every node's degree)
             # the check is pure; the system records the domains it tells (unknown ones resolved)
             branches, nodes = branch_domains(self)
-            for u, v, k, d in self.graph.edges(keys=True, data=True):
+            for k, d in self._edata.items():
                 d["domain"] = branches[k]
             for n, dom in nodes.items():
-                self.graph.nodes[n]["domain"] = dom
+                self._nodes[n]["domain"] = dom
         else:
             raise TopologyError(f"system {self.name!r} has no elements")
         check_nodes(self)  # the rest of core.validation.validate (its domain part is done)
@@ -2209,12 +2274,12 @@ class System:
             "values": dict(self._values), "grounds": sorted(self.grounds),
             "keep_in_tree": list(self.keep_in_tree), "keep_in_links": list(self.keep_in_links),
         }
-        if self.graph.graph.get("units"):
-            data["graph"]["units"] = dict(self.graph.graph["units"])
-        if self.graph.graph.get("ports"):
-            data["graph"]["ports"] = dict(self.graph.graph["ports"])
-        if self.graph.graph.get("groups"):
-            data["graph"]["groups"] = _groups_copy(self.graph.graph["groups"])
+        if self._meta.get("units"):
+            data["graph"]["units"] = dict(self._meta["units"])
+        if self._meta.get("ports"):
+            data["graph"]["ports"] = dict(self._meta["ports"])
+        if self._meta.get("groups"):
+            data["graph"]["groups"] = _groups_copy(self._meta["groups"])
         if self.tracked:
             data["graph"]["tracked"] = dict(self.tracked)
         for e in data["links"]:
@@ -2375,7 +2440,7 @@ class _Inclusion:
         label = group if group is not None else prefix if prefix is not None else sub.name
         if not isinstance(label, str) or not label:
             raise ElementError(f"{self.where}: group= must be a non-empty string")
-        if label in outer.graph.graph.get("groups", {}):
+        if label in outer._meta.get("groups", {}):
             raise ElementError(f"{self.where}: group {label!r} is already an inclusion of "
                                f"{outer.name!r} (give another prefix or group=)")
         self.label = label
@@ -2415,7 +2480,7 @@ class _Inclusion:
         """Subsystem node -> outer node; checks the ports, their domains
         and the renamed internal nodes."""
         sub, outer = self.sub, self.outer
-        ports = sub.graph.graph.get("ports", {})
+        ports = sub._meta.get("ports", {})
         mapped = {}
         for p, target in self.connect.items():
             if p not in ports:
@@ -2432,14 +2497,14 @@ class _Inclusion:
                 raise TopologyError(f"{self.where}: port {p!r} ({mine}) is connected to node "
                                     f"{target!r}, which belongs to the {theirs} domain")
             mapped[node] = target
-        for n in sub.graph.nodes:
+        for n in sub._nodes:
             if n in mapped:
                 continue
             if domain_of_ground(n) is not None and n not in sub.grounds:
                 mapped[n] = n  # a reference node gnd_*: shared
                 continue
             new = f"{self.prefix}_{n}" if self.prefix else n
-            if new in outer.graph:
+            if new in outer._nodes:
                 raise ElementError(f"{self.where}: node {new!r} of the subsystem is already a "
                                    f"node of {outer.name!r} (connect it through a port, or "
                                    "choose another prefix)")
@@ -2496,9 +2561,9 @@ class _Inclusion:
             vals = {self.name(k): v for k, v in sub._values.items()}
             vals.update({self.name(k): v for k, v in self.values.items()})
             trial.set_values(vals)
-            units = sub.graph.graph.get("units")
+            units = sub._meta.get("units")
             if units:
-                trial.graph.graph.setdefault("units", {}).update(
+                trial._meta.setdefault("units", {}).update(
                     {self.name(k): u for k, u in units.items()})
             for attr in ("keep_in_tree", "keep_in_links"):
                 getattr(trial, attr).extend(keys.get(b, self.name(b)) for b in getattr(sub, attr))
@@ -2506,7 +2571,7 @@ class _Inclusion:
                 trial.track(self.name(x), of=keys[b])
         except LineargraphError as exc:
             raise type(exc)(f"{self.where}: {exc}") from None
-        trial.graph.graph.setdefault("groups", {})[self.label] = {
+        trial._meta.setdefault("groups", {})[self.label] = {
             "system": sub.name, "prefix": self.prefix, "elements": names,
             "connect": dict(self.connect), "rename": dict(self.rename)}
         vars(outer).update(vars(trial))
@@ -2630,12 +2695,12 @@ class _Reader:
         saved = {x.get("id"): x.get("domain") for x in data.get("nodes", [])
                  if isinstance(x, dict)}
         for p, node in ports.items():
-            if not isinstance(node, str) or node not in s.graph and node not in saved:
+            if not isinstance(node, str) or node not in s._nodes and node not in saved:
                 raise ParseError(f"graph.ports: port {p!r}: node {node!r} is not a node of the "
                                  "system")
             try:
                 # a port on a node no element touches yet: the node's saved domain
-                s.port(p, node, domain=None if node in s.graph else saved[node])
+                s.port(p, node, domain=None if node in s._nodes else saved[node])
             except LineargraphError as exc:
                 raise ParseError(f"graph.ports: {exc}") from None
 
@@ -2664,7 +2729,7 @@ class _Reader:
                     raise ParseError(f"{where}: field {key!r} must map names to names")
                 out[label][key] = dict(m)
         if out:
-            s.graph.graph["groups"] = out
+            s._meta["groups"] = out
 
     def _node_domains(self, data):
         """Refuse a saved node domain that is unknown or contradicts the
@@ -2713,7 +2778,7 @@ class _Reader:
                 dimension(u)
             except UnitError as exc:
                 raise ParseError(f"graph.units: parameter {k!r}: {exc}") from None
-        s.graph.graph["units"] = dict(units)
+        s._meta["units"] = dict(units)
 
     @staticmethod
     def _declare(where, field, declare):

@@ -47,9 +47,10 @@ def branch_domains(system):
     >>> branches["Es"], nodes["b"], s.branch("Es")[2]["domain"] is None
     ('electrical', 'electrical', True)
     """
-    g = system.graph
-    node_dom = {n: d.get("domain") for n, d in g.nodes(data=True)}
-    edges = list(g.edges(keys=True, data=True))  # one walk of the graph's views, not one a pass
+    # the system's storage, not its networkx view (issue 14: the numeric path builds none)
+    node_dom = {n: d.get("domain") for n, d in system._nodes.items()}
+    edata = system._edata
+    edges = [(u, v, k, edata[k]) for k, (u, v) in system._ends.items()]
     edge_dom = {k: d.get("domain") for u, v, k, d in edges}
     changed = True
     while changed:
@@ -117,7 +118,7 @@ def validate(system):
     >>> validate(s) is None
     True
     """
-    if system.graph.number_of_edges() == 0:
+    if not system._ends:
         raise TopologyError(f"system {system.name!r} has no elements")
     branch_domains(system)
     check_nodes(system)
@@ -147,10 +148,13 @@ def check_nodes(system):
     >>> check_nodes(s) is None
     True
     """
-    g = system.graph
-    degree = dict(g.degree)  # one walk of the graph, not one degree view a node
+    degree = dict.fromkeys(system._nodes, 0)  # from the storage: no networkx graph is built
+    for u, v in system._ends.values():
+        degree[u] += 1
+        degree[v] += 1
     if 1 not in degree.values():
         return
+    g = system.graph
     names = sorted(g.nodes, key=str)
     for n in names:
         deg = degree[n]

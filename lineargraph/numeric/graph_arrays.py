@@ -94,7 +94,7 @@ class BranchArrays:
     """
 
     def __init__(self, system):
-        succ = system.graph._succ  # (the edge data dicts, without networkx's view objects)
+        edata = system._edata  # (the stored branch data: no networkx graph is built)
         ends = system._ends
         index = {}
         keys, nu, nv, code, order, port, first = [], [], [], [], [], [], []
@@ -105,7 +105,7 @@ class BranchArrays:
             first.append(len(keys))
             for j, key in enumerate(bkeys):
                 u, v = ends[key]
-                d = succ[u][v][key]
+                d = edata[key]
                 keys.append(key)
                 nu.append(index.setdefault(u, len(index)))
                 nv.append(index.setdefault(v, len(index)))
