@@ -115,9 +115,7 @@ def breakdown(n):
             size += sum(deep(x) for x in o)
         return size
 
-    g = s.graph
-    parts = [("networkx edges: successor dicts, key dicts, edge attribute dicts", g._succ),
-             ("networkx predecessor dicts", g._pred), ("networkx node attribute dicts", g._node),
+    parts = [("branch attribute dicts", s._edata), ("node attribute dicts", s._nodes),
              ("name index: names", s._names), ("name index: parameters", s._params),
              ("name index: claims per element", s._claims),
              ("element -> branch keys", s._branch_keys), ("branch -> ends", s._ends),
@@ -129,6 +127,11 @@ def breakdown(n):
         print(f"| {what} | {b:,.0f} |")
     print(f"| total of the above | {sum(b for _, b in rows):,.0f} |")
     print(f"| traced by tracemalloc while building | {traced / n:,.0f} |")
+    g = s.graph  # the networkx view, built when read (not by the numeric path)
+    view = [("networkx view: successor and key dicts", g._succ), ("networkx view: predecessor dicts", g._pred),
+            ("networkx view: node dict", g._node)]
+    for what, obj in view:
+        print(f"| {what} (when s.graph is read) | {deep(obj) / n:,.0f} |")
 
 
 def run(stage, n, path, timeout):

@@ -185,10 +185,10 @@ def resolve_parameters(names, own=None, params=None, *, where="model", also=(),
     ...
     lineargraph.exceptions.ParameterError: element 'R1': parameter R must be positive, got 0.0
     """
-    names = [str(n) for n in names]
-    known = set(names)
+    names = [n if type(n) is str else str(n) for n in names]
     given = {}
     if params is not None:
+        known = set(names)
         if not hasattr(params, "items"):
             raise ArgumentError(f"{where}: params must be a dict of name to value, "
                                 f"got {type(params).__name__}")
@@ -205,13 +205,17 @@ def resolve_parameters(names, own=None, params=None, *, where="model", also=(),
     own = own or {}
     out = {}
     missing = []
+    stored = own.get
     for n in names:
         if n in given:
             out[n] = parameter_number(n, given[n])
             if rules and n in rules:
                 out[n] = checked_range(n, out[n], *rules[n])
-        elif n in own and own[n] is not None:
-            out[n] = parameter_number(n, own[n])
+            continue
+        v = stored(n)
+        if v is not None:
+            # a finite float as it is (what System.set_values stores), anything else checked
+            out[n] = v if type(v) is float and v - v == 0.0 else parameter_number(n, v)
         elif not allow_missing:
             missing.append(n)
     if missing:

@@ -415,6 +415,12 @@ class ParameterValues(Mapping):
     def __getitem__(self, key):
         return self._data[key]
 
+    def __contains__(self, key):
+        return key in self._data  # (one lookup, not Mapping's __getitem__ and except)
+
+    def get(self, key, default=None):
+        return self._data.get(key, default)
+
     def __iter__(self):
         return iter(self._data)
 
@@ -1764,18 +1770,46 @@ class System:
         belongs to, as ``(element name, its stored data)``: a source by its
         input name, any element by the symbols of its parameter or law (read
         from the stored strings: no element objects are made)."""
-        def build():
-            owners = {}
-            for name, d in zip(self._branch_keys, self._first_data()):
-                if KINDS[d["kind"]].etype.is_source:
-                    owners.setdefault(name, (name, d))
-                for text in (d.get("param"), d.get("law_expr") if d.get("law") is not None
-                             else None):
-                    for sym in (_symbol_names(text) if text is not None else ()):
-                        owners.setdefault(sym, (name, d))
-            return owners
+        return self._symbols()[0]
 
-        return self.cached("owners", build)
+    def _symbols(self):
+        """``(owners, parameter names, input names, state names)``: what
+        :meth:`_owners`, :meth:`parameter_names`, :meth:`input_names` and
+        :meth:`state_names` give, from one pass over the stored data (cached
+        until the system changes)."""
+        def build():
+            owners, names, inputs, states = {}, set(), [], set(self.tracked)
+            source = {}  # kind -> is a source (KINDS may gain kinds at run time)
+            edata = self._edata
+            for name, keys in self._branch_keys.items():
+                d = edata[keys[0]]
+                kind = d["kind"]
+                src = source.get(kind)
+                if src is None:
+                    src = source[kind] = KINDS[kind].etype.is_source
+                if src:
+                    inputs.append(name)
+                    owners.setdefault(name, (name, d))
+                p = d.get("param")
+                if p is not None:
+                    syms = _symbol_names(p)
+                    names.update(syms)
+                    for sym in syms:
+                        owners.setdefault(sym, (name, d))
+                law = d.get("law")
+                if law is not None:
+                    syms = _symbol_names(d["law_expr"])
+                    for sym in syms:
+                        owners.setdefault(sym, (name, d))
+                    names.update(set(syms) - _law_variables(law))
+                if d.get("value") is not None:
+                    names.update(set(_symbol_names(d["value"])) - {"t"})
+                if d.get("state") is not None:
+                    states.add(d["state"])
+            inputs = frozenset(inputs)
+            return owners, frozenset(names - inputs - states), inputs, frozenset(states)
+
+        return self.cached("symbols", build)
 
     @checked_arguments
     def parameter_rules(self) -> Mapping[str, tuple[str | None, str]]:
@@ -1838,18 +1872,7 @@ class System:
         >>> sorted(s.parameter_names())
         ['A', 'V0', 'w']
         """
-        def build():
-            names = set()  # from the stored strings (no element objects)
-            for d in self._first_data():
-                if d.get("param") is not None:
-                    names.update(_symbol_names(d["param"]))
-                if d.get("law") is not None:
-                    names.update(set(_symbol_names(d["law_expr"])) - _law_variables(d["law"]))
-                if d.get("value") is not None:
-                    names.update(set(_symbol_names(d["value"])) - {"t"})
-            return frozenset(names - self.input_names() - self.state_names())
-
-        return set(self.cached("parameter_names", build))
+        return set(self._symbols()[1])  # from the stored strings (no element objects)
 
     @checked_arguments
     def state_names(self) -> set[str]:
@@ -1864,8 +1887,7 @@ class System:
         >>> sorted(s.state_names())
         ['x_k', 'x_m']
         """
-        return set(self.tracked) | {d["state"] for d in self._first_data()
-                                    if d.get("state") is not None}
+        return set(self._symbols()[3])
 
     @property
     def tracked(self) -> Mapping[str, str]:
@@ -1958,8 +1980,7 @@ class System:
         >>> s.input_names()
         {'Vs'}
         """
-        return {name for name, d in zip(self._branch_keys, self._first_data())
-                if KINDS[d["kind"]].etype.is_source}
+        return set(self._symbols()[2])
 
     # ----------------------------------------------------------- subsystems
     @checked_arguments

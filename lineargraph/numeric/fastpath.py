@@ -194,8 +194,10 @@ def _array_rows(system, vals, out_names):
     """The rows of :func:`_dict_rows` from the arrays of
     :mod:`lineargraph.numeric.graph_arrays` (no tree requests), or None where
     they leave the system to the reference path."""
-    system.validate()
     ba = BranchArrays(system)
+    if not ba.settled():  # the full validation: its errors, and the domains it tells
+        system.validate()
+        ba = BranchArrays(system)
     laws = tree_and_laws(system, ba, vals)
     if laws is None:
         return None

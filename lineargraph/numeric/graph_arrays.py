@@ -94,33 +94,35 @@ class BranchArrays:
     """
 
     def __init__(self, system):
-        edata = system._edata  # (the stored branch data: no networkx graph is built)
-        ends = system._ends
+        # the stored branch data (no networkx graph is built), column by column: a
+        # tight pass per field reads 300,000 branches in a fraction of a loop's time
+        edata = system._edata  # (in declaration order, as system.branches)
+        bkeys = system._branch_keys
+        keys = list(edata)
+        data = list(edata.values())
         index = {}
-        keys, nu, nv, code, order, port, first = [], [], [], [], [], [], []
-        self.elements, self.kinds, self.params, self.domains = [], [], [], []
-        special = False
+        nu, nv = [], []
+        add_u, add_v, node = nu.append, nv.append, index.setdefault
+        for u, v in system._ends.values():  # (the same order; nodes numbered as they come)
+            add_u(node(u, len(index)))
+            add_v(node(v, len(index)))
         etcode = {e.value: _CODE[e] for e in _ETYPES}
-        for k, (name, bkeys) in enumerate(system._branch_keys.items()):
-            first.append(len(keys))
-            for j, key in enumerate(bkeys):
-                u, v = ends[key]
-                d = edata[key]
-                keys.append(key)
-                nu.append(index.setdefault(u, len(index)))
-                nv.append(index.setdefault(v, len(index)))
-                code.append(etcode[d["etype"]])
-                order.append(k)
-                port.append(d["port"])
-                self.domains.append(d["domain"])
-                if j == 0:
-                    self.elements.append(name)
-                    self.kinds.append(d["kind"])
-                    self.params.append(d.get("param"))
-                    # a nonlinear one-port's own law, or a modulus of states
-                    special = special or d.get("law") is not None or bool(d.get("modulated"))
+        code = [etcode[d["etype"]] for d in data]
+        port = [d["port"] for d in data]
+        self.domains = [d["domain"] for d in data]
+        counts = np.fromiter((len(b) for b in bkeys.values()), dtype=np.int64, count=len(bkeys))
+        order = np.repeat(np.arange(len(bkeys), dtype=np.int64), counts)
+        first = np.cumsum(counts) - counts
+        heads = [edata[b[0]] for b in bkeys.values()]
+        self.elements = list(bkeys)
+        self.kinds = [d["kind"] for d in heads]
+        self.params = [d.get("param") for d in heads]
+        # a nonlinear one-port's own law, or a modulus of states
+        special = any(d.get("law") is not None or d.get("modulated") for d in heads)
         self.keys = keys
         self.nodes = list(index)
+        stored = system._nodes
+        self.node_domains = [stored[n].get("domain") for n in self.nodes]
         self.u, self.v = np.array(nu, dtype=np.int64), np.array(nv, dtype=np.int64)
         self.etype = np.array(code, dtype=np.int64)
         self.order = np.array(order, dtype=np.int64)
@@ -132,6 +134,29 @@ class BranchArrays:
     def n(self):
         """Number of branches."""
         return len(self.keys)
+
+    def settled(self):
+        """True when :meth:`lineargraph.System.validate` has nothing to
+        refuse and nothing to tell: every branch has a known domain, the
+        domain of both its nodes, and no node is touched by one branch only
+        (told from the arrays, without the per-branch walk of the graph).
+        False says only that the full validation must run.
+
+        >>> import lineargraph as lg
+        >>> s = lg.System(); s.voltage_source("Vs", "a"); s.resistor("R", "a")
+        >>> BranchArrays(s).settled()
+        True
+        >>> s.resistor("R2", "a", "b"); BranchArrays(s).settled()
+        False
+        """
+        if not self.keys or any(d not in DOMAINS for d in set(self.domains)):
+            return False
+        code = {d: i for i, d in enumerate(DOMAINS)}
+        node = np.array([code.get(d, -1) for d in self.node_domains], dtype=np.int64)
+        branch = np.array([code[d] for d in self.domains], dtype=np.int64)
+        degree = np.bincount(np.concatenate([self.u, self.v]), minlength=len(self.nodes))
+        return bool((node[self.u] == branch).all() and (node[self.v] == branch).all()
+                    and (degree >= 2).all())
 
     def sources(self):
         """The indices of the source branches (across and through), in order."""
