@@ -669,8 +669,11 @@ class System:
         return g
 
     def __getstate__(self):
+        # the storage only: the networkx view and the derived results (which hold
+        # read-only mappings pickle cannot write) are made again when read
         state = dict(vars(self))
-        state["_graph"] = None  # a view of the storage: built again when read
+        state["_graph"] = None
+        state["_cache"] = {}
         return state
 
     def _add_node(self, node, **attrs):
