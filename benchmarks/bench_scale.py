@@ -115,7 +115,7 @@ def breakdown(n):
             size += sum(deep(x) for x in o)
         return size
 
-    parts = [("branch attribute dicts", s._edata), ("node attribute dicts", s._nodes),
+    parts = [("branch attribute dicts", s._edata), ("nodes -> domain", s._nodes),
              ("name index: names", s._names), ("name index: parameters", s._params),
              ("name index: claims per element", s._claims),
              ("element -> branch keys", s._branch_keys), ("branch -> ends", s._ends),

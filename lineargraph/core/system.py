@@ -596,12 +596,13 @@ class System:
         if not isinstance(name, str):
             raise ElementError(f"system name must be a string, got {name!r}")
         # the storage (issue 14: no networkx graph kept; `graph` builds one from these
-        # when first read, sharing their attribute dicts): graph attributes (name,
-        # units, ports, groups, tracked), node -> its attribute dict ({"domain": ...})
-        # in the order the nodes came, element name -> its branch keys in declaration
-        # order, branch key -> its two nodes and branch key -> its attribute dict
+        # when first read, sharing the branches' attribute dicts): graph attributes
+        # (name, units, ports, groups, tracked), node -> its domain (a name, None
+        # when not known yet, False for a node without the attribute) in the order
+        # the nodes came, element name -> its branch keys in declaration order,
+        # branch key -> its two nodes and branch key -> its attribute dict
         self._meta: dict[str, Any] = {"name": name}
-        self._nodes: dict[Node, dict[str, Any]] = {}
+        self._nodes: dict[Node, str | None | bool] = {}
         self._branch_keys: dict[str, tuple[str, ...]] = {}
         self._ends: dict[str, tuple[Node, Node]] = {}
         self._edata: dict[str, dict[str, Any]] = {}
@@ -663,7 +664,7 @@ class System:
             if keydict is None:
                 keydict = succ[u][v] = pred[v][u] = {}
             keydict[k] = edata[k]
-        g._node = dict(self._nodes)
+        g._node = {n: {} if d is False else {"domain": d} for n, d in self._nodes.items()}
         g._succ = g._adj = succ
         g._pred = pred
         return g
@@ -676,11 +677,19 @@ class System:
         state["_cache"] = {}
         return state
 
-    def _add_node(self, node, **attrs):
-        """Add ``node`` (attributes ``attrs``) if it is not a node yet."""
+    def _add_node(self, node, domain=False):
+        """Add ``node`` (of ``domain``: a name, None, or False for no domain
+        attribute) if it is not a node yet."""
         if node not in self._nodes:
-            self._nodes[node] = attrs
+            self._nodes[node] = domain
             self._graph = None
+
+    def _set_node_domain(self, node, domain):
+        """Give the node ``node`` the domain ``domain`` (a name or None), in
+        the storage and in the networkx view if one was read."""
+        self._nodes[node] = domain
+        if self._graph is not None:
+            self._graph._node[node]["domain"] = domain
 
     def _drop_unused_nodes(self, nodes, keep=()):
         """Remove those of ``nodes`` no branch touches, but reference nodes
@@ -783,7 +792,7 @@ class System:
         """
         new = System.__new__(System)
         new._meta = dict(self._meta)  # every node, edge and graph attribute dict copied
-        new._nodes = {n: dict(d) for n, d in self._nodes.items()}
+        new._nodes = dict(self._nodes)
         new._edata = {k: dict(d) for k, d in self._edata.items()}
         for d in new._edata.values():
             if d.get("friction") is not None:
@@ -816,7 +825,7 @@ class System:
         return domain.ground
 
     def _node_domain(self, node):
-        d = self._nodes[node].get("domain") if node in self._nodes else None
+        d = self._nodes.get(node) or None  # (False: no domain attribute)
         if d is None:
             g = domain_of_ground(node)
             return g.name if g else None
@@ -834,7 +843,7 @@ class System:
                 f"which belongs to the {have} domain"
             )
         self._add_node(node)
-        self._nodes[node]["domain"] = domain.name
+        self._set_node_domain(node, domain.name)
 
     def _infer_domain(self, nodes, domain, element):
         if domain is not None:
@@ -2170,7 +2179,7 @@ class System:
             for k, d in self._edata.items():
                 d["domain"] = branches[k]
             for n, dom in nodes.items():
-                self._nodes[n]["domain"] = dom
+                self._set_node_domain(n, dom)
         else:
             raise TopologyError(f"system {self.name!r} has no elements")
         check_nodes(self)  # the rest of core.validation.validate (its domain part is done)

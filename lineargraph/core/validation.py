@@ -48,7 +48,7 @@ def branch_domains(system):
     ('electrical', 'electrical', True)
     """
     # the system's storage, not its networkx view (issue 14: the numeric path builds none)
-    node_dom = {n: d.get("domain") for n, d in system._nodes.items()}
+    node_dom = {n: d or None for n, d in system._nodes.items()}  # (False: no domain attribute)
     edata = system._edata
     edges = [(u, v, k, edata[k]) for k, (u, v) in system._ends.items()]
     edge_dom = {k: d.get("domain") for u, v, k, d in edges}

@@ -122,7 +122,7 @@ class BranchArrays:
         self.keys = keys
         self.nodes = list(index)
         stored = system._nodes
-        self.node_domains = [stored[n].get("domain") for n in self.nodes]
+        self.node_domains = [stored[n] or None for n in self.nodes]  # (False: no domain)
         self.u, self.v = np.array(nu, dtype=np.int64), np.array(nv, dtype=np.int64)
         self.etype = np.array(code, dtype=np.int64)
         self.order = np.array(order, dtype=np.int64)
