@@ -418,7 +418,7 @@ class ParameterValues(Mapping):
     def __contains__(self, key):
         return key in self._data  # (one lookup, not Mapping's __getitem__ and except)
 
-    def get(self, key, default=None):
+    def get(self, key: str, default: Any = None) -> Any:
         return self._data.get(key, default)
 
     def __iter__(self):
