@@ -72,7 +72,7 @@ from ..exceptions import (ElementError, LineargraphError, ParameterError, ParseE
 from .parsing import FUNCTIONS, IDENTIFIER, REFUSED_NAMES, expr_text, parse_expr, to_expr
 from .printing import kind_phrase
 from .parameters import checked_range
-from .quantities import dimension, parameter_unit, to_si
+from .quantities import dimension, parameter_dimension, parameter_unit, to_si
 from .classification import variables
 from .formulation import equations
 from .reduction import state_model
@@ -857,8 +857,43 @@ class System:
         return DOMAINS[found.pop()] if found else None
 
     def _set_value(self, symbol, value, element, positive=True):
-        if value is not None:
-            self._values[str(symbol)] = self._checked_value(symbol, value, element, positive)
+        """Set the value of parameter ``symbol`` declared by ``element``
+        (None: leave it), refusing a value other than the one the symbol
+        already has from another element that shares it (a shared parameter
+        has one value; before, the last declaration silently changed it for
+        every element)."""
+        if value is None:
+            return
+        key = str(symbol)
+        v = self._checked_value(symbol, value, element, positive)
+        old = self._values.get(key)
+        if old is not None and old != v:
+            other = next((h for h in _holders(self._params.get(key)) if h != element), None)
+            if other is not None:
+                raise ParameterError(
+                    f"element {element!r}: parameter {key} is shared with {other!r}, whose value "
+                    f"is {old:g}, not {v:g}: a shared parameter has one value (give it once, or "
+                    f"change it for every element with set_values({key}=...))")
+        self._values[key] = v
+
+    def _check_shared_dimension(self, symbol, element):
+        """Refuse a parameter symbol ``symbol`` that ``element`` shares with
+        another element whose kind gives it another dimension (a resistance
+        and a capacitance called ``C``): a :class:`UnitError` naming both.
+        Compared with one other holder (the others agree with it), and only
+        where both elements' parameter is the symbol itself and both
+        dimensions are fixed by the kinds."""
+        key = str(symbol)
+        other = next((h for h in _holders(self._params.get(key)) if h != element), None)
+        if other is None or self._edata[self._branch_keys[other][0]].get("param") != key \
+                or self._edata[self._branch_keys[element][0]].get("param") != key:
+            return
+        mine, theirs = parameter_dimension(self, element), parameter_dimension(self, other)
+        if mine is not None and theirs is not None and mine != theirs:
+            raise UnitError(
+                f"element {element!r}: its parameter {key} must be {mine}, but {key} is also the "
+                f"parameter of {other!r}, where it must be {theirs}: one symbol cannot have two "
+                f"dimensions (give one of them another symbol=)")
 
     def _checked_value(self, symbol, value, element, positive):
         """``value`` of parameter ``symbol`` of ``element`` as a checked
@@ -1032,6 +1067,7 @@ class System:
         self._claim(n2, dom, name)
         self._register(name, kind, [(n1, n2, name, dom.name)], {"param": sym})
         try:
+            self._check_shared_dimension(sym, name)
             self._set_value(sym, value, name)
         except Exception:
             self.remove(name)
@@ -1544,6 +1580,12 @@ class System:
             self._claim(v, d, name)
             edges.append((u, v, branches[i], d.name if d else None))
         self._register(name, kind, edges, dict(data or {}, param=text))
+        if expr.is_Symbol:
+            try:
+                self._check_shared_dimension(expr, name)
+            except Exception:
+                self.remove(name)
+                raise
         if value is not None:
             syms = sorted(expr.free_symbols, key=str)
             if len(syms) != 1:
@@ -2590,9 +2632,19 @@ class _Inclusion:
                                         f"{dom} reference node; its port is connected to "
                                         f"{edges[0][1]!r}")
                 trial._register(new, d["kind"], edges, data)
+                if isinstance(data.get("param"), str):
+                    trial._check_shared_dimension(data["param"], new)
                 names.append(new)
             vals = {self.name(k): v for k, v in sub._values.items()}
             vals.update({self.name(k): v for k, v in self.values.items()})
+            for k, v in vals.items():  # a parameter shared with the system: one value
+                old = outer._values.get(k)
+                if old is not None and isinstance(v, (int, float)) and float(v) != old:
+                    raise ParameterError(
+                        f"parameter {k} is shared with element "
+                        f"{_holders(outer._params.get(k))[0]!r}, whose value is {old:g}, not "
+                        f"{float(v):g}: a shared parameter has one value (include the subsystem "
+                        f"with values={{{k!r}: {old:g}}}, or share no parameter)")
             trial.set_values(vals)
             units = sub._meta.get("units")
             if units:

@@ -15,7 +15,7 @@ import sympy as sp
 
 import lineargraph as lg
 from lineargraph.core import system as system_module
-from lineargraph.exceptions import ElementError
+from lineargraph.exceptions import ElementError, ParameterError, UnitError
 
 
 def _source_rc():
@@ -232,3 +232,61 @@ def test_a_law_uses_only_its_own_variable_and_a_refused_value_keeps_nothing():
                     values={"c": 5.0, "k": 0})
     assert "d2" not in s.elements and s.values["c"] == 2.0  # nothing of it was kept
 
+
+
+def test_a_shared_parameter_has_one_value():
+    s = _source_rc()
+    s.resistor("R1", "a", "b", symbol="R", value=1.0)
+    # before: the second declaration silently made both resistors 2 ohm
+    with pytest.raises(ParameterError, match=r"element 'R2': parameter R is shared with 'R1', "
+                                             r"whose value is 1, not 2"):
+        s.resistor("R2", "b", "gnd_e", symbol="R", value=2.0)
+    assert "R2" not in s.elements and s.values["R"] == 1.0  # the system as it was
+    s.resistor("R2", "b", "gnd_e", symbol="R", value=1.0)  # the same value: one parameter
+    s.resistor("R3", "b", "gnd_e", symbol="R")  # no value: the shared one
+    s.set_values(R=3.0)  # changes it for every element
+    assert s.values["R"] == 3.0
+    s.capacitor("C", "b", value=1.0)
+    m = s.state_model()
+    # dV_C/dt = (Vs - V_C)/(R C) - 2 V_C/(R C) with R = 3, C = 1
+    rhs = m.rhs[0].subs({"R": 3.0, "C": 1.0, "Vs": 4.0, "V_C": 1.0})
+    assert float(rhs) == pytest.approx((4.0 - 1.0) / 3.0 - 2 * 1.0 / 3.0)
+
+
+def test_a_shared_parameter_has_one_dimension():
+    s = _source_rc()
+    s.resistor("R", "a", "b", symbol="C")
+    # before: accepted, and the model divided by C**2 (ohm and farad in one symbol)
+    with pytest.raises(UnitError, match=r"element 'C': its parameter C must be F .* but C is "
+                                        r"also the parameter of 'R', where it must be ohm"):
+        s.capacitor("C", "b")
+    assert "C" not in s.elements
+    s.force_source("F", "v")
+    s.damper("b1", "v", symbol="B")
+    with pytest.raises(UnitError, match=r"element 'b2': its parameter B must be N\*m\*s/rad"):
+        s.torque_source("T", "w"); s.rot_damper("b2", "w", symbol="B")
+    s.damper("b2", "v", symbol="B")  # two translational dampers share B
+    g = lg.System()
+    g.transformer("gear", ("w1", "gnd_r"), ("w2", "gnd_r"), "n")
+    g.transformer("gear2", ("w2", "gnd_r"), ("w3", "gnd_r"), "n")  # two ratios share n
+    with pytest.raises(UnitError, match=r"element 'rack': its parameter n must be m, but n is "
+                                        r"also the parameter of 'gear', where it must be 1"):
+        g.transformer("rack", ("v", "gnd_t"), ("w3", "gnd_r"), "n")
+    assert sorted(g.elements) == ["gear", "gear2"]
+
+
+def test_an_included_copy_shares_a_parameter_only_with_its_value():
+    s = lg.System()
+    motor = lg.components.dc_motor
+    s.include(motor(R=1.2, L=0.05, Kt=0.08, J=2e-3, B=1e-3), prefix="m1",
+              rename={"Kt": "Kt"}, connect={"shaft": "w1"})
+    # before: accepted, and the first motor's Kt became 0.09 too
+    with pytest.raises(ParameterError, match=r"prefix 'm2': parameter Kt is shared with element "
+                                             r"'m1_motor', whose value is 0.08, not 0.09"):
+        s.include(motor(R=1.2, L=0.05, Kt=0.09, J=2e-3, B=1e-3), prefix="m2",
+                  rename={"Kt": "Kt"}, connect={"shaft": "w2"})
+    assert sorted(s.elements) == ["m1_B", "m1_J", "m1_L", "m1_R", "m1_motor"]
+    s.include(motor(R=1.2, L=0.05, Kt=0.09, J=2e-3, B=1e-3), prefix="m2",
+              rename={"Kt": "Kt"}, connect={"shaft": "w2"}, values={"Kt": 0.08})
+    assert s.values["Kt"] == 0.08
+    assert {"m1_motor", "m2_motor"} <= set(s.elements)
