@@ -638,7 +638,9 @@ class System:
         the system's storage when first read and kept until a declaration or
         removal changes the structure; its attribute dicts are the system's
         own, so an attribute written through it is written to the system.
-        Change the structure through the DSL, not through this graph.
+        It is frozen (:func:`networkx.freeze`): a node or edge added or
+        removed through it would not be the system's, so that raises;
+        change the structure through the DSL.
 
         >>> import lineargraph as lg
         >>> s = lg.System(); s.resistor("R", "a", "b")
@@ -667,7 +669,7 @@ class System:
         g._node = {n: {} if d is False else {"domain": d} for n, d in self._nodes.items()}
         g._succ = g._adj = succ
         g._pred = pred
-        return g
+        return nx.freeze(g)
 
     def __getstate__(self):
         # the storage only: the networkx view and the derived results (which hold

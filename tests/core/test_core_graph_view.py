@@ -144,3 +144,23 @@ def test_the_arrays_validation_falls_back_to_the_full_one():
     bad = lg.System(); bad.voltage_source("Vs", "a"); bad.resistor("R", "a", "b", 1.0)
     with pytest.raises(TopologyError, match="node 'b' is touched only by branch 'R'"):
         numeric_state_space(bad)
+
+
+def test_the_graph_view_refuses_a_structural_change():
+    """An edge or node added through ``s.graph`` would not be the system's
+    (the view is rebuilt from the storage): the view is frozen, so that is
+    loud; attributes written through it are the system's."""
+    s = lg.System()
+    s.voltage_source("Vs", "a", value=1.0)
+    s.resistor("R", "a", "gnd_e", value=2.0)
+    g = s.graph
+    for change in (lambda: g.add_edge("a", "b", key="X"), lambda: g.add_node("z"),
+                   lambda: g.remove_edge("a", "gnd_e", "R")):
+        with pytest.raises(nx.NetworkXError, match="Frozen graph"):
+            change()
+    assert sorted(s.elements) == ["R", "Vs"] and sorted(s.graph.nodes) == ["a", "gnd_e"]
+    g.graph["note"] = "kept"  # an attribute: written to the system's own dict
+    assert s.graph.graph["note"] == "kept"
+    h = s.graph.copy()  # a copy is the user's to change
+    h.add_edge("a", "b", key="X")
+    assert "X" not in s.branches
