@@ -91,6 +91,7 @@ import re
 import sys
 
 from . import __version__
+from ._model_files import builtin_model_file, builtin_models, is_model_name
 from .export import EXPORTERS, exporter
 from .numeric import cache
 from .exceptions import (AnalysisError, ArgumentError, LineargraphError, ModelError, ParameterError,
@@ -555,9 +556,13 @@ def _simulate(args):
         formats = {f: "the plot" for f in _image_formats()}
         formats["csv"] = "the CSV"
         outs = _check_outputs(args.out, "--out", formats)
-    # a model file run before with the same arguments and files: its cached run
-    key = (file_key(args.model, _cache_request(args))
-           if cache.enabled() and os.path.isfile(args.model) else None)
+    # a model file run before with the same arguments and files: its cached run (a
+    # built-in model's name: its file, found without loading the core)
+    key = None
+    if cache.enabled():
+        model_file = _model_file(args.model)
+        if model_file is not None and os.path.isfile(model_file):
+            key = file_key(model_file, _cache_request(args))
     r = _cached_run(args, key) if key is not None else None
     if r is None:
         r = _simulate_model(args, key)
@@ -583,6 +588,17 @@ def _simulate(args):
     return 0
 
 
+def _model_file(model):
+    """The file of ``model`` (a path, or the name of a built-in model), or
+    None for a name that is no built-in model (loading it says so)."""
+    if not is_model_name(model):
+        return model
+    try:
+        return builtin_model_file(model)
+    except LineargraphError:
+        return None
+
+
 def _simulate_model(args, key):
     """``simulate`` without a cache entry: the model file run, the model
     derived and simulated; the entry stored under ``key`` (when not None)."""
@@ -605,7 +621,7 @@ def _simulate_model(args, key):
     k = run_key(system, outputs, sim_params, inputs or None) if key is not None else None
     entry = cache.load(k) if k is not None else None  # what simulate() stored
     if entry is not None:
-        store(key, files | {os.path.abspath(args.model)}, {"run": entry, "x0": x0})
+        store(key, files | {os.path.abspath(_model_file(args.model))}, {"run": entry, "x0": x0})
     return r
 
 
@@ -852,9 +868,7 @@ def _exercises(args):
 
 # ------------------------------------------------------------------- parser
 def _models(args):
-    from .core.io import builtin_models
-
-    models = builtin_models()
+    models = builtin_models()  # the files' docstrings, read without loading the core
     width = max(map(len, models), default=0)
     for name, summary in models.items():
         print(f"{name:<{width}}  {summary}")

@@ -37,7 +37,6 @@ Examples
 
 from __future__ import annotations
 
-import ast
 import importlib.util
 import os
 import traceback
@@ -45,6 +44,7 @@ from collections.abc import Mapping
 from typing import Any
 
 from .._api import expect, checked_arguments, suggest
+from .._model_files import builtin_model_file, builtin_models, is_model_name as _model_files_name
 from ..exceptions import ArgumentError, LineargraphError, ParseError
 from .model import StateModel
 from .system import System
@@ -168,72 +168,6 @@ def _run_model_code(path, what, fn, *args):
                          f"{type(exc).__name__}: {exc}") from exc
 
 
-def _models_folder():
-    """The folder of the built-in model files: the installed package
-    ``lineargraph.models`` (a wheel, or an editable install mapping it to
-    the checkout's ``models/``), else the ``models/`` beside the package
-    in a checkout used without installing; None if neither exists."""
-    try:
-        spec = importlib.util.find_spec("lineargraph.models")
-    except (ImportError, ValueError):
-        spec = None
-    if spec is not None and spec.submodule_search_locations:
-        for folder in spec.submodule_search_locations:
-            if os.path.isdir(folder):
-                return folder
-    here = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-    folder = os.path.join(here, "models")
-    return folder if os.path.isfile(os.path.join(folder, "__init__.py")) else None
-
-
-def _first_docstring_line(path):
-    """The summary line of a model file's docstring, read without running it."""
-    try:
-        with open(path, encoding="utf-8") as fh:
-            doc = ast.get_docstring(ast.parse(fh.read(), filename=path))
-    except (OSError, SyntaxError, UnicodeDecodeError, ValueError):
-        return ""
-    return doc.strip().splitlines()[0].strip() if doc else ""
-
-
-@checked_arguments
-def builtin_models() -> dict[str, str]:
-    """The model files that ship with lineargraph.
-
-    Returns
-    -------
-    dict
-        Model name (the file name without ``.py``, as ``load_model`` and the
-        CLI take it) -> the summary line of the file's docstring, sorted by
-        name.  The files are read, never run.
-
-    Examples
-    --------
-    >>> models = builtin_models()
-    >>> "eversion_robot" in models and "dc_motor_rack_pinion" in models
-    True
-    >>> models["eversion_robot"]
-    'Thesis chapter 4: the complete eversion-growing robot (figs. 4.3-4.5).'
-    """
-    folder = _models_folder()
-    if folder is None:
-        return {}
-    names = sorted(f[:-3] for f in os.listdir(folder)
-                   if f.endswith(".py") and not f.startswith("_"))
-    return {n: _first_docstring_line(os.path.join(folder, n + ".py")) for n in names}
-
-
-def _model_path(name: str) -> str:
-    """The file of the built-in model ``name`` (a ParseError naming the
-    known ones if there is none)."""
-    known = builtin_models()
-    if name not in known:
-        listing = ", ".join(known) if known else "none are installed"
-        raise ParseError(f"no model file {name!r} and no built-in model of that name"
-                         f"{suggest(name, known)} (built-in models: {listing})")
-    return os.path.join(_models_folder(), name + ".py")
-
-
 @checked_arguments
 def load_model(path: str | os.PathLike[str], parameter_set: str | None = None) -> System:
     """Load a model: a Python model file (code, executed) or a saved JSON
@@ -286,9 +220,8 @@ def _import_model(path, parameter_set):
                             f"(a str), got {type(parameter_set).__name__}; change values "
                             "afterwards with System.set_values(...)")
     path = str(os.fspath(path))
-    if not path.endswith((".py", ".json")) and os.sep not in path and "/" not in path \
-            and not os.path.exists(path):
-        path = _model_path(path)
+    if _model_files_name(path):
+        path = builtin_model_file(path)
     if path.endswith(".json"):
         if parameter_set is not None:
             raise ParseError("a saved JSON system has no named parameter sets")

@@ -112,11 +112,14 @@ _PROBE = ("import sys\nfrom lineargraph.cli import main\nrc = main(sys.argv[1:])
           "sys.exit(rc)\n")
 
 
-def test_a_hit_loads_no_sympy(tmp_path):
-    """The whole process of a hit: no model file run, no sympy, no networkx."""
+@pytest.mark.parametrize("model", [CH4, "eversion_robot"], ids=["path", "built-in name"])
+def test_a_hit_loads_no_sympy(tmp_path, model):
+    """The whole process of a hit: no model file run, no sympy, no networkx;
+    a built-in model named as in the README's first command too (before: a
+    name was never a hit, its file was not looked up)."""
     env = dict(os.environ, LINEARGRAPH_CACHE="1", LINEARGRAPH_CACHE_DIR=str(tmp_path / "c"),
                PYTHONPATH=ROOT)
-    argv = [sys.executable, "-c", _PROBE, "simulate", CH4, "--t-end", "5", "--csv"]
+    argv = [sys.executable, "-c", _PROBE, "simulate", model, "--t-end", "5", "--csv"]
     first = subprocess.run(argv + [str(tmp_path / "a.csv")], env=env, capture_output=True,
                            text=True, cwd=ROOT)
     second = subprocess.run(argv + [str(tmp_path / "b.csv")], env=env, capture_output=True,
@@ -141,3 +144,17 @@ def test_cache_info_and_clear(on, model, capsys):
     assert cli.main(["cache", "clear"]) == 0
     assert capsys.readouterr().out.startswith(f"removed {n} entries")
     assert not list(on.glob("*.lgcache"))
+
+
+def test_models_lists_the_files_without_loading_the_core():
+    env = dict(os.environ, PYTHONPATH=ROOT)
+    out = subprocess.run([sys.executable, "-c", "import sys\nfrom lineargraph.cli import main\n"
+                          "main(['models'])\nprint(sorted(m for m in ('sympy', 'networkx', "
+                          "'numpy', 'lineargraph.core') if m in sys.modules))"],
+                         env=env, capture_output=True, text=True, cwd=ROOT, check=True).stdout
+    lines = out.splitlines()
+    assert lines[-1] == "[]"
+    assert any(l.startswith("eversion_robot ") and "chapter 4" in l for l in lines)
+    names = [l.split()[0] for l in lines[:-1]]
+    assert names == sorted(f[:-3] for f in os.listdir(os.path.join(ROOT, "models"))
+                           if f.endswith(".py") and not f.startswith("_"))
