@@ -6,7 +6,7 @@ import pytest
 import sympy as sp
 
 import lineargraph as lg
-from lineargraph.core import io as lgio
+from lineargraph._model_files import models_folder
 from helpers import charpoly
 
 TEXTBOOK = ("rlc_series", "mass_spring_damper", "gear_train", "two_tanks", "heated_room")
@@ -23,7 +23,7 @@ def _charpoly(model):
 def test_every_model_file_is_listed_with_its_summary():
     models = lg.builtin_models()
     assert set(models) == set(TEXTBOOK) | set(THESIS)
-    folder = lgio._models_folder()
+    folder = models_folder()
     assert sorted(f[:-3] for f in os.listdir(folder)
                   if f.endswith(".py") and f != "__init__.py") == sorted(models)
     assert models["dc_motor_rack_pinion"].startswith("Thesis chapter 3")
@@ -33,7 +33,7 @@ def test_every_model_file_is_listed_with_its_summary():
 
 def test_a_name_and_its_path_load_the_same_system():
     by_name = lg.load_model("eversion_robot", parameter_set="corrected")
-    by_path = lg.load_model(os.path.join(lgio._models_folder(), "eversion_robot.py"),
+    by_path = lg.load_model(os.path.join(models_folder(), "eversion_robot.py"),
                             parameter_set="corrected")
     assert by_name.to_dict() == by_path.to_dict()
 
