@@ -607,6 +607,8 @@ class System:
         self._ends: dict[str, tuple[Node, Node]] = {}
         self._edata: dict[str, dict[str, Any]] = {}
         self._graph: nx.MultiDiGraph | None = None
+        # the node dicts of the last view built (kept across rebuilds, see _built_graph)
+        self._node_attrs: dict[Node, dict[str, Any]] | None = None
         # the name index (kept by _register, remove, set_values, set_friction): every
         # name the model uses -> its holders, parameter symbols apart (they may be
         # shared), and element -> (kind, its claims ((name, role, phrase), ...)); see
@@ -666,7 +668,20 @@ class System:
             if keydict is None:
                 keydict = succ[u][v] = pred[v][u] = {}
             keydict[k] = edata[k]
-        g._node = {n: {} if d is False else {"domain": d} for n, d in self._nodes.items()}
+        # a node's dict of an earlier view is kept (what was written to it through
+        # that view is the system's), with the stored domain
+        prev = getattr(self, "_node_attrs", None) or {}
+        nodes = {}
+        for n, d in self._nodes.items():
+            a = prev.get(n)
+            if a is None:
+                a = {} if d is False else {"domain": d}
+            elif d is False:
+                a.pop("domain", None)
+            else:
+                a["domain"] = d
+            nodes[n] = a
+        g._node = self._node_attrs = nodes
         g._succ = g._adj = succ
         g._pred = pred
         return nx.freeze(g)
@@ -677,7 +692,16 @@ class System:
         state = dict(vars(self))
         state["_graph"] = None
         state["_cache"] = {}
+        state["_node_attrs"] = self._node_extras()
         return state
+
+    def _node_extras(self):
+        """Copies of the node dicts of the networkx view that hold more than
+        the node's domain (attributes written through the view), by node;
+        None when there is none."""
+        out = {n: dict(a) for n, a in (getattr(self, "_node_attrs", None) or {}).items()
+               if n in self._nodes and any(k != "domain" for k in a)}
+        return out or None
 
     def _add_node(self, node, domain=False):
         """Add ``node`` (of ``domain``: a name, None, or False for no domain
@@ -800,6 +824,7 @@ class System:
             if d.get("friction") is not None:
                 d["friction"] = dict(d["friction"])
         new._graph = None
+        new._node_attrs = self._node_extras()
         for attr in ("units", "ports", "tracked"):
             if attr in new._meta:
                 new._meta[attr] = dict(new._meta[attr])
@@ -868,15 +893,32 @@ class System:
             return
         key = str(symbol)
         v = self._checked_value(symbol, value, element, positive)
+        self._refuse_second_value(key, v, element)
+        self._values[key] = v
+
+    def _sharer(self, key, element=None):
+        """Another element than ``element`` that uses the symbol ``key``: as
+        its parameter (``_params``) or otherwise (``_names``: a modulated
+        two-port's modulus, a storage law's symbol, a source's input);
+        None when there is none."""
+        for index in (self._params, self._names):
+            other = next((h for h in _holders(index.get(key)) if h != element), None)
+            if other is not None:
+                return other
+        return None
+
+    def _refuse_second_value(self, key, v, element):
+        """A :class:`ParameterError` when the symbol ``key``, which
+        ``element`` gives the value ``v``, already has another value from
+        another element sharing it (a shared parameter has one value)."""
         old = self._values.get(key)
         if old is not None and old != v:
-            other = next((h for h in _holders(self._params.get(key)) if h != element), None)
+            other = self._sharer(key, element)
             if other is not None:
                 raise ParameterError(
                     f"element {element!r}: parameter {key} is shared with {other!r}, whose value "
                     f"is {old:g}, not {v:g}: a shared parameter has one value (give it once, or "
                     f"change it for every element with set_values({key}=...))")
-        self._values[key] = v
 
     def _check_shared_dimension(self, symbol, element):
         """Refuse a parameter symbol ``symbol`` that ``element`` shares with
@@ -1195,6 +1237,8 @@ class System:
         try:
             checked = {k: self._checked_value(k, v, name, False)
                        for k, v in (values or {}).items() if v is not None}
+            for k, v in checked.items():  # a symbol shared with another element: one value
+                self._refuse_second_value(k, v, name)
         except Exception:
             self.remove(name)
             raise
@@ -1741,7 +1785,11 @@ class System:
         """
         if name not in self._branch_keys:
             raise ElementError(f"no element named {name!r}")
+        used = [n for n, _, _ in _claimed(self._claims.get(name, ("",)))]
         self._set_claims(name, None, ())
+        for n in used:  # a value of a symbol no element uses any more goes with it
+            if n in self._values and self._sharer(n) is None:
+                del self._values[n]
         groups = self._meta.get("groups", {})
         for label, g in list(groups.items()):
             if name in g["elements"]:
@@ -2644,7 +2692,7 @@ class _Inclusion:
                 if old is not None and isinstance(v, (int, float)) and float(v) != old:
                     raise ParameterError(
                         f"parameter {k} is shared with element "
-                        f"{_holders(outer._params.get(k))[0]!r}, whose value is {old:g}, not "
+                        f"{outer._sharer(k)!r}, whose value is {old:g}, not "
                         f"{float(v):g}: a shared parameter has one value (include the subsystem "
                         f"with values={{{k!r}: {old:g}}}, or share no parameter)")
             trial.set_values(vals)
