@@ -123,6 +123,39 @@ def test_an_event_at_t0_and_one_at_t_end_are_the_same_with_and_without_the_short
         assert np.array_equal(got.t, ref.t)
 
 
+def _grazing(Fs):
+    """A block held by friction, a second body oscillating on a spring
+    against it: the stuck force oscillates, with its peak about Fs."""
+    s = lg.System("graze")
+    s.force_source("F", "v", value=1.0); s.mass("m", "v", value=1.0)
+    lg.friction.attach(s, "Ff", "v", Fc=0.9 * Fs, Fs=Fs)
+    s.spring("kc", "v", "w", value=20.0); s.mass("m2", "w", value=0.3)
+    s.spring("k2", "w", value=5.0)
+    return s
+
+
+def test_a_stuck_force_grazing_its_limit_is_the_same_with_and_without_the_shortcuts(monkeypatch):
+    """The peak of the stuck force (m2 started at 0.2 m/s) read from a run
+    that never breaks away; limits within 1e-3 and 1e-12 of it, long and
+    short steps, the implicit and explicit solvers."""
+    x0 = [0.0, 0.0, 0.2, 0.0]  # (U_m, F_kc, U_m2, F_k2)
+    r = lg.simulate(_grazing(1e6), 5.0, x0=x0, dt=1e-3)
+    peak = float(np.max(np.abs(r.branch("F_Ff"))))
+    assert 1.0 < peak < 2.0  # F = 1 plus the spring's oscillation
+    breaks = 0
+    for Fs in peak * (1 + np.array([-1e-3, -1e-6, -1e-12, 0.0, 1e-12, 1e-3])):
+        for kw in ({}, {"max_step": 2.0}, {"method": "Radau"}, {"method": "RK45", "max_step": 1.0}):
+            with monkeypatch.context() as m:
+                m.setattr(stepping, "EVENT_BOUNDS", False)
+                m.setattr(stepping, "DIRECT_LU", False)
+                ref = lg.simulate(_grazing(Fs), 5.0, x0=x0, **kw)
+            got = lg.simulate(_grazing(Fs), 5.0, x0=x0, **kw)
+            assert got.events == ref.events, (Fs, kw)
+            assert np.array_equal(got.t, ref.t) and np.array_equal(got.x, ref.x), (Fs, kw)
+            breaks += bool(ref.events)
+    assert breaks >= 4  # the limits below the peak break away
+
+
 # ----------------------------------------------------------- 2. affine route
 KINDS = {
     "electrical": dict(A="capacitor", T="inductor", D="resistor", Sa="voltage_source",
