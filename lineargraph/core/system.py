@@ -892,6 +892,13 @@ class System:
         if value is None:
             return
         key = str(symbol)
+        keys = self._branch_keys.get(key)
+        if (keys is not None and key != element
+                and KINDS[self._edata[keys[0]]["kind"]].etype.is_source):
+            # an input's signal is its source's value, not a parameter value
+            raise ParameterError(
+                f"element {element!r}: value= would give {key} a parameter value, but {key} is "
+                f"the input of source {key!r}: give the source its value (set_values({key}=...))")
         v = self._checked_value(symbol, value, element, positive)
         self._refuse_second_value(key, v, element)
         self._values[key] = v

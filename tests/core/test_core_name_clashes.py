@@ -290,3 +290,14 @@ def test_an_included_copy_shares_a_parameter_only_with_its_value():
               rename={"Kt": "Kt"}, connect={"shaft": "w2"}, values={"Kt": 0.08})
     assert s.values["Kt"] == 0.08
     assert {"m1_motor", "m2_motor"} <= set(s.elements)
+
+
+def test_a_modulus_that_is_an_input_takes_no_parameter_value():
+    s = _source_rc()
+    s.resistor("R", "a", "gnd_e", value=1.0)
+    # before: accepted, and values said Vs = 5 while the source's signal stayed 1
+    with pytest.raises(ParameterError, match=r"element 'T': value= would give Vs a parameter "
+                                             r"value, but Vs is the input of source 'Vs'"):
+        s.transformer("T", ("b", "gnd_t"), ("w", "gnd_r"), "Vs", modulated=True, value=5.0)
+    assert sorted(s.elements) == ["R", "Vs"] and "Vs" not in s.values
+    assert float(s.elements["Vs"].value) == 1.0
