@@ -26,8 +26,8 @@ from .exceptions import ArgumentError, LineargraphError, MissingExtraError
 if TYPE_CHECKING:
     import sympy
 
-__all__ = ["check_kwargs", "checked_arguments", "expect", "require_extra", "params_alias", "suggest",
-           "EXTRAS", "Node", "Port", "Value", "Names", "Params"]
+__all__ = ["check_kwargs", "checked_arguments", "expect", "require_extra", "params_alias",
+           "suggest", "EXTRAS", "Node", "Port", "Value", "Names", "Params"]
 
 # The type aliases of the public API's annotations (checked by mypy in the test run).
 #: A node of a linear graph.
@@ -206,7 +206,7 @@ _INSTEAD = {
 
 
 def expect(value: Any, types: type | tuple[type, ...], func: Callable[..., Any] | str,
-           arg: str = "system") -> None:
+           arg: str = "system", names: Sequence[str] | None = None) -> None:
     """Raise :class:`~lineargraph.exceptions.ArgumentError` unless ``value``
     is an instance of ``types``.
 
@@ -226,6 +226,9 @@ def expect(value: Any, types: type | tuple[type, ...], func: Callable[..., Any] 
         The function that got ``value`` (its name is used in the message).
     arg : str, optional
         The argument's name.
+    names : sequence of str, optional
+        The accepted types' names in the message (default: the names of
+        ``types``), for a caller that tells the type without its class.
 
     Raises
     ------
@@ -245,7 +248,7 @@ def expect(value: Any, types: type | tuple[type, ...], func: Callable[..., Any] 
     if isinstance(value, types):
         return
     types = types if isinstance(types, tuple) else (types,)
-    names = [t.__name__ for t in types]
+    names = list(names) if names is not None else [t.__name__ for t in types]
     name = func if isinstance(func, str) else getattr(func, "__name__", str(func))
     wanted = names[0] if len(names) == 1 else ", a ".join(names[:-1]) + " or a " + names[-1]
     got = type(value).__name__

@@ -69,11 +69,14 @@ def builtin_models() -> dict[str, str]:
     'Thesis chapter 4: the complete eversion-growing robot (figs. 4.3-4.5).'
     """
     folder = models_folder()
+    return {n: _first_docstring_line(os.path.join(folder, n + ".py")) for n in _names(folder)}
+
+
+def _names(folder):
+    """The model names of the files in ``folder`` (None: none), sorted."""
     if folder is None:
-        return {}
-    names = sorted(f[:-3] for f in os.listdir(folder)
-                   if f.endswith(".py") and not f.startswith("_"))
-    return {n: _first_docstring_line(os.path.join(folder, n + ".py")) for n in names}
+        return []
+    return sorted(f[:-3] for f in os.listdir(folder) if f.endswith(".py") and not f.startswith("_"))
 
 
 def is_model_name(path: str) -> bool:
@@ -98,9 +101,10 @@ def builtin_model_file(name: str) -> str:
     >>> os.path.basename(builtin_model_file("eversion_robot"))
     'eversion_robot.py'
     """
-    known = builtin_models()
+    folder = models_folder()
+    known = _names(folder)  # (the files listed, not read: this is on the command's cache path)
     if name not in known:
         listing = ", ".join(known) if known else "none are installed"
         raise ParseError(f"no model file {name!r} and no built-in model of that name"
                          f"{suggest(name, known)} (built-in models: {listing})")
-    return os.path.join(models_folder(), name + ".py")
+    return os.path.join(folder, name + ".py")

@@ -41,15 +41,8 @@ def expect_system(value: Any, func: Callable[..., Any] | str, arg: str = "system
     """
     if not any(c.__name__ == "System" and c.__module__ == _SYSTEM_MODULE
                for c in type(value).__mro__):
-        expect(value, _Named, func, arg)
+        expect(value, (), func, arg, names=("System",))
 
 
 #: the module of :class:`~lineargraph.core.system.System`
 _SYSTEM_MODULE = __name__.rpartition(".")[0] + ".system"
-
-
-class _Named:
-    """Stands for System in the message of :func:`expect` (never instantiated)."""
-
-
-_Named.__name__ = "System"

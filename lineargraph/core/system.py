@@ -914,18 +914,23 @@ class System:
                 return other
         return None
 
-    def _refuse_second_value(self, key, v, element):
+    def _refuse_second_value(self, key, v, element, instead=None):
         """A :class:`ParameterError` when the symbol ``key``, which
-        ``element`` gives the value ``v``, already has another value from
-        another element sharing it (a shared parameter has one value)."""
+        ``element`` (None: a subsystem being included) gives the value
+        ``v``, already has another value from another element sharing it (a
+        shared parameter has one value); ``instead``: what to do, in the
+        message."""
         old = self._values.get(key)
         if old is not None and old != v:
             other = self._sharer(key, element)
             if other is not None:
-                raise ParameterError(
-                    f"element {element!r}: parameter {key} is shared with {other!r}, whose value "
-                    f"is {old:g}, not {v:g}: a shared parameter has one value (give it once, or "
-                    f"change it for every element with set_values({key}=...))")
+                where = (f"element {element!r}: parameter {key} is shared with {other!r}"
+                         if element is not None else
+                         f"parameter {key} is shared with element {other!r}")
+                instead = instead or (f"give it once, or change it for every element with "
+                                      f"set_values({key}=...)")
+                raise ParameterError(f"{where}, whose value is {old:g}, not {v:g}: a shared "
+                                     f"parameter has one value ({instead})")
 
     def _check_shared_dimension(self, symbol, element):
         """Refuse a parameter symbol ``symbol`` that ``element`` shares with
@@ -1792,7 +1797,7 @@ class System:
         """
         if name not in self._branch_keys:
             raise ElementError(f"no element named {name!r}")
-        used = [n for n, _, _ in _claimed(self._claims.get(name, ("",)))]
+        used = [n for n, _, _ in _claimed(self._claims.get(name, ()))]
         self._set_claims(name, None, ())
         for n in used:  # a value of a symbol no element uses any more goes with it
             if n in self._values and self._sharer(n) is None:
@@ -2695,13 +2700,10 @@ class _Inclusion:
             vals = {self.name(k): v for k, v in sub._values.items()}
             vals.update({self.name(k): v for k, v in self.values.items()})
             for k, v in vals.items():  # a parameter shared with the system: one value
-                old = outer._values.get(k)
-                if old is not None and isinstance(v, (int, float)) and float(v) != old:
-                    raise ParameterError(
-                        f"parameter {k} is shared with element "
-                        f"{outer._sharer(k)!r}, whose value is {old:g}, not "
-                        f"{float(v):g}: a shared parameter has one value (include the subsystem "
-                        f"with values={{{k!r}: {old:g}}}, or share no parameter)")
+                if isinstance(v, (int, float)):
+                    outer._refuse_second_value(
+                        k, float(v), None, instead=f"include the subsystem with "
+                        f"values={{{k!r}: {outer._values.get(k, 0.0):g}}}, or share no parameter")
             trial.set_values(vals)
             units = sub._meta.get("units")
             if units:
